@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.25)
+project(freehoi VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+# FREEHOI_SANITIZE: "" (none), "address" (ASan + UBSan) or "thread" (TSan).
+set(FREEHOI_SANITIZE "" CACHE STRING "sanitizer build: address or thread")
+option(FREEHOI_BUILD_BENCH "build the benchmarks" ON)
+option(FREEHOI_BUILD_TESTS "build the tests" ON)
+
+find_program(CCACHE ccache)
+if(CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE})
+endif()
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(FREEHOI_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(FREEHOI_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(assimp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Core: the ECS, the store and the component catalog (everything else builds on it).
+add_library(freehoi_core
+  engine/field.cpp engine/schema.cpp engine/registry.cpp engine/scheduler.cpp
+  engine/cancellation.cpp engine/progress.cpp engine/query.cpp
+  engine/store/hdf5.cpp engine/store/chunk_codec.cpp engine/store/dataset_writer.cpp
+  engine/store/shard_buffer.cpp engine/store/shard_file.cpp engine/store/store_writer.cpp
+  engine/store/store_reader.cpp
+  components/catalog.cpp)
+target_include_directories(freehoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(freehoi_core PUBLIC Eigen3::Eigen TBB::tbb ${HDF5_C_LIBRARIES}
+  PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
+
+# Systems and graphs of the pipeline stages.
+add_library(freehoi_systems
+  systems/mesh/mesh_file.cpp systems/mesh/import_mesh.cpp systems/mesh/sample_points.cpp
+  systems/mesh/export_mesh.cpp
+  graphs/import_meshes.cpp)
+target_link_libraries(freehoi_systems PUBLIC freehoi_core PRIVATE assimp::assimp
+  nlohmann_json::nlohmann_json)
+
+add_executable(freehoi cli/freehoi.cpp)
+target_link_libraries(freehoi PRIVATE freehoi_systems CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(FREEHOI_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FREEHOI_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

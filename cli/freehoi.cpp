@@ -1,0 +1,239 @@
+// freehoi: the command-line front end. Each subcommand is a thin layer over a graph or the
+// store; see README.md for the tour.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "components/catalog.hpp"
+#include "engine/cancellation.hpp"
+#include "engine/query.hpp"
+#include "engine/store/hdf5.hpp"
+#include "engine/store/store_reader.hpp"
+#include "graphs/import_meshes.hpp"
+#include "systems/mesh/export_mesh.hpp"
+
+using namespace freehoi;
+
+namespace {
+
+constexpr int kExitInterrupted = 130;
+
+std::string human_bytes(std::uint64_t b) {
+  char buf[32];
+  if (b >= (1ull << 30)) std::snprintf(buf, sizeof buf, "%.2f GiB", b / double(1ull << 30));
+  else if (b >= (1ull << 20)) std::snprintf(buf, sizeof buf, "%.2f MiB", b / double(1ull << 20));
+  else if (b >= (1ull << 10)) std::snprintf(buf, sizeof buf, "%.1f KiB", b / double(1ull << 10));
+  else std::snprintf(buf, sizeof buf, "%llu B", static_cast<unsigned long long>(b));
+  return buf;
+}
+
+int cmd_info(const std::string& store, bool json, bool verify) {
+  StoreReader reader(store, component_catalog());
+  if (verify) reader.verify();
+  const StoreInfo info = reader.info();
+  if (json) {
+    nlohmann::json j;
+    j["store"] = store;
+    j["entities"] = info.entities;
+    j["failed"] = info.failed;
+    j["shards"] = info.shards;
+    j["file_bytes"] = info.file_bytes;
+    for (const auto& c : info.components) {
+      if (!c.entities) continue;
+      j["components"][c.name] = {{"entities", c.entities},
+                                 {"schema_version", c.schema_version},
+                                 {"stored_bytes", c.stored_bytes},
+                                 {"raw_bytes", c.raw_bytes},
+                                 {"schema", nlohmann::json::parse(c.schema->to_json())}};
+    }
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("store      %s\n", store.c_str());
+  std::printf("entities   %zu (%zu failed)\n", info.entities, info.failed);
+  std::printf("shards     %zu, %s on disk%s\n", info.shards, human_bytes(info.file_bytes).c_str(),
+              verify ? ", every row verified" : "");
+  std::printf("\n%-14s %9s %7s %12s %12s  fields\n", "component", "entities", "schema", "stored",
+              "raw");
+  for (const auto& c : info.components) {
+    if (!c.entities) continue;
+    std::string fields;
+    for (const auto& f : c.schema->fields) {
+      std::string shape;
+      for (auto d : f.shape) shape += (shape.empty() ? "" : ",") + (d < 0 ? std::string("*") : std::to_string(d));
+      fields += (fields.empty() ? "" : " ") + f.name + ":" + dtype_name(f.dtype) +
+                (shape.empty() ? "" : "[" + shape + "]") + (f.unit.empty() ? "" : "(" + f.unit + ")");
+    }
+    std::printf("%-14s %9zu %7d %12s %12s  %s\n", c.name.c_str(), c.entities, c.schema_version,
+                human_bytes(c.stored_bytes).c_str(), human_bytes(c.raw_bytes).c_str(),
+                fields.c_str());
+  }
+  // The reasons of the first few failures, since that is what a user looks for first.
+  const IndexTable index = reader.load_index(kColStatus);
+  int shown = 0;
+  EntityRecord rec;
+  for (std::size_t i = 0; i < index.size() && shown < 10; ++i) {
+    if (!index.status[i]) continue;
+    if (shown++ == 0) std::printf("\nfailures:\n");
+    const std::vector<std::string> only{"Failure"};
+    reader.read(index.entity_id[i], rec, &only);
+    if (const auto* f = rec.find<Failure>()) std::printf("  %s\n", f->message.c_str());
+  }
+  return 0;
+}
+
+int cmd_query(const std::string& store, const std::string& where, bool json) {
+  const Query q(where);
+  StoreReader reader(store, component_catalog());
+  const IndexTable index = reader.load_index(kColAll);
+  const auto mask = q.evaluate(index);
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    if (!mask[i]) continue;
+    if (!json) {
+      std::printf("%llu\n", static_cast<unsigned long long>(index.entity_id[i]));
+      continue;
+    }
+    nlohmann::json j;
+    j["id"] = std::to_string(index.entity_id[i]);  // string: ids exceed JSON's safe integers
+    j["action_group"] = index.action_group[i] < 0 ? "" : index.action_group_names[index.action_group[i]];
+    j["object_category"] =
+        index.object_category[i] < 0 ? "" : index.object_category_names[index.object_category[i]];
+    j["label7"] = index.label7[i];
+    j["split"] = split_name(index.split[i]);
+    j["status"] = index.status[i] ? "failed" : "ok";
+    std::vector<std::string> has;
+    for (std::size_t c = 0; c < index.component_names.size(); ++c)
+      if (index.presence[i] >> c & 1) has.push_back(index.component_names[c]);
+    j["components"] = has;
+    std::cout << j.dump() << "\n";
+  }
+  return 0;
+}
+
+int cmd_export(const std::string& store, std::uint64_t id, const std::string& format,
+               std::string out) {
+  StoreReader reader(store, component_catalog());
+  EntityRecord rec;
+  reader.read(id, rec);
+  const auto* mesh = rec.find<ObjectMesh>();
+  if (!mesh) {
+    std::fprintf(stderr, "freehoi: entity %llu has no ObjectMesh%s\n",
+                 static_cast<unsigned long long>(id),
+                 rec.find<Failure>() ? (" (it failed: " + rec.find<Failure>()->message + ")").c_str() : "");
+    return 1;
+  }
+  if (out.empty()) out = std::to_string(id) + "." + format;
+  export_mesh_file(*mesh, out, format);
+  std::printf("wrote %s (%lld vertices, %lld faces)\n", out.c_str(),
+              static_cast<long long>(mesh->vertices.rows()), static_cast<long long>(mesh->faces.rows()));
+  return 0;
+}
+
+int report_import(const ImportMeshesResult& r, const std::string& store) {
+  std::printf("import-meshes: %zu mesh files, %zu already in the store, %zu written (%zu failed)%s\n",
+              r.found, r.skipped, r.written, r.failed, r.interrupted ? ", INTERRUPTED" : "");
+  if (r.interrupted) {
+    std::fprintf(stderr, "freehoi: interrupted; the store %s is closed and consistent, "
+                         "run again with --resume to finish\n", store.c_str());
+    return kExitInterrupted;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "freehoi: build, store and use 3D hand-object interaction datasets.\n"
+      "Stores are directories of HDF5 shards (docs/store-format.md)."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "freehoi 0.1.0");
+
+  std::string store, where, format = "obj", out, input;
+  bool json = false, verify = false;
+  std::uint64_t id = 0;
+  ImportMeshesOptions imp;
+
+  auto* info = app.add_subcommand("info", "entities, components, sizes and schemas of a store");
+  info->add_option("STORE", store, "store directory")->required();
+  info->add_flag("--json", json, "print JSON");
+  info->add_flag("--verify", verify, "read and check every row of every component");
+
+  auto* query = app.add_subcommand("query", "ids of the entities matching an expression");
+  query->add_option("STORE", store, "store directory")->required();
+  query->add_option("--where", where,
+                    "e.g. 'group=push and label:0', 'object=bunny', 'status=failed', "
+                    "'has:ObjectPoints', 'split=train', 'label=0b0000011'")
+      ->required();
+  query->add_flag("--json", json, "one JSON object per line instead of bare ids");
+
+  auto* exp = app.add_subcommand("export", "write an entity's object mesh with assimp");
+  exp->add_option("STORE", store, "store directory")->required();
+  exp->add_option("--id", id, "entity id (from query)")->required();
+  exp->add_option("--format", format, "obj, ply or glb")->check(CLI::IsMember({"obj", "ply", "glb"}));
+  exp->add_option("--out", out, "output file (default ID.FORMAT)");
+
+  auto add_import_options = [&](CLI::App* c) {
+    c->add_option("--threads", imp.threads, "worker threads (default: all cores)");
+    c->add_option("--points", imp.sample.num_points, "N_O surface points per object (default 3000)");
+    c->add_option("--seed", imp.sample.seed, "sampling seed (default 0)");
+    c->add_option("--unit-scale", imp.load.unit_scale_m, "metres per file unit (default 1)");
+    c->add_flag("--drop-degenerate", imp.load.drop_degenerate_faces,
+                "drop zero-area faces instead of failing the mesh");
+    c->add_option("--deflate", imp.write.deflate_level, "zlib level 1-9, 0 = uncompressed (default 1)");
+    c->add_option("--shard-entities", imp.write.shard_entities, "entities per shard (default 4096)");
+    c->add_option("--max-in-flight", imp.max_in_flight, "entities in memory at once (default 4 x threads)");
+    c->add_flag("!--no-progress", imp.progress, "no progress line");
+  };
+  auto* import = app.add_subcommand("import-meshes",
+                                    "import mesh files (OBJ PLY STL GLB/glTF FBX 3DS OFF DAE) "
+                                    "into a store: validate, sample N_O points, normalize");
+  import->add_option("DIR", imp.input_dir, "directory searched recursively")->required();
+  import->add_option("--out", imp.store_dir, "store directory")->required();
+  import->add_flag("--resume", imp.resume, "continue a store: skip files it already holds");
+  add_import_options(import);
+
+  auto* demo = app.add_subcommand(
+      "demo", "import the bundled open meshes (scripts/fetch-data puts them in data/open/meshes) "
+              "and print the store's info");
+  imp.input_dir = "data/open/meshes";
+  imp.store_dir = "out/demo-store";
+  demo->add_option("--data", imp.input_dir, "mesh directory (default data/open/meshes)");
+  demo->add_option("--out", imp.store_dir, "store directory (default out/demo-store)");
+  add_import_options(demo);
+
+  auto* schema = app.add_subcommand("schema", "print every component's schema as JSON");
+
+  CLI11_PARSE(app, argc, argv);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keep stdout and stderr lines in order
+  install_interrupt_handlers();
+  try {
+    if (*info) return cmd_info(store, json, verify);
+    if (*query) return cmd_query(store, where, json);
+    if (*exp) return cmd_export(store, id, format, out);
+    if (*import) return report_import(import_meshes(imp), imp.store_dir);
+    if (*demo) {
+      std::error_code ec;
+      std::filesystem::remove_all(imp.store_dir, ec);
+      const int rc = report_import(import_meshes(imp), imp.store_dir);
+      if (rc) return rc;
+      std::printf("\n");
+      return cmd_info(imp.store_dir, false, true);
+    }
+    if (*schema) {
+      nlohmann::json j = nlohmann::json::array();
+      for (auto* c : component_catalog().all()) j.push_back(nlohmann::json::parse(c->schema.to_json()));
+      std::cout << j.dump(2) << "\n";
+      return 0;
+    }
+  } catch (const QueryError& e) {
+    std::fprintf(stderr, "freehoi: bad --where expression: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "freehoi: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

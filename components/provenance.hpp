@@ -1,0 +1,29 @@
+// Provenance: which systems, at which version and with which parameters, produced a sample.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace freehoi {
+
+struct Provenance {
+  static constexpr const char* kName = "Provenance";
+  static constexpr int kVersion = 1;
+
+  std::vector<std::string> systems;         // in the order they ran
+  std::vector<std::string> versions;        // one per system
+  std::vector<std::uint64_t> params_hash;   // FNV-1a of each system's settings JSON
+  std::vector<std::string> params;          // each system's settings JSON
+  std::int64_t time_unix_s = 0;             // run start; SOURCE_DATE_EPOCH when set
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("systems", s.systems, "");
+    v("versions", s.versions, "");
+    v("params_hash", s.params_hash, "");
+    v("params", s.params, "json");
+    v("time", s.time_unix_s, "s since 1970-01-01 UTC");
+  }
+};
+
+}  // namespace freehoi

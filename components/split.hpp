@@ -1,0 +1,25 @@
+// Split: which dataset split a sample belongs to.
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace freehoi {
+
+enum class SplitKind : std::uint8_t { kNone = 0, kTrain = 1, kVal = 2, kTest = 3 };
+const char* split_name(std::uint8_t split);
+// Parses "none", "train", "val", "test"; returns false otherwise.
+bool parse_split(const std::string& name, std::uint8_t* out);
+
+struct Split {
+  static constexpr const char* kName = "Split";
+  static constexpr int kVersion = 1;
+
+  std::uint8_t split = 0;  // SplitKind
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("split", s.split, "0=none,1=train,2=val,3=test");
+  }
+};
+
+}  // namespace freehoi

@@ -1,0 +1,94 @@
+// The scheduler: derives a dependency graph from the systems' reads and writes and runs it on a
+// oneTBB flow graph, in one of two modes.
+//
+// Graph: systems keep the order they were added in. A later system depends on an earlier one
+// when they touch a common component and at least one of them writes it (write-write,
+// write-read, read-write). Systems without such a conflict run concurrently.
+//
+// Batch mode (run_batch): all entities are in a Registry; each system is a continue_node that
+// runs data-parallel over the entities that have its reads. Structural edits (default-emplacing
+// a system's writes, removing a failed entity's writes, adding Failure and Provenance) happen
+// only at sync points: before and after each system's parallel loop, on pools no concurrent
+// system touches, and after the whole graph.
+//
+// Streaming mode (run_streaming): entities come one at a time from an EntitySource, travel
+// through one function_node per system (in dependency order) with at most `max_in_flight`
+// entities alive, are put back in source order by a sequencer_node and go to one serial
+// EntitySink (the store writer). Memory is bounded by max_in_flight, not by the entity count.
+//
+// Failures: an exception thrown by a system for one entity becomes a Failure{system, message}
+// on that entity; the system's writes for it are removed, systems downstream of it skip the
+// entity, everything else still runs. Results do not depend on the thread count.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/entity_record.hpp"
+#include "engine/registry.hpp"
+#include "engine/system.hpp"
+
+namespace freehoi {
+
+// Produces the entities of a streaming run, one per call, from one thread at a time.
+class EntitySource {
+ public:
+  virtual ~EntitySource() = default;
+  // Fills `out` (id and initial components); returns false when there are no more.
+  virtual bool next(EntityRecord& out) = 0;
+  // Total count if known in advance (for progress), else -1.
+  virtual std::int64_t size_hint() const { return -1; }
+};
+
+// Receives finished entities in source order, from one thread at a time.
+class EntitySink {
+ public:
+  virtual ~EntitySink() = default;
+  virtual void consume(EntityRecord& entity) = 0;
+};
+
+struct RunOptions {
+  int threads = 0;                // 0 = all cores
+  std::size_t max_in_flight = 0;  // streaming only; 0 = 4 x threads
+  // Polled between entities; returning true stops the run (streaming: drains cleanly).
+  std::function<bool()> should_stop;
+  bool record_provenance = true;
+  std::int64_t time_unix_s = 0;  // stamped into Provenance; 0 = now (or SOURCE_DATE_EPOCH)
+};
+
+struct RunStats {
+  std::size_t entities = 0;  // entities that went through the graph
+  std::size_t failed = 0;
+  bool cancelled = false;
+};
+
+class Scheduler {
+ public:
+  // Adds a system; returns its index.
+  std::size_t add(System system);
+  const std::vector<System>& systems() const { return systems_; }
+
+  // Direct dependencies of system i (indices of earlier systems).
+  const std::vector<std::size_t>& parents(std::size_t i) const { return parents_[i]; }
+  // True when system j must wait for system i (directly or transitively).
+  bool depends_on(std::size_t j, std::size_t i) const { return (ancestors_[j] >> i) & 1; }
+  // Graphviz text of the dependency graph.
+  std::string to_dot() const;
+
+  RunStats run_batch(Registry& registry, const RunOptions& options = {});
+  RunStats run_streaming(EntitySource& source, EntitySink& sink, const RunOptions& options = {});
+
+ private:
+  std::vector<System> systems_;
+  std::vector<std::vector<std::size_t>> parents_, children_;
+  std::vector<std::uint64_t> ancestors_;  // bit i set = system i is an ancestor
+};
+
+// The Provenance time stamp of a run: SOURCE_DATE_EPOCH when set (reproducible builds'
+// convention, used by the determinism tests), else the current time.
+std::int64_t run_time_unix_s();
+
+}  // namespace freehoi

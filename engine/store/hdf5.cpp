@@ -1,0 +1,248 @@
+#include "engine/store/hdf5.hpp"
+
+#include <mutex>
+
+namespace freehoi::h5 {
+
+void quiet() {
+  static std::once_flag once;
+  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+}
+
+namespace {
+herr_t innermost(unsigned n, const H5E_error2_t* err, void* out) {
+  if (n == 0 && err->desc) *static_cast<std::string*>(out) = err->desc;
+  return 0;
+}
+}  // namespace
+
+std::string last_error() {
+  std::string msg;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &msg);
+  return msg;
+}
+
+hid_t check(hid_t id, const std::string& what) {
+  if (id < 0) {
+    const std::string detail = last_error();
+    throw StoreError(what + (detail.empty() ? "" : " (HDF5: " + detail + ")"));
+  }
+  return id;
+}
+
+void check_status(herr_t status, const std::string& what) {
+  if (status < 0) check(static_cast<hid_t>(-1), what);
+}
+
+void Handle::reset() {
+  if (id_ < 0) return;
+  switch (H5Iget_type(id_)) {
+    case H5I_FILE: H5Fclose(id_); break;
+    case H5I_GROUP: H5Gclose(id_); break;
+    case H5I_DATASET: H5Dclose(id_); break;
+    case H5I_DATASPACE: H5Sclose(id_); break;
+    case H5I_DATATYPE: H5Tclose(id_); break;
+    case H5I_ATTR: H5Aclose(id_); break;
+    case H5I_GENPROP_LST: H5Pclose(id_); break;
+    default: break;
+  }
+  id_ = H5I_INVALID_HID;
+}
+
+hid_t native_type(DType d) {
+  switch (d) {
+    case DType::kU8: return H5T_NATIVE_UINT8;
+    case DType::kI32: return H5T_NATIVE_INT32;
+    case DType::kU32: return H5T_NATIVE_UINT32;
+    case DType::kI64: return H5T_NATIVE_INT64;
+    case DType::kU64: return H5T_NATIVE_UINT64;
+    case DType::kF32: return H5T_NATIVE_FLOAT;
+    case DType::kF64: return H5T_NATIVE_DOUBLE;
+  }
+  return H5T_NATIVE_UINT8;
+}
+
+namespace {
+Handle vlen_string_type() {
+  Handle t(check(H5Tcopy(H5T_C_S1), "string type"));
+  check_status(H5Tset_size(t, H5T_VARIABLE), "string type");
+  check_status(H5Tset_cset(t, H5T_CSET_UTF8), "string type");
+  return t;
+}
+}  // namespace
+
+void write_attr_string(hid_t obj, const char* name, const std::string& value) {
+  Handle type = vlen_string_type();
+  Handle space(check(H5Screate(H5S_SCALAR), "attribute space"));
+  Handle attr(check(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT),
+                    std::string("create attribute ") + name));
+  const char* p = value.c_str();
+  check_status(H5Awrite(attr, type, &p), std::string("write attribute ") + name);
+}
+
+void write_attr_i64(hid_t obj, const char* name, std::int64_t value) {
+  Handle space(check(H5Screate(H5S_SCALAR), "attribute space"));
+  Handle attr(check(H5Acreate2(obj, name, H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT),
+                    std::string("create attribute ") + name));
+  check_status(H5Awrite(attr, H5T_NATIVE_INT64, &value), std::string("write attribute ") + name);
+}
+
+void write_attr_strings(hid_t obj, const char* name, const std::vector<std::string>& values) {
+  Handle type = vlen_string_type();
+  const hsize_t n = values.size();
+  Handle space(check(H5Screate_simple(1, &n, nullptr), "attribute space"));
+  Handle attr(check(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT),
+                    std::string("create attribute ") + name));
+  std::vector<const char*> ptrs;
+  for (auto& v : values) ptrs.push_back(v.c_str());
+  check_status(H5Awrite(attr, type, ptrs.data()), std::string("write attribute ") + name);
+}
+
+bool has_attr(hid_t obj, const char* name) { return H5Aexists(obj, name) > 0; }
+
+namespace {
+// Reads a string attribute of either variable or fixed length.
+std::vector<std::string> read_strings_attr(hid_t obj, const char* name) {
+  const std::string what = std::string("attribute '") + name + "'";
+  Handle attr(check(H5Aopen(obj, name, H5P_DEFAULT), "open " + what));
+  Handle ftype(check(H5Aget_type(attr), what));
+  if (H5Tget_class(ftype) != H5T_STRING) throw StoreError(what + " is not a string");
+  Handle space(check(H5Aget_space(attr), what));
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  if (n < 0 || n > (1 << 24)) throw StoreError(what + " has a bad size");
+  std::vector<std::string> out(static_cast<std::size_t>(n));
+  if (H5Tis_variable_str(ftype) > 0) {
+    Handle mtype = vlen_string_type();
+    std::vector<char*> ptrs(out.size(), nullptr);
+    check_status(H5Aread(attr, mtype, ptrs.data()), "read " + what);
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = ptrs[i] ? ptrs[i] : "";
+    H5Dvlen_reclaim(mtype, space, H5P_DEFAULT, ptrs.data());
+  } else {
+    const std::size_t len = H5Tget_size(ftype);
+    std::vector<char> buf(len * out.size() + 1, 0);
+    Handle mtype(check(H5Tcopy(H5T_C_S1), what));
+    H5Tset_size(mtype, len);
+    check_status(H5Aread(attr, mtype, buf.data()), "read " + what);
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i] = std::string(buf.data() + i * len, strnlen(buf.data() + i * len, len));
+  }
+  return out;
+}
+}  // namespace
+
+std::string read_attr_string(hid_t obj, const char* name) {
+  auto v = read_strings_attr(obj, name);
+  if (v.size() != 1) throw StoreError(std::string("attribute '") + name + "' is not a scalar");
+  return v[0];
+}
+
+std::int64_t read_attr_i64(hid_t obj, const char* name) {
+  const std::string what = std::string("attribute '") + name + "'";
+  Handle attr(check(H5Aopen(obj, name, H5P_DEFAULT), "open " + what));
+  Handle ftype(check(H5Aget_type(attr), what));
+  if (H5Tget_class(ftype) != H5T_INTEGER) throw StoreError(what + " is not an integer");
+  Handle space(check(H5Aget_space(attr), what));
+  if (H5Sget_simple_extent_npoints(space) != 1) throw StoreError(what + " is not a scalar");
+  std::int64_t v = 0;
+  check_status(H5Aread(attr, H5T_NATIVE_INT64, &v), "read " + what);
+  return v;
+}
+
+std::vector<std::string> read_attr_strings(hid_t obj, const char* name) {
+  return read_strings_attr(obj, name);
+}
+
+bool exists(hid_t loc, const std::string& path) {
+  // H5Lexists on "a/b" needs "a" to exist; walk the path.
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t next = path.find('/', pos);
+    const std::string prefix = path.substr(0, next);
+    if (H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (next == std::string::npos) return true;
+    pos = next + 1;
+  }
+}
+
+DatasetShape dataset_shape(hid_t dset) {
+  Handle space(check(H5Dget_space(dset), "dataset space"));
+  const int rank = H5Sget_simple_extent_ndims(space);
+  if (rank < 1 || rank > 8) throw StoreError("dataset has rank " + std::to_string(rank));
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  DatasetShape s;
+  s.rows = dims[0];
+  for (int i = 1; i < rank; ++i) s.inner.push_back(dims[static_cast<std::size_t>(i)]);
+  return s;
+}
+
+DType dataset_dtype(hid_t dset, const std::string& what) {
+  Handle t(check(H5Dget_type(dset), what));
+  const H5T_class_t cls = H5Tget_class(t);
+  const std::size_t size = H5Tget_size(t);
+  if (cls == H5T_FLOAT) {
+    if (size == 4) return DType::kF32;
+    if (size == 8) return DType::kF64;
+  } else if (cls == H5T_INTEGER) {
+    const bool is_signed = H5Tget_sign(t) == H5T_SGN_2;
+    if (size == 1 && !is_signed) return DType::kU8;
+    if (size == 4) return is_signed ? DType::kI32 : DType::kU32;
+    if (size == 8) return is_signed ? DType::kI64 : DType::kU64;
+  }
+  throw StoreError(what + " has an element type freehoi does not write");
+}
+
+void read_rows(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t end,
+               std::vector<std::byte>& out) {
+  Handle fspace(check(H5Dget_space(dset), "dataset space"));
+  const int rank = H5Sget_simple_extent_ndims(fspace);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(fspace, dims.data(), nullptr);
+  if (begin > end || end > dims[0])
+    throw StoreError("rows [" + std::to_string(begin) + ", " + std::to_string(end) +
+                     ") outside dataset of " + std::to_string(dims[0]) + " rows");
+  std::uint64_t row_elems = 1;
+  for (int i = 1; i < rank; ++i) row_elems *= dims[static_cast<std::size_t>(i)];
+  out.resize((end - begin) * row_elems * dtype_size(dtype));
+  if (end == begin) return;
+  std::vector<hsize_t> start(dims.size(), 0), count = dims;
+  start[0] = begin;
+  count[0] = end - begin;
+  check_status(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                                   nullptr),
+               "select rows");
+  Handle mspace(check(H5Screate_simple(rank, count.data(), nullptr), "memory space"));
+  check_status(H5Dread(dset, native_type(dtype), mspace, fspace, H5P_DEFAULT, out.data()),
+               "read rows");
+}
+
+void write_string_table(hid_t loc, const char* name, const std::vector<std::string>& values) {
+  Handle type = vlen_string_type();
+  const hsize_t n = values.size();
+  Handle space(check(H5Screate_simple(1, &n, nullptr), "string table space"));
+  Handle d(check(H5Dcreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                 std::string("create ") + name));
+  std::vector<const char*> ptrs;
+  for (auto& v : values) ptrs.push_back(v.c_str());
+  if (n) check_status(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), name);
+}
+
+std::vector<std::string> read_string_table(hid_t loc, const char* name) {
+  const std::string what = std::string("string table '") + name + "'";
+  Handle d(check(H5Dopen2(loc, name, H5P_DEFAULT), "open " + what));
+  Handle ftype(check(H5Dget_type(d), what));
+  if (H5Tget_class(ftype) != H5T_STRING || H5Tis_variable_str(ftype) <= 0)
+    throw StoreError(what + " is not a variable-length string dataset");
+  Handle space(check(H5Dget_space(d), what));
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  if (n < 0 || n > (1 << 26)) throw StoreError(what + " has a bad size");
+  std::vector<char*> ptrs(static_cast<std::size_t>(n), nullptr);
+  Handle mtype = vlen_string_type();
+  if (n) check_status(H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), what);
+  std::vector<std::string> out;
+  for (char* p : ptrs) out.emplace_back(p ? p : "");
+  if (n) H5Dvlen_reclaim(mtype, space, H5P_DEFAULT, ptrs.data());
+  return out;
+}
+
+}  // namespace freehoi::h5

@@ -1,0 +1,13 @@
+// Names and versions of the on-disk format (docs/store-format.md describes it for h5py users).
+#pragma once
+
+namespace freehoi::store_format {
+
+inline constexpr const char* kFormatName = "freehoi-store-shard";
+inline constexpr int kFormatVersion = 1;
+inline constexpr const char* kShardPrefix = "shard-";
+inline constexpr const char* kShardSuffix = ".h5";
+inline constexpr const char* kTmpSuffix = ".tmp";
+inline constexpr const char* kLockFile = ".lock";
+
+}  // namespace freehoi::store_format

@@ -1,0 +1,76 @@
+// StoreReader: read-only access to a sample store (a directory of finished HDF5 shards).
+//
+// Opening validates every shard's format name and version, index and component schema
+// versions, and throws h5::StoreError with the file and what is wrong for truncated, corrupt
+// or foreign files. Field datasets are checked (dtype, shape, offsets) when first read, and
+// every ragged offset is bounds-checked, so a corrupt file gives an error, never a crash.
+//
+// Open it only while nothing writes to the store. Not thread-safe (it caches open datasets).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/component_info.hpp"
+#include "engine/entity_record.hpp"
+#include "engine/store/index_table.hpp"
+
+namespace freehoi {
+
+struct ComponentStats {
+  std::string name;
+  int schema_version = 0;
+  std::size_t entities = 0;
+  std::uint64_t stored_bytes = 0;  // on disk, after compression
+  std::uint64_t raw_bytes = 0;     // uncompressed
+  const ComponentSchema* schema = nullptr;
+};
+
+struct StoreInfo {
+  std::size_t entities = 0, failed = 0, shards = 0;
+  std::uint64_t file_bytes = 0;
+  std::vector<ComponentStats> components;  // catalog order, only those present
+};
+
+class StoreReader {
+ public:
+  StoreReader(std::string dir, const ComponentCatalog& catalog);
+  ~StoreReader();
+
+  std::size_t entities() const;
+  std::size_t shards() const;
+  int next_shard_number() const;
+  bool contains(EntityId id) const;
+  // Every entity's id, in store order.
+  std::vector<EntityId> ids() const;
+  // fn(id, source key) for every entity.
+  void for_each_index_row(const std::function<void(EntityId, const std::string&)>& fn) const;
+
+  // Reads an entity's components (all, or those named in `only`) into `out`, replacing its id.
+  // Throws h5::StoreError naming the entity, component and problem.
+  void read(EntityId id, EntityRecord& out, const std::vector<std::string>* only = nullptr);
+
+  // Loads the index columns in `columns` (IndexColumn bits) from every shard.
+  IndexTable load_index(std::uint32_t columns = kColAll) const;
+  StoreInfo info() const;
+  // Reads and checks every row of every component; throws on the first problem.
+  void verify();
+
+  const ComponentCatalog& catalog() const { return *catalog_; }
+
+ private:
+  struct Shard;
+  struct Location {
+    std::uint32_t shard;
+    std::uint32_t row;
+  };
+  std::string dir_;
+  const ComponentCatalog* catalog_;
+  std::vector<std::unique_ptr<Shard>> shards_;
+  std::unique_ptr<std::unordered_map<EntityId, Location>> where_;
+  int next_shard_ = 0;
+};
+
+}  // namespace freehoi

@@ -1,0 +1,24 @@
+// Settings of how a store writes its shards.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace freehoi {
+
+struct WriteOptions {
+  // Chunks are shuffled and deflated at this zlib level (1 fast .. 9 small); 0 writes
+  // contiguous, uncompressed datasets.
+  int deflate_level = 1;
+  // Target size of one chunk, bytes. Small chunks make random reads of one entity cheap.
+  std::size_t chunk_bytes = 64 << 10;
+  // A shard is closed when it holds this many entities or this many bytes of column data,
+  // whichever comes first. Together with the in-flight limit this bounds a run's memory.
+  std::size_t shard_entities = 4096;
+  std::size_t shard_bytes = 64u << 20;
+  // fsync each finished shard and the directory (the crash-safety guarantee needs it; only
+  // benchmarks of raw HDF5 speed turn it off).
+  bool fsync = true;
+};
+
+}  // namespace freehoi

@@ -1,0 +1,108 @@
+// Systems: per-entity functions that declare which components they read and write.
+//
+// make_system derives the declaration from the function's signature, as EnTT's organizer does:
+//   const T&  -> reads T (the system runs only on entities that have T)
+//   T&        -> writes T (default-constructed before the call if absent)
+//   EntityId  -> the entity's stable id (a seed for per-entity randomness, for instance)
+//
+//   auto sample = make_system("sample_points",
+//       [](EntityId id, const ObjectMesh& mesh, ObjectPoints& out) { ... });
+//
+// A system reports a bad sample by throwing (ComponentError names the component); the
+// scheduler turns that into a Failure component on the entity and the run goes on.
+#pragma once
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <type_traits>
+#include <vector>
+
+#include "engine/component_access.hpp"
+#include "engine/entity.hpp"
+
+namespace freehoi {
+
+// What a system throws when one component of one entity is unusable.
+class ComponentError : public std::runtime_error {
+ public:
+  ComponentError(std::string component, const std::string& what)
+      : std::runtime_error(component + ": " + what), component_(std::move(component)) {}
+  const std::string& component() const { return component_; }
+
+ private:
+  std::string component_;
+};
+
+struct System {
+  std::string name;
+  std::string version = "1";
+  std::string settings_json = "{}";  // the system's parameters, recorded in Provenance
+  std::vector<ComponentRef> reads, writes;
+  std::function<void(ComponentAccess&)> run;  // one entity; may throw
+};
+
+namespace detail {
+
+template <class F>
+struct call_signature : call_signature<decltype(&F::operator())> {};
+template <class C, class R, class... A>
+struct call_signature<R (C::*)(A...) const> {
+  using args = std::tuple<A...>;
+};
+template <class C, class R, class... A>
+struct call_signature<R (C::*)(A...)> {
+  using args = std::tuple<A...>;
+};
+template <class R, class... A>
+struct call_signature<R (*)(A...)> {
+  using args = std::tuple<A...>;
+};
+
+template <class A>
+void declare(System& s) {
+  using T = std::remove_cvref_t<A>;
+  if constexpr (std::is_same_v<T, EntityId>) {
+  } else if constexpr (std::is_const_v<std::remove_reference_t<A>>) {
+    static_assert(std::is_lvalue_reference_v<A>, "read components as const T&");
+    s.reads.push_back(component_ref<T>());
+  } else {
+    static_assert(std::is_lvalue_reference_v<A>, "write components as T&");
+    s.writes.push_back(component_ref<T>());
+  }
+}
+
+template <class A>
+decltype(auto) fetch(ComponentAccess& e) {
+  using T = std::remove_cvref_t<A>;
+  if constexpr (std::is_same_v<T, EntityId>) {
+    return e.id();
+  } else if constexpr (std::is_const_v<std::remove_reference_t<A>>) {
+    return static_cast<const T&>(*e.find<T>());
+  } else {
+    static const ComponentRef ref = component_ref<T>();
+    return static_cast<T&>(*static_cast<T*>(e.emplace(ref)));
+  }
+}
+
+template <class F, class... A>
+void invoke(F& f, ComponentAccess& e, std::tuple<A...>*) {
+  f(fetch<A>(e)...);
+}
+
+}  // namespace detail
+
+template <class F>
+System make_system(std::string name, F fn) {
+  using Args = typename detail::call_signature<std::decay_t<F>>::args;
+  System s;
+  s.name = std::move(name);
+  [&]<class... A>(std::tuple<A...>*) { (detail::declare<A>(s), ...); }(static_cast<Args*>(nullptr));
+  s.run = [fn = std::move(fn)](ComponentAccess& e) mutable {
+    detail::invoke(fn, e, static_cast<Args*>(nullptr));
+  };
+  return s;
+}
+
+}  // namespace freehoi

@@ -1,0 +1,43 @@
+// The import-meshes graph: a directory of mesh files -> a store of ObjectMesh + ObjectPoints
+// (+ Quality, Provenance, SourceFile), streamed with bounded memory.
+//
+//   MeshDirectorySource -> import_mesh -> sample_points -> StoreWriter
+//
+// Each file's entity id is the hash of its path relative to the input directory, so re-runs
+// and resumed runs give every file the same id.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "engine/store/write_options.hpp"
+#include "systems/mesh/mesh_file.hpp"
+#include "systems/mesh/sample_points.hpp"
+
+namespace freehoi {
+
+struct ImportMeshesOptions {
+  std::string input_dir;
+  std::string store_dir;
+  // false: the store must be new. true: skip the files whose key the store already holds
+  // (--resume), and add the rest as new shards.
+  bool resume = false;
+  int threads = 0;                // 0 = all cores
+  std::size_t max_in_flight = 0;  // 0 = 4 x threads
+  MeshLoadSettings load;
+  SamplePointsSettings sample;
+  WriteOptions write;
+  bool progress = true;
+};
+
+struct ImportMeshesResult {
+  std::size_t found = 0;    // mesh files in the input directory
+  std::size_t skipped = 0;  // already in the store (resume)
+  std::size_t written = 0;  // entities written by this run
+  std::size_t failed = 0;   // of those, with a Failure
+  bool interrupted = false;
+};
+
+ImportMeshesResult import_meshes(const ImportMeshesOptions& options);
+
+}  // namespace freehoi
