@@ -33,7 +33,6 @@ find_package(TBB REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(spdlog REQUIRED)
 find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
 
@@ -44,7 +43,7 @@ add_library(freehoi_core
   engine/store/hdf5.cpp engine/store/chunk_codec.cpp engine/store/dataset_writer.cpp
   engine/store/shard_buffer.cpp engine/store/shard_file.cpp engine/store/store_writer.cpp
   engine/store/store_reader.cpp
-  components/catalog.cpp)
+  components/catalog.cpp components/entity_json.cpp)
 target_include_directories(freehoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(freehoi_core PUBLIC Eigen3::Eigen TBB::tbb ${HDF5_C_LIBRARIES}
   PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)

@@ -3,17 +3,9 @@
 namespace freehoi {
 
 const ComponentCatalog& component_catalog() {
-  static const ComponentCatalog catalog({
-      &component_info<SourceFile>(),   &component_info<ClipMeta>(),
-      &component_info<FramePair>(),    &component_info<Masks>(),
-      &component_info<ObjectMesh>(),   &component_info<ObjectPoints>(),
-      &component_info<Camera>(),       &component_info<ManoParams>(),
-      &component_info<HandVertices>(), &component_info<Joints21>(),
-      &component_info<ContactMaps>(),  &component_info<PartContacts>(),
-      &component_info<Captions>(),     &component_info<TextFeatures>(),
-      &component_info<Split>(),        &component_info<Quality>(),
-      &component_info<Failure>(),      &component_info<Provenance>(),
-  });
+#define FREEHOI_INFO(T) &component_info<T>(),
+  static const ComponentCatalog catalog({FREEHOI_COMPONENTS(FREEHOI_INFO)});
+#undef FREEHOI_INFO
   return catalog;
 }
 

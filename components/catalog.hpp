@@ -22,6 +22,12 @@
 #include "components/text_features.hpp"
 #include "engine/component_info.hpp"
 
+// X(Type) for every persistable component, in presence-bit order.
+#define FREEHOI_COMPONENTS(X)                                                        \
+  X(SourceFile) X(ClipMeta) X(FramePair) X(Masks) X(ObjectMesh) X(ObjectPoints)    \
+  X(Camera) X(ManoParams) X(HandVertices) X(Joints21) X(ContactMaps) X(PartContacts) \
+  X(Captions) X(TextFeatures) X(Split) X(Quality) X(Failure) X(Provenance)
+
 namespace freehoi {
 
 const ComponentCatalog& component_catalog();

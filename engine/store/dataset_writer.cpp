@@ -58,6 +58,7 @@ void DatasetWriter::finish() {
       h5::check_status(H5Pset_shuffle(dcpl), p.name);
       h5::check_status(H5Pset_deflate(dcpl, static_cast<unsigned>(options_.deflate_level)),
                        p.name);
+      h5::check_status(H5Pset_fletcher32(dcpl), p.name);
       space = Handle(check(H5Screate_simple(static_cast<int>(rank), dims.data(), maxdims.data()),
                            p.name));
     } else {
@@ -100,6 +101,7 @@ void DatasetWriter::finish() {
           ch.bytes = std::move(shuffled);
           ch.filter_mask = 1u << 1;  // deflate (filter #1) skipped for this chunk
         }
+        append_fletcher32(ch.bytes);
       });
     });
     for (Chunk& ch : chunks) {

@@ -7,8 +7,8 @@
 namespace freehoi {
 
 struct WriteOptions {
-  // Chunks are shuffled and deflated at this zlib level (1 fast .. 9 small); 0 writes
-  // contiguous, uncompressed datasets.
+  // Chunks are shuffled, deflated at this zlib level (1 fast .. 9 small) and checksummed
+  // (Fletcher-32); 0 writes contiguous, uncompressed datasets without checksums.
   int deflate_level = 1;
   // Target size of one chunk, bytes. Small chunks make random reads of one entity cheap.
   std::size_t chunk_bytes = 64 << 10;

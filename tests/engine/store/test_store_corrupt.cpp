@@ -1,0 +1,98 @@
+// Truncated, byte-flipped and foreign files give clear errors, never crashes (this file runs
+// under ASan/UBSan in CI, which turns any out-of-bounds access into a failure).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "components/catalog.hpp"
+#include "engine/store/hdf5.hpp"
+#include "engine/store/store_reader.hpp"
+#include "engine/store/store_writer.hpp"
+#include "test_util.hpp"
+
+namespace freehoi {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_all(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Opens and reads everything; returns "" on success or the error text.
+std::string open_and_verify(const std::string& store) {
+  try {
+    StoreReader r(store, component_catalog());
+    r.verify();
+    (void)r.load_index();
+    (void)r.info();
+    return "";
+  } catch (const h5::StoreError& e) {
+    return e.what();
+  }
+}
+
+class CorruptStore : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    StoreWriter w(dir_ / "s", component_catalog(), OpenMode::kCreate);
+    for (int i = 0; i < 20; ++i) {
+      EntityRecord e(entity_id_from_key("e" + std::to_string(i)));
+      test::fill_every_component(e, static_cast<std::uint64_t>(i) * 7 + 1);
+      w.add(e);
+    }
+    w.close();
+    shard_ = dir_ / "s/shard-000000.h5";
+    original_ = read_all(shard_);
+    ASSERT_EQ(open_and_verify(dir_ / "s"), "");
+  }
+  void write(const std::string& bytes) { std::ofstream(shard_, std::ios::binary) << bytes; }
+
+  test::TempDir dir_;
+  std::string shard_, original_;
+};
+
+TEST_F(CorruptStore, TruncatedFilesAreErrors) {
+  for (std::size_t size : {std::size_t{0}, std::size_t{7}, std::size_t{100}, std::size_t{2048},
+                           original_.size() / 2, original_.size() - 100, original_.size() - 1}) {
+    write(original_.substr(0, size));
+    const std::string err = open_and_verify(dir_ / "s");
+    EXPECT_NE(err, "") << "truncated to " << size << " bytes and still opened";
+    EXPECT_NE(err.find("shard-000000.h5"), std::string::npos) << err;
+  }
+}
+
+TEST_F(CorruptStore, FlippedBytesAreErrorsNotCrashes) {
+  int detected = 0, tried = 0;
+  // Flip one byte at 97 positions spread over the file (metadata, index and component chunks).
+  for (int k = 0; k < 97; ++k) {
+    std::string bytes = original_;
+    const std::size_t pos = (bytes.size() - 1) * static_cast<std::size_t>(k) / 96;
+    bytes[pos] = static_cast<char>(bytes[pos] ^ 0x5a);
+    write(bytes);
+    ++tried;
+    detected += open_and_verify(dir_ / "s") != "";
+  }
+  std::printf("flipped bytes detected: %d of %d\n", detected, tried);
+  // Chunks carry Fletcher-32 and zlib's Adler-32, metadata HDF5's checksums; what can go
+  // unnoticed are bytes HDF5 never reads (free space, padding) and the small variable-length
+  // name tables.
+  EXPECT_GE(detected, tried * 8 / 10);
+}
+
+TEST_F(CorruptStore, ForeignFilesAreErrors) {
+  write("this is a text file, not HDF5\n");
+  EXPECT_NE(open_and_verify(dir_ / "s").find("not an HDF5 file"), std::string::npos);
+  {
+    fs::remove(shard_);
+    h5::Handle f(H5Fcreate(shard_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    h5::write_attr_string(f, "title", "somebody else's data");
+  }
+  EXPECT_NE(open_and_verify(dir_ / "s").find("not a freehoi store shard"), std::string::npos);
+  EXPECT_NE(open_and_verify(dir_ / "nonexistent").find("no such store"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace freehoi

@@ -1,0 +1,155 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "components/catalog.hpp"
+#include "components/entity_json.hpp"
+#include "engine/store/hdf5.hpp"
+#include "engine/store/store_reader.hpp"
+#include "engine/store/store_writer.hpp"
+#include "test_util.hpp"
+
+namespace freehoi {
+namespace {
+
+std::vector<EntityRecord> make_entities(int n, std::uint64_t first_seed = 0) {
+  std::vector<EntityRecord> out(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    out[i].set_id(entity_id_from_key("entity-" + std::to_string(first_seed + i)));
+    test::fill_every_component(out[i], first_seed + static_cast<std::uint64_t>(i));
+  }
+  return out;
+}
+
+class StoreRoundTrip : public ::testing::TestWithParam<int> {};
+
+TEST_P(StoreRoundTrip, EveryComponentComesBackUnchanged) {
+  test::TempDir dir;
+  auto entities = make_entities(40);
+  WriteOptions wo;
+  wo.deflate_level = GetParam();
+  wo.shard_entities = 7;  // several shards, the last one partial
+  wo.chunk_bytes = 256;   // many chunks per dataset, with padded edge chunks
+  {
+    StoreWriter w(dir / "s", component_catalog(), OpenMode::kCreate, wo);
+    for (auto& e : entities) w.add(e);
+    w.close();
+    EXPECT_EQ(w.entities_written(), 40u);
+    EXPECT_EQ(w.shards_written(), 6u);
+  }
+  StoreReader r(dir / "s", component_catalog());
+  ASSERT_EQ(r.entities(), 40u);
+  EXPECT_EQ(r.shards(), 6u);
+  EntityRecord back;
+  for (auto& e : entities) {
+    r.read(e.id(), back);
+    EXPECT_EQ(entity_to_json(back), entity_to_json(e)) << "entity " << e.id();
+  }
+  // Only some components.
+  const std::vector<std::string> only{"Camera", "Split"};
+  r.read(entities[3].id(), back, &only);
+  EXPECT_NE(back.find<Camera>(), nullptr);
+  EXPECT_EQ(back.find<ObjectMesh>(), nullptr);
+  EXPECT_THROW(r.read(12345, back), h5::StoreError);
+}
+INSTANTIATE_TEST_SUITE_P(Compression, StoreRoundTrip, ::testing::Values(0, 1, 6));
+
+TEST(Store, IndexTableHoldsDerivedColumns) {
+  test::TempDir dir;
+  auto entities = make_entities(30);
+  {
+    StoreWriter w(dir / "s", component_catalog(), OpenMode::kCreate);
+    for (auto& e : entities) w.add(e);
+  }
+  StoreReader r(dir / "s", component_catalog());
+  const IndexTable t = r.load_index();
+  ASSERT_EQ(t.size(), 30u);
+  for (std::size_t i = 0; i < 30; ++i) {
+    const auto& e = entities[i];
+    EXPECT_EQ(t.entity_id[i], e.id());
+    EXPECT_EQ(t.action_group_names[t.action_group[i]], e.find<ClipMeta>()->action_group);
+    EXPECT_EQ(t.object_category_names[t.object_category[i]], e.find<ClipMeta>()->object_noun);
+    EXPECT_EQ(t.label7[i], e.find<PartContacts>()->label7);
+    EXPECT_EQ(t.split[i], e.find<Split>()->split);
+    EXPECT_EQ(t.status[i], e.find<Failure>() ? 1 : 0);
+    EXPECT_EQ(t.presence[i], (1ull << component_catalog().size()) - 1 -
+                                 (e.find<Failure>() ? 0 : 1ull << component_catalog().index_of<Failure>()));
+  }
+}
+
+TEST(Store, AppendAddsShardsAndRejectsDuplicates) {
+  test::TempDir dir;
+  auto first = make_entities(10), second = make_entities(5, 100);
+  {
+    StoreWriter w(dir / "s", component_catalog(), OpenMode::kCreate);
+    for (auto& e : first) w.add(e);
+  }
+  EXPECT_THROW(StoreWriter(dir / "s", component_catalog(), OpenMode::kCreate), h5::StoreError);
+  {
+    StoreWriter w(dir / "s", component_catalog(), OpenMode::kAppend);
+    EXPECT_TRUE(w.contains(first[0].id()));
+    EXPECT_EQ(w.finished_keys().count("key/3"), 1u);
+    EXPECT_THROW(w.add(first[2]), std::invalid_argument);
+    // A second writer on the same store is refused while the first holds it.
+    EXPECT_THROW(StoreWriter(dir / "s", component_catalog(), OpenMode::kAppend), h5::StoreError);
+    for (auto& e : second) w.add(e);
+  }
+  StoreReader r(dir / "s", component_catalog());
+  EXPECT_EQ(r.entities(), 15u);
+  EXPECT_EQ(r.shards(), 2u);
+  EntityRecord back;
+  r.read(second[4].id(), back);
+  EXPECT_EQ(entity_to_json(back), entity_to_json(second[4]));
+}
+
+TEST(Store, UnknownSchemaVersionIsRefused) {
+  test::TempDir dir;
+  auto entities = make_entities(3);
+  {
+    StoreWriter w(dir / "s", component_catalog(), OpenMode::kCreate);
+    for (auto& e : entities) w.add(e);
+  }
+  const std::string shard = dir / "s/shard-000000.h5";
+  {
+    h5::Handle f(H5Fopen(shard.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+    ASSERT_TRUE(f.valid());
+    h5::Handle g(H5Gopen2(f, "components/Camera", H5P_DEFAULT));
+    ASSERT_EQ(H5Adelete(g, "schema_version"), 0);
+    h5::write_attr_i64(g, "schema_version", 99);
+  }
+  try {
+    StoreReader r(dir / "s", component_catalog());
+    FAIL() << "opened a store with schema version 99";
+  } catch (const h5::StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("Camera has schema version 99"), std::string::npos)
+        << e.what();
+  }
+}
+
+// h5py, with no freehoi code, reads every component of a store freehoi wrote and finds the
+// values that were written (tests/python/check_store_h5py.py; docs/store-format.md's layout).
+TEST(Store, H5pyReadsEveryComponent) {
+  test::TempDir dir;
+  auto entities = make_entities(25);
+  WriteOptions wo;
+  wo.shard_entities = 10;
+  {
+    StoreWriter w(dir / "s", component_catalog(), OpenMode::kCreate, wo);
+    for (auto& e : entities) w.add(e);
+  }
+  nlohmann::json expected = nlohmann::json::array();
+  for (auto& e : entities)
+    expected.push_back({{"id", e.id()}, {"components", entity_to_json(e)}});
+  std::ofstream(dir / "expected.json") << expected.dump();
+  std::string out;
+  const int rc = test::run_command(std::string(FREEHOI_PYTHON) + " " + FREEHOI_SOURCE_DIR +
+                                       "/tests/python/check_store_h5py.py " + (dir / "s") + " " +
+                                       (dir / "expected.json"),
+                                   &out);
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("checked 25 entities"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace freehoi
