@@ -21,8 +21,11 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(FREEHOI_SANITIZE STREQUAL "address")
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # vptr is off: oneTBB 2021.8 flow-graph tasks trip its downcast check although they are
+  # valid objects (the allocator constructs them in place), so every graph run would abort.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 elseif(FREEHOI_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)

@@ -1,1 +1,10 @@
+find_package(benchmark REQUIRED)
 
+# Store figures (ingest, random read, query, streaming memory) as one bench command whose
+# numbers bench/run puts beside the h5py and write()+fsync baselines.
+add_executable(freehoi_store_bench store_bench.cpp synthetic.cpp)
+target_link_libraries(freehoi_store_bench PRIVATE freehoi_systems nlohmann_json::nlohmann_json)
+
+# Scheduler overhead and scaling (Google Benchmark).
+add_executable(freehoi_scheduler_bench scheduler_bench.cpp synthetic.cpp)
+target_link_libraries(freehoi_scheduler_bench PRIVATE freehoi_systems benchmark::benchmark)

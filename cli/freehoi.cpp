@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "components/catalog.hpp"
+#include "components/entity_json.hpp"
 #include "engine/cancellation.hpp"
 #include "engine/query.hpp"
 #include "engine/store/hdf5.hpp"
@@ -131,6 +132,27 @@ int cmd_export(const std::string& store, std::uint64_t id, const std::string& fo
   return 0;
 }
 
+// Long arrays become {"rows": N, "first": [...3 rows]} unless --full.
+nlohmann::json abbreviate(const nlohmann::json& j) {
+  if (j.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto it = j.begin(); it != j.end(); ++it) out[it.key()] = abbreviate(it.value());
+    return out;
+  }
+  if (j.is_array() && j.size() > 6)
+    return {{"rows", j.size()}, {"first", nlohmann::json(std::vector<nlohmann::json>(j.begin(), j.begin() + 3))}};
+  return j;
+}
+
+int cmd_show(const std::string& store, std::uint64_t id, bool full) {
+  StoreReader reader(store, component_catalog());
+  EntityRecord rec;
+  reader.read(id, rec);
+  const nlohmann::json j = entity_to_json(rec);
+  std::cout << (full ? j : abbreviate(j)).dump(2) << "\n";
+  return 0;
+}
+
 int report_import(const ImportMeshesResult& r, const std::string& store) {
   std::printf("import-meshes: %zu mesh files, %zu already in the store, %zu written (%zu failed)%s\n",
               r.found, r.skipped, r.written, r.failed, r.interrupted ? ", INTERRUPTED" : "");
@@ -204,6 +226,12 @@ int main(int argc, char** argv) {
   demo->add_option("--out", imp.store_dir, "store directory (default out/demo-store)");
   add_import_options(demo);
 
+  bool full = false;
+  auto* show = app.add_subcommand("show", "print one entity's components as JSON");
+  show->add_option("STORE", store, "store directory")->required();
+  show->add_option("--id", id, "entity id")->required();
+  show->add_flag("--full", full, "print whole arrays (default: row count and first rows)");
+
   auto* schema = app.add_subcommand("schema", "print every component's schema as JSON");
 
   CLI11_PARSE(app, argc, argv);
@@ -213,6 +241,7 @@ int main(int argc, char** argv) {
     if (*info) return cmd_info(store, json, verify);
     if (*query) return cmd_query(store, where, json);
     if (*exp) return cmd_export(store, id, format, out);
+    if (*show) return cmd_show(store, id, full);
     if (*import) return report_import(import_meshes(imp), imp.store_dir);
     if (*demo) {
       std::error_code ec;
