@@ -1,7 +1,7 @@
 // freehoi_store_bench: the store's figures, as a command whose JSON output bench/run sets
 // beside its baselines (write()+fsync here; h5py in bench/python/).
 //
-//   freehoi_store_bench ingest DIR [entities] [bytes] [deflate] [threads]
+//   freehoi_store_bench ingest DIR [entities] [bytes] [deflate] [threads] [shard MiB]
 //   freehoi_store_bench make-read-store DIR [entities]      then  read DIR
 //   freehoi_store_bench make-query-store DIR [entities]     then  query DIR EXPR
 //   freehoi_store_bench stream DIR [entities] [bytes]
@@ -59,7 +59,8 @@ std::vector<std::byte> packed_bytes(const EntityRecord& e) {
   return out;
 }
 
-int ingest(const std::string& dir, std::size_t n, std::size_t bytes, int deflate, int threads) {
+int ingest(const std::string& dir, std::size_t n, std::size_t bytes, int deflate, int threads,
+           std::size_t shard_mb) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   std::vector<EntityRecord> entities(n);
   for (std::size_t i = 0; i < n; ++i) bench::make_synthetic_entity(entities[i], i, bytes);
@@ -86,6 +87,7 @@ int ingest(const std::string& dir, std::size_t n, std::size_t bytes, int deflate
     // The store: shards written, fsynced and renamed.
     WriteOptions wo;
     wo.deflate_level = deflate;
+    wo.shard_bytes = shard_mb << 20;
     t0 = Clock::now();
     {
       StoreWriter w(dir + "/store", component_catalog(), OpenMode::kCreate, wo);
@@ -228,7 +230,8 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "ingest")
       return ingest(dir, arg(argc, argv, 3, 2000), arg(argc, argv, 4, 100000),
-                    static_cast<int>(arg(argc, argv, 5, 0)), static_cast<int>(arg(argc, argv, 6, 2)));
+                    static_cast<int>(arg(argc, argv, 5, 0)), static_cast<int>(arg(argc, argv, 6, 2)),
+                    arg(argc, argv, 7, 64));
     if (cmd == "make-read-store") return make_store(dir, arg(argc, argv, 3, 20000), false);
     if (cmd == "make-query-store") return make_store(dir, arg(argc, argv, 3, 1000000), true);
     if (cmd == "read") return read_random(dir);

@@ -225,12 +225,20 @@ RunStats Scheduler::run_batch(Registry& reg, const RunOptions& options) {
 
 namespace {
 
-struct Packet {
-  std::uint64_t seq = 0;
+// One entity in flight and what happened to it so far.
+struct Item {
   EntityRecord record;
   std::uint64_t failed = 0, ran = 0;
   std::size_t first_failure = 0;
   std::string message;
+};
+
+// What travels through the graph: a few consecutive entities, so that the flow graph's
+// per-message cost is shared (a no-op system costs ~0.1 us per entity instead of ~2 us).
+struct Packet {
+  std::uint64_t seq = 0;
+  std::vector<Item> items;
+  std::size_t count = 0;  // items[0..count) are in use
 };
 
 }  // namespace
@@ -238,24 +246,28 @@ struct Packet {
 RunStats Scheduler::run_streaming(EntitySource& source, EntitySink& sink,
                                   const RunOptions& options) {
   const int threads = thread_count(options.threads);
+  const std::size_t batch = std::max<std::size_t>(1, options.batch);
   const std::size_t in_flight =
-      options.max_in_flight ? options.max_in_flight : static_cast<std::size_t>(4 * threads);
+      options.max_in_flight ? options.max_in_flight : static_cast<std::size_t>(4 * threads) * batch;
+  // The limiter counts packets; a packet holds up to `batch` entities.
+  const std::size_t packets_in_flight = std::max<std::size_t>(1, in_flight / batch);
   const std::int64_t t = options.time_unix_s ? options.time_unix_s : run_time_unix_s();
   RunStats stats;
 
   // Packets are recycled through a free list: the source (serial) allocates only when the
-  // list is empty, so at most in_flight + a few packets ever exist.
+  // list is empty, so at most packets_in_flight + a few packets ever exist.
   std::deque<std::unique_ptr<Packet>> owned;
   tbb::concurrent_queue<Packet*> free_list;
   std::uint64_t next_seq = 0;
+  bool exhausted = false;
 
   tbb::task_arena arena(threads);
   arena.execute([&] {
     using namespace tbb::flow;
     graph g;
     input_node<Packet*> src(g, [&](tbb::flow_control& fc) -> Packet* {
-      if (options.should_stop && options.should_stop()) {
-        stats.cancelled = true;
+      if (exhausted || (options.should_stop && options.should_stop())) {
+        if (!exhausted) stats.cancelled = true;
         fc.stop();
         return nullptr;
       }
@@ -263,12 +275,22 @@ RunStats Scheduler::run_streaming(EntitySource& source, EntitySink& sink,
       if (!free_list.try_pop(p)) {
         owned.push_back(std::make_unique<Packet>());
         p = owned.back().get();
+        p->items.resize(batch);
       }
-      p->record.clear();
-      p->record.set_id(kNullEntity);
-      p->failed = p->ran = 0;
-      p->message.clear();
-      if (!source.next(p->record)) {
+      p->count = 0;
+      while (p->count < batch) {
+        Item& it = p->items[p->count];
+        it.record.clear();
+        it.record.set_id(kNullEntity);
+        it.failed = it.ran = 0;
+        it.message.clear();
+        if (!source.next(it.record)) {
+          exhausted = true;
+          break;
+        }
+        ++p->count;
+      }
+      if (p->count == 0) {
         free_list.push(p);
         fc.stop();
         return nullptr;
@@ -276,39 +298,46 @@ RunStats Scheduler::run_streaming(EntitySource& source, EntitySink& sink,
       p->seq = next_seq++;
       return p;
     });
-    limiter_node<Packet*> limiter(g, in_flight);
+    limiter_node<Packet*> limiter(g, packets_in_flight);
     std::vector<std::unique_ptr<function_node<Packet*, Packet*>>> stages;
     for (std::size_t i = 0; i < systems_.size(); ++i) {
       stages.push_back(std::make_unique<function_node<Packet*, Packet*>>(
           g, unlimited, [this, i](Packet* p) {
             const System& sys = systems_[i];
-            if (p->failed & ancestors_[i]) return p;
-            for (const auto& r : sys.reads)
-              if (!p->record.find(r.type)) return p;
-            std::string error;
-            if (run_one(sys, p->record, &error)) {
-              p->ran |= std::uint64_t{1} << i;
-            } else {
-              for (const auto& w : sys.writes) p->record.remove(w.type);
-              if (!p->failed || i < p->first_failure) {
-                p->first_failure = i;
-                p->message = std::move(error);
+            for (std::size_t k = 0; k < p->count; ++k) {
+              Item& it = p->items[k];
+              if (it.failed & ancestors_[i]) continue;
+              bool has_reads = true;
+              for (const auto& r : sys.reads) has_reads = has_reads && it.record.find(r.type);
+              if (!has_reads) continue;
+              std::string error;
+              if (run_one(sys, it.record, &error)) {
+                it.ran |= std::uint64_t{1} << i;
+              } else {
+                for (const auto& w : sys.writes) it.record.remove(w.type);
+                if (!it.failed || i < it.first_failure) {
+                  it.first_failure = i;
+                  it.message = std::move(error);
+                }
+                it.failed |= std::uint64_t{1} << i;
               }
-              p->failed |= std::uint64_t{1} << i;
             }
             return p;
           }));
     }
     sequencer_node<Packet*> order(g, [](Packet* const& p) { return p->seq; });
     function_node<Packet*, continue_msg> writer(g, serial, [&](Packet* p) {
-      if (p->failed) {
-        p->record.emplace(Failure{systems_[p->first_failure].name, p->message});
-        ++stats.failed;
+      for (std::size_t k = 0; k < p->count; ++k) {
+        Item& it = p->items[k];
+        if (it.failed) {
+          it.record.emplace(Failure{systems_[it.first_failure].name, it.message});
+          ++stats.failed;
+        }
+        if (options.record_provenance && it.ran) stamp_provenance(it.record, systems_, it.ran, t);
+        sink.consume(it.record);
+        ++stats.entities;
+        it.record.clear();
       }
-      if (options.record_provenance && p->ran) stamp_provenance(p->record, systems_, p->ran, t);
-      sink.consume(p->record);
-      ++stats.entities;
-      p->record.clear();
       free_list.push(p);
       return continue_msg();
     });

@@ -12,9 +12,10 @@
 // system touches, and after the whole graph.
 //
 // Streaming mode (run_streaming): entities come one at a time from an EntitySource, travel
-// through one function_node per system (in dependency order) with at most `max_in_flight`
-// entities alive, are put back in source order by a sequencer_node and go to one serial
-// EntitySink (the store writer). Memory is bounded by max_in_flight, not by the entity count.
+// through one function_node per system (in dependency order), a few at a time (`batch`), with
+// at most `max_in_flight` entities alive, are put back in source order by a sequencer_node and
+// go to one serial EntitySink (the store writer). Memory is bounded by max_in_flight (and the
+// store's shard buffers), not by the entity count.
 //
 // Failures: an exception thrown by a system for one entity becomes a Failure{system, message}
 // on that entity; the system's writes for it are removed, systems downstream of it skip the
@@ -52,7 +53,10 @@ class EntitySink {
 
 struct RunOptions {
   int threads = 0;                // 0 = all cores
-  std::size_t max_in_flight = 0;  // streaming only; 0 = 4 x threads
+  // Streaming only: entities alive in the graph at once (0 = 4 x threads x batch), and how
+  // many consecutive entities travel together as one flow-graph message.
+  std::size_t max_in_flight = 0;
+  std::size_t batch = 8;
   // Polled between entities; returning true stops the run (streaming: drains cleanly).
   std::function<bool()> should_stop;
   bool record_provenance = true;

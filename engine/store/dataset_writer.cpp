@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <cstring>
@@ -78,41 +79,60 @@ void DatasetWriter::finish() {
   }
 
   if (compress) {
-    // Compression is the costly part: spread it over all cores. isolate() keeps this thread
-    // from picking up unrelated flow-graph tasks while it waits (it may be the serial writer).
-    tbb::this_task_arena::isolate([&] {
-      tbb::parallel_for(std::size_t{0}, chunks.size(), [&](std::size_t c) {
+    // Compression is the costly part: spread it over all cores, in batches, and hand each
+    // compressed batch to HDF5 (serial, under its lock) while the next batch compresses.
+    // isolate() keeps this thread from picking up unrelated flow-graph tasks while it waits.
+    auto compress_chunk = [&](Chunk& ch) {
+      const Pending& p = pending_[ch.dataset];
+      const std::size_t esize = dtype_size(p.dtype);
+      std::size_t row_bytes = esize;
+      for (auto d : p.inner) row_bytes *= d;
+      const std::size_t full = chunk_rows[ch.dataset] * row_bytes;
+      const std::size_t have =
+          std::min<std::uint64_t>(chunk_rows[ch.dataset], p.rows - ch.first_row) * row_bytes;
+      // Edge chunks are written whole, padded with zeros (H5Dwrite_chunk's contract).
+      // Scratch buffers are per thread and reused across chunks and shards.
+      thread_local std::vector<std::byte> raw, shuffled;
+      raw.resize(full);
+      shuffled.resize(full);
+      std::memcpy(raw.data(), p.data + ch.first_row * row_bytes, have);
+      std::memset(raw.data() + have, 0, full - have);
+      shuffle_bytes(raw.data(), full, esize, shuffled.data());
+      if (deflate_bytes(shuffled.data(), full, options_.deflate_level, ch.bytes)) {
+        ch.filter_mask = 0;
+      } else {
+        ch.bytes.assign(shuffled.begin(), shuffled.end());
+        ch.filter_mask = 1u << 1;  // deflate (filter #1) skipped for this chunk
+      }
+      append_fletcher32(ch.bytes);
+    };
+    auto write_chunks = [&](std::size_t begin, std::size_t end) {
+      for (std::size_t c = begin; c < end; ++c) {
         Chunk& ch = chunks[c];
         const Pending& p = pending_[ch.dataset];
-        const std::size_t esize = dtype_size(p.dtype);
-        std::size_t row_bytes = esize;
-        for (auto d : p.inner) row_bytes *= d;
-        const std::size_t full = chunk_rows[ch.dataset] * row_bytes;
-        const std::size_t have =
-            std::min<std::uint64_t>(chunk_rows[ch.dataset], p.rows - ch.first_row) * row_bytes;
-        // Edge chunks are written whole, padded with zeros (H5Dwrite_chunk's contract).
-        std::vector<std::byte> raw(full, std::byte{0});
-        std::memcpy(raw.data(), p.data + ch.first_row * row_bytes, have);
-        std::vector<std::byte> shuffled(full);
-        shuffle_bytes(raw.data(), full, esize, shuffled.data());
-        if (deflate_bytes(shuffled.data(), full, options_.deflate_level, ch.bytes)) {
-          ch.filter_mask = 0;
-        } else {
-          ch.bytes = std::move(shuffled);
-          ch.filter_mask = 1u << 1;  // deflate (filter #1) skipped for this chunk
-        }
-        append_fletcher32(ch.bytes);
-      });
+        std::vector<hsize_t> offset(1 + p.inner.size(), 0);
+        offset[0] = ch.first_row;
+        h5::check_status(H5Dwrite_chunk(datasets[ch.dataset], H5P_DEFAULT, ch.filter_mask,
+                                        offset.data(), ch.bytes.size(), ch.bytes.data()),
+                         "write chunk of " + p.name);
+        std::vector<std::byte>().swap(ch.bytes);
+      }
+    };
+    constexpr std::size_t kBatch = 32;
+    tbb::this_task_arena::isolate([&] {
+      std::size_t written = 0;
+      for (std::size_t begin = 0; begin < chunks.size(); begin += kBatch) {
+        const std::size_t end = std::min(chunks.size(), begin + kBatch);
+        tbb::task_group tg;
+        tg.run([&, begin, end] {
+          tbb::parallel_for(begin, end, [&](std::size_t c) { compress_chunk(chunks[c]); });
+        });
+        write_chunks(written, begin);  // the previous batch, while this one compresses
+        tg.wait();
+        written = begin;
+      }
+      write_chunks(written, chunks.size());
     });
-    for (Chunk& ch : chunks) {
-      const Pending& p = pending_[ch.dataset];
-      std::vector<hsize_t> offset(1 + p.inner.size(), 0);
-      offset[0] = ch.first_row;
-      h5::check_status(H5Dwrite_chunk(datasets[ch.dataset], H5P_DEFAULT, ch.filter_mask,
-                                      offset.data(), ch.bytes.size(), ch.bytes.data()),
-                       "write chunk of " + p.name);
-      std::vector<std::byte>().swap(ch.bytes);
-    }
   }
   pending_.clear();
 }

@@ -87,6 +87,9 @@ DType dataset_dtype(hid_t dset, const std::string& what);
 void read_rows(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t end,
                std::vector<std::byte>& out);
 
+// Reads rows [begin, end) into dst, which must hold (end - begin) * row size bytes.
+void read_rows_into(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t end, void* dst);
+
 // A dataset of variable-length strings (small name tables only).
 void write_string_table(hid_t loc, const char* name, const std::vector<std::string>& values);
 std::vector<std::string> read_string_table(hid_t loc, const char* name);

@@ -13,12 +13,20 @@ std::int32_t NameTable::code(const std::string& name) {
   return it->second;
 }
 
-ShardBuffer::ShardBuffer(const ComponentCatalog& c) : catalog(&c) {
+ShardBuffer::ShardBuffer(const ComponentCatalog& c, std::size_t expected_bytes)
+    : catalog(&c), expected_bytes_(expected_bytes) {
   if (c.size() > 64) throw std::invalid_argument("more than 64 components in the catalog");
   clear();
 }
 
+// Keeps every vector's capacity: the next shard fills the same memory instead of growing
+// (and page-faulting) fresh buffers, so a long run's memory stays flat.
 void ShardBuffer::clear() {
+  auto reset = [](FieldColumn& c) {
+    c.data.clear();
+    c.offsets.assign(1, 0);
+    c.item_offsets.assign(1, 0);
+  };
   entity_id.clear();
   presence.clear();
   action_group.clear();
@@ -26,12 +34,18 @@ void ShardBuffer::clear() {
   label7.clear();
   split.clear();
   status.clear();
-  source_key = FieldColumn{};
+  reset(source_key);
   action_group_names = {};
   object_category_names = {};
-  components.assign(catalog->size(), {});
-  for (std::size_t i = 0; i < catalog->size(); ++i)
-    components[i].fields.resize(catalog->at(i).schema.fields.size());
+  if (components.size() != catalog->size()) {
+    components.assign(catalog->size(), {});
+    for (std::size_t i = 0; i < catalog->size(); ++i)
+      components[i].fields.resize(catalog->at(i).schema.fields.size());
+  }
+  for (auto& cc : components) {
+    cc.entity_id.clear();
+    for (auto& f : cc.fields) reset(f);
+  }
   bytes_ = 0;
 }
 
@@ -50,6 +64,15 @@ void ShardBuffer::add(const ComponentAccess& e) {
     std::size_t after = 0;
     for (auto& f : cc.fields) after += f.bytes();
     bytes_ += after - before + 8;
+  }
+  // After the first entity of a fresh buffer, reserve every column in proportion to what that
+  // entity put there: growing 64 MiB vectors by doubling costs more than the copying itself.
+  if (entity_id.empty() && expected_bytes_ > 0 && bytes_ > 0) {
+    const double rows = static_cast<double>(expected_bytes_) / static_cast<double>(bytes_);
+    for (auto& cc : components)
+      for (auto& f : cc.fields)
+        if (f.data.capacity() < f.data.size() * rows)
+          f.data.reserve(static_cast<std::size_t>(f.data.size() * rows * 1.05) + 64);
   }
   entity_id.push_back(e.id());
   presence.push_back(bits);

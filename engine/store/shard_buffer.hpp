@@ -24,7 +24,9 @@ struct NameTable {
 enum class EntityStatus : std::uint8_t { kOk = 0, kFailed = 1 };
 
 struct ShardBuffer {
-  explicit ShardBuffer(const ComponentCatalog& catalog);
+  // `expected_bytes`: about how much the shard will hold (WriteOptions::shard_bytes); used to
+  // size the columns once from the first entity instead of growing them by doubling.
+  explicit ShardBuffer(const ComponentCatalog& catalog, std::size_t expected_bytes = 0);
 
   // Packs every catalog component the entity has. Throws std::invalid_argument when the entity
   // has more components than presence bits (64) can hold or its id is already in this shard.
@@ -55,6 +57,7 @@ struct ShardBuffer {
 
  private:
   std::size_t bytes_ = 0;
+  std::size_t expected_bytes_ = 0;
 };
 
 }  // namespace freehoi

@@ -47,9 +47,10 @@ std::vector<std::uint64_t> read_u64(hid_t loc, const std::string& name, const st
   return out;
 }
 
+// Appends index column `name` (rows values of `dtype`) to out, reading straight into it.
 template <class T>
-std::vector<T> read_column(hid_t loc, const char* name, DType dtype, std::uint64_t rows,
-                           const std::string& what) {
+void append_column(hid_t loc, const char* name, DType dtype, std::uint64_t rows,
+                   const std::string& what, std::vector<T>& out) {
   Handle d(check(H5Dopen2(loc, name, H5P_DEFAULT), what + ": missing index column " + name));
   if (h5::dataset_dtype(d, what) != dtype)
     throw StoreError(what + ": index column " + name + " has the wrong type");
@@ -57,10 +58,16 @@ std::vector<T> read_column(hid_t loc, const char* name, DType dtype, std::uint64
   if (shape.rows != rows || !shape.inner.empty())
     throw StoreError(what + ": index column " + name + " has " + std::to_string(shape.rows) +
                      " rows, expected " + std::to_string(rows));
-  std::vector<std::byte> bytes;
-  h5::read_rows(d, dtype, 0, rows, bytes);
-  std::vector<T> out(rows);
-  if (!bytes.empty()) std::memcpy(out.data(), bytes.data(), bytes.size());
+  const std::size_t at = out.size();
+  out.resize(at + rows);
+  h5::read_rows_into(d, dtype, 0, rows, out.data() + at);
+}
+
+template <class T>
+std::vector<T> read_column(hid_t loc, const char* name, DType dtype, std::uint64_t rows,
+                           const std::string& what) {
+  std::vector<T> out;
+  append_column(loc, name, dtype, rows, what, out);
   return out;
 }
 
@@ -91,8 +98,28 @@ struct StoreReader::Shard {
   int number = 0;
   Handle file;
   std::uint64_t rows = 0;
+  // Entity ids in row order; loaded on first use (a query reads them into its own table).
   std::vector<EntityId> ids;
-  std::vector<std::uint64_t> presence;  // shard's own bit order
+  bool ids_loaded = false;
+  const std::vector<EntityId>& get_ids() {
+    if (!ids_loaded) {
+      Handle index(check(H5Gopen2(file, "index", H5P_DEFAULT), path + ": open /index"));
+      ids = read_column<std::uint64_t>(index, "entity_id", DType::kU64, rows, path);
+      ids_loaded = true;
+    }
+    return ids;
+  }
+  // Shard's own bit order; loaded on first use (queries on other columns never need it).
+  std::vector<std::uint64_t> presence;
+  bool presence_loaded = false;
+  const std::vector<std::uint64_t>& get_presence() {
+    if (!presence_loaded) {
+      Handle index(check(H5Gopen2(file, "index", H5P_DEFAULT), path + ": open /index"));
+      presence = read_column<std::uint64_t>(index, "presence", DType::kU64, rows, path);
+      presence_loaded = true;
+    }
+    return presence;
+  }
   std::vector<int> bit_to_catalog;      // shard bit -> catalog index, -1 if unknown
   std::vector<std::string> unknown_components;
   std::vector<ComponentReader> comps;  // by catalog index
@@ -138,8 +165,12 @@ StoreReader::StoreReader(std::string dir, const ComponentCatalog& catalog)
     s->rows = static_cast<std::uint64_t>(rows);
     if (!h5::exists(s->file, "index")) throw StoreError(what + ": no /index group");
     Handle index(check(H5Gopen2(s->file, "index", H5P_DEFAULT), what + ": open /index"));
-    s->ids = read_column<std::uint64_t>(index, "entity_id", DType::kU64, s->rows, what);
-    s->presence = read_column<std::uint64_t>(index, "presence", DType::kU64, s->rows, what);
+    // The index columns exist with the right length (read later, when needed).
+    for (const char* column : {"entity_id", "presence", "action_group", "object_category",
+                               "label7", "split", "status"}) {
+      if (H5Lexists(index, column, H5P_DEFAULT) <= 0)
+        throw StoreError(what + ": missing index column " + column);
+    }
     const auto names = h5::read_attr_strings(index, "component_names");
     if (names.size() > 64) throw StoreError(what + ": more than 64 component names");
     for (const std::string& n : names) {
@@ -179,14 +210,17 @@ std::size_t StoreReader::shards() const { return shards_.size(); }
 int StoreReader::next_shard_number() const { return next_shard_; }
 
 bool StoreReader::contains(EntityId id) const {
-  for (auto& s : shards_)
-    if (std::find(s->ids.begin(), s->ids.end(), id) != s->ids.end()) return true;
+  for (auto& s : shards_) {
+    const auto& ids = s->get_ids();
+    if (std::find(ids.begin(), ids.end(), id) != ids.end()) return true;
+  }
   return false;
 }
 
 std::vector<EntityId> StoreReader::ids() const {
   std::vector<EntityId> out;
-  for (auto& s : shards_) out.insert(out.end(), s->ids.begin(), s->ids.end());
+  out.reserve(entities());
+  for (auto& s : shards_) out.insert(out.end(), s->get_ids().begin(), s->get_ids().end());
   return out;
 }
 
@@ -202,7 +236,7 @@ void StoreReader::for_each_index_row(
     const auto offsets = read_u64(g, "offsets", s->path + ": /index/source_key");
     check_offsets(offsets, s->rows, shape.rows, s->path + ": /index/source_key");
     for (std::size_t r = 0; r < s->rows; ++r)
-      fn(s->ids[r], std::string(reinterpret_cast<const char*>(bytes.data()) + offsets[r],
+      fn(s->get_ids()[r], std::string(reinterpret_cast<const char*>(bytes.data()) + offsets[r],
                                 offsets[r + 1] - offsets[r]));
   }
 }
@@ -287,12 +321,12 @@ void StoreReader::read(EntityId id, EntityRecord& out, const std::vector<std::st
     where_ = std::make_unique<std::unordered_map<EntityId, Location>>();
     for (std::uint32_t s = 0; s < shards_.size(); ++s)
       for (std::uint32_t r = 0; r < shards_[s]->rows; ++r)
-        where_->emplace(shards_[s]->ids[r], Location{s, r});
+        where_->emplace(shards_[s]->get_ids()[r], Location{s, r});
   }
   auto it = where_->find(id);
   if (it == where_->end()) throw StoreError("entity " + std::to_string(id) + " is not in " + dir_);
   Shard& s = *shards_[it->second.shard];
-  const std::uint64_t bits = s.presence[it->second.row];
+  const std::uint64_t bits = s.get_presence()[it->second.row];
   out.clear();
   out.set_id(id);
   std::vector<FieldData> data;
@@ -327,6 +361,15 @@ void StoreReader::read(EntityId id, EntityRecord& out, const std::vector<std::st
 
 IndexTable StoreReader::load_index(std::uint32_t columns) const {
   IndexTable t;
+  // One allocation per column (page faults and regrowth cost more than the reads).
+  const std::size_t total = entities();
+  t.entity_id.reserve(total);
+  if (columns & kColPresence) t.presence.reserve(total);
+  if (columns & kColActionGroup) t.action_group.reserve(total);
+  if (columns & kColObjectCategory) t.object_category.reserve(total);
+  if (columns & kColLabel7) t.label7.reserve(total);
+  if (columns & kColSplit) t.split.reserve(total);
+  if (columns & kColStatus) t.status.reserve(total);
   for (auto* info : catalog_->all()) t.component_names.push_back(info->schema.name);
   std::unordered_map<std::string, std::int32_t> ag_code, oc_code;
   auto remap = [](const std::vector<std::string>& local, std::vector<std::string>& names,
@@ -340,15 +383,16 @@ IndexTable StoreReader::load_index(std::uint32_t columns) const {
     return map;
   };
   for (auto& sp : shards_) {
-    const Shard& s = *sp;
+    Shard& s = *sp;
     const std::string what = s.path;
     Handle index(check(H5Gopen2(s.file, "index", H5P_DEFAULT), what + ": open /index"));
-    t.entity_id.insert(t.entity_id.end(), s.ids.begin(), s.ids.end());
+    if (s.ids_loaded) t.entity_id.insert(t.entity_id.end(), s.ids.begin(), s.ids.end());
+    else append_column(index, "entity_id", DType::kU64, s.rows, what, t.entity_id);
     if (columns & kColPresence) {
       bool identity = true;
       for (std::size_t b = 0; b < s.bit_to_catalog.size(); ++b)
         identity &= s.bit_to_catalog[b] == static_cast<int>(b);
-      for (std::uint64_t bits : s.presence) {
+      for (std::uint64_t bits : s.get_presence()) {
         if (identity) {
           t.presence.push_back(bits);
           continue;
@@ -364,11 +408,17 @@ IndexTable StoreReader::load_index(std::uint32_t columns) const {
                      std::unordered_map<std::string, std::int32_t>& codes) {
       const auto local = h5::read_string_table(index, names_table);
       const auto map = remap(local, names, codes);
-      for (std::int32_t c : read_column<std::int32_t>(index, column, DType::kI32, s.rows, what)) {
-        if (c >= static_cast<std::int32_t>(map.size()) || c < -1)
+      const std::size_t at = out.size();
+      append_column(index, column, DType::kI32, s.rows, what, out);
+      bool identity = true;
+      for (std::size_t k = 0; k < map.size(); ++k) identity &= map[k] == static_cast<std::int32_t>(k);
+      const auto size = static_cast<std::int32_t>(map.size());
+      for (std::size_t r = at; r < out.size(); ++r) {
+        const std::int32_t c = out[r];
+        if (c >= size || c < -1)
           throw StoreError(what + ": index column " + column + " has code " + std::to_string(c) +
                            " outside its name table");
-        out.push_back(c < 0 ? -1 : map[static_cast<std::size_t>(c)]);
+        if (!identity && c >= 0) out[r] = map[static_cast<std::size_t>(c)];
       }
     };
     if (columns & kColActionGroup)
@@ -377,8 +427,7 @@ IndexTable StoreReader::load_index(std::uint32_t columns) const {
       coded("object_category", "object_category_names", t.object_category,
             t.object_category_names, oc_code);
     auto bytes = [&](const char* column, std::vector<std::uint8_t>& out) {
-      auto v = read_column<std::uint8_t>(index, column, DType::kU8, s.rows, what);
-      out.insert(out.end(), v.begin(), v.end());
+      append_column(index, column, DType::kU8, s.rows, what, out);
     };
     if (columns & kColLabel7) bytes("label7", t.label7);
     if (columns & kColSplit) bytes("split", t.split);
@@ -397,14 +446,14 @@ StoreInfo StoreReader::info() const {
     info.components[c].schema = &catalog_->at(c).schema;
   }
   for (auto& sp : shards_) {
-    const Shard& s = *sp;
+    Shard& s = *sp;
     info.entities += s.rows;
     std::error_code ec;
     info.file_bytes += fs::file_size(s.path, ec);
     for (std::size_t bit = 0; bit < s.bit_to_catalog.size(); ++bit) {
       const int c = s.bit_to_catalog[bit];
       if (c < 0) continue;
-      for (std::uint64_t p : s.presence) info.components[c].entities += (p >> bit) & 1;
+      for (std::uint64_t p : s.get_presence()) info.components[c].entities += (p >> bit) & 1;
     }
     // Sizes on disk: walk the component groups' datasets.
     for (std::size_t c = 0; c < catalog_->size(); ++c) {

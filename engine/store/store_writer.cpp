@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <tbb/global_control.h>
+
 #include "components/source_file.hpp"
 #include "engine/store/hdf5.hpp"
 #include "engine/store/shard_file.hpp"
@@ -19,7 +21,11 @@ namespace fs = std::filesystem;
 
 StoreWriter::StoreWriter(std::string dir, const ComponentCatalog& catalog, OpenMode mode,
                          WriteOptions options)
-    : dir_(std::move(dir)), catalog_(&catalog), options_(options), buffer_(catalog) {
+    : dir_(std::move(dir)),
+      catalog_(&catalog),
+      options_(options),
+      buffer_(catalog, options.shard_bytes),
+      in_flight_(catalog, options.shard_bytes) {
   std::error_code ec;
   if (fs::exists(dir_, ec) && !fs::is_directory(dir_, ec))
     throw h5::StoreError(dir_ + " exists and is not a store directory");
@@ -67,16 +73,48 @@ void StoreWriter::add(const ComponentAccess& entity) {
     flush();
 }
 
+void StoreWriter::wait() {
+  if (!committer_.joinable()) return;
+  committer_.join();
+  settle_commit();
+}
+
+// Counts the shard just committed, or rethrows why it could not be.
+void StoreWriter::settle_commit() {
+  if (commit_error_) {
+    auto e = commit_error_;
+    commit_error_ = nullptr;
+    std::rethrow_exception(e);
+  }
+  ++shards_written_;
+  written_ += in_flight_.entities();
+}
+
 void StoreWriter::flush() {
   if (buffer_.entities() == 0) return;
+  wait();  // at most one shard in flight
   char name[64];
   std::snprintf(name, sizeof name, "%s%06d%s", store_format::kShardPrefix, next_shard_,
                 store_format::kShardSuffix);
-  write_shard_file(buffer_, (fs::path(dir_) / name).string(), next_shard_, options_);
-  ++next_shard_;
-  ++shards_written_;
-  written_ += buffer_.entities();
+  std::swap(buffer_, in_flight_);
   buffer_.clear();
+  const std::string path = (fs::path(dir_) / name).string();
+  const int number = next_shard_++;
+  auto commit = [this, path, number] {
+    try {
+      write_shard_file(in_flight_, path, number, options_);
+    } catch (...) {
+      commit_error_ = std::current_exception();
+    }
+  };
+  // With one thread allowed (--threads 1) the shard is written in place: a background thread
+  // would be a second core.
+  if (tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1) {
+    committer_ = std::thread(commit);
+  } else {
+    commit();
+    settle_commit();
+  }
 }
 
 void StoreWriter::close() {
@@ -84,6 +122,7 @@ void StoreWriter::close() {
   closed_ = true;
   try {
     flush();
+    wait();
   } catch (...) {
     ::close(lock_fd_);
     lock_fd_ = -1;

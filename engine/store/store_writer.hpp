@@ -6,11 +6,17 @@
 // is in exactly one finished shard or in none, and a resumed run skips the source keys that
 // finished shards hold.
 //
+// Writing a full shard (compression, HDF5 writes, fsync, rename) happens on a background
+// thread while the next shard fills, with one shard in flight at most, so memory is bounded by
+// two shard buffers. An error there is rethrown by the next add(), flush() or close().
+//
 // Only one writer may have a store open (an flock on STORE/.lock enforces it). Not
 // thread-safe: one serial writer node calls it (shard compression inside is parallel).
 #pragma once
 
+#include <exception>
 #include <memory>
+#include <thread>
 #include <string>
 #include <unordered_set>
 
@@ -41,8 +47,10 @@ class StoreWriter {
   // Buffers one entity; writes a shard when the buffer is full. Throws std::invalid_argument
   // when the id is already in the store.
   void add(const ComponentAccess& entity);
-  // Writes the buffered entities as a shard now (no-op when empty).
+  // Starts writing the buffered entities as a shard (no-op when empty).
   void flush();
+  // Waits until every started shard is on disk and renamed; rethrows a failure.
+  void wait();
   void close();
 
   std::size_t entities_written() const { return written_; }
@@ -50,10 +58,14 @@ class StoreWriter {
   const std::string& dir() const { return dir_; }
 
  private:
+  void settle_commit();
+
   std::string dir_;
   const ComponentCatalog* catalog_;
   WriteOptions options_;
-  ShardBuffer buffer_;
+  ShardBuffer buffer_, in_flight_;
+  std::thread committer_;
+  std::exception_ptr commit_error_;
   std::unordered_set<std::string> keys_;
   std::unordered_set<EntityId> ids_;
   int next_shard_ = 0;

@@ -14,8 +14,10 @@ struct WriteOptions {
   std::size_t chunk_bytes = 64 << 10;
   // A shard is closed when it holds this many entities or this many bytes of column data,
   // whichever comes first. Together with the in-flight limit this bounds a run's memory.
-  std::size_t shard_entities = 4096;
-  std::size_t shard_bytes = 64u << 20;
+  // Large shards mean fewer files to open for a query; moderate byte sizes keep the buffers
+  // small enough to be refilled from cache (bench/run measured 16-32 MiB as the sweet spot).
+  std::size_t shard_entities = 65536;
+  std::size_t shard_bytes = 32u << 20;
   // fsync each finished shard and the directory (the crash-safety guarantee needs it; only
   // benchmarks of raw HDF5 speed turn it off).
   bool fsync = true;

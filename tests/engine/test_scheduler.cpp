@@ -207,15 +207,18 @@ TEST(SchedulerStreaming, OrderFailuresAndBoundedInFlight) {
     if (z.v % 7 == 3) throw std::runtime_error("bad z");
     // Uneven work so entities overtake each other before the sequencer.
     volatile double acc = 0;
-    for (int k = 0; k < (z.v % 13) * 2000; ++k) acc += k;
+    for (int k = 0; k < (z.v % 13) * 2000; ++k) acc = acc + k;
     x.v = z.v;
   }));
   s.add(make_system("x_to_y", [](const X& x, Y& y) { y.v = x.v + 1; }));
+  for (std::size_t batch : {1, 4}) {
+  SCOPED_TRACE("batch " + std::to_string(batch));
   VectorSource src(5000);
   VectorSink sink(src);
   RunOptions opt;
   opt.threads = 2;
-  opt.max_in_flight = 6;
+  opt.max_in_flight = 12;
+  opt.batch = batch;
   const RunStats st = s.run_streaming(src, sink, opt);
   ASSERT_EQ(sink.order.size(), 5000u);
   EXPECT_EQ(st.entities, 5000u);
@@ -224,8 +227,9 @@ TEST(SchedulerStreaming, OrderFailuresAndBoundedInFlight) {
     EXPECT_EQ(sink.failed[i], i % 7 == 3);
     EXPECT_EQ(sink.ys[i], i % 7 == 3 ? -1 : i + 1);
   }
-  // The source's one look-ahead item may exist beside the limiter's count.
-  EXPECT_LE(src.max_alive.load(), 6 + 1);
+  // The source's one look-ahead packet may exist beside the limiter's count.
+  EXPECT_LE(src.max_alive.load(), static_cast<int>(12 + batch));
+  }
 }
 
 // Same inputs and seed, 1 or 2 threads: the stores must hold the same datasets.
