@@ -71,7 +71,7 @@ int ingest(const std::string& dir, std::size_t n, std::size_t bytes, int deflate
     total += packed.back().size();
   }
   double best_store = 1e30, best_raw = 1e30;
-  for (int rep = 0; rep < 3; ++rep) {
+  for (int rep = 0; rep < 5; ++rep) {  // best of 5: this machine's disk is noisy
     fs::remove_all(dir);
     fs::create_directories(dir);
     // Baseline: the same bytes with write() and one fsync.
@@ -231,7 +231,7 @@ int main(int argc, char** argv) {
     if (cmd == "ingest")
       return ingest(dir, arg(argc, argv, 3, 2000), arg(argc, argv, 4, 100000),
                     static_cast<int>(arg(argc, argv, 5, 0)), static_cast<int>(arg(argc, argv, 6, 2)),
-                    arg(argc, argv, 7, 64));
+                    arg(argc, argv, 7, WriteOptions{}.shard_bytes >> 20));
     if (cmd == "make-read-store") return make_store(dir, arg(argc, argv, 3, 20000), false);
     if (cmd == "make-query-store") return make_store(dir, arg(argc, argv, 3, 1000000), true);
     if (cmd == "read") return read_random(dir);
