@@ -38,6 +38,7 @@ find_package(ZLIB REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nanoflann REQUIRED)
 
 # Core: the ECS, the store and the component catalog (everything else builds on it).
 add_library(freehoi_core
@@ -55,9 +56,10 @@ target_link_libraries(freehoi_core PUBLIC Eigen3::Eigen TBB::tbb ${HDF5_C_LIBRAR
 add_library(freehoi_systems
   systems/mesh/mesh_file.cpp systems/mesh/import_mesh.cpp systems/mesh/sample_points.cpp
   systems/mesh/export_mesh.cpp
+  systems/contact/contact_map.cpp
   graphs/import_meshes.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core PRIVATE assimp::assimp
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json nanoflann::nanoflann)
 
 add_executable(freehoi cli/freehoi.cpp)
 target_link_libraries(freehoi PRIVATE freehoi_systems CLI11::CLI11 nlohmann_json::nlohmann_json)

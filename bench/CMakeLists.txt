@@ -8,3 +8,7 @@ target_link_libraries(freehoi_store_bench PRIVATE freehoi_systems nlohmann_json:
 # Scheduler overhead and scaling (Google Benchmark).
 add_executable(freehoi_scheduler_bench scheduler_bench.cpp synthetic.cpp)
 target_link_libraries(freehoi_scheduler_bench PRIVATE freehoi_systems benchmark::benchmark)
+
+# Contact maps (contacts issue): per sample against numpy/scipy, and 1 -> 2 thread scaling.
+add_executable(freehoi_contact_bench contact_bench.cpp)
+target_link_libraries(freehoi_contact_bench PRIVATE freehoi_systems)

@@ -1,0 +1,96 @@
+// freehoi_contact_bench: the contact-map figures of the contacts issue.
+//   freehoi_contact_bench scene DIR          writes DIR/o.f64, DIR/h.f64 (bunny + posed hand)
+//   freehoi_contact_bench single DIR REPS    median ms per sample, one thread
+//   freehoi_contact_bench batch N THREADS    N samples through the scheduler (batch mode)
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "components/catalog.hpp"
+#include "engine/scheduler.hpp"
+#include "systems/contact/contact_map.hpp"
+#include "systems/mesh/mesh_file.hpp"
+#include "systems/mesh/sample_points.hpp"
+
+using namespace freehoi;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// The bunny (3000 points, scaled to 0.15 m) with the built-in right hand pressed 3 mm into it.
+void scene(PointsXd& object, PointsXd& hand, ObjectPoints* points = nullptr) {
+  const ObjectMesh bunny = load_mesh_file("data/open/meshes/bunny.obj", {});
+  ObjectPoints p = sample_surface_points(bunny, 3000, 11);
+  const float s = 0.15f / (p.points.colwise().maxCoeff() - p.points.colwise().minCoeff()).maxCoeff();
+  p.scale_m = s;
+  p.centre_m.setZero();
+  object = p.points.cast<double>() * s;
+  hand = load_mesh_file("data/open/hand/right.glb", {}).vertices.cast<double>();
+  Eigen::Index top, low;
+  object.col(1).maxCoeff(&top);
+  hand.col(1).minCoeff(&low);
+  hand.rowwise() += object.row(top) - hand.row(low) + Eigen::RowVector3d(0, -0.003, 0);
+  if (points) *points = p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) return 2;
+  const std::string cmd = argv[1];
+  PointsXd object, hand;
+  ObjectPoints points;
+  scene(object, hand, &points);
+  if (cmd == "scene") {
+    const std::string dir = argv[2];
+    std::ofstream(dir + "/o.f64", std::ios::binary)
+        .write(reinterpret_cast<const char*>(object.data()), object.size() * 8);
+    std::ofstream(dir + "/h.f64", std::ios::binary)
+        .write(reinterpret_cast<const char*>(hand.data()), hand.size() * 8);
+    return 0;
+  }
+  if (cmd == "single") {
+    const int reps = argc > 3 ? std::stoi(argv[3]) : 50;
+    std::vector<double> ms;
+    for (int r = 0; r < reps; ++r) {
+      const auto t0 = Clock::now();
+      const auto res = compute_contact_maps(object, hand);
+      ms.push_back(std::chrono::duration<double>(Clock::now() - t0).count() * 1e3);
+      if (res.object.empty()) return 1;
+    }
+    std::sort(ms.begin(), ms.end());
+    std::printf("{\"bench\":\"contact-single\",\"median_ms\":%f}\n", ms[ms.size() / 2]);
+    return 0;
+  }
+  if (cmd == "batch") {
+    const int n = std::stoi(argv[2]);
+    const int threads = argc > 3 ? std::stoi(argv[3]) : 2;
+    Registry reg;
+    HandVertices hv;
+    hv.vertices = hand.cast<float>();
+    for (int i = 0; i < n; ++i) {
+      const EntityId e = reg.create();
+      reg.emplace(e, points);
+      HandVertices moved = hv;
+      moved.vertices.col(0).array() += 0.0005f * static_cast<float>(i % 20);
+      reg.emplace(e, std::move(moved));
+    }
+    Scheduler s;
+    s.add(make_contact_map_system());
+    RunOptions o;
+    o.threads = threads;
+    o.record_provenance = false;
+    const auto t0 = Clock::now();
+    const RunStats st = s.run_batch(reg, o);
+    const double sec = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::printf("{\"bench\":\"contact-batch\",\"samples\":%d,\"threads\":%d,\"seconds\":%f,\"failed\":%zu}\n",
+                n, threads, sec, st.failed);
+    return 0;
+  }
+  return 2;
+}
