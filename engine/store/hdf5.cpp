@@ -235,6 +235,33 @@ void read_rows_into(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t 
   check_status(H5Dread(dset, native_type(dtype), mspace, fspace, H5P_DEFAULT, dst), "read rows");
 }
 
+RowReader::RowReader(hid_t dset) : dset_(dset), space_(check(H5Dget_space(dset), "dataset space")) {
+  const int rank = H5Sget_simple_extent_ndims(space_);
+  if (rank < 1 || rank > 8) throw StoreError("dataset has rank " + std::to_string(rank));
+  dims_.resize(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space_, dims_.data(), nullptr);
+  for (std::size_t i = 1; i < dims_.size(); ++i) row_elements_ *= dims_[i];
+}
+
+void RowReader::read(DType dtype, std::uint64_t begin, std::uint64_t end,
+                     std::vector<std::byte>& out) {
+  if (begin > end || end > rows())
+    throw StoreError("rows [" + std::to_string(begin) + ", " + std::to_string(end) +
+                     ") outside dataset of " + std::to_string(rows()) + " rows");
+  out.resize((end - begin) * row_elements_ * dtype_size(dtype));
+  if (end == begin) return;
+  hsize_t start[8] = {0}, count[8];
+  for (std::size_t i = 0; i < dims_.size(); ++i) count[i] = dims_[i];
+  start[0] = begin;
+  count[0] = end - begin;
+  check_status(H5Sselect_hyperslab(space_, H5S_SELECT_SET, start, nullptr, count, nullptr),
+               "select rows");
+  Handle mspace(check(H5Screate_simple(static_cast<int>(dims_.size()), count, nullptr),
+                      "memory space"));
+  check_status(H5Dread(dset_, native_type(dtype), mspace, space_, H5P_DEFAULT, out.data()),
+               "read rows");
+}
+
 void write_string_table(hid_t loc, const char* name, const std::vector<std::string>& values) {
   Handle type = vlen_string_type();
   const hsize_t n = values.size();

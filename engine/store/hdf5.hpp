@@ -90,6 +90,23 @@ void read_rows(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t end,
 // Reads rows [begin, end) into dst, which must hold (end - begin) * row size bytes.
 void read_rows_into(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t end, void* dst);
 
+// A dataset opened once for many small row reads: its file dataspace and shape are kept, so
+// each read only changes the selection (H5Dget_space per read is a large part of a small read).
+class RowReader {
+ public:
+  RowReader() = default;
+  explicit RowReader(hid_t dset);
+  // Reads rows [begin, end) into out (resized); throws StoreError when out of range.
+  void read(DType dtype, std::uint64_t begin, std::uint64_t end, std::vector<std::byte>& out);
+  std::uint64_t rows() const { return dims_.empty() ? 0 : dims_[0]; }
+
+ private:
+  hid_t dset_ = H5I_INVALID_HID;
+  Handle space_;
+  std::vector<hsize_t> dims_;
+  std::uint64_t row_elements_ = 1;
+};
+
 // A dataset of variable-length strings (small name tables only).
 void write_string_table(hid_t loc, const char* name, const std::vector<std::string>& values);
 std::vector<std::string> read_string_table(hid_t loc, const char* name);

@@ -20,6 +20,7 @@ namespace {
 // One field of one component in one shard, opened and validated on first use.
 struct FieldReader {
   Handle values;
+  h5::RowReader rows;  // row reads of `values`
   std::vector<std::uint64_t> offsets;       // Ragged/String/StringList: rows + 1
   std::vector<std::uint64_t> item_offsets;  // StringList
   std::uint64_t value_rows = 0;
@@ -269,6 +270,7 @@ void open_field(const std::string& what, ComponentReader& cr, const FieldSchema&
     for (auto d : f.shape) want.push_back(static_cast<std::uint64_t>(d));
     if (shape.rows != rows || shape.inner != want)
       throw StoreError(fwhat + ": shape differs from the schema");
+    fr.rows = h5::RowReader(fr.values);
     return;
   }
   Handle g(check(H5Gopen2(cr.group, f.name.c_str(), H5P_DEFAULT), fwhat + ": missing group"));
@@ -292,24 +294,25 @@ void open_field(const std::string& what, ComponentReader& cr, const FieldSchema&
   } else {
     check_offsets(fr.offsets, rows, shape.rows, fwhat + "/offsets");
   }
+  fr.rows = h5::RowReader(fr.values);
 }
 
 void read_field(const FieldSchema& f, FieldReader& fr, std::uint32_t row, FieldData& out) {
   out.item_offsets.clear();
   if (f.kind == FieldKind::kFixed) {
-    h5::read_rows(fr.values, f.dtype, row, row + 1, out.data);
+    fr.rows.read(f.dtype, row, row + 1, out.data);
     out.rows = 1;
     return;
   }
   const DType dtype = f.kind == FieldKind::kRagged ? f.dtype : DType::kU8;
   if (f.kind != FieldKind::kStringList) {
-    h5::read_rows(fr.values, dtype, fr.offsets[row], fr.offsets[row + 1], out.data);
+    fr.rows.read(dtype, fr.offsets[row], fr.offsets[row + 1], out.data);
     out.rows = fr.offsets[row + 1] - fr.offsets[row];
     return;
   }
   const std::uint64_t i0 = fr.offsets[row], i1 = fr.offsets[row + 1];
   const std::uint64_t b0 = fr.item_offsets[i0], b1 = fr.item_offsets[i1];
-  h5::read_rows(fr.values, DType::kU8, b0, b1, out.data);
+  fr.rows.read(DType::kU8, b0, b1, out.data);
   out.rows = i1 - i0;
   for (std::uint64_t i = i0; i <= i1; ++i) out.item_offsets.push_back(fr.item_offsets[i] - b0);
 }
