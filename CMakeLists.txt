@@ -57,6 +57,7 @@ add_library(freehoi_systems
   systems/mesh/mesh_file.cpp systems/mesh/import_mesh.cpp systems/mesh/sample_points.cpp
   systems/mesh/export_mesh.cpp
   systems/contact/contact_map.cpp
+  systems/eval/solid_grid.cpp systems/eval/metrics.cpp
   graphs/import_meshes.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core PRIVATE assimp::assimp
   nlohmann_json::nlohmann_json nanoflann::nanoflann)

@@ -12,7 +12,8 @@ set(FREEHOI_OTHER_TESTS
   engine/store/test_store_corrupt.cpp
   systems/mesh/test_mesh_import.cpp
   systems/mesh/test_sample_points.cpp
-  systems/contact/test_contact_map.cpp)
+  systems/contact/test_contact_map.cpp
+  systems/eval/test_metrics.cpp)
 
 function(freehoi_test_target name)
   add_executable(${name} ${FREEHOI_TEST_COMMON} ${ARGN})

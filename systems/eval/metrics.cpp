@@ -1,0 +1,154 @@
+#include "systems/eval/metrics.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <array>
+#include <tuple>
+
+#include "systems/eval/solid_grid.hpp"
+
+namespace freehoi {
+
+namespace {
+Eigen::Vector3d vec(const PointsXf& v, Eigen::Index i) { return v.row(i).transpose().cast<double>(); }
+}  // namespace
+
+double mpvpe_mm(const PointsXf& pred, const PointsXf& gt) {
+  if (pred.rows() != gt.rows() || pred.rows() == 0)
+    throw std::invalid_argument("MPVPE needs two hands with the same, non-zero vertex count");
+  double sum = 0;
+  for (Eigen::Index i = 0; i < pred.rows(); ++i) sum += (vec(pred, i) - vec(gt, i)).norm();
+  return 1e3 * sum / static_cast<double>(pred.rows());
+}
+
+double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                               const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return ap.norm();
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return bp.norm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + ab * (d1 / (d1 - d3)))).norm();
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return cp.norm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + ac * (d2 / (d2 - d6)))).norm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).norm();
+  const double denom = 1.0 / (va + vb + vc);
+  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+}
+
+std::vector<double> surface_distances(const PointsXf& points, const ObjectMesh& m) {
+  std::vector<double> out(static_cast<std::size_t>(points.rows()), 1e300);
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const Eigen::Vector3d p = vec(points, i);
+    double best = 1e300;
+    for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
+      best = std::min(best, point_triangle_distance(p, vec(m.vertices, m.faces(f, 0)),
+                                                    vec(m.vertices, m.faces(f, 1)),
+                                                    vec(m.vertices, m.faces(f, 2))));
+    out[static_cast<std::size_t>(i)] = best;
+  }
+  return out;
+}
+
+double penetration_depth_cm(const PointsXf& hand, const ObjectMesh& object) {
+  const auto inside = inside_points(object.vertices, object.faces, hand);
+  PointsXf in(static_cast<Eigen::Index>(std::count(inside.begin(), inside.end(), 1)), 3);
+  Eigen::Index n = 0;
+  for (Eigen::Index i = 0; i < hand.rows(); ++i)
+    if (inside[static_cast<std::size_t>(i)]) in.row(n++) = hand.row(i);
+  double depth = 0;
+  for (double d : surface_distances(in, object)) depth = std::max(depth, d);
+  return depth * 100.0;
+}
+
+double penetration_volume_cm3(const ObjectMesh& hand, const ObjectMesh& object, double pitch) {
+  const Box3 box = bounding_box(hand.vertices).intersect(bounding_box(object.vertices));
+  if (box.empty()) return 0.0;
+  const GridSpec g = grid_over(box, pitch);
+  const auto in_hand = inside_grid(hand.vertices, hand.faces, g);
+  const auto in_object = inside_grid(object.vertices, object.faces, g);
+  std::size_t both = 0;
+  for (std::size_t i = 0; i < in_hand.size(); ++i) both += in_hand[i] & in_object[i];
+  return static_cast<double>(both) * pitch * pitch * pitch * 1e6;
+}
+
+bool in_contact(const PointsXf& hand, const ObjectMesh& object, double threshold) {
+  const auto inside = inside_points(object.vertices, object.faces, hand);
+  if (std::find(inside.begin(), inside.end(), 1) != inside.end()) return true;
+  for (double d : surface_distances(hand, object))
+    if (d <= threshold) return true;
+  return false;
+}
+
+ObjectMesh seal_mesh(const ObjectMesh& mesh, std::size_t* loops_closed) {
+  // Weld identical positions.
+  std::map<std::tuple<float, float, float>, int> index_of;
+  std::vector<int> remap(static_cast<std::size_t>(mesh.vertices.rows()));
+  std::vector<Eigen::Vector3f> verts;
+  for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) {
+    const auto key = std::make_tuple(mesh.vertices(i, 0), mesh.vertices(i, 1), mesh.vertices(i, 2));
+    auto [it, inserted] = index_of.emplace(key, static_cast<int>(verts.size()));
+    if (inserted) verts.push_back(mesh.vertices.row(i).transpose());
+    remap[static_cast<std::size_t>(i)] = it->second;
+  }
+  std::vector<std::array<int, 3>> faces;
+  for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
+    const std::array<int, 3> t = {remap[mesh.faces(f, 0)], remap[mesh.faces(f, 1)], remap[mesh.faces(f, 2)]};
+    if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) faces.push_back(t);
+  }
+  // Boundary edges: directed edges whose reverse is absent. Each maps start -> end.
+  std::map<std::pair<int, int>, int> count;
+  for (auto& t : faces)
+    for (int k = 0; k < 3; ++k) ++count[{t[k], t[(k + 1) % 3]}];
+  std::map<int, int> next;
+  for (auto& [e, n] : count)
+    if (!count.count({e.second, e.first})) next[e.first] = e.second;
+  std::size_t loops = 0;
+  while (!next.empty()) {
+    std::vector<int> loop;
+    int v = next.begin()->first;
+    while (next.count(v)) {
+      loop.push_back(v);
+      const int w = next[v];
+      next.erase(v);
+      v = w;
+    }
+    if (loop.size() < 3) continue;
+    Eigen::Vector3f c = Eigen::Vector3f::Zero();
+    for (int i : loop) c += verts[static_cast<std::size_t>(i)];
+    c /= static_cast<float>(loop.size());
+    const int ci = static_cast<int>(verts.size());
+    verts.push_back(c);
+    // The boundary runs a -> b in the existing faces; the cap must use b -> a.
+    for (std::size_t k = 0; k < loop.size(); ++k)
+      faces.push_back({loop[(k + 1) % loop.size()], loop[k], ci});
+    ++loops;
+  }
+  if (loops_closed) *loops_closed = loops;
+  ObjectMesh out;
+  out.vertices.resize(static_cast<Eigen::Index>(verts.size()), 3);
+  for (std::size_t i = 0; i < verts.size(); ++i) out.vertices.row(static_cast<Eigen::Index>(i)) = verts[i].transpose();
+  out.faces.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    out.faces.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+  return out;
+}
+
+double enclosed_volume_m3(const ObjectMesh& m) {
+  double v = 0;
+  for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
+    v += vec(m.vertices, m.faces(f, 0)).dot(vec(m.vertices, m.faces(f, 1)).cross(vec(m.vertices, m.faces(f, 2))));
+  return v / 6.0;
+}
+
+}  // namespace freehoi

@@ -1,0 +1,43 @@
+// The hand-object metrics of the paper's Table 1 that need geometry only. Inputs in metres;
+// each function's name says the unit it reports.
+//
+//   MPVPE   mean per-vertex L2 distance between predicted and ground-truth hand, mm
+//   PD      penetration depth (GraspTTA/ObMan): max over hand vertices inside the object of the
+//           distance to the object surface, cm; 0 when none is inside
+//   PV      penetration volume (HALO/ContactGen): grid points at `pitch` over the intersection
+//           of the two bounding boxes that lie inside both the sealed hand and the object, cm^3
+//   contact GraspTTA: some hand vertex inside the object or within 5 mm of its surface
+#pragma once
+
+#include "components/object_mesh.hpp"
+#include "engine/field.hpp"
+
+namespace freehoi {
+
+double mpvpe_mm(const PointsXf& predicted_m, const PointsXf& ground_truth_m);
+
+// Distance from p to the closest point of triangle (a, b, c) (Ericson, Real-Time Collision
+// Detection, 5.1.5), metres.
+double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                               const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+// Distance from each point to the mesh surface (brute force over faces), metres.
+std::vector<double> surface_distances(const PointsXf& points, const ObjectMesh& mesh);
+
+double penetration_depth_cm(const PointsXf& hand_vertices_m, const ObjectMesh& object);
+
+double penetration_volume_cm3(const ObjectMesh& sealed_hand, const ObjectMesh& object,
+                              double pitch_m = 1e-3);
+
+bool in_contact(const PointsXf& hand_vertices_m, const ObjectMesh& object,
+                double threshold_m = 5e-3);
+
+// Welds vertices at identical positions and closes every boundary loop (the wrist opening) with
+// a fan around the loop's centroid, so inside tests see a closed surface. Faces keep their
+// orientation; the fan is oriented to match the loop.
+ObjectMesh seal_mesh(const ObjectMesh& mesh, std::size_t* loops_closed = nullptr);
+
+// Volume enclosed by a closed, consistently oriented mesh (divergence theorem), m^3.
+double enclosed_volume_m3(const ObjectMesh& mesh);
+
+}  // namespace freehoi

@@ -1,0 +1,107 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "systems/eval/metrics.hpp"
+#include "systems/eval/solid_grid.hpp"
+#include "systems/mesh/mesh_file.hpp"
+#include "test_util.hpp"
+
+namespace freehoi {
+namespace {
+
+// An axis-aligned box mesh, outward counter-clockwise faces.
+ObjectMesh box(Eigen::Vector3f lo, Eigen::Vector3f hi) {
+  ObjectMesh m;
+  m.vertices.resize(8, 3);
+  for (int i = 0; i < 8; ++i)
+    m.vertices.row(i) << (i & 1 ? hi.x() : lo.x()), (i & 2 ? hi.y() : lo.y()), (i & 4 ? hi.z() : lo.z());
+  m.faces.resize(12, 3);
+  m.faces << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4,
+      6, 1, 3, 5, 3, 7, 5;
+  return m;
+}
+
+TEST(Metrics, TwoCubesOverlapByAKnownVolume) {
+  const ObjectMesh a = box({0, 0, 0}, {0.02f, 0.02f, 0.02f});
+  const ObjectMesh b = box({0.01f, 0, 0}, {0.03f, 0.02f, 0.02f});
+  EXPECT_NEAR(enclosed_volume_m3(a), 8e-6, 1e-12);
+  // Overlap 1 x 2 x 2 cm = 4 cm^3; at 1 mm every cell centre is strictly inside or outside.
+  EXPECT_NEAR(penetration_volume_cm3(a, b), 4.0, 1e-9);
+  EXPECT_NEAR(penetration_volume_cm3(a, b, 2e-3), 4.0, 1e-9);
+  EXPECT_NEAR(penetration_volume_cm3(a, a), 8.0, 1e-9);
+  const ObjectMesh far = box({0.05f, 0, 0}, {0.06f, 0.02f, 0.02f});
+  EXPECT_EQ(penetration_volume_cm3(a, far), 0.0);
+}
+
+TEST(Metrics, SpherePushedIntoAPlaneByAKnownDepth) {
+  test::TempDir dir;
+  test::write_sphere_obj(dir / "s.obj", 0.01, 3);
+  ObjectMesh sphere = load_mesh_file(dir / "s.obj", {});
+  const ObjectMesh slab = box({-0.05f, -0.05f, -0.05f}, {0.05f, 0.05f, 0.0f});
+  for (double depth : {0.003, 0.0055}) {
+    ObjectMesh s = sphere;
+    s.vertices.col(2).array() += static_cast<float>(0.01 - depth);
+    // The slab's top is z = 0 and much wider than the sphere: a vertex at z < 0 is |z| deep.
+    const double expected_cm = -s.vertices.col(2).minCoeff() * 100.0;
+    EXPECT_NEAR(penetration_depth_cm(s.vertices, slab), expected_cm, 1e-6);
+    EXPECT_NEAR(expected_cm, depth * 100, 0.02);  // the level-3 sphere's lowest vertex
+    EXPECT_TRUE(in_contact(s.vertices, slab));
+  }
+  ObjectMesh above = sphere;
+  above.vertices.col(2).array() += 0.01f + 0.003f;  // 3 mm gap: GraspTTA contact (< 5 mm)
+  EXPECT_EQ(penetration_depth_cm(above.vertices, slab), 0.0);
+  EXPECT_TRUE(in_contact(above.vertices, slab));
+  above.vertices.col(2).array() += 0.01f;  // 13 mm gap
+  EXPECT_FALSE(in_contact(above.vertices, slab));
+}
+
+TEST(Metrics, SealClosesAnOpenBox) {
+  ObjectMesh open = box({0, 0, 0}, {0.02f, 0.02f, 0.02f});
+  open.faces.conservativeResize(10, 3);  // drop the x = max side (two triangles)
+  std::size_t loops = 0;
+  const ObjectMesh sealed = seal_mesh(open, &loops);
+  EXPECT_EQ(loops, 1u);
+  EXPECT_EQ(sealed.faces.rows(), 10 + 4);  // a fan of four around the opening's centroid
+  EXPECT_NEAR(enclosed_volume_m3(sealed), 8e-6, 1e-12);
+  EXPECT_NEAR(penetration_volume_cm3(sealed, sealed), 8.0, 1e-9);
+  std::size_t again = 1;
+  seal_mesh(sealed, &again);
+  EXPECT_EQ(again, 0u);
+}
+
+TEST(Metrics, MpvpeInMillimetres) {
+  PointsXf a(50, 3);
+  a.setRandom();
+  a *= 0.05f;
+  EXPECT_DOUBLE_EQ(mpvpe_mm(a, a), 0.0);
+  PointsXf b = a;
+  b.col(0).array() += 0.003f;
+  b.col(1).array() += 0.004f;
+  EXPECT_NEAR(mpvpe_mm(a, b), 5.0, 1e-3);
+  EXPECT_THROW(mpvpe_mm(a, PointsXf(3, 3)), std::invalid_argument);
+}
+
+TEST(Metrics, PointTriangleDistanceRegions) {
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  EXPECT_DOUBLE_EQ(point_triangle_distance({0.2, 0.2, 0.5}, a, b, c), 0.5);     // face
+  EXPECT_DOUBLE_EQ(point_triangle_distance({-1, -1, 0}, a, b, c), std::sqrt(2.0));  // vertex a
+  EXPECT_DOUBLE_EQ(point_triangle_distance({0.5, -2, 0}, a, b, c), 2.0);       // edge ab
+  EXPECT_NEAR(point_triangle_distance({1, 1, 0}, a, b, c), std::sqrt(0.5), 1e-12);  // edge bc
+}
+
+TEST(Metrics, SealedBuiltInHandIsClosedAndItsVoxelVolumeMatchesItsVolume) {
+  const std::string path = std::string(FREEHOI_SOURCE_DIR) + "/data/open/hand/right.glb";
+  ASSERT_TRUE(std::filesystem::exists(path)) << "run scripts/fetch-data";
+  // The WebXR hand is closed at the wrist already once its UV-seam duplicates are welded.
+  std::size_t loops = 0;
+  const ObjectMesh hand = seal_mesh(load_mesh_file(path, {}), &loops);
+  EXPECT_EQ(loops, 0u);
+  const double v_cm3 = enclosed_volume_m3(hand) * 1e6;
+  EXPECT_GT(v_cm3, 100.0);  // an adult hand is a few hundred cm^3
+  EXPECT_LT(v_cm3, 800.0);
+  EXPECT_NEAR(penetration_volume_cm3(hand, hand), v_cm3, 0.03 * v_cm3);
+}
+
+}  // namespace
+}  // namespace freehoi
