@@ -46,7 +46,7 @@ add_library(freehoi_core
   engine/cancellation.cpp engine/progress.cpp engine/query.cpp
   engine/store/hdf5.cpp engine/store/chunk_codec.cpp engine/store/dataset_writer.cpp
   engine/store/shard_buffer.cpp engine/store/shard_file.cpp engine/store/store_writer.cpp
-  engine/store/store_reader.cpp
+  engine/store/store_reader.cpp engine/store/chunk_reader.cpp
   components/catalog.cpp components/entity_json.cpp)
 target_include_directories(freehoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(freehoi_core PUBLIC Eigen3::Eigen TBB::tbb ${HDF5_C_LIBRARIES}

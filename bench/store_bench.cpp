@@ -71,30 +71,39 @@ int ingest(const std::string& dir, std::size_t n, std::size_t bytes, int deflate
     total += packed.back().size();
   }
   double best_store = 1e30, best_raw = 1e30;
-  for (int rep = 0; rep < 5; ++rep) {  // best of 5: this machine's disk is noisy
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    // Baseline: the same bytes with write() and one fsync.
-    auto t0 = Clock::now();
+  auto run_raw = [&] {
+    const auto t0 = Clock::now();
     const std::string raw = dir + "/raw.bin";
     const int fd = ::open(raw.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     for (auto& p : packed)
-      if (::write(fd, p.data(), p.size()) != static_cast<ssize_t>(p.size())) return 1;
+      if (::write(fd, p.data(), p.size()) != static_cast<ssize_t>(p.size())) std::abort();
     ::fsync(fd);
     ::close(fd);
     best_raw = std::min(best_raw, seconds_since(t0));
     fs::remove(raw);
-    // The store: shards written, fsynced and renamed.
+  };
+  auto run_store = [&] {
+    fs::remove_all(dir + "/store");
     WriteOptions wo;
     wo.deflate_level = deflate;
     wo.shard_bytes = shard_mb << 20;
-    t0 = Clock::now();
-    {
-      StoreWriter w(dir + "/store", component_catalog(), OpenMode::kCreate, wo);
-      for (auto& e : entities) w.add(e);
-      w.close();
-    }
+    const auto t0 = Clock::now();
+    StoreWriter w(dir + "/store", component_catalog(), OpenMode::kCreate, wo);
+    for (auto& e : entities) w.add(e);
+    w.close();
     best_store = std::min(best_store, seconds_since(t0));
+  };
+  // Best of 5 each (this machine's disk is noisy), alternating which goes first.
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (int rep = 0; rep < 5; ++rep) {
+    if (rep % 2) {
+      run_store();
+      run_raw();
+    } else {
+      run_raw();
+      run_store();
+    }
   }
   std::uint64_t on_disk = 0;
   for (auto& f : fs::directory_iterator(dir + "/store")) on_disk += fs::file_size(f.path());

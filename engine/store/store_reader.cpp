@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <unordered_map>
 
+#include "engine/store/chunk_reader.hpp"
 #include "engine/store/hdf5.hpp"
 #include "engine/store/store_format.hpp"
 
@@ -61,7 +62,7 @@ void append_column(hid_t loc, const char* name, DType dtype, std::uint64_t rows,
                      " rows, expected " + std::to_string(rows));
   const std::size_t at = out.size();
   out.resize(at + rows);
-  h5::read_rows_into(d, dtype, 0, rows, out.data() + at);
+  read_dataset_parallel(d, dtype, rows, out.data() + at, what + ": index column " + name);
 }
 
 template <class T>
