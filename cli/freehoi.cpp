@@ -62,10 +62,21 @@ int cmd_info(const std::string& store, bool json, bool verify) {
     if (!c.entities) continue;
     std::string fields;
     for (const auto& f : c.schema->fields) {
-      std::string shape;
-      for (auto d : f.shape) shape += (shape.empty() ? "" : ",") + (d < 0 ? std::string("*") : std::to_string(d));
-      fields += (fields.empty() ? "" : " ") + f.name + ":" + dtype_name(f.dtype) +
-                (shape.empty() ? "" : "[" + shape + "]") + (f.unit.empty() ? "" : "(" + f.unit + ")");
+      std::string type;
+      if (f.kind == FieldKind::kString) {
+        type = "str";
+      } else if (f.kind == FieldKind::kStringList) {
+        type = "str[*]";
+      } else {
+        std::string shape;
+        for (auto d : f.shape)
+          shape += (shape.empty() ? "" : ",") + (d < 0 ? std::string("*") : std::to_string(d));
+        type = std::string(dtype_name(f.dtype)) + (shape.empty() ? "" : "[" + shape + "]");
+      }
+      fields += (fields.empty() ? "" : " ") + f.name + ":" + type +
+                (f.unit.empty() || f.kind == FieldKind::kString || f.kind == FieldKind::kStringList
+                     ? ""
+                     : "(" + f.unit + ")");
     }
     std::printf("%-14s %9zu %7d %12s %12s  %s\n", c.name.c_str(), c.entities, c.schema_version,
                 human_bytes(c.stored_bytes).c_str(), human_bytes(c.raw_bytes).c_str(),
@@ -205,7 +216,7 @@ int main(int argc, char** argv) {
     c->add_flag("--drop-degenerate", imp.load.drop_degenerate_faces,
                 "drop zero-area faces instead of failing the mesh");
     c->add_option("--deflate", imp.write.deflate_level, "zlib level 1-9, 0 = uncompressed (default 1)");
-    c->add_option("--shard-entities", imp.write.shard_entities, "entities per shard (default 4096)");
+    c->add_option("--shard-entities", imp.write.shard_entities, "entities per shard (default 65536; a shard also closes at 32 MiB)");
     c->add_option("--max-in-flight", imp.max_in_flight, "entities in memory at once (default 4 x threads)");
     c->add_flag("!--no-progress", imp.progress, "no progress line");
   };
