@@ -2,6 +2,9 @@
 //   freehoi_contact_bench scene DIR          writes DIR/o.f64, DIR/h.f64 (bunny + posed hand)
 //   freehoi_contact_bench single DIR REPS    median ms per sample, one thread
 //   freehoi_contact_bench batch N THREADS    N samples through the scheduler (batch mode)
+//   freehoi_contact_bench pv DIR REPS        penetration volume at 1 mm, bunny + hand pressed
+//                                            1 cm in; writes DIR/{hand,bunny}.{f64,i32} for
+//                                            tests/python/pv_reference.py
 #include <tbb/global_control.h>
 
 #include <algorithm>
@@ -14,6 +17,7 @@
 #include "components/catalog.hpp"
 #include "engine/scheduler.hpp"
 #include "systems/contact/contact_map.hpp"
+#include "systems/eval/metrics.hpp"
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/sample_points.hpp"
 
@@ -40,9 +44,44 @@ void scene(PointsXd& object, PointsXd& hand, ObjectPoints* points = nullptr) {
 
 }  // namespace
 
+void write_mesh(const std::string& stem, const ObjectMesh& m) {
+  const PointsXd v = m.vertices.cast<double>();
+  std::ofstream(stem + ".f64", std::ios::binary)
+      .write(reinterpret_cast<const char*>(v.data()), v.size() * 8);
+  std::ofstream(stem + ".i32", std::ios::binary)
+      .write(reinterpret_cast<const char*>(m.faces.data()), m.faces.size() * 4);
+}
+
+int pv_bench(const std::string& dir, int reps) {
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  ObjectMesh bunny = seal_mesh(load_mesh_file("data/open/meshes/bunny.obj", {}));
+  const Eigen::RowVector3f lo = bunny.vertices.colwise().minCoeff();
+  const float extent = (bunny.vertices.colwise().maxCoeff() - lo).maxCoeff();
+  bunny.vertices = ((bunny.vertices.rowwise() - lo) * (0.15f / extent)).eval();
+  ObjectMesh hand = seal_mesh(load_mesh_file("data/open/hand/right.glb", {}));
+  Eigen::Index top, low;
+  bunny.vertices.col(1).maxCoeff(&top);
+  hand.vertices.col(1).minCoeff(&low);
+  hand.vertices.rowwise() +=
+      bunny.vertices.row(top) - hand.vertices.row(low) + Eigen::RowVector3f(0, -0.01f, 0);
+  write_mesh(dir + "/hand", hand);
+  write_mesh(dir + "/bunny", bunny);
+  std::vector<double> ms;
+  double pv = 0;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = Clock::now();
+    pv = penetration_volume_cm3(hand, bunny);
+    ms.push_back(std::chrono::duration<double>(Clock::now() - t0).count() * 1e3);
+  }
+  std::sort(ms.begin(), ms.end());
+  std::printf("{\"bench\":\"pv\",\"pv_cm3\":%f,\"median_ms\":%f}\n", pv, ms[ms.size() / 2]);
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc < 3) return 2;
   const std::string cmd = argv[1];
+  if (cmd == "pv") return pv_bench(argv[2], argc > 3 ? std::stoi(argv[3]) : 20);
   PointsXd object, hand;
   ObjectPoints points;
   scene(object, hand, &points);

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "systems/eval/metrics.hpp"
 #include "systems/eval/solid_grid.hpp"
@@ -101,6 +103,52 @@ TEST(Metrics, SealedBuiltInHandIsClosedAndItsVoxelVolumeMatchesItsVolume) {
   EXPECT_GT(v_cm3, 100.0);  // an adult hand is a few hundred cm^3
   EXPECT_LT(v_cm3, 800.0);
   EXPECT_NEAR(penetration_volume_cm3(hand, hand), v_cm3, 0.03 * v_cm3);
+}
+
+// The bunny (holes sealed, 0.15 m) with the WebXR hand pressed `depth_m` into its top.
+void bunny_and_hand_meshes(double depth_m, ObjectMesh& bunny, ObjectMesh& hand) {
+  const std::string data = std::string(FREEHOI_SOURCE_DIR) + "/data/open/";
+  bunny = seal_mesh(load_mesh_file(data + "meshes/bunny.obj", {}));
+  const Eigen::RowVector3f lo = bunny.vertices.colwise().minCoeff();
+  const float extent = (bunny.vertices.colwise().maxCoeff() - lo).maxCoeff();
+  bunny.vertices = ((bunny.vertices.rowwise() - lo) * (0.15f / extent)).eval();
+  hand = seal_mesh(load_mesh_file(data + "hand/right.glb", {}));
+  Eigen::Index top, low;
+  bunny.vertices.col(1).maxCoeff(&top);
+  hand.vertices.col(1).minCoeff(&low);
+  const Eigen::RowVector3f shift = bunny.vertices.row(top) - hand.vertices.row(low) +
+                                   Eigen::RowVector3f(0, -static_cast<float>(depth_m), 0);
+  hand.vertices.rowwise() += shift;
+}
+
+void write_mesh(const std::string& stem, const ObjectMesh& m) {
+  const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> v = m.vertices.cast<double>();
+  std::ofstream(stem + ".f64", std::ios::binary)
+      .write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * 8));
+  std::ofstream(stem + ".i32", std::ios::binary)
+      .write(reinterpret_cast<const char*>(m.faces.data()),
+             static_cast<std::streamsize>(m.faces.size() * 4));
+}
+
+TEST(Metrics, PenetrationVolumeMatchesNumpyOnTheBunny) {
+  ObjectMesh bunny, hand;
+  bunny_and_hand_meshes(0.01, bunny, hand);
+  const double pv = penetration_volume_cm3(hand, bunny);
+  test::TempDir dir;
+  write_mesh(dir / "hand", hand);
+  write_mesh(dir / "bunny", bunny);
+  std::string out;
+  ASSERT_EQ(test::run_command(std::string(FREEHOI_PYTHON) + " " + FREEHOI_SOURCE_DIR +
+                                  "/tests/python/pv_reference.py " + (dir / "hand.f64") + " " +
+                                  (dir / "hand.i32") + " " + (dir / "bunny.f64") + " " +
+                                  (dir / "bunny.i32") + " 0.001",
+                              &out),
+            0)
+      << out;
+  const double ref = nlohmann::json::parse(out)["pv_cm3"].get<double>();
+  EXPECT_GT(pv, 0.1);  // pressed 1 cm in: a real overlap
+  EXPECT_NEAR(pv, ref, 1e-9) << "numpy says " << ref;
+  std::printf("PV bunny + hand pressed 10 mm: %.3f cm^3 (numpy %.3f)\n", pv, ref);
 }
 
 }  // namespace
