@@ -152,3 +152,58 @@ double enclosed_volume_m3(const ObjectMesh& m) {
 }
 
 }  // namespace freehoi
+
+#include <Eigen/Eigenvalues>
+
+namespace freehoi {
+
+PartScores part_scores(const std::vector<std::uint8_t>& p, const std::vector<std::uint8_t>& g) {
+  if (p.size() != g.size()) throw std::invalid_argument("part vectors differ in length");
+  std::size_t both = 0, either = 0, np = 0, ng = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool a = p[i] != 0, b = g[i] != 0;
+    both += a && b;
+    either += a || b;
+    np += a;
+    ng += b;
+  }
+  if (either == 0) return {1.0, 1.0};
+  return {static_cast<double>(both) / static_cast<double>(either),
+          2.0 * static_cast<double>(both) / static_cast<double>(np + ng)};
+}
+
+namespace {
+
+Eigen::MatrixXd covariance(const Eigen::MatrixXd& x, Eigen::VectorXd* mean) {
+  *mean = x.colwise().mean().transpose();
+  const Eigen::MatrixXd c = x.rowwise() - mean->transpose();
+  return (c.transpose() * c) / static_cast<double>(x.rows() - 1);
+}
+
+double trace_sqrt_product(const Eigen::MatrixXd& s1, const Eigen::MatrixXd& s2) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> e1(s1);
+  const Eigen::VectorXd l1 = e1.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  const Eigen::MatrixXd root1 = e1.eigenvectors() * l1.asDiagonal() * e1.eigenvectors().transpose();
+  const Eigen::MatrixXd m = root1 * s2 * root1;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> em(0.5 * (m + m.transpose()), Eigen::EigenvaluesOnly);
+  return em.eigenvalues().cwiseMax(0.0).cwiseSqrt().sum();
+}
+
+}  // namespace
+
+double frechet_distance(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  if (a.cols() != b.cols() || a.rows() < 2 || b.rows() < 2)
+    throw std::invalid_argument("FID needs two feature sets of the same width, 2+ rows each");
+  Eigen::VectorXd mu1, mu2;
+  Eigen::MatrixXd s1 = covariance(a, &mu1), s2 = covariance(b, &mu2);
+  double tr = trace_sqrt_product(s1, s2);
+  if (!std::isfinite(tr)) {
+    const Eigen::MatrixXd eps = 1e-6 * Eigen::MatrixXd::Identity(a.cols(), a.cols());
+    s1 += eps;
+    s2 += eps;
+    tr = trace_sqrt_product(s1, s2);
+  }
+  return (mu1 - mu2).squaredNorm() + s1.trace() + s2.trace() - 2.0 * tr;
+}
+
+}  // namespace freehoi

@@ -41,3 +41,22 @@ ObjectMesh seal_mesh(const ObjectMesh& mesh, std::size_t* loops_closed = nullptr
 double enclosed_volume_m3(const ObjectMesh& mesh);
 
 }  // namespace freehoi
+
+namespace freehoi {
+
+// Part-contact agreement of one sample (17 parts, or any equal-length 0/1 vectors):
+// IoU = |P and G| / |P or G|, F1 = 2 |P and G| / (|P| + |G|); both are 1 when P and G are empty.
+struct PartScores {
+  double iou = 0, f1 = 0;
+};
+PartScores part_scores(const std::vector<std::uint8_t>& predicted,
+                       const std::vector<std::uint8_t>& ground_truth);
+
+// Fréchet distance between two feature sets (rows = samples), as Point-E's P-FID computes it:
+// |mu1 - mu2|^2 + Tr S1 + Tr S2 - 2 Tr sqrt(S1 S2), covariances with N - 1. Tr sqrt(S1 S2) is
+// taken as Tr sqrt(sqrt(S1) S2 sqrt(S1)) from symmetric eigen-decompositions (the same
+// eigenvalues, and stable where sqrtm of the non-symmetric product is not); when that is not
+// finite, 1e-6 I is added to both covariances, as Point-E does.
+double frechet_distance(const Eigen::MatrixXd& features_a, const Eigen::MatrixXd& features_b);
+
+}  // namespace freehoi

@@ -105,6 +105,42 @@ TEST(Metrics, SealedBuiltInHandIsClosedAndItsVoxelVolumeMatchesItsVolume) {
   EXPECT_NEAR(penetration_volume_cm3(hand, hand), v_cm3, 0.03 * v_cm3);
 }
 
+TEST(Metrics, PartScoresClosedForms) {
+  const std::vector<std::uint8_t> p = {1, 1, 0, 0, 1}, g = {1, 0, 1, 0, 1};
+  EXPECT_DOUBLE_EQ(part_scores(p, g).iou, 2.0 / 4.0);
+  EXPECT_DOUBLE_EQ(part_scores(p, g).f1, 4.0 / 6.0);
+  EXPECT_DOUBLE_EQ(part_scores(p, p).iou, 1.0);
+  EXPECT_DOUBLE_EQ(part_scores({0, 0}, {0, 0}).f1, 1.0);
+  EXPECT_DOUBLE_EQ(part_scores({1, 0}, {0, 1}).iou, 0.0);
+  EXPECT_THROW(part_scores({1}, {1, 0}), std::invalid_argument);
+}
+
+TEST(Metrics, FrechetDistanceMatchesScipySqrtm) {
+  test::TempDir dir;
+  for (int d : {4, 16}) {
+    Eigen::MatrixXd a = Eigen::MatrixXd::Random(300, d), b = Eigen::MatrixXd::Random(250, d);
+    b = (b * 1.5).eval();
+    b.col(0).array() += 0.7;
+    a.col(1) += 0.5 * a.col(0);  // correlated features
+    for (auto& [name, m] : {std::pair<std::string, Eigen::MatrixXd*>{"a", &a}, {"b", &b}}) {
+      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> r = *m;
+      std::ofstream(dir / (name + ".f64"), std::ios::binary)
+          .write(reinterpret_cast<const char*>(r.data()), static_cast<std::streamsize>(r.size() * 8));
+    }
+    std::string out;
+    ASSERT_EQ(test::run_command(std::string(FREEHOI_PYTHON) + " " + FREEHOI_SOURCE_DIR +
+                                    "/tests/python/fid_reference.py " + (dir / "a.f64") + " " +
+                                    (dir / "b.f64") + " " + std::to_string(d),
+                                &out),
+              0)
+        << out;
+    const double ref = std::stod(out);
+    EXPECT_NEAR(frechet_distance(a, b), ref, 1e-8 * std::max(1.0, std::abs(ref))) << "d = " << d;
+  }
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(100, 8);
+  EXPECT_NEAR(frechet_distance(x, x), 0.0, 1e-9);  // identical inputs give zero
+}
+
 // The bunny (holes sealed, 0.15 m) with the WebXR hand pressed `depth_m` into its top.
 void bunny_and_hand_meshes(double depth_m, ObjectMesh& bunny, ObjectMesh& hand) {
   const std::string data = std::string(FREEHOI_SOURCE_DIR) + "/data/open/";
