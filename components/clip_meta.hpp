@@ -12,9 +12,9 @@ struct ClipMeta {
 
   std::string video_id;        // SSv2 video id, e.g. "12345"
   std::string template_label;  // SSv2 template, e.g. "Pushing [something] from left to right"
-  std::string label;           // SSv2 label with placeholders filled in
+  std::string label;           // SSv2 label, the template with its [something] slots filled
   std::string action_group;    // WildO2 action group (data/action_groups.json), "" if unknown
-  std::string object_noun;     // the [something] placeholder, e.g. "bottle"
+  std::string object_noun;     // what fills the [something] slot, e.g. "bottle"
   std::int32_t num_frames = 0;
   float fps = 0.f;  // frames per second
 

@@ -24,7 +24,6 @@ struct ComponentInfo {
   void (*pack)(const void* component, std::vector<FieldColumn>& columns) = nullptr;
   // Fills *component from one row's field data; throws std::runtime_error on size mismatch.
   void (*unpack)(std::vector<FieldData>& fields, void* component) = nullptr;
-  std::size_t (*approx_bytes)(const void* component) = nullptr;
 };
 
 template <class C>
@@ -42,15 +41,6 @@ const ComponentInfo& component_info() {
     i.unpack = [](std::vector<FieldData>& fields, void* c) {
       ColumnUnpacker u{&fields};
       C::visit(*static_cast<C*>(c), u);
-    };
-    i.approx_bytes = [](const void* c) {
-      static const std::size_t kFields = schema_of<C>().fields.size();
-      std::vector<FieldColumn> cols(kFields);
-      ColumnPacker p{&cols};
-      C::visit(*static_cast<const C*>(c), p);
-      std::size_t n = 0;
-      for (auto& col : cols) n += col.bytes();
-      return n;
     };
     return i;
   }();

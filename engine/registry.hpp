@@ -49,7 +49,7 @@ class Registry {
     return it == slot_of_.end() ? kNoSlot : it->second;
   }
   EntityId id(Slot s) const { return ids_[s]; }
-  // Every live entity's slot, in creation order.
+  // Every live entity's slot, in slot order (creation order unless slots were reused).
   std::vector<Slot> slots() const;
 
   template <class T>

@@ -228,13 +228,6 @@ void read_rows(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t end,
                "read rows");
 }
 
-void read_rows_into(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t end, void* dst) {
-  Handle fspace, mspace;
-  select_rows(dset, begin, end, fspace, mspace);
-  if (end == begin) return;
-  check_status(H5Dread(dset, native_type(dtype), mspace, fspace, H5P_DEFAULT, dst), "read rows");
-}
-
 RowReader::RowReader(hid_t dset) : dset_(dset), space_(check(H5Dget_space(dset), "dataset space")) {
   const int rank = H5Sget_simple_extent_ndims(space_);
   if (rank < 1 || rank > 8) throw StoreError("dataset has rank " + std::to_string(rank));

@@ -87,9 +87,6 @@ DType dataset_dtype(hid_t dset, const std::string& what);
 void read_rows(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t end,
                std::vector<std::byte>& out);
 
-// Reads rows [begin, end) into dst, which must hold (end - begin) * row size bytes.
-void read_rows_into(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t end, void* dst);
-
 // A dataset opened once for many small row reads: its file dataspace and shape are kept, so
 // each read only changes the selection (H5Dget_space per read is a large part of a small read).
 class RowReader {

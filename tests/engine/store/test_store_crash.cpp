@@ -84,8 +84,11 @@ std::multiset<std::string> check_store(const std::string& store) {
     }
     if (const auto* f = e.find<Failure>()) ADD_FAILURE() << f->message;
     EXPECT_NE(e.find<ObjectMesh>(), nullptr);
-    if (const auto* p = e.find<ObjectPoints>()) EXPECT_EQ(p->points.rows(), 3000);
-    else ADD_FAILURE() << src->key << " has no ObjectPoints";
+    if (const auto* p = e.find<ObjectPoints>()) {
+      EXPECT_EQ(p->points.rows(), 3000);
+    } else {
+      ADD_FAILURE() << src->key << " has no ObjectPoints";
+    }
     EXPECT_NE(e.find<Provenance>(), nullptr);
     EXPECT_NE(e.find<Quality>(), nullptr);
   }
@@ -155,7 +158,9 @@ TEST(StoreCrash, InterruptFlushesAndExits130) {
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   const auto keys = check_store(store);
-  if (keys.size() < 200u) EXPECT_EQ(WEXITSTATUS(status), 130);  // stopped early, said so
+  if (keys.size() < 200u) {
+    EXPECT_EQ(WEXITSTATUS(status), 130);  // stopped early, and said so
+  }
   // Entities in flight were finished and flushed, not dropped: the count is not a multiple
   // of the shard size unless by chance, and nothing is half-written (check_store).
   EXPECT_GE(keys.size(), 16u);
