@@ -58,6 +58,7 @@ add_library(freehoi_systems
   systems/mesh/export_mesh.cpp
   systems/contact/contact_map.cpp
   systems/eval/solid_grid.cpp systems/eval/metrics.cpp
+  systems/hand/hand_model.cpp
   graphs/import_meshes.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core PRIVATE assimp::assimp
   nlohmann_json::nlohmann_json nanoflann::nanoflann)

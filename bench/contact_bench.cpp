@@ -2,6 +2,7 @@
 //   freehoi_contact_bench scene DIR          writes DIR/o.f64, DIR/h.f64 (bunny + posed hand)
 //   freehoi_contact_bench single DIR REPS    median ms per sample, one thread
 //   freehoi_contact_bench batch N THREADS    N samples through the scheduler (batch mode)
+//   freehoi_contact_bench hand BATCH REPS    built-in hand forward (LBS), microseconds per hand
 //   freehoi_contact_bench pv DIR REPS        penetration volume at 1 mm, bunny + hand pressed
 //                                            1 cm in; writes DIR/{hand,bunny}.{f64,i32} for
 //                                            tests/python/pv_reference.py
@@ -18,6 +19,8 @@
 #include "engine/scheduler.hpp"
 #include "systems/contact/contact_map.hpp"
 #include "systems/eval/metrics.hpp"
+#include "systems/hand/hand_model.hpp"
+#include <random>
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/sample_points.hpp"
 
@@ -78,9 +81,33 @@ int pv_bench(const std::string& dir, int reps) {
   return 0;
 }
 
+int hand_bench(int batch, int reps) {
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const HandModel h = load_webxr_hand("data/open/hand/right.glb");
+  std::mt19937 rng(0);
+  std::uniform_real_distribution<float> u(-0.6f, 0.6f);
+  std::vector<ManoParams> poses(static_cast<std::size_t>(batch));
+  for (auto& p : poses) {
+    for (auto& a : p.hand_pose) a = u(rng);
+    for (auto& a : p.global_rot) a = u(rng);
+  }
+  std::vector<double> us;
+  double sink = 0;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = Clock::now();
+    for (const auto& p : poses) sink += pose_hand(h, p).vertices(0, 0);
+    us.push_back(std::chrono::duration<double>(Clock::now() - t0).count() * 1e6 / batch);
+  }
+  std::sort(us.begin(), us.end());
+  std::printf("{\"bench\":\"hand\",\"us_per_hand\":%f,\"vertices\":%lld,\"sink\":%g}\n",
+              us[us.size() / 2], static_cast<long long>(h.rest_vertices.rows()), sink);
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc < 3) return 2;
   const std::string cmd = argv[1];
+  if (cmd == "hand") return hand_bench(std::stoi(argv[2]), argc > 3 ? std::stoi(argv[3]) : 5);
   if (cmd == "pv") return pv_bench(argv[2], argc > 3 ? std::stoi(argv[3]) : 20);
   PointsXd object, hand;
   ObjectPoints points;
