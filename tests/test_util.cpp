@@ -114,7 +114,8 @@ void fill_every_component(EntityRecord& e, std::uint64_t seed) {
   Quality q;
   q.set("surface_area_m2", 0.01 * static_cast<double>(seed));
   e.emplace(q);
-  if (seed % 5 == 0) e.emplace(Failure{"sample_points", "entity " + std::to_string(seed) + ": bad"});
+  if (seed % 5 == 0)
+    e.emplace(Failure{"sample_points", "entity " + std::to_string(seed) + ": bad"});
   Provenance p;
   p.systems = {"import_mesh", "sample_points"};
   p.versions = {"1", "1"};
@@ -133,6 +134,12 @@ int run_command(const std::string& command, std::string* output) {
   const int status = pclose(pipe);
   if (output) *output = out;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int run_python(const std::string& script, const std::string& args, std::string* output) {
+  return run_command(std::string(FREEHOI_PYTHON) + " " + FREEHOI_SOURCE_DIR + "/tests/python/" +
+                         script + " " + args,
+                     output);
 }
 
 void write_sphere_obj(const std::string& path, double radius, int levels) {
@@ -155,8 +162,8 @@ void write_sphere_obj(const std::string& path, double radius, int levels) {
       auto key = std::minmax(a, b);
       auto it = mid.find(key);
       if (it != mid.end()) return it->second;
-      v.push_back(normalize({(v[a][0] + v[b][0]) / 2, (v[a][1] + v[b][1]) / 2,
-                             (v[a][2] + v[b][2]) / 2}));
+      v.push_back(
+          normalize({(v[a][0] + v[b][0]) / 2, (v[a][1] + v[b][1]) / 2, (v[a][2] + v[b][2]) / 2}));
       return mid[key] = static_cast<int>(v.size() - 1);
     };
     std::vector<std::array<int, 3>> next;
@@ -171,7 +178,8 @@ void write_sphere_obj(const std::string& path, double radius, int levels) {
     f = std::move(next);
   }
   std::ofstream out(path);
-  for (auto& p : v) out << "v " << p[0] * radius << " " << p[1] * radius << " " << p[2] * radius << "\n";
+  for (auto& p : v)
+    out << "v " << p[0] * radius << " " << p[1] * radius << " " << p[2] * radius << "\n";
   for (auto& tri : f) out << "f " << tri[0] + 1 << " " << tri[1] + 1 << " " << tri[2] + 1 << "\n";
 }
 

@@ -192,42 +192,6 @@ DType dataset_dtype(hid_t dset, const std::string& what) {
   throw StoreError(what + " has an element type freehoi does not write");
 }
 
-namespace {
-// Selects rows [begin, end) of dset; returns the file and memory spaces and the row size.
-std::uint64_t select_rows(hid_t dset, std::uint64_t begin, std::uint64_t end, Handle& fspace,
-                          Handle& mspace) {
-  fspace = Handle(check(H5Dget_space(dset), "dataset space"));
-  const int rank = H5Sget_simple_extent_ndims(fspace);
-  if (rank < 1 || rank > 8) throw StoreError("dataset has rank " + std::to_string(rank));
-  hsize_t dims[8];
-  H5Sget_simple_extent_dims(fspace, dims, nullptr);
-  if (begin > end || end > dims[0])
-    throw StoreError("rows [" + std::to_string(begin) + ", " + std::to_string(end) +
-                     ") outside dataset of " + std::to_string(dims[0]) + " rows");
-  std::uint64_t row_elems = 1;
-  for (int i = 1; i < rank; ++i) row_elems *= dims[i];
-  if (end == begin) return row_elems;
-  hsize_t start[8] = {0}, count[8];
-  for (int i = 0; i < rank; ++i) count[i] = dims[i];
-  start[0] = begin;
-  count[0] = end - begin;
-  check_status(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr),
-               "select rows");
-  mspace = Handle(check(H5Screate_simple(rank, count, nullptr), "memory space"));
-  return row_elems;
-}
-}  // namespace
-
-void read_rows(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t end,
-               std::vector<std::byte>& out) {
-  Handle fspace, mspace;
-  const std::uint64_t row_elems = select_rows(dset, begin, end, fspace, mspace);
-  out.resize((end - begin) * row_elems * dtype_size(dtype));
-  if (end == begin) return;
-  check_status(H5Dread(dset, native_type(dtype), mspace, fspace, H5P_DEFAULT, out.data()),
-               "read rows");
-}
-
 RowReader::RowReader(hid_t dset) : dset_(dset), space_(check(H5Dget_space(dset), "dataset space")) {
   const int rank = H5Sget_simple_extent_ndims(space_);
   if (rank < 1 || rank > 8) throw StoreError("dataset has rank " + std::to_string(rank));
@@ -253,6 +217,11 @@ void RowReader::read(DType dtype, std::uint64_t begin, std::uint64_t end,
                       "memory space"));
   check_status(H5Dread(dset_, native_type(dtype), mspace, space_, H5P_DEFAULT, out.data()),
                "read rows");
+}
+
+void read_rows(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t end,
+               std::vector<std::byte>& out) {
+  RowReader(dset).read(dtype, begin, end, out);
 }
 
 void write_string_table(hid_t loc, const char* name, const std::vector<std::string>& values) {

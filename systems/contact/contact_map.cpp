@@ -158,11 +158,17 @@ ContactMapResult compute_contact_maps(const PointsXd& object_m, const PointsXd& 
   const Tree object_tree(3, std::cref(object_m), 10);
   const Tree hand_tree(3, std::cref(hand_m), 10);
   const UniqueCloud object_u = unique_points(object_m), hand_u = unique_points(hand_m);
-  const Tree object_u_tree(3, std::cref(object_u.points), 10);
-  const Tree hand_u_tree(3, std::cref(hand_u.points), 10);
+  // A second tree only for a cloud that has duplicates (sampled object points have none).
+  std::unique_ptr<Tree> object_u_tree, hand_u_tree;
+  if (object_u.points.rows() != object_m.rows())
+    object_u_tree = std::make_unique<Tree>(3, std::cref(object_u.points), 10);
+  if (hand_u.points.rows() != hand_m.rows())
+    hand_u_tree = std::make_unique<Tree>(3, std::cref(hand_u.points), 10);
   std::vector<double> d2_object, d2_hand;
-  const auto nn_of_object = nearest(hand_u_tree, hand_u, object_m, d2_object);  // o_i -> h
-  const auto nn_of_hand = nearest(object_u_tree, object_u, hand_m, d2_hand);    // h_j -> o
+  const auto nn_of_object =
+      nearest(hand_u_tree ? *hand_u_tree : hand_tree, hand_u, object_m, d2_object);  // o -> h
+  const auto nn_of_hand =
+      nearest(object_u_tree ? *object_u_tree : object_tree, object_u, hand_m, d2_hand);  // h -> o
   std::vector<int> vote_o(static_cast<std::size_t>(object_m.rows()), 0);
   std::vector<int> vote_h(static_cast<std::size_t>(hand_m.rows()), 0);
   for (Eigen::Index j : nn_of_hand) ++vote_o[static_cast<std::size_t>(j)];

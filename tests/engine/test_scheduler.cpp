@@ -67,7 +67,8 @@ TEST(SchedulerBatch, IndependentSystemsRunTogetherWritersNever) {
     done = true;
     arrived++;
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (arrived.load() < 2 && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    while (arrived.load() < 2 && std::chrono::steady_clock::now() < until)
+      std::this_thread::yield();
     if (arrived.load() >= 2) met = true;
   };
   // Each writer of X records the span of time its calls cover; the spans must not overlap.
@@ -118,7 +119,8 @@ TEST(SchedulerBatch, ExceptionsBecomeFailures) {
   }
   Scheduler s;
   s.add(make_system("make_x", [](const Z& z, X& x) {
-    if (z.v % 3 == 0) throw ComponentError("Z", "value " + std::to_string(z.v) + " is a multiple of 3");
+    if (z.v % 3 == 0)
+      throw ComponentError("Z", "value " + std::to_string(z.v) + " is a multiple of 3");
     x.v = z.v;
   }));
   s.add(make_system("x_to_y", [](const X& x, Y& y) { y.v = 2 * x.v; }));
@@ -212,23 +214,23 @@ TEST(SchedulerStreaming, OrderFailuresAndBoundedInFlight) {
   }));
   s.add(make_system("x_to_y", [](const X& x, Y& y) { y.v = x.v + 1; }));
   for (std::size_t batch : {1, 4}) {
-  SCOPED_TRACE("batch " + std::to_string(batch));
-  VectorSource src(5000);
-  VectorSink sink(src);
-  RunOptions opt;
-  opt.threads = 2;
-  opt.max_in_flight = 12;
-  opt.batch = batch;
-  const RunStats st = s.run_streaming(src, sink, opt);
-  ASSERT_EQ(sink.order.size(), 5000u);
-  EXPECT_EQ(st.entities, 5000u);
-  for (int i = 0; i < 5000; ++i) {
-    EXPECT_EQ(sink.order[i], static_cast<EntityId>(1000 + i));  // source order
-    EXPECT_EQ(sink.failed[i], i % 7 == 3);
-    EXPECT_EQ(sink.ys[i], i % 7 == 3 ? -1 : i + 1);
-  }
-  // The source's one look-ahead packet may exist beside the limiter's count.
-  EXPECT_LE(src.max_alive.load(), static_cast<int>(12 + batch));
+    SCOPED_TRACE("batch " + std::to_string(batch));
+    VectorSource src(5000);
+    VectorSink sink(src);
+    RunOptions opt;
+    opt.threads = 2;
+    opt.max_in_flight = 12;
+    opt.batch = batch;
+    const RunStats st = s.run_streaming(src, sink, opt);
+    ASSERT_EQ(sink.order.size(), 5000u);
+    EXPECT_EQ(st.entities, 5000u);
+    for (int i = 0; i < 5000; ++i) {
+      EXPECT_EQ(sink.order[i], static_cast<EntityId>(1000 + i));  // source order
+      EXPECT_EQ(sink.failed[i], i % 7 == 3);
+      EXPECT_EQ(sink.ys[i], i % 7 == 3 ? -1 : i + 1);
+    }
+    // The source's one look-ahead packet may exist beside the limiter's count.
+    EXPECT_LE(src.max_alive.load(), static_cast<int>(12 + batch));
   }
 }
 
@@ -256,10 +258,8 @@ TEST(SchedulerDeterminism, SameStoreWithOneAndTwoThreads) {
   }
   unsetenv("SOURCE_DATE_EPOCH");
   std::string out;
-  const int rc = test::run_command(std::string(FREEHOI_PYTHON) + " " + FREEHOI_SOURCE_DIR +
-                                       "/tests/python/compare_stores.py " + (dir / "store1") +
-                                       " " + (dir / "store2"),
-                                   &out);
+  const int rc =
+      test::run_python("compare_stores.py", (dir / "store1") + " " + (dir / "store2"), &out);
   EXPECT_EQ(rc, 0) << out;
 }
 

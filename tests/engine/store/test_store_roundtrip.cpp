@@ -73,8 +73,9 @@ TEST(Store, IndexTableHoldsDerivedColumns) {
     EXPECT_EQ(t.label7[i], e.find<PartContacts>()->label7);
     EXPECT_EQ(t.split[i], e.find<Split>()->split);
     EXPECT_EQ(t.status[i], e.find<Failure>() ? 1 : 0);
-    EXPECT_EQ(t.presence[i], (1ull << component_catalog().size()) - 1 -
-                                 (e.find<Failure>() ? 0 : 1ull << component_catalog().index_of<Failure>()));
+    EXPECT_EQ(t.presence[i],
+              (1ull << component_catalog().size()) - 1 -
+                  (e.find<Failure>() ? 0 : 1ull << component_catalog().index_of<Failure>()));
   }
 }
 
@@ -139,14 +140,11 @@ TEST(Store, H5pyReadsEveryComponent) {
     for (auto& e : entities) w.add(e);
   }
   nlohmann::json expected = nlohmann::json::array();
-  for (auto& e : entities)
-    expected.push_back({{"id", e.id()}, {"components", entity_to_json(e)}});
+  for (auto& e : entities) expected.push_back({{"id", e.id()}, {"components", entity_to_json(e)}});
   std::ofstream(dir / "expected.json") << expected.dump();
   std::string out;
-  const int rc = test::run_command(std::string(FREEHOI_PYTHON) + " " + FREEHOI_SOURCE_DIR +
-                                       "/tests/python/check_store_h5py.py " + (dir / "s") + " " +
-                                       (dir / "expected.json"),
-                                   &out);
+  const int rc =
+      test::run_python("check_store_h5py.py", (dir / "s") + " " + (dir / "expected.json"), &out);
   EXPECT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("checked 25 entities"), std::string::npos) << out;
 }

@@ -48,11 +48,10 @@ TEST_P(ContactMapVsNumpy, IdenticalMapsOnTheBunnyWithAHand) {
   write_f64(dir / "o.f64", object);
   write_f64(dir / "h.f64", hand);
   std::string out;
-  ASSERT_EQ(test::run_command(std::string(FREEHOI_PYTHON) + " " + FREEHOI_SOURCE_DIR +
-                                  "/tests/python/contact_map_reference.py " + (dir / "o.f64") +
-                                  " " + (dir / "h.f64") + " " + (dir / "ref.u8"),
-                              &out),
-            0)
+  ASSERT_EQ(
+      test::run_python("contact_map_reference.py",
+                       (dir / "o.f64") + " " + (dir / "h.f64") + " " + (dir / "ref.u8"), &out),
+      0)
       << out;
   std::ifstream in(dir / "ref.u8", std::ios::binary);
   std::vector<std::uint8_t> ref((std::istreambuf_iterator<char>(in)), {});
@@ -70,9 +69,9 @@ TEST_P(ContactMapVsNumpy, IdenticalMapsOnTheBunnyWithAHand) {
   EXPECT_GT(object_contacts, 0u);
   EXPECT_LT(object_contacts, r.object.size() / 4);
   EXPECT_GT(hand_contacts, 0u);
-  std::printf("%s | object %zu (core %zu%s), hand %zu (core %zu%s)\n", out.c_str(),
-              object_contacts, r.object_core, r.object_fallback ? ", fallback" : "", hand_contacts,
-              r.hand_core, r.hand_fallback ? ", fallback" : "");
+  std::printf("%s | object %zu (core %zu%s), hand %zu (core %zu%s)\n", out.c_str(), object_contacts,
+              r.object_core, r.object_fallback ? ", fallback" : "", hand_contacts, r.hand_core,
+              r.hand_fallback ? ", fallback" : "");
 }
 // (overlap, sideways shift) in metres: pressing in 3 mm; just touching; 2 cm away (fallback).
 INSTANTIATE_TEST_SUITE_P(Poses, ContactMapVsNumpy,

@@ -17,7 +17,8 @@ ObjectMesh box(Eigen::Vector3f lo, Eigen::Vector3f hi) {
   ObjectMesh m;
   m.vertices.resize(8, 3);
   for (int i = 0; i < 8; ++i)
-    m.vertices.row(i) << (i & 1 ? hi.x() : lo.x()), (i & 2 ? hi.y() : lo.y()), (i & 4 ? hi.z() : lo.z());
+    m.vertices.row(i) << (i & 1 ? hi.x() : lo.x()), (i & 2 ? hi.y() : lo.y()),
+        (i & 4 ? hi.z() : lo.z());
   m.faces.resize(12, 3);
   m.faces << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4,
       6, 1, 3, 5, 3, 7, 5;
@@ -86,9 +87,9 @@ TEST(Metrics, MpvpeInMillimetres) {
 
 TEST(Metrics, PointTriangleDistanceRegions) {
   const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
-  EXPECT_DOUBLE_EQ(point_triangle_distance({0.2, 0.2, 0.5}, a, b, c), 0.5);     // face
+  EXPECT_DOUBLE_EQ(point_triangle_distance({0.2, 0.2, 0.5}, a, b, c), 0.5);         // face
   EXPECT_DOUBLE_EQ(point_triangle_distance({-1, -1, 0}, a, b, c), std::sqrt(2.0));  // vertex a
-  EXPECT_DOUBLE_EQ(point_triangle_distance({0.5, -2, 0}, a, b, c), 2.0);       // edge ab
+  EXPECT_DOUBLE_EQ(point_triangle_distance({0.5, -2, 0}, a, b, c), 2.0);            // edge ab
   EXPECT_NEAR(point_triangle_distance({1, 1, 0}, a, b, c), std::sqrt(0.5), 1e-12);  // edge bc
 }
 
@@ -125,14 +126,14 @@ TEST(Metrics, FrechetDistanceMatchesScipySqrtm) {
     for (auto& [name, m] : {std::pair<std::string, Eigen::MatrixXd*>{"a", &a}, {"b", &b}}) {
       const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> r = *m;
       std::ofstream(dir / (name + ".f64"), std::ios::binary)
-          .write(reinterpret_cast<const char*>(r.data()), static_cast<std::streamsize>(r.size() * 8));
+          .write(reinterpret_cast<const char*>(r.data()),
+                 static_cast<std::streamsize>(r.size() * 8));
     }
     std::string out;
-    ASSERT_EQ(test::run_command(std::string(FREEHOI_PYTHON) + " " + FREEHOI_SOURCE_DIR +
-                                    "/tests/python/fid_reference.py " + (dir / "a.f64") + " " +
-                                    (dir / "b.f64") + " " + std::to_string(d),
-                                &out),
-              0)
+    ASSERT_EQ(
+        test::run_python("fid_reference.py",
+                         (dir / "a.f64") + " " + (dir / "b.f64") + " " + std::to_string(d), &out),
+        0)
         << out;
     const double ref = std::stod(out);
     EXPECT_NEAR(frechet_distance(a, b), ref, 1e-8 * std::max(1.0, std::abs(ref))) << "d = " << d;
@@ -174,11 +175,10 @@ TEST(Metrics, PenetrationVolumeMatchesNumpyOnTheBunny) {
   write_mesh(dir / "hand", hand);
   write_mesh(dir / "bunny", bunny);
   std::string out;
-  ASSERT_EQ(test::run_command(std::string(FREEHOI_PYTHON) + " " + FREEHOI_SOURCE_DIR +
-                                  "/tests/python/pv_reference.py " + (dir / "hand.f64") + " " +
-                                  (dir / "hand.i32") + " " + (dir / "bunny.f64") + " " +
-                                  (dir / "bunny.i32") + " 0.001",
-                              &out),
+  ASSERT_EQ(test::run_python("pv_reference.py",
+                             (dir / "hand.f64") + " " + (dir / "hand.i32") + " " +
+                                 (dir / "bunny.f64") + " " + (dir / "bunny.i32") + " 0.001",
+                             &out),
             0)
       << out;
   const double ref = nlohmann::json::parse(out)["pv_cm3"].get<double>();

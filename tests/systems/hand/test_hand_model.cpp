@@ -68,12 +68,11 @@ TEST(HandModel, MatchesAnIndependentNumpyLbsOfTheGlb) {
     for (float a : p.global_rot) params.push_back(a);
     for (float a : p.transl) params.push_back(a);
     std::ofstream(dir / "p.f64", std::ios::binary)
-        .write(reinterpret_cast<const char*>(params.data()), static_cast<std::streamsize>(params.size() * 8));
+        .write(reinterpret_cast<const char*>(params.data()),
+               static_cast<std::streamsize>(params.size() * 8));
     std::string out;
-    ASSERT_EQ(test::run_command(std::string(FREEHOI_PYTHON) + " " + FREEHOI_SOURCE_DIR +
-                                    "/tests/python/hand_lbs_reference.py " + kHand + " " +
-                                    (dir / "p.f64") + " " + (dir / "out.f64"),
-                                &out),
+    ASSERT_EQ(test::run_python("hand_lbs_reference.py",
+                               kHand + " " + (dir / "p.f64") + " " + (dir / "out.f64"), &out),
               0)
         << out;
     std::ifstream in(dir / "out.f64", std::ios::binary);
@@ -82,10 +81,12 @@ TEST(HandModel, MatchesAnIndependentNumpyLbsOfTheGlb) {
     ASSERT_TRUE(in.good());
     double worst = 0;
     for (Eigen::Index v = 0; v < h.rest_vertices.rows(); ++v)
-      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(mine.vertices(v, c) - ref[v * 3 + c]));
+      for (int c = 0; c < 3; ++c)
+        worst = std::max(worst, std::abs(mine.vertices(v, c) - ref[v * 3 + c]));
     for (int k = 0; k < 21; ++k)
       for (int c = 0; c < 3; ++c)
-        worst = std::max(worst, std::abs(mine.joints(k, c) - ref[(h.rest_vertices.rows() + k) * 3 + c]));
+        worst = std::max(worst,
+                         std::abs(mine.joints(k, c) - ref[(h.rest_vertices.rows() + k) * 3 + c]));
     EXPECT_LT(worst, 2e-6) << "trial " << trial;  // float32 storage of metre coordinates
   }
 }
