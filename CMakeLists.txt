@@ -39,6 +39,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 # Core: the ECS, the store and the component catalog (everything else builds on it).
 add_library(freehoi_core
@@ -58,10 +60,12 @@ add_library(freehoi_systems
   systems/mesh/export_mesh.cpp
   systems/contact/contact_map.cpp
   systems/eval/solid_grid.cpp systems/eval/metrics.cpp
-  systems/hand/hand_model.cpp
+  systems/hand/hand_model.cpp systems/hand/webxr_hand.cpp systems/hand/hand_model_file.cpp
+  systems/hand/hand_jacobian.cpp
   graphs/import_meshes.cpp)
-target_link_libraries(freehoi_systems PUBLIC freehoi_core PRIVATE assimp::assimp
-  nlohmann_json::nlohmann_json nanoflann::nanoflann)
+target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
+  nlohmann_json::nlohmann_json nanoflann::nanoflann Ceres::ceres)
+target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 add_executable(freehoi cli/freehoi.cpp)
 target_link_libraries(freehoi PRIVATE freehoi_systems CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -2,7 +2,8 @@
 //   freehoi_contact_bench scene DIR          writes DIR/o.f64, DIR/h.f64 (bunny + posed hand)
 //   freehoi_contact_bench single DIR REPS    median ms per sample, one thread
 //   freehoi_contact_bench batch N THREADS    N samples through the scheduler (batch mode)
-//   freehoi_contact_bench hand BATCH REPS    built-in hand forward (LBS), microseconds per hand
+//   freehoi_contact_bench hand BATCH REPS [MODEL.h5]  hand forward with shape and pose blend
+//                                            shapes, microseconds per hand; writes the model
 //   freehoi_contact_bench pv DIR REPS        penetration volume at 1 mm, bunny + hand pressed
 //                                            1 cm in; writes DIR/{hand,bunny}.{f64,i32} for
 //                                            tests/python/pv_reference.py
@@ -81,33 +82,41 @@ int pv_bench(const std::string& dir, int reps) {
   return 0;
 }
 
-int hand_bench(int batch, int reps) {
+// Hand forward with shape and pose blend shapes: the built-in hand given random pose blend
+// shapes (so both sides evaluate all of MANO's equations), saved to `model_out` for numpy.
+int hand_bench(int batch, int reps, const std::string& model_out) {
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-  const HandModel h = load_webxr_hand("data/open/hand/right.glb");
+  HandModel h = load_webxr_hand("data/open/hand/right.glb");
   std::mt19937 rng(0);
-  std::uniform_real_distribution<float> u(-0.6f, 0.6f);
-  std::vector<ManoParams> poses(static_cast<std::size_t>(batch));
-  for (auto& p : poses) {
-    for (auto& a : p.hand_pose) a = u(rng);
-    for (auto& a : p.global_rot) a = u(rng);
-  }
+  std::normal_distribution<double> n(0.0, 1e-3);
+  h.pose_dirs.resize(3 * h.num_vertices(), HandModel::kPoseFeatures);
+  for (Eigen::Index i = 0; i < h.pose_dirs.size(); ++i) h.pose_dirs.data()[i] = n(rng);
+  if (!model_out.empty()) save_hand_model(h, model_out);
+  std::uniform_real_distribution<double> u(-0.6, 0.6);
+  std::normal_distribution<double> shape(0.0, 1.0);
+  std::vector<std::array<double, 61>> params(static_cast<std::size_t>(batch));
+  for (auto& p : params)
+    for (int i = 0; i < 61; ++i) p[static_cast<std::size_t>(i)] = i < 10 ? shape(rng) : u(rng) * (i >= 58 ? 0.2 : 1.0);
+  std::vector<double> vertices(static_cast<std::size_t>(3 * h.num_vertices() * batch)),
+      keypoints(static_cast<std::size_t>(63 * batch));
   std::vector<double> us;
   double sink = 0;
   for (int r = 0; r < reps; ++r) {
     const auto t0 = Clock::now();
-    for (const auto& p : poses) sink += pose_hand(h, p).vertices(0, 0);
+    pose_hands_d(h, params.size(), params[0].data(), vertices.data(), keypoints.data());
+    sink += vertices[0];
     us.push_back(std::chrono::duration<double>(Clock::now() - t0).count() * 1e6 / batch);
   }
   std::sort(us.begin(), us.end());
   std::printf("{\"bench\":\"hand\",\"us_per_hand\":%f,\"vertices\":%lld,\"sink\":%g}\n",
-              us[us.size() / 2], static_cast<long long>(h.rest_vertices.rows()), sink);
+              us[us.size() / 2], static_cast<long long>(h.v_template.rows()), sink);
   return 0;
 }
 
 int main(int argc, char** argv) {
   if (argc < 3) return 2;
   const std::string cmd = argv[1];
-  if (cmd == "hand") return hand_bench(std::stoi(argv[2]), argc > 3 ? std::stoi(argv[3]) : 5);
+  if (cmd == "hand") return hand_bench(std::stoi(argv[2]), argc > 3 ? std::stoi(argv[3]) : 5, argc > 4 ? argv[4] : "");
   if (cmd == "pv") return pv_bench(argv[2], argc > 3 ? std::stoi(argv[3]) : 20);
   PointsXd object, hand;
   ObjectPoints points;

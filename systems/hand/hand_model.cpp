@@ -1,138 +1,130 @@
 #include "systems/hand/hand_model.hpp"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
+#include <tbb/parallel_for.h>
 
-#include <Eigen/Geometry>
-#include <assimp/Importer.hpp>
-#include <map>
+#include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
+
+#include "systems/hand/hand_forward.hpp"
 
 namespace freehoi {
 
-namespace {
-
-// WebXR joint name -> MANO joint (16 = tip of finger k is 16 + k).
-const std::map<std::string, int>& joint_map() {
-  static const std::map<std::string, int> m = {
-      {"wrist", 0},
-      {"index-finger-metacarpal", 0}, {"middle-finger-metacarpal", 0},
-      {"ring-finger-metacarpal", 0},  {"pinky-finger-metacarpal", 0},
-      {"index-finger-phalanx-proximal", 1}, {"index-finger-phalanx-intermediate", 2},
-      {"index-finger-phalanx-distal", 3},   {"middle-finger-phalanx-proximal", 4},
-      {"middle-finger-phalanx-intermediate", 5}, {"middle-finger-phalanx-distal", 6},
-      {"pinky-finger-phalanx-proximal", 7}, {"pinky-finger-phalanx-intermediate", 8},
-      {"pinky-finger-phalanx-distal", 9},   {"ring-finger-phalanx-proximal", 10},
-      {"ring-finger-phalanx-intermediate", 11}, {"ring-finger-phalanx-distal", 12},
-      {"thumb-metacarpal", 13}, {"thumb-phalanx-proximal", 14}, {"thumb-phalanx-distal", 15},
-      {"thumb-tip", 16}, {"index-finger-tip", 17}, {"middle-finger-tip", 18},
-      {"ring-finger-tip", 19}, {"pinky-finger-tip", 20}};
-  return m;
-}
-// The distal joint each tip follows.
-constexpr std::array<int, 5> kTipParent = {15, 3, 6, 12, 9};
-
-Eigen::Matrix3d rodrigues(const float* aa) {
-  const Eigen::Vector3d v(aa[0], aa[1], aa[2]);
-  const double angle = v.norm();
-  if (angle < 1e-12) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, v / angle).toRotationMatrix();
+void HandModel::validate() const {
+  const Eigen::Index nv = num_vertices();
+  auto fail = [&](const std::string& what) {
+    throw std::invalid_argument("hand model " + name + ": " + what);
+  };
+  if (nv == 0) fail("no vertices");
+  if (faces.rows() == 0) fail("no faces");
+  if (faces.size() && (faces.minCoeff() < 0 || faces.maxCoeff() >= nv)) fail("face index out of range");
+  if (weights.rows() != nv) fail("weights have " + std::to_string(weights.rows()) + " rows for " + std::to_string(nv) + " vertices");
+  if (shape_dirs.rows() != 3 * nv || shape_dirs.cols() != kShape) fail("shape_dirs must be (3V, 10)");
+  if (pose_dirs.size() && (pose_dirs.rows() != 3 * nv || pose_dirs.cols() != kPoseFeatures))
+    fail("pose_dirs must be (3V, 135) or empty");
+  if (((weights.rowwise().sum().array() - 1.0).abs() > 1e-4).any()) fail("skinning weights do not sum to 1");
+  for (int t : tip_vertices)
+    if (t < 0 || t >= nv) fail("fingertip vertex " + std::to_string(t) + " out of range");
+  if (!v_template.allFinite() || !shape_dirs.allFinite() || !weights.allFinite()) fail("non-finite values");
 }
 
-}  // namespace
-
-HandModel load_webxr_hand(const std::string& path) {
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);
-  if (!scene || scene->mNumMeshes == 0)
-    throw std::runtime_error("hand model " + path + ": " + importer.GetErrorString());
-  const aiMesh* mesh = scene->mMeshes[0];
-  if (mesh->mNumBones == 0) throw std::runtime_error("hand model " + path + " has no skin");
-  HandModel h;
-  h.name = std::string("builtin-webxr-") + (path.find("left") != std::string::npos ? "left" : "right");
-  const Eigen::Index nv = mesh->mNumVertices;
-  h.rest_vertices.resize(nv, 3);
-  for (Eigen::Index v = 0; v < nv; ++v)
-    h.rest_vertices.row(v) << mesh->mVertices[v].x, mesh->mVertices[v].y, mesh->mVertices[v].z;
-  h.faces.resize(mesh->mNumFaces, 3);
-  for (unsigned f = 0; f < mesh->mNumFaces; ++f)
-    for (int k = 0; k < 3; ++k) h.faces(f, k) = static_cast<std::int32_t>(mesh->mFaces[f].mIndices[k]);
-  h.weights.setZero(nv, 16);
-  std::array<bool, 21> found{};
-  for (unsigned b = 0; b < mesh->mNumBones; ++b) {
-    const aiBone* bone = mesh->mBones[b];
-    const auto it = joint_map().find(bone->mName.C_Str());
-    if (it == joint_map().end()) continue;
-    // The bind pose of a joint is the inverse of its offset (inverse bind) matrix; its
-    // translation is the joint's rest position.
-    aiMatrix4x4 bind = bone->mOffsetMatrix;
-    bind.Inverse();
-    const Eigen::Vector3d position(bind.a4, bind.b4, bind.c4);
-    const int j = it->second;
-    const bool is_joint = j < 16 && (j != 0 || std::string(bone->mName.C_Str()) == "wrist");
-    if (is_joint) h.rest_joints[static_cast<std::size_t>(j)] = position;
-    if (j >= 16) h.rest_tips[static_cast<std::size_t>(j - 16)] = position;
-    if (is_joint || j >= 16) found[static_cast<std::size_t>(j)] = true;
-    const int target = j < 16 ? j : kTipParent[static_cast<std::size_t>(j - 16)];
-    for (unsigned w = 0; w < bone->mNumWeights; ++w)
-      h.weights(bone->mWeights[w].mVertexId, target) += bone->mWeights[w].mWeight;
-  }
-  for (std::size_t j = 0; j < found.size(); ++j)
-    if (!found[j]) throw std::runtime_error("hand model " + path + " lacks joint " + std::to_string(j));
-  for (Eigen::Index v = 0; v < nv; ++v) {
-    const float s = h.weights.row(v).sum();
-    if (s <= 0) throw std::runtime_error("hand model " + path + ": vertex " + std::to_string(v) + " has no weights");
-    h.weights.row(v) /= s;
-  }
-  return h;
+void pose_hand_d(const HandModel& model, const double* beta10, const double* pose45,
+                 const double* global_rot3, const double* transl3, double* vertices,
+                 double* keypoints) {
+  pose_hands_d(model, 1, nullptr, vertices, keypoints, beta10, pose45, global_rot3, transl3);
 }
 
-HandPose pose_hand(const HandModel& h, const ManoParams& p) {
-  std::array<Eigen::Matrix3d, 16> R;
-  std::array<Eigen::Vector3d, 16> t;  // G_j = [R[j] | t[j]]
-  R[0] = rodrigues(p.global_rot.data());
-  t[0] = h.rest_joints[0];
-  for (int j = 1; j < 16; ++j) {
-    const int parent = HandModel::kParents[static_cast<std::size_t>(j)];
-    const Eigen::Matrix3d local = rodrigues(p.hand_pose.data() + 3 * (j - 1));
-    R[j] = R[parent] * local;
-    t[j] = R[parent] * (h.rest_joints[j] - h.rest_joints[parent]) + t[parent];
-  }
-  const Eigen::Vector3d transl(p.transl[0], p.transl[1], p.transl[2]);
-  // Skinning transforms A_j = G_j [I | -J_j]: x -> R_j x + (t_j - R_j J_j).
-  std::array<Eigen::Matrix3d, 16> AR;
-  std::array<Eigen::Vector3d, 16> At;
-  for (int j = 0; j < 16; ++j) {
-    AR[j] = R[j];
-    At[j] = t[j] - R[j] * h.rest_joints[j] + transl;
-  }
-  HandPose out;
-  const Eigen::Index nv = h.rest_vertices.rows();
-  out.vertices.resize(nv, 3);
-  for (Eigen::Index v = 0; v < nv; ++v) {
-    const Eigen::Vector3d x = h.rest_vertices.row(v).transpose().cast<double>();
-    Eigen::Vector3d y = Eigen::Vector3d::Zero();
-    for (int j = 0; j < 16; ++j) {
-      const double w = h.weights(v, j);
-      if (w != 0) y += w * (AR[j] * x + At[j]);
+void pose_hands_d(const HandModel& m, std::size_t n, const double* params, double* vertices,
+                  double* keypoints, const double* beta10, const double* pose45,
+                  const double* global_rot3, const double* transl3) {
+  // Blend shapes for a block of hands at once, as one matrix product per block: the
+  // (3V x 135) pose directions are the largest array and are read once per block, not once
+  // per hand (per hand they would make the forward pass memory-bound).
+  constexpr std::size_t kBlock = 32;
+  const Eigen::Index nv = m.num_vertices();
+  const bool pose_blend = m.pose_dirs.rows() > 0;
+  std::vector<hand_detail::Kinematics<double>> k(std::min(n, kBlock));
+  Eigen::MatrixXd betas, features, blend;
+  for (std::size_t start = 0; start < n; start += kBlock) {
+    const std::size_t b = std::min(kBlock, n - start);
+    betas.resize(10, static_cast<Eigen::Index>(b));
+    features.resize(135, static_cast<Eigen::Index>(b));
+    for (std::size_t i = 0; i < b; ++i) {
+      const double* p = params ? params + 61 * (start + i) : nullptr;
+      const double* beta = p ? p : beta10;
+      hand_detail::kinematics<double>(m, beta, p ? p + 10 : pose45, p ? p + 55 : global_rot3,
+                                      p ? p + 58 : transl3, k[i]);
+      for (int j = 0; j < 10; ++j) betas(j, static_cast<Eigen::Index>(i)) = beta[j];
+      for (int j = 0; j < 135; ++j) features(j, static_cast<Eigen::Index>(i)) = k[i].features[static_cast<std::size_t>(j)];
     }
-    out.vertices.row(v) = y.cast<float>().transpose();
-  }
-  // 21 keypoints: 16 joints + 5 tips, in the common order.
-  static constexpr std::array<int, 21> kOrder = {0, 13, 14, 15, 16, 1, 2, 3, 17, 4, 5,
-                                                 6, 18, 10, 11, 12, 19, 7, 8, 9, 20};
-  for (int k = 0; k < 21; ++k) {
-    const int j = kOrder[static_cast<std::size_t>(k)];
-    Eigen::Vector3d x;
-    if (j < 16) {
-      x = t[j] + transl;
-    } else {
-      const int d = kTipParent[static_cast<std::size_t>(j - 16)];
-      x = AR[d] * h.rest_tips[static_cast<std::size_t>(j - 16)] + At[d];
+    blend.noalias() = m.shape_dirs * betas;
+    if (pose_blend) blend.noalias() += m.pose_dirs * features;
+    for (std::size_t i = 0; i < b; ++i) {
+      double* out = vertices + 3 * nv * static_cast<Eigen::Index>(start + i);
+      const double* offset = blend.col(static_cast<Eigen::Index>(i)).data();
+      for (Eigen::Index v = 0; v < nv; ++v) {
+        const Eigen::Vector3d x = m.v_template.row(v).transpose() + Eigen::Vector3d(offset[3 * v], offset[3 * v + 1], offset[3 * v + 2]);
+        hand_detail::skin_vertex(m, k[i], v, x, out + 3 * v);
+      }
+      if (keypoints) hand_detail::keypoints_from(m, k[i], out, keypoints + 63 * (start + i));
     }
-    out.joints.row(k) = x.cast<float>().transpose();
   }
+}
+
+HandPose pose_hand(const HandModel& model, const ManoParams& p) {
+  std::array<double, 10> beta;
+  std::array<double, 45> pose;
+  std::array<double, 3> rot, transl;
+  std::copy(p.beta.begin(), p.beta.end(), beta.begin());
+  std::copy(p.hand_pose.begin(), p.hand_pose.end(), pose.begin());
+  std::copy(p.global_rot.begin(), p.global_rot.end(), rot.begin());
+  std::copy(p.transl.begin(), p.transl.end(), transl.begin());
+  PointsXd vertices(model.num_vertices(), 3);
+  Eigen::Matrix<double, 21, 3, Eigen::RowMajor> joints;
+  pose_hand_d(model, beta.data(), pose.data(), rot.data(), transl.data(), vertices.data(), joints.data());
+  return HandPose{vertices.cast<float>(), joints.cast<float>()};
+}
+
+std::vector<HandPose> pose_hands(const HandModel& model, const std::vector<ManoParams>& params) {
+  std::vector<HandPose> out(params.size());
+  tbb::parallel_for(std::size_t{0}, params.size(), [&](std::size_t i) { out[i] = pose_hand(model, params[i]); });
   return out;
+}
+
+std::array<float, 45> hand_pose_from_pca(const HandModel& model, const std::vector<double>& coeffs) {
+  if (coeffs.size() > 45)
+    throw std::invalid_argument("hand model " + model.name + ": " + std::to_string(coeffs.size()) +
+                                " PCA coefficients, at most 45");
+  Eigen::Matrix<double, 45, 1> pose = model.pca_mean;
+  for (std::size_t i = 0; i < coeffs.size(); ++i)
+    pose += coeffs[i] * model.pca_components.row(static_cast<Eigen::Index>(i)).transpose();
+  std::array<float, 45> out;
+  for (int i = 0; i < 45; ++i) out[static_cast<std::size_t>(i)] = static_cast<float>(pose[i]);
+  return out;
+}
+
+HandModel load_hand_model(const std::string& name_or_path) {
+  namespace fs = std::filesystem;
+  const std::string& s = name_or_path;
+  auto ends_with = [&](const char* suffix) {
+    const std::string x(suffix);
+    return s.size() >= x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
+  };
+  if (ends_with(".h5") || ends_with(".hdf5")) return load_hand_model_file(s);
+  if (ends_with(".glb")) return load_webxr_hand(s);
+  const char* data = std::getenv("FREEHOI_DATA");
+  const fs::path data_dir = data ? fs::path(data) : fs::path("data/open");
+  if (s == "builtin-right" || s == "builtin-webxr-right") return load_webxr_hand((data_dir / "hand/right.glb").string());
+  if (s == "builtin-left" || s == "builtin-webxr-left") return load_webxr_hand((data_dir / "hand/left.glb").string());
+  if (s == "mano-right" || s == "mano-left") {
+    const char* dir = std::getenv("FREEHOI_MANO_DIR");
+    if (!dir)
+      throw std::runtime_error("hand model " + s + ": set FREEHOI_MANO_DIR to the folder of the files "
+                               "scripts/convert-mano wrote from your MANO_*.pkl");
+    return load_hand_model_file((fs::path(dir) / (s == "mano-right" ? "mano_right.h5" : "mano_left.h5")).string());
+  }
+  throw std::runtime_error("unknown hand model '" + s + "' (builtin-right, builtin-left, mano-right, "
+                           "mano-left, or a .h5/.glb path)");
 }
 
 }  // namespace freehoi

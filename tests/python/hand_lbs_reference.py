@@ -1,6 +1,7 @@
 """Independent numpy implementation of freehoi's MANO-style LBS of the WebXR hand, reading the
 .glb directly (JSON + binary chunk, no assimp): rest joints from the joint nodes'
-translations, weights from JOINTS_0/WEIGHTS_0 mapped onto MANO's 16 joints.
+translations, weights from JOINTS_0/WEIGHTS_0 mapped onto MANO's 16 joints; fingertip
+keypoints are the distal segment's vertex farthest along the distal bone. Shape zero.
 
 Usage: hand_lbs_reference.py HAND.glb PARAMS.f64 OUT.f64
   PARAMS: 45 hand pose + 3 global rotation + 3 translation (float64)
@@ -87,8 +88,12 @@ def main(glb, params_path, out_path):
         if k < 16:
             kp.append(t[k] + transl)
         else:
+            # Fingertip keypoint: the distal segment's vertex farthest along the distal bone.
             d = TIP_PARENT[k - 16]
-            kp.append(A[d] @ np.append(tips[k - 16], 1.0))
+            axis = tips[k - 16] - Jr[d]
+            seg = np.where(W.argmax(axis=1) == d)[0]
+            v = seg[np.argmax((V[seg] - Jr[d]) @ axis)]
+            kp.append(posed[v])
     np.concatenate([posed, np.array(kp)]).astype("<f8").tofile(out_path)
 
 
