@@ -61,7 +61,8 @@ add_library(freehoi_systems
   systems/contact/contact_map.cpp
   systems/eval/solid_grid.cpp systems/eval/metrics.cpp
   systems/hand/hand_model.cpp systems/hand/webxr_hand.cpp systems/hand/hand_model_file.cpp
-  systems/hand/hand_jacobian.cpp
+  systems/hand/hand_jacobian.cpp systems/hand/hand_parts.cpp
+  systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
   graphs/import_meshes.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
   nlohmann_json::nlohmann_json nanoflann::nanoflann Ceres::ceres)

@@ -13,7 +13,9 @@
 #include "engine/store/hdf5.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/import_meshes.hpp"
+#include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/export_mesh.hpp"
+#include "systems/render/previews.hpp"
 
 using namespace freehoi;
 
@@ -177,6 +179,31 @@ int report_import(const ImportMeshesResult& r, const std::string& store) {
 
 }  // namespace
 
+int cmd_hand(const std::string& model_name, const std::string& parts_png, const std::string& save) {
+  const HandModel model = load_hand_model(model_name);
+  const std::vector<int> labels = label_hand_parts(model);
+  std::array<int, kHandParts> count{};
+  for (int l : labels) ++count[static_cast<std::size_t>(l)];
+  std::printf("hand model  %s (%s)\n", model.name.c_str(), model.side == HandSide::kLeft ? "left" : "right");
+  std::printf("vertices    %lld, faces %lld, pose blend shapes %s\n", static_cast<long long>(model.num_vertices()),
+              static_cast<long long>(model.faces.rows()), model.pose_dirs.size() ? "yes" : "none");
+  std::printf("fingertips  vertices %d %d %d %d %d\n", model.tip_vertices[0], model.tip_vertices[1],
+              model.tip_vertices[2], model.tip_vertices[3], model.tip_vertices[4]);
+  std::printf("\n%-16s %8s  category (7-bit label bit)\n", "part", "vertices");
+  for (int p = 0; p < kHandParts; ++p)
+    std::printf("%-16s %8d  %s (bit %d)\n", kHandPartNames[static_cast<std::size_t>(p)], count[static_cast<std::size_t>(p)],
+                kHandCategoryNames[static_cast<std::size_t>(hand_part_category(p))], hand_part_category(p));
+  if (!parts_png.empty()) {
+    write_png(parts_png, render_hand_parts(model));
+    std::printf("\nwrote %s (palmar and dorsal views coloured by part)\n", parts_png.c_str());
+  }
+  if (!save.empty()) {
+    save_hand_model(model, save);
+    std::printf("wrote %s (HDF5 hand-model file)\n", save.c_str());
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{
       "freehoi: build, store and use 3D hand-object interaction datasets.\n"
@@ -245,6 +272,15 @@ int main(int argc, char** argv) {
 
   auto* schema = app.add_subcommand("schema", "print every component's schema as JSON");
 
+  std::string hand_model = "builtin-right", parts_png, save_model;
+  auto* hand = app.add_subcommand(
+      "hand", "describe a hand model and its 17 parts; render them to PNG. The default is the "
+              "built-in WebXR hand (MIT, not MANO: geometric shape space, no pose blend shapes); "
+              "mano-right/mano-left need your own MANO files converted by scripts/convert-mano");
+  hand->add_option("--model", hand_model, "builtin-right, builtin-left, mano-right, mano-left, or a .h5/.glb file");
+  hand->add_option("--parts-png", parts_png, "write palmar and dorsal views coloured by part");
+  hand->add_option("--save", save_model, "write the model as an HDF5 hand-model file");
+
   CLI11_PARSE(app, argc, argv);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keep stdout and stderr lines in order
   install_interrupt_handlers();
@@ -262,6 +298,7 @@ int main(int argc, char** argv) {
       std::printf("\n");
       return cmd_info(imp.store_dir, false, true);
     }
+    if (*hand) return cmd_hand(hand_model, parts_png, save_model);
     if (*schema) {
       nlohmann::json j = nlohmann::json::array();
       for (auto* c : component_catalog().all()) j.push_back(nlohmann::json::parse(c->schema.to_json()));

@@ -10,9 +10,10 @@ namespace freehoi {
 
 struct PartContacts {
   static constexpr const char* kName = "PartContacts";
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;  // 2: parts in the paper's order (was finger-major)
 
-  // parts[3*f + 0/1/2] = pad/nail/knuckle of finger f (thumb..pinky); [15] palm; [16] back.
+  // In the paper's order: [0-4] pads, [5-9] nails, [10-14] knuckles (thumb..pinky each),
+  // [15] palm, [16] back of palm. Nails and knuckles aggregate into bit 6 (dorsal).
   std::array<std::uint8_t, 17> parts{};
   std::uint8_t label7 = 0;
 

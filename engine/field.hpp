@@ -46,6 +46,7 @@ constexpr DType dtype_of() {
 // Common matrix shapes. Row-major so that memory order equals the (rows, cols) order h5py and
 // numpy see.
 using PointsXf = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;  // (N, 3)
+using PointsXd = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;  // (N, 3), computation only
 using FacesXi = Eigen::Matrix<std::int32_t, Eigen::Dynamic, 3, Eigen::RowMajor>;  // (F, 3)
 using ColorsXu8 = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>;  // (N, 3)
 using Mat3f = Eigen::Matrix<float, 3, 3, Eigen::RowMajor>;

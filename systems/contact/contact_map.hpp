@@ -37,7 +37,6 @@ struct ContactMapSettings {
   std::string to_json() const;
 };
 
-using PointsXd = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
 struct ContactMapResult {
   std::vector<std::uint8_t> object, hand;  // 0/1 per point

@@ -34,7 +34,6 @@
 
 namespace freehoi {
 
-using PointsXd = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
 struct HandModel {
   static constexpr int kJoints = 16;

@@ -1,0 +1,36 @@
+// PNG previews built on the rasterizer: the labelled hand (palmar and dorsal views), and a
+// sample (object and hand, contacts highlighted) from several views.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "components/object_mesh.hpp"
+#include "systems/hand/hand_model.hpp"
+#include "systems/render/rasterizer.hpp"
+
+namespace freehoi {
+
+// RGB 0-1 colour of hand part p (0-16), distinct per part.
+Eigen::Vector3f hand_part_color(int part);
+
+// Palmar and dorsal views of the rest-pose hand coloured by part, with a legend. BGR image.
+cv::Mat render_hand_parts(const HandModel& model, int view_size = 480);
+
+struct SampleView {
+  const ObjectMesh* object = nullptr;         // optional
+  const std::vector<std::uint8_t>* object_contact = nullptr;  // per object *vertex*, optional
+  const PointsXf* hand_vertices = nullptr;    // optional
+  const FacesXi* hand_faces = nullptr;
+  const std::vector<std::uint8_t>* hand_contact = nullptr;    // per hand vertex, optional
+  const std::vector<int>* hand_labels = nullptr;              // colour the hand by part instead
+};
+
+// Three views (front, side, top) of a sample side by side; contacts in red. BGR image.
+cv::Mat render_sample(const SampleView& sample, int view_size = 400);
+
+// cv::imwrite with a clear error naming the file.
+void write_png(const std::string& path, const cv::Mat& image);
+
+}  // namespace freehoi
