@@ -57,11 +57,13 @@ target_link_libraries(freehoi_core PUBLIC Eigen3::Eigen TBB::tbb ${HDF5_C_LIBRAR
 # Systems and graphs of the pipeline stages.
 add_library(freehoi_systems
   systems/mesh/mesh_file.cpp systems/mesh/import_mesh.cpp systems/mesh/sample_points.cpp
-  systems/mesh/export_mesh.cpp
+  systems/mesh/export_mesh.cpp systems/mesh/seal.cpp
   systems/contact/contact_map.cpp
   systems/eval/solid_grid.cpp systems/eval/metrics.cpp
   systems/hand/hand_model.cpp systems/hand/webxr_hand.cpp systems/hand/hand_model_file.cpp
   systems/hand/hand_jacobian.cpp systems/hand/hand_parts.cpp
+  systems/physics/mesh_distance.cpp systems/physics/hand_physics.cpp systems/physics/losses.cpp
+  systems/physics/refinement_loss.cpp
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
   graphs/import_meshes.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp

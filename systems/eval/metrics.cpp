@@ -90,66 +90,6 @@ bool in_contact(const PointsXf& hand, const ObjectMesh& object, double threshold
   return false;
 }
 
-ObjectMesh seal_mesh(const ObjectMesh& mesh, std::size_t* loops_closed) {
-  // Weld identical positions.
-  std::map<std::tuple<float, float, float>, int> index_of;
-  std::vector<int> remap(static_cast<std::size_t>(mesh.vertices.rows()));
-  std::vector<Eigen::Vector3f> verts;
-  for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) {
-    const auto key = std::make_tuple(mesh.vertices(i, 0), mesh.vertices(i, 1), mesh.vertices(i, 2));
-    auto [it, inserted] = index_of.emplace(key, static_cast<int>(verts.size()));
-    if (inserted) verts.push_back(mesh.vertices.row(i).transpose());
-    remap[static_cast<std::size_t>(i)] = it->second;
-  }
-  std::vector<std::array<int, 3>> faces;
-  for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
-    const std::array<int, 3> t = {remap[mesh.faces(f, 0)], remap[mesh.faces(f, 1)], remap[mesh.faces(f, 2)]};
-    if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) faces.push_back(t);
-  }
-  // Boundary edges: directed edges whose reverse is absent. Each maps start -> end.
-  std::map<std::pair<int, int>, int> count;
-  for (auto& t : faces)
-    for (int k = 0; k < 3; ++k) ++count[{t[k], t[(k + 1) % 3]}];
-  std::map<int, int> next;
-  for (auto& [e, n] : count)
-    if (!count.count({e.second, e.first})) next[e.first] = e.second;
-  std::size_t loops = 0;
-  while (!next.empty()) {
-    std::vector<int> loop;
-    int v = next.begin()->first;
-    while (next.count(v)) {
-      loop.push_back(v);
-      const int w = next[v];
-      next.erase(v);
-      v = w;
-    }
-    if (loop.size() < 3) continue;
-    Eigen::Vector3f c = Eigen::Vector3f::Zero();
-    for (int i : loop) c += verts[static_cast<std::size_t>(i)];
-    c /= static_cast<float>(loop.size());
-    const int ci = static_cast<int>(verts.size());
-    verts.push_back(c);
-    // The boundary runs a -> b in the existing faces; the cap must use b -> a.
-    for (std::size_t k = 0; k < loop.size(); ++k)
-      faces.push_back({loop[(k + 1) % loop.size()], loop[k], ci});
-    ++loops;
-  }
-  if (loops_closed) *loops_closed = loops;
-  ObjectMesh out;
-  out.vertices.resize(static_cast<Eigen::Index>(verts.size()), 3);
-  for (std::size_t i = 0; i < verts.size(); ++i) out.vertices.row(static_cast<Eigen::Index>(i)) = verts[i].transpose();
-  out.faces.resize(static_cast<Eigen::Index>(faces.size()), 3);
-  for (std::size_t f = 0; f < faces.size(); ++f)
-    out.faces.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
-  return out;
-}
-
-double enclosed_volume_m3(const ObjectMesh& m) {
-  double v = 0;
-  for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
-    v += vec(m.vertices, m.faces(f, 0)).dot(vec(m.vertices, m.faces(f, 1)).cross(vec(m.vertices, m.faces(f, 2))));
-  return v / 6.0;
-}
 
 }  // namespace freehoi
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "components/object_mesh.hpp"
+#include "systems/mesh/seal.hpp"
 #include "engine/field.hpp"
 
 namespace freehoi {
@@ -32,13 +33,7 @@ double penetration_volume_cm3(const ObjectMesh& sealed_hand, const ObjectMesh& o
 bool in_contact(const PointsXf& hand_vertices_m, const ObjectMesh& object,
                 double threshold_m = 5e-3);
 
-// Welds vertices at identical positions and closes every boundary loop (the wrist opening) with
-// a fan around the loop's centroid, so inside tests see a closed surface. Faces keep their
-// orientation; the fan is oriented to match the loop.
-ObjectMesh seal_mesh(const ObjectMesh& mesh, std::size_t* loops_closed = nullptr);
-
-// Volume enclosed by a closed, consistently oriented mesh (divergence theorem), m^3.
-double enclosed_volume_m3(const ObjectMesh& mesh);
+// seal_mesh and enclosed_volume_m3 live in systems/mesh/seal.hpp.
 
 }  // namespace freehoi
 

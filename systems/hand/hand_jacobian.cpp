@@ -96,7 +96,10 @@ struct PosePrior {
 }  // namespace
 
 Eigen::MatrixXd hand_jacobian(const HandModel& model, const ManoParams& params) {
-  const HandParameterVector x = pack_hand_parameters(params);
+  return hand_jacobian(model, pack_hand_parameters(params));
+}
+
+Eigen::MatrixXd hand_jacobian(const HandModel& model, const HandParameterVector& x) {
   Eigen::MatrixXd J;
   jacobian_at(model, x.data(), J, nullptr);
   return J;

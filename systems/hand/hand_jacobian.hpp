@@ -21,6 +21,7 @@ ManoParams unpack_hand_parameters(const HandParameterVector& x, HandSide side = 
 // d(outputs)/d(parameters) at `params`: rows 0 .. 3V-1 are the vertices (x, y, z each), rows
 // 3V .. 3V+62 the 21 keypoints; columns as in HandParameterVector. Metres per unit parameter.
 Eigen::MatrixXd hand_jacobian(const HandModel& model, const ManoParams& params);
+Eigen::MatrixXd hand_jacobian(const HandModel& model, const HandParameterVector& params);
 
 struct HandFitOptions {
   int max_iterations = 100;

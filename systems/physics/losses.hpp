@@ -1,0 +1,57 @@
+// The physical losses of refinement (paper §3.3 and Table of loss weights), each returning its
+// value and its gradient with respect to the hand's vertices and keypoints (and, for anatomy,
+// the hand pose); refinement_loss.hpp chains them to the hand parameters. Distances in metres,
+// so distance terms are in m^2 (means over the points they cover) and anatomy in rad^2.
+//
+// Inside tests use signed distances (MeshDistance: BVH closest point + angle-weighted
+// pseudonormal sign), on the object's closed mesh and on the sealed hand.
+#pragma once
+
+#include <vector>
+
+#include "systems/physics/hand_physics.hpp"
+#include "systems/physics/mesh_distance.hpp"
+
+namespace freehoi {
+
+using Keypoints21d = Eigen::Matrix<double, 21, 3, Eigen::RowMajor>;
+
+struct LossTerm {
+  double value = 0;
+  PointsXd grad_vertices;        // dL/d vertex, (V, 3)
+  Keypoints21d grad_keypoints = Keypoints21d::Zero();
+  Eigen::Matrix<double, 45, 1> grad_pose = Eigen::Matrix<double, 45, 1>::Zero();  // direct, rad
+};
+
+// Penetration, both ways: mean over hand vertices inside the object of their squared depth,
+// plus mean over object points inside the sealed hand of theirs.
+//   hand_vertices (V, 3) m; object: the object's closed surface; object_points (N, 3) m.
+LossTerm penetration_loss(const PointsXd& hand_vertices, const HandPhysics& hand, const MeshDistance& object,
+                          const PointsXd& object_points);
+
+// Contact attraction towards given contact maps: mean over the hand's contact vertices of
+// their squared distance to the object surface, plus mean over the object's contact points of
+// the squared distance to the nearest hand vertex. Empty maps contribute 0.
+LossTerm contact_loss(const PointsXd& hand_vertices, const std::vector<std::uint8_t>& hand_contact,
+                      const MeshDistance& object, const PointsXd& object_points,
+                      const std::vector<std::uint8_t>& object_contact);
+
+// Cycle consistency L_cyc (paper Eq. for L_refiner): for hand contact points h,
+// |Psi(Phi(h)) - h|_1, and for object contact points o, |Phi(Psi(o)) - o|_1, each averaged.
+// Phi maps a point to the nearest object point, Psi to the nearest hand vertex. The nearest
+// neighbour is taken softly (softmin weights exp(-d^2 / tau), tau in m^2) so the loss has a
+// gradient: with hard nearest neighbours the second term is piecewise constant in the hand.
+// tau -> 0 gives the hard mapping.
+LossTerm cycle_loss(const PointsXd& hand_vertices, const std::vector<std::uint8_t>& hand_contact,
+                    const PointsXd& object_points, const std::vector<std::uint8_t>& object_contact,
+                    double tau_m2 = 1e-6);
+
+// Anatomy: sum over joints and (twist, spread, bend) of the squared excess beyond the limits.
+LossTerm anatomy_loss(const AnatomyLimits& limits, const std::array<double, 45>& hand_pose);
+
+// Self-penetration: mean over vertices of the squared depth inside the capsules they are
+// tested against (capsule proxies; see SelfCollisionProxy). Endpoints are the 21 keypoints.
+LossTerm self_penetration_loss(const SelfCollisionProxy& proxy, const PointsXd& hand_vertices,
+                               const Keypoints21d& keypoints);
+
+}  // namespace freehoi
