@@ -59,13 +59,15 @@ add_library(freehoi_systems
   systems/mesh/mesh_file.cpp systems/mesh/import_mesh.cpp systems/mesh/sample_points.cpp
   systems/mesh/export_mesh.cpp systems/mesh/seal.cpp
   systems/contact/contact_map.cpp
-  systems/eval/solid_grid.cpp systems/eval/metrics.cpp
+  systems/eval/solid_grid.cpp systems/eval/metrics.cpp systems/eval/diversity.cpp
+  systems/eval/point_features.cpp systems/eval/sample_metrics.cpp
   systems/hand/hand_model.cpp systems/hand/webxr_hand.cpp systems/hand/hand_model_file.cpp
-  systems/hand/hand_jacobian.cpp systems/hand/hand_parts.cpp
+  systems/hand/hand_jacobian.cpp systems/hand/hand_parts.cpp systems/hand/pose_hand_system.cpp
+  systems/hand/scripted_placement.cpp systems/contact/part_contacts.cpp
   systems/physics/mesh_distance.cpp systems/physics/hand_physics.cpp systems/physics/losses.cpp
   systems/physics/refinement_loss.cpp
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
-  graphs/import_meshes.cpp)
+  graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
   nlohmann_json::nlohmann_json nanoflann::nanoflann Ceres::ceres)
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -7,12 +7,20 @@
 #include <nlohmann/json.hpp>
 
 #include "components/catalog.hpp"
+#include "components/failure.hpp"
+#include "components/source_file.hpp"
 #include "components/entity_json.hpp"
 #include "engine/cancellation.hpp"
 #include "engine/query.hpp"
 #include "engine/store/hdf5.hpp"
 #include "engine/store/store_reader.hpp"
+#include "graphs/evaluate.hpp"
+#include "graphs/hoi_demo.hpp"
 #include "graphs/import_meshes.hpp"
+#include "components/contact_maps.hpp"
+#include "components/hand_vertices.hpp"
+#include "components/object_mesh.hpp"
+#include <fstream>
 #include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/export_mesh.hpp"
 #include "systems/render/previews.hpp"
@@ -204,6 +212,47 @@ int cmd_hand(const std::string& model_name, const std::string& parts_png, const 
   return 0;
 }
 
+int cmd_evaluate(const EvaluateOptions& o, const std::string& format, const std::string& out) {
+  const EvaluationReport r = evaluate_stores(o);
+  const std::string text = format == "json" ? r.json() : format == "csv" ? r.csv() : r.markdown();
+  if (out.empty()) {
+    std::cout << text;
+  } else {
+    std::ofstream(out) << text;
+    std::printf("wrote %s\n", out.c_str());
+  }
+  for (const auto& e : r.errors) std::fprintf(stderr, "freehoi evaluate: %s\n", e.c_str());
+  if (r.interrupted) return kExitInterrupted;
+  return r.matched == 0 ? 1 : 0;
+}
+
+int cmd_render(const std::string& store, std::uint64_t id, const std::string& out, int size, bool quiet = false) {
+  StoreReader reader(store, component_catalog());
+  if (!reader.contains(id)) throw std::runtime_error("store " + store + " has no entity " + std::to_string(id));
+  EntityRecord e(id);
+  reader.read(id, e);
+  SampleView view;
+  view.object = e.find<ObjectMesh>();
+  const auto* hand = e.find<HandVertices>();
+  HandModel model;
+  if (hand && hand->vertices.rows()) {
+    model = load_hand_model(hand->model);
+    if (model.num_vertices() != hand->vertices.rows())
+      throw std::runtime_error("entity " + std::to_string(id) + ": HandVertices has " + std::to_string(hand->vertices.rows()) +
+                               " vertices, model " + hand->model + " " + std::to_string(model.num_vertices()));
+    view.hand_vertices = &hand->vertices;
+    view.hand_faces = &model.faces;
+    if (const auto* c = e.find<ContactMaps>(); c && c->hand.size() == static_cast<std::size_t>(hand->vertices.rows()))
+      view.hand_contact = &c->hand;
+  }
+  if (!view.object && !view.hand_vertices)
+    throw std::runtime_error("entity " + std::to_string(id) + " has neither ObjectMesh nor HandVertices to render");
+  const std::string path = out.empty() ? std::to_string(id) + ".png" : out;
+  write_png(path, render_sample(view, size));
+  if (!quiet) std::printf("wrote %s (front, side, top; hand contacts in red)\n", path.c_str());
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{
       "freehoi: build, store and use 3D hand-object interaction datasets.\n"
@@ -281,6 +330,34 @@ int main(int argc, char** argv) {
   hand->add_option("--parts-png", parts_png, "write palmar and dorsal views coloured by part");
   hand->add_option("--save", save_model, "write the model as an HDF5 hand-model file");
 
+  EvaluateOptions ev;
+  std::string ev_format = "md", ev_out, pv = "halo";
+  double pitch_mm = 0;
+  auto* evaluate = app.add_subcommand(
+      "evaluate", "the paper's Table 1 (P-IoU, P-F1, MPVPE, PD, PV, entropy, cluster size, P-FID, "
+                  "contact ratio; per action group when present) for a prediction store against a "
+                  "ground-truth store, matched by entity id");
+  evaluate->add_option("--pred", ev.prediction_store, "store of predictions (HandVertices, Joints21, PartContacts or ContactMaps)")->required();
+  evaluate->add_option("--gt", ev.ground_truth_store, "store of ground truth (HandVertices, PartContacts or ContactMaps, ObjectMesh)")->required();
+  evaluate->add_option("--name", ev.method, "method name for the table row");
+  evaluate->add_option("--format", ev_format, "md, csv or json")->check(CLI::IsMember({"md", "csv", "json"}));
+  evaluate->add_option("--out", ev_out, "write the table to this file");
+  evaluate->add_option("--pv", pv, "penetration-volume convention: halo (grid over the boxes' intersection, 1 mm) or grasptta (object surface voxels, 5 mm)")
+      ->check(CLI::IsMember({"halo", "grasptta"}));
+  evaluate->add_option("--pv-pitch-mm", pitch_mm, "grid pitch (default: the convention's)");
+  evaluate->add_option("--features", ev.features,
+                       "P-FID features: 'geometric' (built-in D2 shape distribution, NOT Point-E's PointNet++, "
+                       "not comparable to the paper) or an HDF5 file of features computed outside");
+  evaluate->add_option("--threads", ev.threads, "worker threads (default: all cores)");
+  evaluate->add_flag("!--no-progress", ev.progress, "no progress line");
+
+  int render_size = 400;
+  auto* render_cmd = app.add_subcommand("render", "PNG of one entity: object and hand from three views, hand contacts in red");
+  render_cmd->add_option("STORE", store, "store directory")->required();
+  render_cmd->add_option("--id", id, "entity id")->required();
+  render_cmd->add_option("--out", out, "PNG file (default ID.png)");
+  render_cmd->add_option("--size", render_size, "pixels per view (default 400)");
+
   CLI11_PARSE(app, argc, argv);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keep stdout and stderr lines in order
   install_interrupt_handlers();
@@ -292,13 +369,61 @@ int main(int argc, char** argv) {
     if (*import) return report_import(import_meshes(imp), imp.store_dir);
     if (*demo) {
       std::error_code ec;
-      std::filesystem::remove_all(imp.store_dir, ec);
+      const std::string hoi = imp.store_dir + "-hoi", noisy = imp.store_dir + "-hoi-noisy", png = imp.store_dir + "-png";
+      for (const auto& d : {imp.store_dir, hoi, noisy, png}) std::filesystem::remove_all(d, ec);
       const int rc = report_import(import_meshes(imp), imp.store_dir);
       if (rc) return rc;
       std::printf("\n");
-      return cmd_info(imp.store_dir, false, true);
+      if (int r = cmd_info(imp.store_dir, false, true)) return r;
+      // Scripted hands on the imported objects, and a noisy copy to evaluate against them.
+      HoiDemoOptions h;
+      h.objects_store = imp.store_dir;
+      h.out_store = hoi;
+      h.threads = imp.threads;
+      h.progress = imp.progress;
+      const HoiDemoResult gt = build_hoi_demo(h);
+      std::printf("\n%s: %zu samples (built-in WebXR hand placed by script: poke, push, lift), %zu failed\n",
+                  hoi.c_str(), gt.written, gt.failed);
+      h.out_store = noisy;
+      h.pose_noise_rad = 0.15;
+      h.translation_noise_m = 0.004;
+      h.seed = 1;
+      const HoiDemoResult pr = build_hoi_demo(h);
+      std::printf("%s: %zu samples (the same with +-0.15 rad pose and +-4 mm translation noise)\n\n", noisy.c_str(), pr.written);
+      if (gt.interrupted || pr.interrupted) return kExitInterrupted;
+      std::filesystem::create_directories(png);
+      write_png(png + "/hand_parts.png", render_hand_parts(load_hand_model("builtin-right")));
+      StoreReader reader(hoi, component_catalog());
+      int rendered = 0;
+      for (EntityId e : reader.ids()) {
+        std::string name;
+        EntityRecord r(e);
+        reader.read(e, r);
+        if (r.find<Failure>()) continue;
+        if (const auto* src = r.find<SourceFile>()) name = src->key;
+        for (auto& c : name) if (c == '/' || c == '#' || c == ' ') c = '_';
+        cmd_render(hoi, e, png + "/" + name + ".png", 320, true);
+        ++rendered;
+      }
+      EvaluateOptions ev;
+      ev.prediction_store = noisy;
+      ev.ground_truth_store = hoi;
+      ev.method = "noisy scripted poses";
+      ev.threads = imp.threads;
+      ev.progress = imp.progress;
+      const EvaluationReport report = evaluate_stores(ev);
+      std::ofstream(png + "/evaluation.md") << report.markdown();
+      std::printf("\nfreehoi evaluate --pred %s --gt %s\n\n%s\nrendered %d samples and the hand parts to %s/\n", noisy.c_str(),
+                  hoi.c_str(), report.markdown().c_str(), rendered, png.c_str());
+      return report.matched ? 0 : 1;
     }
     if (*hand) return cmd_hand(hand_model, parts_png, save_model);
+    if (*evaluate) {
+      ev.metrics.pv_convention = pv == "halo" ? PvConvention::kHalo : PvConvention::kGraspTta;
+      ev.metrics.pv_pitch_m = pitch_mm * 1e-3;
+      return cmd_evaluate(ev, ev_format, ev_out);
+    }
+    if (*render_cmd) return cmd_render(store, id, out, render_size);
     if (*schema) {
       nlohmann::json j = nlohmann::json::array();
       for (auto* c : component_catalog().all()) j.push_back(nlohmann::json::parse(c->schema.to_json()));

@@ -14,6 +14,7 @@ set(FREEHOI_OTHER_TESTS
   systems/mesh/test_sample_points.cpp
   systems/contact/test_contact_map.cpp
   systems/eval/test_metrics.cpp
+  systems/eval/test_evaluate.cpp
   systems/hand/test_hand_model.cpp
   systems/hand/test_hand_parts.cpp
   systems/render/test_rasterizer.cpp

@@ -7,8 +7,10 @@
 #include <stdexcept>
 #include <array>
 #include <tuple>
+#include <set>
 
 #include "systems/eval/solid_grid.hpp"
+#include "systems/physics/mesh_distance.hpp"
 
 namespace freehoi {
 
@@ -47,16 +49,9 @@ double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
 }
 
 std::vector<double> surface_distances(const PointsXf& points, const ObjectMesh& m) {
-  std::vector<double> out(static_cast<std::size_t>(points.rows()), 1e300);
-  for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    const Eigen::Vector3d p = vec(points, i);
-    double best = 1e300;
-    for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
-      best = std::min(best, point_triangle_distance(p, vec(m.vertices, m.faces(f, 0)),
-                                                    vec(m.vertices, m.faces(f, 1)),
-                                                    vec(m.vertices, m.faces(f, 2))));
-    out[static_cast<std::size_t>(i)] = best;
-  }
+  const MeshDistance surface(m.vertices.cast<double>(), m.faces);
+  std::vector<double> out(static_cast<std::size_t>(points.rows()));
+  for (Eigen::Index i = 0; i < points.rows(); ++i) out[static_cast<std::size_t>(i)] = surface.closest(vec(points, i)).distance;
   return out;
 }
 
@@ -144,6 +139,43 @@ double frechet_distance(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
     tr = trace_sqrt_product(s1, s2);
   }
   return (mu1 - mu2).squaredNorm() + s1.trace() + s2.trace() - 2.0 * tr;
+}
+
+}  // namespace freehoi
+
+namespace freehoi {
+
+double penetration_volume_surface_voxels_cm3(const ObjectMesh& sealed_hand, const ObjectMesh& object, double pitch_m) {
+  if (!(pitch_m > 0)) throw std::invalid_argument("penetration volume: pitch must be > 0");
+  if (object.faces.rows() == 0 || sealed_hand.faces.rows() == 0) return 0.0;
+  const Box3 box = bounding_box(object.vertices);
+  // The voxel grid covers the object's box; points on its upper faces belong to the last voxel.
+  Eigen::Vector3i cells;
+  for (int c = 0; c < 3; ++c) cells[c] = std::max(1, static_cast<int>(std::ceil((box.hi[c] - box.lo[c]) / pitch_m - 1e-9)));
+  // Surface voxels: every voxel a triangle passes through, found by sampling each triangle
+  // at a spacing of a quarter voxel.
+  std::set<std::array<int, 3>> voxels;
+  for (Eigen::Index f = 0; f < object.faces.rows(); ++f) {
+    const Eigen::Vector3d a = vec(object.vertices, object.faces(f, 0)), b = vec(object.vertices, object.faces(f, 1)),
+                          c = vec(object.vertices, object.faces(f, 2));
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const int n = std::max(1, static_cast<int>(std::ceil(4 * longest / pitch_m)));
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const Eigen::Vector3d p = a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n);
+        const Eigen::Vector3d q = ((p - box.lo) / pitch_m).array().floor();
+        std::array<int, 3> cell;
+        for (int d = 0; d < 3; ++d) cell[static_cast<std::size_t>(d)] = std::clamp(static_cast<int>(q[d]), 0, cells[d] - 1);
+        voxels.insert(cell);
+      }
+  }
+  PointsXf centres(static_cast<Eigen::Index>(voxels.size()), 3);
+  Eigen::Index k = 0;
+  for (const auto& v : voxels)
+    centres.row(k++) = (box.lo + pitch_m * (Eigen::Vector3d(v[0], v[1], v[2]) + Eigen::Vector3d::Constant(0.5))).cast<float>().transpose();
+  const auto inside = inside_points(sealed_hand.vertices, sealed_hand.faces, centres);
+  const double count = static_cast<double>(std::count(inside.begin(), inside.end(), 1));
+  return count * pitch_m * pitch_m * pitch_m * 1e6;
 }
 
 }  // namespace freehoi

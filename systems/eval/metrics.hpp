@@ -22,13 +22,18 @@ double mpvpe_mm(const PointsXf& predicted_m, const PointsXf& ground_truth_m);
 double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
-// Distance from each point to the mesh surface (brute force over faces), metres.
+// Distance from each point to the mesh surface (BVH closest point, MeshDistance), metres.
 std::vector<double> surface_distances(const PointsXf& points, const ObjectMesh& mesh);
 
 double penetration_depth_cm(const PointsXf& hand_vertices_m, const ObjectMesh& object);
 
 double penetration_volume_cm3(const ObjectMesh& sealed_hand, const ObjectMesh& object,
                               double pitch_m = 1e-3);
+
+// GraspTTA's convention: the object's surface voxels at `pitch` (default 5 mm; surface only,
+// which underestimates) whose centres lie inside the sealed hand, cm^3.
+double penetration_volume_surface_voxels_cm3(const ObjectMesh& sealed_hand, const ObjectMesh& object,
+                                             double pitch_m = 5e-3);
 
 bool in_contact(const PointsXf& hand_vertices_m, const ObjectMesh& object,
                 double threshold_m = 5e-3);

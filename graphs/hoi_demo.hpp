@@ -1,0 +1,37 @@
+// The HOI demo graph: the objects of an imported store, each rescaled to hand size, with the
+// built-in hand placed by script (poke, push, lift), posed, and given contact maps and part
+// contacts, into a new store. With pose noise it makes a "noisy prediction" of the same
+// samples, so `freehoi evaluate` has something to measure. Scripted poses are not data: they
+// exercise the pipeline on real meshes.
+//
+//   ObjectsSource (object x action) -> scripted_placement -> [perturb_pose] -> pose_hand
+//     -> contact_map -> part_contacts -> StoreWriter
+#pragma once
+
+#include <string>
+
+#include "engine/store/write_options.hpp"
+
+namespace freehoi {
+
+struct HoiDemoOptions {
+  std::string objects_store;  // from import-meshes (ObjectMesh + ObjectPoints)
+  std::string out_store;
+  std::string hand = "builtin-right";
+  double object_size_m = 0.12;  // longest side of each object after rescaling
+  double pose_noise_rad = 0;    // per hand-pose value, uniform in [-x, x] (0: none)
+  double translation_noise_m = 0;
+  std::uint64_t seed = 0;
+  int threads = 0;
+  bool progress = true;
+  WriteOptions write;
+};
+
+struct HoiDemoResult {
+  std::size_t written = 0, failed = 0;
+  bool interrupted = false;
+};
+
+HoiDemoResult build_hoi_demo(const HoiDemoOptions& options);
+
+}  // namespace freehoi
