@@ -18,7 +18,8 @@ set(FREEHOI_OTHER_TESTS
   systems/hand/test_hand_model.cpp
   systems/hand/test_hand_parts.cpp
   systems/render/test_rasterizer.cpp
-  systems/physics/test_losses.cpp)
+  systems/physics/test_losses.cpp
+  systems/test_cli_hoi.cpp)
 
 function(freehoi_test_target name)
   add_executable(${name} ${FREEHOI_TEST_COMMON} ${ARGN})
