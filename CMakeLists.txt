@@ -40,7 +40,7 @@ find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Ceres REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
 
 # Core: the ECS, the store and the component catalog (everything else builds on it).
 add_library(freehoi_core
@@ -66,8 +66,11 @@ add_library(freehoi_systems
   systems/hand/scripted_placement.cpp systems/contact/part_contacts.cpp
   systems/physics/mesh_distance.cpp systems/physics/hand_physics.cpp systems/physics/losses.cpp
   systems/physics/refinement_loss.cpp
+  systems/video/annotations.cpp systems/video/clip_filter.cpp systems/video/masks.cpp
+  systems/video/o2hoi_pairing.cpp systems/video/video_reader.cpp
+  systems/synth/synthetic_clip.cpp
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
-  graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp)
+  graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
   nlohmann_json::nlohmann_json nanoflann::nanoflann Ceres::ceres)
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})

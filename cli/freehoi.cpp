@@ -14,7 +14,9 @@
 #include "engine/query.hpp"
 #include "engine/store/hdf5.hpp"
 #include "engine/store/store_reader.hpp"
+#include "graphs/construct.hpp"
 #include "graphs/evaluate.hpp"
+#include "systems/synth/synthetic_clip.hpp"
 #include "graphs/hoi_demo.hpp"
 #include "graphs/import_meshes.hpp"
 #include "components/contact_maps.hpp"
@@ -358,6 +360,36 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--out", out, "PNG file (default ID.png)");
   render_cmd->add_option("--size", render_size, "pixels per view (default 400)");
 
+  ConstructOptions con;
+  auto* construct_cmd = app.add_subcommand(
+      "construct", "WildO2 front end: SSv2 clips -> six-step filter -> masks -> O2HOI frame pairs, into a store. "
+                   "Built-in stand-ins: GrabCut masks from the boxes (not SAM2), SIFT matches (not RoMa)");
+  construct_cmd->add_option("DIR", con.input_dir, "labels.json (SSv2), boxes.json (Something-Else), videos/, optional masks/")->required();
+  construct_cmd->add_option("--out", con.store_dir, "store directory")->required();
+  construct_cmd->add_flag("--resume", con.resume, "continue a store: skip clips it already holds");
+  construct_cmd->add_option("--masks", con.masks, "grabcut (default, stand-in for SAM2), files (DIR/masks) or a mask directory");
+  construct_cmd->add_option("--matches", con.matches, "sift (default, stand-in for RoMa) or a directory of correspondence files");
+  construct_cmd->add_option("--contact-sheets", con.contact_sheets_dir, "write one PNG per paired clip here");
+  construct_cmd->add_option("--action-groups", con.action_groups, "action-group table (default data/action_groups.json)");
+  construct_cmd->add_option("--min-object-px", con.filter.min_object_side_px, "filter step 4: shorter box side, px (default 24)");
+  construct_cmd->add_option("--max-object-frac", con.filter.max_object_area_frac, "filter step 5: box area / image area (default 0.5)");
+  construct_cmd->add_option("--dt-iou", con.pairing.dt_iou_thres, "DT_IOU_THRES (default 0.02)");
+  construct_cmd->add_option("--threads", con.threads, "worker threads (default: all cores)");
+  construct_cmd->add_option("--max-in-flight", con.max_in_flight, "clips in memory at once (default 4 x threads)");
+  construct_cmd->add_flag("!--no-progress", con.progress, "no progress line");
+
+  SyntheticDatasetOptions syn;
+  syn.out_dir = "out/synthetic-clips";
+  auto* synth_cmd = app.add_subcommand(
+      "synth-clips", "render synthetic SSv2-style clips with ground truth (the built-in hand poking, pushing, lifting "
+                     "the bundled meshes in front of OpenCV's sample photos)");
+  synth_cmd->add_option("--out", syn.out_dir, "output directory (default out/synthetic-clips)");
+  synth_cmd->add_option("--clips", syn.clips, "number of clips (default 12)");
+  synth_cmd->add_option("--frames", syn.clip.frames, "frames per clip (default 48, 4 s at 12 fps)");
+  synth_cmd->add_option("--meshes", syn.mesh_files, "mesh files (default: bunny, horse, wuson from data/open/meshes)");
+  synth_cmd->add_option("--backgrounds", syn.background_files, "background photos (default: OpenCV samples in data/open/images)");
+  synth_cmd->add_option("--format", syn.video_extension, ".webm (VP9, default), .mp4 or .avi");
+
   CLI11_PARSE(app, argc, argv);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keep stdout and stderr lines in order
   install_interrupt_handlers();
@@ -424,6 +456,23 @@ int main(int argc, char** argv) {
       return cmd_evaluate(ev, ev_format, ev_out);
     }
     if (*render_cmd) return cmd_render(store, id, out, render_size);
+    if (*construct_cmd) {
+      const ConstructResult r = construct(con);
+      std::printf("construct: %zu labelled clips, %zu already in the store, %zu written, %zu paired, %zu failed or filtered\n\n%s",
+                  r.labelled, r.skipped, r.written, r.paired, r.failed, r.filter_table().c_str());
+      for (const auto& t : r.unknown_templates) std::printf("unknown template (no action group): %s\n", t.c_str());
+      for (const auto& e : r.label_errors) std::printf("labels.json %s\n", e.c_str());
+      std::printf("\nwhy clips stopped: freehoi query %s --where status=failed --json; freehoi info %s\n", con.store_dir.c_str(), con.store_dir.c_str());
+      return r.interrupted ? kExitInterrupted : 0;
+    }
+    if (*synth_cmd) {
+      if (syn.mesh_files.empty()) syn.mesh_files = {"data/open/meshes/bunny.obj", "data/open/meshes/horse.3ds", "data/open/meshes/wuson.ply"};
+      if (syn.background_files.empty())
+        syn.background_files = {"data/open/images/building.jpg", "data/open/images/home.jpg", "data/open/images/board.jpg", "data/open/images/fruits.jpg"};
+      const auto ids = write_synthetic_dataset(syn);
+      std::printf("synth-clips: %zu clips in %s (videos/, labels.json, boxes.json, masks/, gt/)\n", ids.size(), syn.out_dir.c_str());
+      return 0;
+    }
     if (*schema) {
       nlohmann::json j = nlohmann::json::array();
       for (auto* c : component_catalog().all()) j.push_back(nlohmann::json::parse(c->schema.to_json()));

@@ -19,7 +19,8 @@ set(FREEHOI_OTHER_TESTS
   systems/hand/test_hand_parts.cpp
   systems/render/test_rasterizer.cpp
   systems/physics/test_losses.cpp
-  systems/test_cli_hoi.cpp)
+  systems/test_cli_hoi.cpp
+  systems/video/test_video.cpp)
 
 function(freehoi_test_target name)
   add_executable(${name} ${FREEHOI_TEST_COMMON} ${ARGN})

@@ -1,0 +1,233 @@
+#include "graphs/construct.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <sstream>
+
+#include "components/catalog.hpp"
+#include "components/clip_meta.hpp"
+#include "components/failure.hpp"
+#include "components/frame_pair.hpp"
+#include "components/masks.hpp"
+#include "components/quality.hpp"
+#include "components/source_file.hpp"
+#include "engine/cancellation.hpp"
+#include "engine/progress.hpp"
+#include "engine/scheduler.hpp"
+#include "engine/store/store_writer.hpp"
+#include "systems/video/annotations.hpp"
+#include "systems/video/video_reader.hpp"
+
+namespace freehoi {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string find_video(const std::string& dir, const std::string& id) {
+  for (const char* ext : {".webm", ".mp4", ".avi", ".mkv", ".mov"}) {
+    const fs::path p = fs::path(dir) / (id + ext);
+    if (fs::exists(p)) return p.string();
+  }
+  if (fs::is_directory(fs::path(dir) / id)) return (fs::path(dir) / id).string();
+  return (fs::path(dir) / (id + ".webm")).string();  // missing: decoding reports it
+}
+
+class ClipSource final : public EntitySource {
+ public:
+  ClipSource(const ConstructOptions& o, const ActionGroups& groups, const std::unordered_set<std::string>& done, ConstructResult& r) {
+    Ssv2Labels labels = read_ssv2_labels(o.input_dir + "/labels.json");
+    r.label_errors = labels.errors;
+    std::sort(labels.clips.begin(), labels.clips.end(), [](const Ssv2Label& a, const Ssv2Label& b) { return a.id < b.id; });
+    std::set<std::string> unknown;
+    for (auto& l : labels.clips) {
+      ++r.labelled;
+      SourceFile src{"ssv2/" + l.id, find_video(o.input_dir + "/videos", l.id), l.placeholders.empty() ? "" : l.placeholders[0]};
+      if (done.count(src.key)) {
+        ++r.skipped;
+        continue;
+      }
+      ClipMeta meta;
+      meta.video_id = l.id;
+      meta.template_label = l.template_label;
+      meta.object_noun = src.category;
+      try {
+        meta.label = short_caption(l.template_label, l.placeholders);
+      } catch (const std::invalid_argument&) {
+        meta.label = l.label;  // the file's own label when slots and placeholders disagree
+      }
+      if (const auto g = groups.group_of(l.template_label)) meta.action_group = *g;
+      else unknown.insert(l.template_label);
+      clips_.push_back({src, meta});
+    }
+    r.unknown_templates.assign(unknown.begin(), unknown.end());
+  }
+  bool next(EntityRecord& out) override {
+    if (next_ == clips_.size()) return false;
+    const auto& [src, meta] = clips_[next_++];
+    out.set_id(entity_id_from_key(src.key));
+    out.emplace(src);
+    out.emplace(meta);
+    return true;
+  }
+  std::int64_t size_hint() const override { return static_cast<std::int64_t>(clips_.size()); }
+
+ private:
+  std::vector<std::pair<SourceFile, ClipMeta>> clips_;
+  std::size_t next_ = 0;
+};
+
+std::vector<std::uint8_t> png(const cv::Mat& m) {
+  std::vector<std::uint8_t> out;
+  cv::imencode(".png", m, out);
+  return out;
+}
+
+cv::Mat overlay(const cv::Mat& frame, const cv::Mat& mask, const cv::Scalar& colour) {
+  cv::Mat out = frame.clone(), tint(frame.size(), frame.type(), colour);
+  cv::Mat blended;
+  cv::addWeighted(frame, 0.45, tint, 0.55, 0, blended);
+  blended.copyTo(out, mask);
+  return out;
+}
+
+// Reference frame | chosen frame | reference with its object mask | chosen frame with hand (red)
+// and object (green) masks | chosen frame with M_inpaint (blue).
+void write_contact_sheet(const std::string& path, const FramePair& fp, const Masks& m) {
+  const cv::Mat ref = cv::imdecode(fp.ref_png, cv::IMREAD_COLOR), hoi = cv::imdecode(fp.hoi_png, cv::IMREAD_COLOR);
+  const cv::Mat mref = cv::imdecode(m.ref_object_png, cv::IMREAD_GRAYSCALE), mobj = cv::imdecode(m.hoi_object_png, cv::IMREAD_GRAYSCALE);
+  const cv::Mat mhand = cv::imdecode(m.hoi_hand_png, cv::IMREAD_GRAYSCALE), minp = cv::imdecode(m.inpaint_png, cv::IMREAD_GRAYSCALE);
+  std::vector<cv::Mat> tiles = {ref, hoi, overlay(ref, mref, {0, 200, 0}), overlay(overlay(hoi, mobj, {0, 200, 0}), mhand, {0, 0, 220}),
+                                overlay(hoi, minp, {220, 80, 0})};
+  const std::vector<std::string> captions = {"ref " + std::to_string(fp.ref_frame), "hoi " + std::to_string(fp.hoi_frame), "M_ref",
+                                             "masks at hoi", "M_inpaint"};
+  for (std::size_t i = 0; i < tiles.size(); ++i)
+    cv::putText(tiles[i], captions[i], {4, 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1);
+  cv::Mat sheet;
+  cv::hconcat(tiles, sheet);
+  cv::imwrite(path, sheet);
+}
+
+class ConstructSink final : public EntitySink {
+ public:
+  ConstructSink(StoreWriter& w, Progress& p, ConstructResult& r, std::string sheets) : w_(w), p_(p), r_(r), sheets_(std::move(sheets)) {}
+  void consume(EntityRecord& e) override {
+    w_.add(e);
+    p_.tick();
+    ++r_.written;
+    int passed = kClipFilterSteps;
+    if (const auto* f = e.find<Failure>()) {
+      ++r_.failed;
+      if (f->system == "select_clip") passed = std::stoi(f->message.substr(f->message.rfind("passed ") + 7));
+    } else if (!e.find<Quality>()) {
+      passed = 0;
+    }
+    for (int k = 0; k < passed; ++k) ++r_.remaining[static_cast<std::size_t>(k)];
+    const auto* fp = e.find<FramePair>();
+    const auto* m = e.find<Masks>();
+    if (fp && m && !e.find<Failure>()) {
+      ++r_.paired;
+      if (!sheets_.empty()) write_contact_sheet(sheets_ + "/" + e.find<ClipMeta>()->video_id + ".png", *fp, *m);
+    }
+  }
+
+ private:
+  StoreWriter& w_;
+  Progress& p_;
+  ConstructResult& r_;
+  std::string sheets_;
+};
+
+}  // namespace
+
+std::string ConstructResult::filter_table() const {
+  std::ostringstream o;
+  o << "| step | criterion | clips remaining |\n|---|---|---:|\n| 0 | labelled clips (input) | " << labelled - skipped << " |\n";
+  for (int k = 0; k < kClipFilterSteps; ++k)
+    o << "| " << k + 1 << " | " << kClipFilterStepNames[static_cast<std::size_t>(k)] << " | " << remaining[static_cast<std::size_t>(k)] << " |\n";
+  o << "| - | O2HOI pair found | " << paired << " |\n";
+  return o.str();
+}
+
+ConstructResult construct(const ConstructOptions& o) {
+  ConstructResult result;
+  const ActionGroups groups(o.action_groups);
+  const auto boxes = std::make_shared<const std::map<std::string, ClipBoxes>>(read_something_else(o.input_dir + "/boxes.json"));
+  std::shared_ptr<const MaskProvider> masks;
+  if (o.masks == "grabcut") masks = std::make_shared<GrabCutMaskProvider>();
+  else masks = std::make_shared<MaskDirectoryProvider>(o.masks == "files" ? o.input_dir + "/masks" : o.masks);
+  std::shared_ptr<const CorrespondenceProvider> matcher;
+  if (o.matches == "sift") matcher = std::make_shared<SiftMatcher>();
+  else matcher = std::make_shared<CorrespondenceFileProvider>(o.matches);
+  if (!o.contact_sheets_dir.empty()) fs::create_directories(o.contact_sheets_dir);
+
+  StoreWriter writer(o.store_dir, component_catalog(), o.resume ? OpenMode::kAppend : OpenMode::kCreate, o.write);
+  ClipSource source(o, groups, writer.finished_keys(), result);
+  Scheduler scheduler;
+  const ClipFilterSettings filter = o.filter;
+  System select = make_system("select_clip", [boxes, filter](const SourceFile& src, const ClipMeta& meta, Quality& q) {
+    const auto it = boxes->find(meta.video_id);
+    const ClipBoxes* b = it == boxes->end() ? nullptr : &it->second;
+    cv::Size size(0, 0);
+    if (b && b->error.empty() && !b->frames.empty()) {
+      try {
+        size = clip_size(src.path);
+      } catch (const std::exception& e) {
+        throw ComponentError("SourceFile", std::string(e.what()) + " (passed 0 steps)");
+      }
+    }
+    const ClipVerdict v = filter_clip(b, size.width, size.height, filter);
+    q.set("filter_steps_passed", v.passed);
+    if (v.passed < kClipFilterSteps)
+      throw ComponentError("ClipMeta", "filtered out at step " + std::to_string(v.passed + 1) + " (" + v.reason + "); passed " + std::to_string(v.passed));
+  });
+  select.settings_json = filter.to_json();
+  scheduler.add(select);
+  const PairingSettings pairing = o.pairing;
+  System pair = make_system("pair_o2hoi", [boxes, masks, matcher, pairing](const SourceFile& src, const ClipMeta& meta, const Quality&,
+                                                                            FramePair& fp, Masks& out) {
+    DecodedClip clip;
+    try {
+      clip = decode_clip(src.path);
+    } catch (const std::exception& e) {
+      throw ComponentError("SourceFile", e.what());
+    }
+    const auto it = boxes->find(meta.video_id);
+    const std::vector<FrameMasks> m = masks->masks(meta.video_id, clip.frames, it == boxes->end() ? nullptr : &it->second);
+    const PairingResult r = pair_frames(meta.video_id, clip.frames, m, *matcher, pairing);
+    if (!r.ok) throw ComponentError("FramePair", r.reason);
+    fp.ref_frame = r.ref_frame;
+    fp.hoi_frame = r.hoi_frame;
+    fp.ref_png = png(clip.frames[static_cast<std::size_t>(r.ref_frame)]);
+    fp.hoi_png = png(clip.frames[static_cast<std::size_t>(r.hoi_frame)]);
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 3; ++j) fp.affine_hoi(i, j) = static_cast<float>(r.affine_hoi.at<double>(i, j));
+    fp.candidate_frames.assign(r.candidates.begin(), r.candidates.end());
+    fp.angle_deg.assign(r.angle_deg.begin(), r.angle_deg.end());
+    fp.iou.assign(r.iou.begin(), r.iou.end());
+    out.ref_object_png = png(m[static_cast<std::size_t>(r.ref_frame)].object);
+    out.hoi_object_png = png(m[static_cast<std::size_t>(r.hoi_frame)].object);
+    out.hoi_hand_png = png(m[static_cast<std::size_t>(r.hoi_frame)].hand);
+    out.inpaint_png = png(r.inpaint_mask);
+  });
+  pair.settings_json = "{\"pairing\":" + pairing.to_json() + ",\"masks\":\"" + masks->name() + "\",\"matches\":\"" + matcher->name() + "\"}";
+  scheduler.add(pair);
+  Progress progress("construct", source.size_hint(), 1.0, o.progress);
+  ConstructSink sink(writer, progress, result, o.contact_sheets_dir);
+  RunOptions run;
+  run.threads = o.threads;
+  run.max_in_flight = o.max_in_flight;
+  run.batch = 1;  // clips are heavy: one per message keeps all cores busy
+  run.should_stop = [] { return interrupted(); };
+  scheduler.run_streaming(source, sink, run);
+  writer.close();
+  progress.finish();
+  result.interrupted = interrupted();
+  return result;
+}
+
+}  // namespace freehoi

@@ -1,0 +1,236 @@
+#include "systems/synth/synthetic_clip.hpp"
+
+#include <Eigen/Geometry>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <random>
+
+#include "systems/hand/scripted_placement.hpp"
+#include "systems/mesh/mesh_file.hpp"
+#include "systems/mesh/seal.hpp"
+#include "systems/physics/mesh_distance.hpp"
+#include "systems/render/rasterizer.hpp"
+#include "systems/video/annotations.hpp"
+
+namespace freehoi {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* template_for(const std::string& action) {
+  if (action == "push") return "Pushing [something] from right to left";
+  if (action == "poke") return "Poking [something] so lightly that it doesn't or almost doesn't move";
+  if (action == "lift") return "Lifting [something] up completely, then letting it drop down";
+  throw std::invalid_argument("synthetic clip: unknown action '" + action + "' (poke, push, lift)");
+}
+
+// A patchwork texture: each 8 mm cell of the object gets a colour from a hash of the cell.
+ColorsXf patchwork(const PointsXf& v) {
+  ColorsXf c(v.rows(), 3);
+  for (Eigen::Index i = 0; i < v.rows(); ++i) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (int k = 0; k < 3; ++k) {
+      h ^= static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v(i, k) / 0.008f)) + 1000);
+      h *= 1099511628211ull;
+    }
+    for (int k = 0; k < 3; ++k) c(i, k) = 0.15f + 0.8f * static_cast<float>((h >> (8 * k)) & 255) / 255.0f;
+  }
+  return c;
+}
+
+Box2D box_of(const cv::Mat& mask, const std::string& category, bool* present) {
+  const cv::Rect r = cv::boundingRect(mask);
+  *present = r.area() > 0;
+  Box2D b;
+  b.x1 = static_cast<float>(r.x), b.y1 = static_cast<float>(r.y);
+  b.x2 = static_cast<float>(r.x + r.width), b.y2 = static_cast<float>(r.y + r.height);
+  b.category = category;
+  return b;
+}
+
+
+}  // namespace
+
+SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& noun, const HandModel& model,
+                                    const cv::Mat& background, const SyntheticClipSettings& s) {
+  SyntheticClip clip;
+  clip.template_label = template_for(s.action);
+  clip.noun = noun;
+  // The object, centred on its box and standing on y = 0, longest side object_size_m.
+  ObjectMesh object = input;
+  const Eigen::RowVector3f lo = object.vertices.colwise().minCoeff(), hi = object.vertices.colwise().maxCoeff();
+  const float k = static_cast<float>(s.object_size_m) / std::max((hi - lo).maxCoeff(), 1e-9f);
+  Eigen::RowVector3f base = 0.5f * (lo + hi);
+  base.y() = lo.y();
+  object.vertices = (object.vertices.rowwise() - base) * k;
+  const ColorsXf texture = patchwork(object.vertices);
+  const ManoParams contact = scripted_placement(model, object, s.action);
+  const Eigen::Vector3d away = s.action == "push" ? Eigen::Vector3d(0.28, 0.02, 0) : Eigen::Vector3d(0.03, 0.30, 0);
+  clip.camera = PinholeCamera::look_at({0.0, 0.14, 0.42}, {0.0, 0.03, 0.0}, {0, 1, 0}, 45, s.width, s.height);
+  cv::Mat bg;
+  cv::resize(background, bg, {s.width, s.height}, 0, 0, cv::INTER_AREA);
+  const ObjectMesh sealed = seal_mesh(object);
+  const MeshDistance surface(sealed.vertices.cast<double>(), sealed.faces);  // object frame
+  std::mt19937_64 rng(s.seed);
+  std::normal_distribution<double> jitter(0.0, s.camera_jitter_deg * M_PI / 180.0);
+  // Timeline (fractions of the clip): hand away, approach, contact (object moves), retreat, away.
+  const int n = s.frames;
+  auto phase = [&](int t) { return static_cast<double>(t) / (n - 1); };
+  const double a0 = 0.22, a1 = 0.40, c1 = 0.66, r1 = 0.84;
+  for (int t = 0; t < n; ++t) {
+    const double u = phase(t);
+    double offset = 1.0;  // hand offset along `away`, 1 = far
+    Eigen::Vector3d motion = Eigen::Vector3d::Zero();
+    auto object_motion = [&](double w) {  // w in [0, 1] through the contact phase
+      if (s.action == "push") return Eigen::Vector3d(-0.04 * w, 0, 0);
+      if (s.action == "lift") return Eigen::Vector3d(0, 0.04 * std::sin(M_PI * w), 0);
+      return Eigen::Vector3d(0, 0, 0);
+    };
+    if (u < a0) offset = 1.0;
+    else if (u < a1) offset = 1.0 - (u - a0) / (a1 - a0);  // linear: no lingering near the object
+    else if (u < c1) offset = 0.0, motion = object_motion((u - a1) / (c1 - a1));
+    else if (u < r1) offset = (u - c1) / (r1 - c1), motion = object_motion(1.0);
+    else motion = object_motion(1.0);
+    ManoParams hand = contact;
+    const Eigen::Vector3d shift = motion + offset * away;
+    for (int c = 0; c < 3; ++c) hand.transl[static_cast<std::size_t>(c)] += static_cast<float>(shift[c]);
+    // Fingers open a little while away from the object.
+    for (auto& a : hand.hand_pose) a *= static_cast<float>(1.0 - 0.3 * offset);
+    clip.hand.push_back(hand);
+    clip.object_offset_m.push_back(motion);
+    const HandPose pose = pose_hand(model, hand);
+    PointsXf ov = object.vertices;
+    ov.rowwise() += motion.cast<float>().transpose();
+    PinholeCamera cam = clip.camera;
+    const Eigen::Matrix3d J = (Eigen::AngleAxisd(jitter(rng), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(jitter(rng), Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(jitter(rng), Eigen::Vector3d::UnitY())).toRotationMatrix();
+    cam.R = J * cam.R;
+    cam.t = J * cam.t;
+    RenderMesh om;
+    om.vertices = &ov;
+    om.faces = &object.faces;
+    om.vertex_colors = &texture;
+    RenderMesh hm;
+    hm.vertices = &pose.vertices;
+    hm.faces = &model.faces;
+    hm.color = {0.86f, 0.66f, 0.55f};
+    const RenderImages both = render(cam, {om, hm});
+    const RenderImages alone = render(cam, {om});
+    cv::Mat frame = bg.clone();
+    both.color.copyTo(frame, both.mask);
+    clip.frames.push_back(frame);
+    clip.hand_masks.push_back((both.mesh_index == 1));
+    clip.object_masks.push_back((both.mesh_index == 0));
+    clip.object_amodal.push_back(alone.mask.clone());
+    // Ground-truth contact: some hand vertex within 2 mm of the (moved) object's surface.
+    bool touching = false;
+    if (offset < 0.5)  // the object only translates: query in its own frame
+      for (Eigen::Index v = 0; v < pose.vertices.rows() && !touching; ++v)
+        touching = surface.closest(pose.vertices.row(v).cast<double>().transpose() - motion).distance < 2e-3;
+    if (touching) {
+      if (clip.contact_first < 0) clip.contact_first = t;
+      clip.contact_last = t;
+    }
+    AnnotatedFrame af;
+    af.index = t;
+    bool present = false;
+    const Box2D hb = box_of(clip.hand_masks.back(), "hand", &present);
+    if (present) af.boxes.push_back(hb);
+    const Box2D ob = box_of(clip.object_masks.back(), noun, &present);
+    if (present) af.boxes.push_back(ob);
+    af.nr_instances = static_cast<int>(af.boxes.size());
+    clip.boxes.frames.push_back(af);
+  }
+  return clip;
+}
+
+std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& o) {
+  if (o.mesh_files.empty() || o.background_files.empty()) throw std::invalid_argument("synthetic dataset: needs meshes and backgrounds");
+  fs::create_directories(o.out_dir + "/videos");
+  fs::create_directories(o.out_dir + "/gt");
+  const HandModel model = load_hand_model(o.hand);
+  std::vector<ObjectMesh> meshes;
+  std::vector<std::string> nouns;
+  for (const auto& f : o.mesh_files) {
+    MeshLoadSettings load;
+    load.drop_degenerate_faces = true;
+    meshes.push_back(load_mesh_file(f, load));
+    nouns.push_back(fs::path(f).stem().string());
+  }
+  std::vector<cv::Mat> backgrounds;
+  for (const auto& f : o.background_files) {
+    backgrounds.push_back(cv::imread(f, cv::IMREAD_COLOR));
+    if (backgrounds.back().empty()) throw std::runtime_error("background " + f + ": cannot decode");
+  }
+  const std::vector<std::string> actions = {"push", "poke", "lift"};
+  nlohmann::json labels = nlohmann::json::array(), boxes = nlohmann::json::object();
+  std::vector<std::string> ids;
+  const int fourcc = o.video_extension == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
+                     : o.video_extension == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
+                                                   : cv::VideoWriter::fourcc('v', 'p', '0', '9');
+  for (int i = 0; i < o.clips; ++i) {
+    char id[32];
+    std::snprintf(id, sizeof id, "synth-%05d", i);
+    SyntheticClipSettings s = o.clip;
+    s.action = actions[static_cast<std::size_t>(i) % actions.size()];
+    s.seed = o.clip.seed * 1000003 + static_cast<std::uint64_t>(i);
+    const std::size_t m = (static_cast<std::size_t>(i) / actions.size()) % meshes.size();
+    const SyntheticClip clip = render_synthetic_clip(meshes[m], nouns[m], model, backgrounds[static_cast<std::size_t>(i) % backgrounds.size()], s);
+    const std::string video = o.out_dir + "/videos/" + id + o.video_extension;
+    cv::VideoWriter w(video, cv::CAP_FFMPEG, fourcc, s.fps, {s.width, s.height});
+    if (!w.isOpened()) throw std::runtime_error("cannot write " + video + " with OpenCV's FFmpeg backend");
+    for (const auto& f : clip.frames) w.write(f);
+    w.release();
+    const std::string mdir = o.out_dir + "/masks/" + id;
+    fs::create_directories(mdir);
+    nlohmann::json frames = nlohmann::json::array();
+    for (int t = 0; t < s.frames; ++t) {
+      char name[48];
+      std::snprintf(name, sizeof name, "/%05d_hand.png", t);
+      cv::imwrite(mdir + name, clip.hand_masks[static_cast<std::size_t>(t)]);
+      std::snprintf(name, sizeof name, "/%05d_object.png", t);
+      cv::imwrite(mdir + name, clip.object_masks[static_cast<std::size_t>(t)]);
+      std::snprintf(name, sizeof name, "/%05d_object_amodal.png", t);
+      cv::imwrite(mdir + name, clip.object_amodal[static_cast<std::size_t>(t)]);
+      const auto& af = clip.boxes.frames[static_cast<std::size_t>(t)];
+      nlohmann::json labs = nlohmann::json::array();
+      for (const auto& b : af.boxes)
+        labs.push_back({{"box2d", {{"x1", b.x1}, {"y1", b.y1}, {"x2", b.x2}, {"y2", b.y2}}}, {"category", b.category}, {"standard_category", b.is_hand() ? "hand" : "0000"}});
+      char fname[48];
+      std::snprintf(fname, sizeof fname, "%s/%04d.jpg", id, t + 1);
+      frames.push_back({{"name", fname}, {"gt_placeholders", {clip.noun}}, {"nr_instances", af.nr_instances}, {"labels", labs}});
+    }
+    boxes[id] = frames;
+    labels.push_back({{"id", id}, {"label", short_caption(clip.template_label, {clip.noun})}, {"template", clip.template_label}, {"placeholders", {clip.noun}}});
+    nlohmann::json gt;
+    gt["action"] = s.action;
+    gt["fps"] = s.fps;
+    gt["frames"] = s.frames;
+    gt["contact_first"] = clip.contact_first;
+    gt["contact_last"] = clip.contact_last;
+    gt["camera"] = {{"fx", clip.camera.fx}, {"fy", clip.camera.fy}, {"cx", clip.camera.cx}, {"cy", clip.camera.cy}, {"width", s.width}, {"height", s.height},
+                    {"R", {clip.camera.R(0, 0), clip.camera.R(0, 1), clip.camera.R(0, 2), clip.camera.R(1, 0), clip.camera.R(1, 1), clip.camera.R(1, 2), clip.camera.R(2, 0), clip.camera.R(2, 1), clip.camera.R(2, 2)}},
+                    {"t", {clip.camera.t[0], clip.camera.t[1], clip.camera.t[2]}}};
+    nlohmann::json per = nlohmann::json::array();
+    for (int t = 0; t < s.frames; ++t) {
+      const auto& h = clip.hand[static_cast<std::size_t>(t)];
+      per.push_back({{"object_offset_m", {clip.object_offset_m[static_cast<std::size_t>(t)][0], clip.object_offset_m[static_cast<std::size_t>(t)][1], clip.object_offset_m[static_cast<std::size_t>(t)][2]}},
+                     {"hand_pose", h.hand_pose}, {"global_rot", h.global_rot}, {"transl", h.transl}, {"beta", h.beta}});
+    }
+    gt["per_frame"] = per;
+    gt["camera_jitter_deg"] = s.camera_jitter_deg;
+    std::ofstream(o.out_dir + "/gt/" + id + ".json") << gt.dump(1);
+    ids.push_back(id);
+  }
+  std::ofstream(o.out_dir + "/labels.json") << labels.dump(1);
+  std::ofstream(o.out_dir + "/boxes.json") << boxes.dump();
+  return ids;
+}
+
+}  // namespace freehoi

@@ -1,0 +1,63 @@
+// Synthetic clips with ground truth, rendered with freehoi's rasterizer: a real open mesh
+// standing in front of a real photo (OpenCV's sample images), the built-in hand entering,
+// touching it (poke, push or lift, as scripted_placement places it), the object moving as the
+// action implies (push: 4 cm to the left; lift: up 4 cm and back; poke: still), the hand
+// leaving; per-frame camera jitter. The object carries a patchwork texture so feature matching
+// has something to find. Ground truth: visible hand and object masks, the amodal object mask,
+// boxes, the camera, the object pose and hand parameters per frame, and the contact frames
+// (some hand vertex within 2 mm of the object's surface, unsigned: open meshes have no inside).
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "components/mano_params.hpp"
+#include "components/object_mesh.hpp"
+#include "systems/hand/hand_model.hpp"
+#include "systems/render/camera.hpp"
+#include "systems/video/annotations.hpp"
+
+namespace freehoi {
+
+struct SyntheticClipSettings {
+  std::string action = "push";  // poke, push, lift
+  int width = 320, height = 240;
+  int frames = 48;
+  double fps = 12;
+  double object_size_m = 0.10;     // the object is rescaled so its longest side is this
+  double camera_jitter_deg = 0.2;  // per-frame random camera rotation, degrees
+  std::uint64_t seed = 0;
+};
+
+struct SyntheticClip {
+  std::vector<cv::Mat> frames;              // BGR
+  std::vector<cv::Mat> hand_masks, object_masks, object_amodal;  // CV_8U 0/255
+  ClipBoxes boxes;                          // Something-Else-style boxes from the visible masks
+  int contact_first = -1, contact_last = -1;  // ground-truth contact frames
+  PinholeCamera camera;                     // nominal camera (jitter excluded)
+  std::vector<Eigen::Vector3d> object_offset_m;  // object translation per frame (rigid, no rotation)
+  std::vector<ManoParams> hand;             // hand parameters per frame
+  std::string template_label, noun;
+};
+
+// object: metres (it is centred and rescaled here); background: any BGR image (resized).
+SyntheticClip render_synthetic_clip(const ObjectMesh& object, const std::string& noun, const HandModel& hand,
+                                    const cv::Mat& background, const SyntheticClipSettings& settings);
+
+struct SyntheticDatasetOptions {
+  std::string out_dir;
+  std::vector<std::string> mesh_files;        // objects (cycled)
+  std::vector<std::string> background_files;  // photos (cycled)
+  std::string hand = "builtin-right";
+  int clips = 12;
+  SyntheticClipSettings clip;
+  std::string video_extension = ".webm";  // .webm (VP9), .mp4 (MPEG-4) or .avi (MJPG)
+};
+
+// Writes OUT/videos/<id><ext>, OUT/labels.json (SSv2 format), OUT/boxes.json (Something-Else
+// format), OUT/masks/<id>/<frame>_{hand,object,object_amodal}.png and OUT/gt/<id>.json.
+// Returns the video ids.
+std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& options);
+
+}  // namespace freehoi

@@ -1,0 +1,107 @@
+// O2HOI frame pairing (appendix, "Acquisition of O2HOI Frame Pairs"), as the paper states it:
+//   1. interaction period T_HOI: the longest run of consecutive frames where the IoU of the hand
+//      and object masks, each dilated by dilate_px, exceeds period_iou;
+//      reference frame: the object-only frame (object mask present, dilated masks disjoint)
+//      closest in time to T_HOI (the earlier one on a tie).
+//   2. for each t in T_HOI: correspondences between I_ref and I_t inside the object masks, a
+//      RANSAC affine A_t (cv::estimateAffine2D), the rotation theta_t of the polar part
+//      (SVD: R = U V^T of A_t[0:2, 0:2]), IoU_t = IoU(warpAffine(M_ref, A_t), M_t) and its
+//      change dIoU_t (backward difference; forward for the first frame);
+//   3. selection, with i_max = argmax_t IoU_t (the paper leaves i_max undefined; this is the
+//      frame the reference mask fits best):
+//        min |theta| > MAX_MIN_ANGLE            -> argmin |theta_t|
+//        max |theta| < MIN_MAX_ANGLE            -> the stable frame (|dIoU| < DT_IOU_THRES)
+//                                                  closest to i_max (i_max if none is stable)
+//        otherwise                              -> among |theta_t| < MAX_MIN_ANGLE, the closest
+//                                                  to i_max
+//      Frames with too few correspondences for an affine are left out of the rule.
+//   4. M_inpaint = warpAffine(M_ref, A_hoi).
+// Correspondences come from a provider: SIFT with Lowe's ratio test (built-in default, a
+// stand-in for RoMa) or a file adapter for matches computed outside.
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "systems/video/masks.hpp"
+
+namespace freehoi {
+
+struct PairingSettings {
+  int dilate_px = 5;            // "expanded by several pixels"
+  double period_iou = 0.01;     // IoU of the dilated masks that counts as interaction
+  double max_min_angle_deg = 1;  // MAX_MIN_ANGLE
+  double min_max_angle_deg = 5;  // MIN_MAX_ANGLE
+  double dt_iou_thres = 0.02;   // DT_IOU_THRES
+  double ransac_px = 3;         // RANSAC reprojection threshold
+  int min_matches = 6;
+  std::string to_json() const;
+};
+
+struct Correspondences {
+  std::vector<cv::Point2f> ref, other;
+};
+
+class CorrespondenceProvider {
+ public:
+  virtual ~CorrespondenceProvider() = default;
+  virtual std::string name() const = 0;
+  virtual Correspondences match(const std::string& video_id, int ref_index, const cv::Mat& ref, const cv::Mat& ref_mask,
+                                int index, const cv::Mat& image, const cv::Mat& mask) const = 0;
+};
+
+// SIFT keypoints inside each (dilated) object mask, brute-force matching, ratio test 0.75.
+class SiftMatcher final : public CorrespondenceProvider {
+ public:
+  explicit SiftMatcher(double ratio = 0.75) : ratio_(ratio) {}
+  std::string name() const override { return "sift-ratio-test (stand-in for RoMa)"; }
+  Correspondences match(const std::string& video_id, int ref_index, const cv::Mat& ref, const cv::Mat& ref_mask, int index,
+                        const cv::Mat& image, const cv::Mat& mask) const override;
+
+ private:
+  double ratio_;
+};
+
+// Matches computed outside: DIR/<video id>/<ref:05d>_<t:05d>.txt, one "x_ref y_ref x_t y_t"
+// line per correspondence (pixels). A missing file means no matches.
+class CorrespondenceFileProvider final : public CorrespondenceProvider {
+ public:
+  explicit CorrespondenceFileProvider(std::string dir) : dir_(std::move(dir)) {}
+  std::string name() const override { return "correspondence files in " + dir_; }
+  Correspondences match(const std::string& video_id, int ref_index, const cv::Mat&, const cv::Mat&, int index, const cv::Mat&,
+                        const cv::Mat&) const override;
+
+ private:
+  std::string dir_;
+};
+
+struct PairingResult {
+  bool ok = false;
+  std::string reason;                // why no pair, when !ok
+  int period_first = -1, period_last = -1;
+  int ref_frame = -1, hoi_frame = -1;
+  cv::Mat affine_hoi;                // 2x3 CV_64F, reference pixels -> interaction pixels
+  std::vector<int> candidates;       // frames of T_HOI that got an affine
+  std::vector<double> angle_deg, iou, diou;
+  std::vector<double> period_iou;    // dilated hand-object IoU of every frame
+  cv::Mat inpaint_mask;              // CV_8U
+  int rule = 0;                      // which case of the selection rule chose (1, 2, 3)
+  double masks_period_s = 0, matching_s = 0, selection_s = 0;  // time spent per stage
+};
+
+// Rotation (degrees) of the polar part of a 2x3 affine's linear block.
+double affine_rotation_deg(const cv::Mat& affine);
+double mask_iou(const cv::Mat& a, const cv::Mat& b);
+
+// The selection rule alone (step 3), on per-candidate series; returns the position in the
+// series, and the rule case in *rule.
+std::size_t select_hoi_frame(const std::vector<int>& frames, const std::vector<double>& angle_deg,
+                             const std::vector<double>& iou, const std::vector<double>& diou,
+                             const PairingSettings& settings, int* rule = nullptr);
+
+PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames, const std::vector<FrameMasks>& masks,
+                          const CorrespondenceProvider& matcher, const PairingSettings& settings = {});
+
+}  // namespace freehoi

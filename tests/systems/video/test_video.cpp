@@ -1,0 +1,305 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/persistence.hpp>
+
+#include "components/catalog.hpp"
+#include "components/clip_meta.hpp"
+#include "components/failure.hpp"
+#include "components/frame_pair.hpp"
+#include "components/masks.hpp"
+#include "engine/store/store_reader.hpp"
+#include "graphs/construct.hpp"
+#include "systems/synth/synthetic_clip.hpp"
+#include "systems/video/annotations.hpp"
+#include "systems/video/clip_filter.hpp"
+#include "systems/video/o2hoi_pairing.hpp"
+#include "systems/video/video_reader.hpp"
+#include "test_util.hpp"
+
+namespace freehoi {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSrc = FREEHOI_SOURCE_DIR;
+const std::string kData = kSrc + "/data/open/";
+
+// Three synthetic clips (push, poke, lift) of OpenCV's viz bunny, written once for the suite.
+struct SynthSet {
+  test::TempDir dir;
+  std::vector<std::string> ids;
+  SynthSet() {
+    SyntheticDatasetOptions o;
+    o.out_dir = dir.path();
+    o.mesh_files = {kData + "meshes/bunny_viz.ply"};
+    o.background_files = {kData + "images/building.jpg", kData + "images/board.jpg"};
+    o.hand = kData + "hand/right.glb";
+    o.clips = 3;
+    ids = write_synthetic_dataset(o);
+  }
+};
+const SynthSet& synth() {
+  static const SynthSet s;
+  return s;
+}
+
+nlohmann::json gt_of(const std::string& id) {
+  std::ifstream in(synth().dir / ("gt/" + id + ".json"));
+  return nlohmann::json::parse(in);
+}
+
+cv::Mat read_mask(const std::string& id, int frame, const char* kind) {
+  char name[64];
+  std::snprintf(name, sizeof name, "masks/%s/%05d_%s.png", id.c_str(), frame, kind);
+  return cv::imread(synth().dir / name, cv::IMREAD_GRAYSCALE) > 0;
+}
+
+// The selection rule, written again from the paper's formula for the test.
+int rule_choice(const std::vector<int>& f, const std::vector<double>& a, const std::vector<double>& iou, double dt) {
+  std::vector<double> d(iou.size());
+  for (std::size_t i = 0; i < iou.size(); ++i) d[i] = iou.size() == 1 ? 0 : i == 0 ? iou[1] - iou[0] : iou[i] - iou[i - 1];
+  double mn = 1e9, mx = 0;
+  int arg_mn = 0, i_max = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::abs(a[i]) < mn) mn = std::abs(a[i]), arg_mn = static_cast<int>(i);
+    mx = std::max(mx, std::abs(a[i]));
+    if (iou[i] > iou[static_cast<std::size_t>(i_max)]) i_max = static_cast<int>(i);
+  }
+  if (mn > 1.0) return f[static_cast<std::size_t>(arg_mn)];
+  int best = -1;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const bool ok = mx < 5.0 ? std::abs(d[i]) < dt : std::abs(a[i]) < 1.0;
+    if (ok && (best < 0 || std::abs(f[i] - f[static_cast<std::size_t>(i_max)]) < std::abs(f[static_cast<std::size_t>(best)] - f[static_cast<std::size_t>(i_max)])))
+      best = static_cast<int>(i);
+  }
+  return best < 0 ? f[static_cast<std::size_t>(i_max)] : f[static_cast<std::size_t>(best)];
+}
+
+TEST(O2hoiPairing, SyntheticClipsWithGroundTruthMasks) {
+  const auto& s = synth();
+  const MaskDirectoryProvider masks(s.dir / "masks");
+  const SiftMatcher sift;
+  for (const auto& id : s.ids) {
+    const DecodedClip clip = decode_clip(s.dir / ("videos/" + id + ".webm"));
+    const auto gt = gt_of(id);
+    ASSERT_EQ(static_cast<int>(clip.frames.size()), gt["frames"].get<int>()) << id;
+    const PairingResult r = pair_frames(id, clip.frames, masks.masks(id, clip.frames, nullptr), sift);
+    ASSERT_TRUE(r.ok) << id << ": " << r.reason;
+    // The interaction period matches the ground-truth contact frames within one frame.
+    EXPECT_LE(std::abs(r.period_first - gt["contact_first"].get<int>()), 1) << id << " period " << r.period_first << "-" << r.period_last;
+    EXPECT_LE(std::abs(r.period_last - gt["contact_last"].get<int>()), 1) << id << " period " << r.period_first << "-" << r.period_last;
+    EXPECT_TRUE(r.ref_frame < r.period_first || r.ref_frame > r.period_last) << id;
+    // The chosen frame is the one the paper's rule picks (checked by a second implementation).
+    EXPECT_EQ(r.hoi_frame, rule_choice(r.candidates, r.angle_deg, r.iou, PairingSettings{}.dt_iou_thres)) << id;
+    // M_inpaint covers the object where it is at the chosen frame, occluded parts included.
+    const double iou = mask_iou(r.inpaint_mask > 0, read_mask(id, r.hoi_frame, "object_amodal"));
+    RecordProperty(id + "_inpaint_iou_gt_masks", std::to_string(iou));
+    EXPECT_GE(iou, 0.9) << id;
+  }
+}
+
+TEST(O2hoiPairing, GrabCutMasksGiveAPairAndTheirIouIsReported) {
+  const auto& s = synth();
+  const auto boxes = read_something_else(s.dir / "boxes.json");
+  const GrabCutMaskProvider grabcut;
+  const SiftMatcher sift;
+  int paired = 0;
+  for (const auto& id : s.ids) {
+    const DecodedClip clip = decode_clip(s.dir / ("videos/" + id + ".webm"));
+    const PairingResult r = pair_frames(id, clip.frames, grabcut.masks(id, clip.frames, &boxes.at(id)), sift);
+    if (!r.ok) {
+      std::printf("[ info ] %s: no pair with GrabCut masks: %s\n", id.c_str(), r.reason.c_str());
+      continue;
+    }
+    ++paired;
+    const double iou = mask_iou(r.inpaint_mask > 0, read_mask(id, r.hoi_frame, "object_amodal"));
+    RecordProperty(id + "_inpaint_iou_grabcut", std::to_string(iou));
+    std::printf("[ info ] %s: IoU(M_inpaint, GT object) with GrabCut masks = %.3f\n", id.c_str(), iou);
+    EXPECT_GT(iou, 0.3) << id;  // a stand-in: reported, loosely bounded
+  }
+  EXPECT_GE(paired, 2);
+}
+
+// Angle of a known affine warp of box.png recovered from SIFT matches within 0.5 degrees.
+TEST(O2hoiPairing, RecoversTheRotationOfAKnownWarp) {
+  const cv::Mat box = cv::imread(kData + "images/box.png", cv::IMREAD_COLOR);
+  ASSERT_FALSE(box.empty());
+  for (double angle : {-12.0, 3.0, 25.0}) {
+    const cv::Mat A = cv::getRotationMatrix2D({box.cols / 2.0f, box.rows / 2.0f}, angle, 0.9);
+    cv::Mat warped;
+    cv::warpAffine(box, warped, A, box.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, {40, 40, 40});
+    const cv::Mat all(box.size(), CV_8U, cv::Scalar(255));
+    const Correspondences c = SiftMatcher().match("box", 0, box, all, 1, warped, all);
+    ASSERT_GT(c.ref.size(), 20u);
+    cv::Mat inliers;
+    const cv::Mat E = cv::estimateAffine2D(c.ref, c.other, inliers, cv::RANSAC, 3);
+    // getRotationMatrix2D's positive angle is counter-clockwise on screen (y down): -angle here.
+    EXPECT_NEAR(affine_rotation_deg(E), -angle, 0.5) << angle;
+    EXPECT_NEAR(affine_rotation_deg(A), -angle, 1e-9);
+  }
+}
+
+TEST(O2hoiPairing, GrafPairRotationMatchesItsHomography) {
+  // OpenCV's graf1/graf3 with the ground-truth homography H1to3p: the rotation of the affine
+  // fitted to the SIFT inliers matches the rotation of H's own best affine fit over those
+  // points within 0.5 degrees.
+  const cv::Mat a = cv::imread(kData + "images/graf1.png"), b = cv::imread(kData + "images/graf3.png");
+  cv::FileStorage fs(kData + "images/H1to3p.xml", cv::FileStorage::READ);
+  cv::Mat H;
+  fs["H13"] >> H;
+  ASSERT_FALSE(H.empty());
+  const cv::Mat all(a.size(), CV_8U, cv::Scalar(255));
+  const Correspondences c = SiftMatcher().match("graf", 0, a, all, 1, b, all);
+  ASSERT_GT(c.ref.size(), 50u);
+  cv::Mat inliers;
+  const cv::Mat E = cv::estimateAffine2D(c.ref, c.other, inliers, cv::RANSAC, 3);
+  std::vector<cv::Point2f> src, dst;
+  for (std::size_t i = 0; i < c.ref.size(); ++i)
+    if (inliers.at<uchar>(static_cast<int>(i))) src.push_back(c.ref[i]);
+  cv::perspectiveTransform(src, dst, H);
+  const cv::Mat G = cv::estimateAffine2D(src, dst, cv::noArray(), cv::LMEDS);
+  EXPECT_NEAR(affine_rotation_deg(E), affine_rotation_deg(G), 0.5);
+}
+
+TEST(ClipFilter, CountsOnAHandBuiltFixture) {
+  test::TempDir dir;
+  auto box = [](double x1, double y1, double x2, double y2, const char* cat) {
+    return nlohmann::json{{"box2d", {{"x1", x1}, {"y1", y1}, {"x2", x2}, {"y2", y2}}}, {"category", cat}};
+  };
+  auto frames = [&](std::vector<std::vector<nlohmann::json>> per) {
+    nlohmann::json f = nlohmann::json::array();
+    for (std::size_t i = 0; i < per.size(); ++i) f.push_back({{"name", "v/" + std::to_string(1000 + i + 1).substr(1) + ".jpg"}, {"nr_instances", per[i].size()}, {"labels", per[i]}});
+    return f;
+  };
+  const auto cup = box(100, 100, 160, 150, "cup"), hand_far = box(10, 10, 40, 40, "hand"), hand_on = box(150, 120, 200, 180, "hand");
+  nlohmann::json j;
+  // Passes everything: object-only frames, then three frames with the hand on the cup.
+  j["good"] = frames({{cup}, {cup, hand_far}, {cup, hand_on}, {cup, hand_on}, {cup, hand_on}});
+  j["two_hands"] = frames({{cup, hand_far, hand_on}});                                             // stops at step 2
+  j["two_objects"] = frames({{cup, hand_far, box(10, 150, 60, 200, "pen")}});                      // step 3
+  j["tiny"] = frames({{box(100, 100, 110, 108, "bead"), hand_far}});                               // step 4
+  j["huge"] = frames({{box(0.5, 0.5, 310, 230, "box"), hand_far}});                                // step 5
+  j["never_touches"] = frames({{cup, hand_far}, {cup, hand_far}, {cup, hand_far}});                // step 6
+  j["always_touching"] = frames({{cup, hand_on}, {cup, hand_on}, {cup, hand_on}});                 // step 6
+  j["bad_box"] = frames({{box(100, 100, 90, 150, "cup")}});                                        // x2 < x1: step 1
+  std::ofstream(dir / "boxes.json") << j.dump();
+  const auto clips = read_something_else(dir / "boxes.json");
+  std::map<std::string, int> passed;
+  for (const auto& [id, c] : clips) passed[id] = filter_clip(&c, 320, 240).passed;
+  passed["no_boxes"] = filter_clip(nullptr, 320, 240).passed;
+  EXPECT_EQ(passed["good"], 6);
+  EXPECT_EQ(passed["two_hands"], 1);
+  EXPECT_EQ(passed["two_objects"], 2);
+  EXPECT_EQ(passed["tiny"], 3);
+  EXPECT_EQ(passed["huge"], 4);
+  EXPECT_EQ(passed["never_touches"], 5);
+  EXPECT_EQ(passed["always_touching"], 5);
+  EXPECT_EQ(passed["bad_box"], 0);
+  EXPECT_EQ(passed["no_boxes"], 0);
+  EXPECT_NE(clips.at("bad_box").error.find("x2 <= x1"), std::string::npos) << clips.at("bad_box").error;
+}
+
+TEST(Annotations, ActionGroupsAreCompleteAndCaptionsFillSlots) {
+  const ActionGroups g(kSrc + "/data/action_groups.json");
+  EXPECT_EQ(g.size(), 92u);  // every label of the paper's table
+  EXPECT_EQ(g.group_of("Pushing [something] from right to left").value(), "Pushing");
+  EXPECT_EQ(g.group_of("Stacking [number of] [something]").value(), "Stacking");
+  EXPECT_EQ(g.group_of("[Something] colliding with [something] and both are being deflected").value(), "Pushing");
+  EXPECT_FALSE(g.group_of("Dancing with [something]").has_value());
+  EXPECT_EQ(short_caption("Putting [something] into [something]", {"a pen", "a cup"}), "Putting a pen into a cup");
+  EXPECT_THROW(short_caption("Putting [something] into [something]", {"a pen"}), std::invalid_argument);
+}
+
+TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
+  const auto& s = synth();
+  test::TempDir dir;
+  fs::create_directories(dir / "videos");
+  fs::copy_file(s.dir / ("videos/" + s.ids[0] + ".webm"), dir / "videos/good.webm");
+  fs::copy_file(s.dir / ("videos/" + s.ids[0] + ".webm"), dir / "videos/nobox.webm");
+  fs::copy_file(s.dir / ("videos/" + s.ids[0] + ".webm"), dir / "videos/badjson.webm");
+  std::ofstream(dir / "videos/corrupt.webm") << std::string(5000, 'x');
+  // Labels: the good clip, one with corrupt bytes, one without boxes, one with wrong JSON types,
+  // and two malformed entries.
+  nlohmann::json labels = nlohmann::json::array();
+  for (const char* id : {"good", "corrupt", "nobox", "badjson"})
+    labels.push_back({{"id", id}, {"label", "Pushing bunny from right to left"}, {"template", "Pushing [something] from right to left"}, {"placeholders", {"bunny"}}});
+  labels.push_back({{"id", 5}});
+  labels.push_back("not an object");
+  std::ofstream(dir / "labels.json") << labels.dump();
+  std::ifstream in(s.dir / "boxes.json");
+  const auto all = nlohmann::json::parse(in);
+  nlohmann::json boxes;
+  boxes["good"] = all[s.ids[0]];
+  boxes["corrupt"] = all[s.ids[0]];
+  boxes["badjson"] = {{{"name", "badjson/0001.jpg"}, {"labels", 5}}};
+  std::ofstream(dir / "boxes.json") << boxes.dump();
+  ConstructOptions o;
+  o.input_dir = dir.path();
+  o.store_dir = dir / "store";
+  o.action_groups = kSrc + "/data/action_groups.json";
+  o.progress = false;
+  const ConstructResult r = construct(o);
+  EXPECT_EQ(r.labelled, 4u);
+  EXPECT_EQ(r.label_errors.size(), 2u);
+  EXPECT_EQ(r.written, 4u);
+  EXPECT_EQ(r.paired, 1u);
+  EXPECT_EQ(r.failed, 3u);
+  StoreReader reader(dir / "store", component_catalog());
+  std::map<std::string, std::string> why;
+  for (EntityId id : reader.ids()) {
+    EntityRecord e(id);
+    reader.read(id, e);
+    why[e.find<ClipMeta>()->video_id] = e.find<Failure>() ? e.find<Failure>()->message : "";
+    if (!e.find<Failure>()) {
+      EXPECT_EQ(e.find<ClipMeta>()->action_group, "Pushing");
+      EXPECT_EQ(e.find<ClipMeta>()->label, "Pushing bunny from right to left");
+      EXPECT_FALSE(e.find<FramePair>()->ref_png.empty());
+      EXPECT_FALSE(e.find<Masks>()->inpaint_png.empty());
+    }
+  }
+  EXPECT_EQ(why["good"], "");
+  EXPECT_NE(why["corrupt"].find("cannot open"), std::string::npos) << why["corrupt"];
+  EXPECT_NE(why["nobox"].find("no Something-Else boxes"), std::string::npos) << why["nobox"];
+  EXPECT_NE(why["badjson"].find("'labels' missing or not a list"), std::string::npos) << why["badjson"];
+  // Resume: nothing new to do, nothing lost.
+  o.resume = true;
+  const ConstructResult again = construct(o);
+  EXPECT_EQ(again.skipped, 4u);
+  EXPECT_EQ(again.written, 0u);
+}
+
+TEST(Construct, RealVideoWithoutHandsIsFilteredWithAReason) {
+  const std::string vtest = kData + "videos/vtest.avi";
+  const DecodedClip clip = decode_clip(vtest, 60);  // a real video nobody here made
+  EXPECT_EQ(clip.frames.size(), 60u);
+  EXPECT_EQ(clip.width, 768);
+  test::TempDir dir;
+  fs::create_directories(dir / "videos");
+  fs::create_symlink(vtest, dir / "videos/vtest.avi");
+  std::ofstream(dir / "labels.json") << R"([{"id": "vtest", "label": "Moving person", "template": "Moving [something] up", "placeholders": ["person"]}])";
+  std::ofstream(dir / "boxes.json") << R"({"vtest": [{"name": "vtest/0001.jpg", "nr_instances": 1, "labels": [{"box2d": {"x1": 300, "y1": 200, "x2": 340, "y2": 330}, "category": "person"}]}]})";
+  ConstructOptions o;
+  o.input_dir = dir.path();
+  o.store_dir = dir / "store";
+  o.action_groups = kSrc + "/data/action_groups.json";
+  o.progress = false;
+  const ConstructResult r = construct(o);
+  EXPECT_EQ(r.written, 1u);
+  EXPECT_EQ(r.failed, 1u);
+  EXPECT_EQ(r.remaining[0], 1u);  // annotated
+  EXPECT_EQ(r.remaining[1], 0u);  // but no hand
+  StoreReader reader(dir / "store", component_catalog());
+  EntityRecord e(reader.ids()[0]);
+  reader.read(e.id(), e);
+  ASSERT_NE(e.find<Failure>(), nullptr);
+  EXPECT_NE(e.find<Failure>()->message.find("single hand: no hand in any frame"), std::string::npos) << e.find<Failure>()->message;
+  EXPECT_EQ(e.find<ClipMeta>()->action_group, "Moving");
+}
+
+}  // namespace
+}  // namespace freehoi
