@@ -74,6 +74,7 @@ add_library(freehoi_systems
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
   nlohmann_json::nlohmann_json nanoflann::nanoflann Ceres::ceres)
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(freehoi_systems PRIVATE FREEHOI_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data/open")
 
 add_executable(freehoi cli/freehoi.cpp)
 target_link_libraries(freehoi PRIVATE freehoi_systems CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -12,3 +12,7 @@ target_link_libraries(freehoi_scheduler_bench PRIVATE freehoi_systems benchmark:
 # Contact maps (contacts issue): per sample against numpy/scipy, and 1 -> 2 thread scaling.
 add_executable(freehoi_contact_bench contact_bench.cpp)
 target_link_libraries(freehoi_contact_bench PRIVATE freehoi_systems)
+
+# Video front end (video issue): decode/masks/matching split, pairing throughput, memory.
+add_executable(freehoi_video_bench video_bench.cpp)
+target_link_libraries(freehoi_video_bench PRIVATE freehoi_systems nlohmann_json::nlohmann_json)

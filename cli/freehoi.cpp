@@ -386,7 +386,7 @@ int main(int argc, char** argv) {
   synth_cmd->add_option("--out", syn.out_dir, "output directory (default out/synthetic-clips)");
   synth_cmd->add_option("--clips", syn.clips, "number of clips (default 12)");
   synth_cmd->add_option("--frames", syn.clip.frames, "frames per clip (default 48, 4 s at 12 fps)");
-  synth_cmd->add_option("--meshes", syn.mesh_files, "mesh files (default: bunny, horse, wuson from data/open/meshes)");
+  synth_cmd->add_option("--meshes", syn.mesh_files, "mesh files (default: bunny_viz, cat, horse from data/open/meshes)");
   synth_cmd->add_option("--backgrounds", syn.background_files, "background photos (default: OpenCV samples in data/open/images)");
   synth_cmd->add_option("--format", syn.video_extension, ".webm (VP9, default), .mp4 or .avi");
 
@@ -466,7 +466,7 @@ int main(int argc, char** argv) {
       return r.interrupted ? kExitInterrupted : 0;
     }
     if (*synth_cmd) {
-      if (syn.mesh_files.empty()) syn.mesh_files = {"data/open/meshes/bunny.obj", "data/open/meshes/horse.3ds", "data/open/meshes/wuson.ply"};
+      if (syn.mesh_files.empty()) syn.mesh_files = {"data/open/meshes/bunny_viz.ply", "data/open/meshes/cat.3ds", "data/open/meshes/horse.3ds"};
       if (syn.background_files.empty())
         syn.background_files = {"data/open/images/building.jpg", "data/open/images/home.jpg", "data/open/images/board.jpg", "data/open/images/fruits.jpg"};
       const auto ids = write_synthetic_dataset(syn);

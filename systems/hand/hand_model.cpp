@@ -112,8 +112,10 @@ HandModel load_hand_model(const std::string& name_or_path) {
   };
   if (ends_with(".h5") || ends_with(".hdf5")) return load_hand_model_file(s);
   if (ends_with(".glb")) return load_webxr_hand(s);
+  // FREEHOI_DATA, else ./data/open, else the source tree's data/open (scripts/fetch-data).
   const char* data = std::getenv("FREEHOI_DATA");
-  const fs::path data_dir = data ? fs::path(data) : fs::path("data/open");
+  fs::path data_dir = data ? fs::path(data) : fs::path("data/open");
+  if (!data && !fs::exists(data_dir / "hand")) data_dir = FREEHOI_DEFAULT_DATA_DIR;
   if (s == "builtin-right" || s == "builtin-webxr-right") return load_webxr_hand((data_dir / "hand/right.glb").string());
   if (s == "builtin-left" || s == "builtin-webxr-left") return load_webxr_hand((data_dir / "hand/left.glb").string());
   if (s == "mano-right" || s == "mano-left") {

@@ -76,7 +76,8 @@ HandModel load_hand_model_file(const std::string& path);
 void save_hand_model(const HandModel& model, const std::string& path);
 
 // Resolves a model by name or path: "builtin-right" / "builtin-left" (or the full
-// "builtin-webxr-*" names) load the WebXR hand from FREEHOI_DATA (default data/open) /hand;
+// "builtin-webxr-*" names) load the WebXR hand from $FREEHOI_DATA/hand (default ./data/open,
+// else the source tree's data/open);
 // "mano-right" / "mano-left" load $FREEHOI_MANO_DIR/mano_{right,left}.h5; a path ending in
 // .h5 or .glb loads that file.
 HandModel load_hand_model(const std::string& name_or_path);

@@ -25,17 +25,22 @@ std::vector<FrameMasks> GrabCutMaskProvider::masks(const std::string&, const std
                  cv::Point(static_cast<int>(std::ceil(b.x2)), static_cast<int>(std::ceil(b.y2))));
       r &= image;
       if (r.width < 3 || r.height < 3) continue;
-      cv::Mat mask, bgd, fgd;
       cv::Mat& target = b.is_hand() ? out[static_cast<std::size_t>(f.index)].hand : out[static_cast<std::size_t>(f.index)].object;
-      if (r.width >= image.width - 1 && r.height >= image.height - 1) {
+      // GrabCut on a window of the box plus a margin of half its size: the colour models learn
+      // the background next to the object, and the graph cut runs on ~1/8 of the pixels.
+      const int mx = std::max(8, r.width / 2), my = std::max(8, r.height / 2);
+      const cv::Rect window = cv::Rect(r.x - mx, r.y - my, r.width + 2 * mx, r.height + 2 * my) & image;
+      const cv::Rect inner(r.x - window.x, r.y - window.y, r.width, r.height);
+      if (inner.width >= window.width - 1 && inner.height >= window.height - 1) {
         target(r).setTo(255);  // GrabCut needs some background outside the rectangle
         continue;
       }
+      cv::Mat mask, bgd, fgd;
       // GrabCut's k-means draws from this thread's RNG: seed it per frame and box, so masks do
       // not depend on which worker thread ran the clip.
       cv::theRNG().state = 0x2545F4914F6CDD1Dull ^ (static_cast<std::uint64_t>(f.index) << 20) ^ static_cast<std::uint64_t>(r.x * 7919 + r.y);
-      cv::grabCut(frames[static_cast<std::size_t>(f.index)], mask, r, bgd, fgd, iterations_, cv::GC_INIT_WITH_RECT);
-      target.setTo(255, (mask == cv::GC_FGD) | (mask == cv::GC_PR_FGD));
+      cv::grabCut(frames[static_cast<std::size_t>(f.index)](window), mask, inner, bgd, fgd, iterations_, cv::GC_INIT_WITH_RECT);
+      target(window).setTo(255, (mask == cv::GC_FGD) | (mask == cv::GC_PR_FGD));
     }
   }
   return out;

@@ -30,7 +30,7 @@ class MaskProvider {
 
 class GrabCutMaskProvider final : public MaskProvider {
  public:
-  explicit GrabCutMaskProvider(int iterations = 3) : iterations_(iterations) {}
+  explicit GrabCutMaskProvider(int iterations = 1) : iterations_(iterations) {}
   std::string name() const override { return "grabcut-from-boxes (stand-in for SAM2)"; }
   std::vector<FrameMasks> masks(const std::string& video_id, const std::vector<cv::Mat>& frames,
                                 const ClipBoxes* boxes) const override;

@@ -31,16 +31,32 @@ double affine_rotation_deg(const cv::Mat& A) {
   return std::atan2(R.at<double>(1, 0), R.at<double>(0, 0)) * 180.0 / M_PI;
 }
 
-Correspondences SiftMatcher::match(const std::string&, int, const cv::Mat& ref, const cv::Mat& ref_mask, int, const cv::Mat& image,
-                                   const cv::Mat& mask) const {
+Correspondences SiftMatcher::match(const std::string& video_id, int ref_index, const cv::Mat& ref, const cv::Mat& ref_mask, int,
+                                   const cv::Mat& image, const cv::Mat& mask) const {
   thread_local cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
+  // The reference frame is the same for every candidate of a clip: its keypoints are kept
+  // (per thread) until the next clip or reference.
+  thread_local struct {
+    std::string video;
+    int index = -1;
+    const uchar* data = nullptr;
+    std::vector<cv::KeyPoint> keypoints;
+    cv::Mat descriptors;
+  } cached;
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
-  cv::Mat m1, m2;
-  cv::dilate(ref_mask, m1, kernel);
+  if (cached.video != video_id || cached.index != ref_index || cached.data != ref.data) {
+    cv::Mat m1;
+    cv::dilate(ref_mask, m1, kernel);
+    cached.keypoints.clear();
+    sift->detectAndCompute(ref, m1, cached.keypoints, cached.descriptors);
+    cached.video = video_id, cached.index = ref_index, cached.data = ref.data;
+  }
+  const std::vector<cv::KeyPoint>& k1 = cached.keypoints;
+  const cv::Mat& d1 = cached.descriptors;
+  cv::Mat m2;
   cv::dilate(mask, m2, kernel);
-  std::vector<cv::KeyPoint> k1, k2;
-  cv::Mat d1, d2;
-  sift->detectAndCompute(ref, m1, k1, d1);
+  std::vector<cv::KeyPoint> k2;
+  cv::Mat d2;
   sift->detectAndCompute(image, m2, k2, d2);
   Correspondences c;
   if (k1.size() < 2 || k2.size() < 2) return c;

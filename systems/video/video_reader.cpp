@@ -1,7 +1,9 @@
 #include "systems/video/video_reader.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <stdexcept>
@@ -23,6 +25,13 @@ std::vector<std::string> frame_files(const std::string& dir) {
   return files;
 }
 
+// One FFmpeg decoding thread per clip: runs parallelize over clips, and FFmpeg's own threads
+// would oversubscribe the cores (OpenCV reads this variable when a capture opens).
+void one_decoder_thread() {
+  static std::once_flag once;
+  std::call_once(once, [] { setenv("OPENCV_FFMPEG_CAPTURE_OPTIONS", "threads;1", 0); });
+}
+
 }  // namespace
 
 DecodedClip decode_clip(const std::string& path, int max_frames) {
@@ -37,6 +46,7 @@ DecodedClip decode_clip(const std::string& path, int max_frames) {
     }
   } else {
     if (!fs::exists(path, ec)) throw std::runtime_error("video " + path + ": no such file");
+    one_decoder_thread();
     cv::VideoCapture cap(path, cv::CAP_FFMPEG);
     if (!cap.isOpened()) throw std::runtime_error("video " + path + ": cannot open (not a format FFmpeg decodes, or corrupt)");
     c.fps = cap.get(cv::CAP_PROP_FPS);

@@ -301,5 +301,27 @@ TEST(Construct, RealVideoWithoutHandsIsFilteredWithAReason) {
   EXPECT_EQ(e.find<ClipMeta>()->action_group, "Moving");
 }
 
+
+TEST(Construct, SameStoreForOneAndTwoThreads) {
+  const auto& s = synth();
+  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  for (int threads : {1, 2}) {
+    ConstructOptions o;
+    o.input_dir = s.dir.path();
+    o.store_dir = s.dir / ("store" + std::to_string(threads));
+    o.action_groups = kSrc + "/data/action_groups.json";
+    o.threads = threads;
+    o.progress = false;
+    o.contact_sheets_dir = s.dir / ("sheets" + std::to_string(threads));
+    const ConstructResult r = construct(o);
+    EXPECT_EQ(r.paired, 3u);
+    EXPECT_EQ(r.remaining[5], 3u);
+    EXPECT_TRUE(fs::exists(s.dir / ("sheets" + std::to_string(threads) + "/" + s.ids[0] + ".png")));
+  }
+  unsetenv("SOURCE_DATE_EPOCH");
+  std::string out;
+  EXPECT_EQ(test::run_python("compare_stores.py", (s.dir / "store1") + " " + (s.dir / "store2"), &out), 0) << out;
+}
+
 }  // namespace
 }  // namespace freehoi
