@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
@@ -197,6 +199,10 @@ ConstructResult construct(const ConstructOptions& o) {
       throw ComponentError("SourceFile", e.what());
     }
     const auto it = boxes->find(meta.video_id);
+    if (it != boxes->end() && !it->second.frames.empty() &&
+        it->second.frames.back().index >= static_cast<int>(clip.frames.size()))
+      throw ComponentError("ClipMeta", "boxes annotate frame " + std::to_string(it->second.frames.back().index + 1) + ", the video has " +
+                                           std::to_string(clip.frames.size()) + " frames");
     const std::vector<FrameMasks> m = masks->masks(meta.video_id, clip.frames, it == boxes->end() ? nullptr : &it->second);
     const PairingResult r = pair_frames(meta.video_id, clip.frames, m, *matcher, pairing);
     if (!r.ok) throw ComponentError("FramePair", r.reason);
@@ -227,6 +233,14 @@ ConstructResult construct(const ConstructOptions& o) {
   writer.close();
   progress.finish();
   result.interrupted = interrupted();
+  // The run's filter counts beside the shards (the store keeps the per-clip verdicts).
+  nlohmann::json report{{"labelled", result.labelled}, {"skipped", result.skipped}, {"written", result.written},
+                        {"paired", result.paired}, {"failed", result.failed}, {"unknown_templates", result.unknown_templates},
+                        {"filter_settings", nlohmann::json::parse(o.filter.to_json())}, {"pairing_settings", nlohmann::json::parse(o.pairing.to_json())}};
+  for (int k = 0; k < kClipFilterSteps; ++k)
+    report["remaining_after_step"][kClipFilterStepNames[static_cast<std::size_t>(k)]] = result.remaining[static_cast<std::size_t>(k)];
+  std::ofstream(o.store_dir + "/construct_report.json") << report.dump(2);
+  std::ofstream(o.store_dir + "/construct_report.md") << result.filter_table();
   return result;
 }
 

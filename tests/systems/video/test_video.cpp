@@ -223,10 +223,11 @@ TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
   fs::copy_file(s.dir / ("videos/" + s.ids[0] + ".webm"), dir / "videos/nobox.webm");
   fs::copy_file(s.dir / ("videos/" + s.ids[0] + ".webm"), dir / "videos/badjson.webm");
   std::ofstream(dir / "videos/corrupt.webm") << std::string(5000, 'x');
+  fs::copy_file(s.dir / ("videos/" + s.ids[0] + ".webm"), dir / "videos/short.webm");
   // Labels: the good clip, one with corrupt bytes, one without boxes, one with wrong JSON types,
   // and two malformed entries.
   nlohmann::json labels = nlohmann::json::array();
-  for (const char* id : {"good", "corrupt", "nobox", "badjson"})
+  for (const char* id : {"good", "corrupt", "nobox", "badjson", "short"})
     labels.push_back({{"id", id}, {"label", "Pushing bunny from right to left"}, {"template", "Pushing [something] from right to left"}, {"placeholders", {"bunny"}}});
   labels.push_back({{"id", 5}});
   labels.push_back("not an object");
@@ -237,6 +238,9 @@ TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
   boxes["good"] = all[s.ids[0]];
   boxes["corrupt"] = all[s.ids[0]];
   boxes["badjson"] = {{{"name", "badjson/0001.jpg"}, {"labels", 5}}};
+  boxes["short"] = all[s.ids[0]];  // the boxes name one more frame than the video has
+  boxes["short"].push_back(boxes["short"].back());
+  boxes["short"].back()["name"] = "short/0049.jpg";
   std::ofstream(dir / "boxes.json") << boxes.dump();
   ConstructOptions o;
   o.input_dir = dir.path();
@@ -244,11 +248,12 @@ TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
   o.action_groups = kSrc + "/data/action_groups.json";
   o.progress = false;
   const ConstructResult r = construct(o);
-  EXPECT_EQ(r.labelled, 4u);
+  EXPECT_EQ(r.labelled, 5u);
   EXPECT_EQ(r.label_errors.size(), 2u);
-  EXPECT_EQ(r.written, 4u);
+  EXPECT_EQ(r.written, 5u);
   EXPECT_EQ(r.paired, 1u);
-  EXPECT_EQ(r.failed, 3u);
+  EXPECT_EQ(r.failed, 4u);
+  EXPECT_TRUE(fs::exists(dir / "store/construct_report.json"));
   StoreReader reader(dir / "store", component_catalog());
   std::map<std::string, std::string> why;
   for (EntityId id : reader.ids()) {
@@ -266,10 +271,11 @@ TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
   EXPECT_NE(why["corrupt"].find("cannot open"), std::string::npos) << why["corrupt"];
   EXPECT_NE(why["nobox"].find("no Something-Else boxes"), std::string::npos) << why["nobox"];
   EXPECT_NE(why["badjson"].find("'labels' missing or not a list"), std::string::npos) << why["badjson"];
+  EXPECT_NE(why["short"].find("boxes annotate frame 49, the video has 48 frames"), std::string::npos) << why["short"];
   // Resume: nothing new to do, nothing lost.
   o.resume = true;
   const ConstructResult again = construct(o);
-  EXPECT_EQ(again.skipped, 4u);
+  EXPECT_EQ(again.skipped, 5u);
   EXPECT_EQ(again.written, 0u);
 }
 
