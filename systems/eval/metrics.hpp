@@ -17,8 +17,7 @@ namespace freehoi {
 
 double mpvpe_mm(const PointsXf& predicted_m, const PointsXf& ground_truth_m);
 
-// Distance from p to the closest point of triangle (a, b, c) (Ericson, Real-Time Collision
-// Detection, 5.1.5), metres.
+// Distance from p to the closest point of triangle (a, b, c) (closest_point_on_triangle), metres.
 double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 

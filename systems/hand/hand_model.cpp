@@ -31,12 +31,16 @@ void HandModel::validate() const {
 void pose_hand_d(const HandModel& model, const double* beta10, const double* pose45,
                  const double* global_rot3, const double* transl3, double* vertices,
                  double* keypoints) {
-  pose_hands_d(model, 1, nullptr, vertices, keypoints, beta10, pose45, global_rot3, transl3);
+  double params[61];
+  std::copy(beta10, beta10 + 10, params);
+  std::copy(pose45, pose45 + 45, params + 10);
+  std::copy(global_rot3, global_rot3 + 3, params + 55);
+  std::copy(transl3, transl3 + 3, params + 58);
+  pose_hands_d(model, 1, params, vertices, keypoints);
 }
 
 void pose_hands_d(const HandModel& m, std::size_t n, const double* params, double* vertices,
-                  double* keypoints, const double* beta10, const double* pose45,
-                  const double* global_rot3, const double* transl3) {
+                  double* keypoints) {
   // Blend shapes for a block of hands at once, as one matrix product per block: the
   // (3V x 135) pose directions are the largest array and are read once per block, not once
   // per hand (per hand they would make the forward pass memory-bound).
@@ -50,11 +54,9 @@ void pose_hands_d(const HandModel& m, std::size_t n, const double* params, doubl
     betas.resize(10, static_cast<Eigen::Index>(b));
     features.resize(135, static_cast<Eigen::Index>(b));
     for (std::size_t i = 0; i < b; ++i) {
-      const double* p = params ? params + 61 * (start + i) : nullptr;
-      const double* beta = p ? p : beta10;
-      hand_detail::kinematics<double>(m, beta, p ? p + 10 : pose45, p ? p + 55 : global_rot3,
-                                      p ? p + 58 : transl3, k[i]);
-      for (int j = 0; j < 10; ++j) betas(j, static_cast<Eigen::Index>(i)) = beta[j];
+      const double* p = params + 61 * (start + i);
+      hand_detail::kinematics<double>(m, p, p + 10, p + 55, p + 58, k[i]);
+      for (int j = 0; j < 10; ++j) betas(j, static_cast<Eigen::Index>(i)) = p[j];
       for (int j = 0; j < 135; ++j) features(j, static_cast<Eigen::Index>(i)) = k[i].features[static_cast<std::size_t>(j)];
     }
     blend.noalias() = m.shape_dirs * betas;

@@ -103,9 +103,7 @@ void pose_hand_d(const HandModel& model, const double* beta10, const double* pos
 
 // Batched double-precision forward of n hands: params holds 61 values per hand (beta 10, hand
 // pose 45, global rotation 3, translation 3); vertices 3V and keypoints 63 (or null) per hand.
-// (The trailing arguments serve pose_hand_d, which passes params = null and one hand.)
 void pose_hands_d(const HandModel& model, std::size_t n, const double* params, double* vertices,
-                  double* keypoints, const double* beta10 = nullptr, const double* pose45 = nullptr,
-                  const double* global_rot3 = nullptr, const double* transl3 = nullptr);
+                  double* keypoints);
 
 }  // namespace freehoi
