@@ -1,7 +1,8 @@
 // Video front-end figures (video issue), each printed as one JSON line for bench/run:
 //   freehoi_video_bench make DIR CLIPS             synthetic 240p clips (4 s at 12 fps)
-//   freehoi_video_bench split DIR                  one clip on one core: decode, GrabCut masks,
-//                                                  period, matching, selection (seconds)
+//   freehoi_video_bench split DIR                  each clip on one core: decode, GrabCut masks,
+//                                                  period, matching, selection (seconds per
+//                                                  clip), pairs found and their mask IoU
 //   freehoi_video_bench throughput DIR THREADS     the construct graph over DIR (GrabCut masks,
 //                                                  SIFT), clips per second
 //   freehoi_video_bench memory DIR COPIES THREADS  the construct graph over COPIES labels that
@@ -11,9 +12,13 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "graphs/construct.hpp"
 #include "systems/synth/synthetic_clip.hpp"
@@ -36,28 +41,44 @@ int main(int argc, char** argv) {
     o.mesh_files = {"data/open/meshes/bunny_viz.ply", "data/open/meshes/cat.3ds"};
     o.background_files = {"data/open/images/building.jpg", "data/open/images/home.jpg", "data/open/images/board.jpg"};
     o.clips = argc > 3 ? std::stoi(argv[3]) : 12;
+    if (argc > 4) o.clip.frames = std::stoi(argv[4]);
     write_synthetic_dataset(o);
     std::printf("{\"bench\":\"make\",\"clips\":%d}\n", o.clips);
     return 0;
   }
   if (cmd == "split") {
+    // All clips, one core; times are per clip. Quality beside them: clips paired, and the
+    // mean IoU of M_inpaint with the ground-truth amodal object mask at the chosen frame.
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     const auto boxes = read_something_else(dir + "/boxes.json");
-    double decode = 0, masks = 0, period = 0, matching = 0, selection = 0;
-    int n = 0;
+    double decode = 0, masks = 0, period = 0, matching = 0, selection = 0, iou = 0, every_masks = 0;
+    int n = 0, paired = 0, computed = 0, all = 0;
+    const GrabCutMaskProvider grabcut;
+    const SiftMatcher sift;
     for (const auto& [id, b] : boxes) {
       auto t = Clock::now();
       const DecodedClip clip = decode_clip(dir + "/videos/" + id + ".webm");
       decode += since(t);
+      ClipMasks m(grabcut, id, clip.frames, &b);
+      const PairingResult r = pair_frames(id, clip.frames, m, sift);
+      masks += r.masks_s, period += r.period_s, matching += r.matching_s, selection += r.selection_s;
+      computed += r.masks_computed, all += 2 * static_cast<int>(clip.frames.size());
+      // Baseline in the same run: every frame's masks computed first, as a provider without
+      // boxes to bound its masks (SAM2 run on the whole clip) would need.
       t = Clock::now();
-      const auto m = GrabCutMaskProvider().masks(id, clip.frames, &b);
-      masks += since(t);
-      const PairingResult r = pair_frames(id, clip.frames, m, SiftMatcher());
-      period += r.masks_period_s, matching += r.matching_s, selection += r.selection_s;
-      if (++n == 3) break;
+      pair_frames(id, clip.frames, grabcut.all_masks(id, clip.frames, &b), sift);
+      every_masks += since(t);
+      ++n;
+      if (!r.ok) continue;
+      ++paired;
+      char name[32];
+      std::snprintf(name, sizeof name, "/%05d_object_amodal.png", r.hoi_frame);
+      iou += mask_iou(r.inpaint_mask > 0, cv::imread(dir + "/masks/" + id + name, cv::IMREAD_GRAYSCALE) > 0);
     }
-    std::printf("{\"bench\":\"split\",\"clips\":%d,\"decode_s\":%f,\"masks_s\":%f,\"period_s\":%f,\"matching_s\":%f,\"selection_s\":%f}\n", n,
-                decode / n, masks / n, period / n, matching / n, selection / n);
+    std::printf("{\"bench\":\"split\",\"clips\":%d,\"decode_s\":%f,\"masks_s\":%f,\"period_s\":%f,\"matching_s\":%f,"
+                "\"selection_s\":%f,\"total_s\":%f,\"masks_computed\":%d,\"masks_all_frames\":%d,\"every_mask_pairing_s\":%f,\"paired\":%d,\"mean_inpaint_iou\":%f}\n",
+                n, decode / n, masks / n, period / n, matching / n, selection / n,
+                (decode + masks + period + matching + selection) / n, computed, all, every_masks / n, paired, paired ? iou / paired : 0.0);
     return 0;
   }
   if (cmd == "throughput" || cmd == "memory") {
@@ -69,19 +90,27 @@ int main(int argc, char** argv) {
       input = dir + "-x" + std::to_string(copies);
       fs::remove_all(input);
       fs::create_directories(input + "/videos");
+      fs::create_directories(input + "/masks");
       std::ifstream lin(dir + "/labels.json"), bin(dir + "/boxes.json");
       const auto labels = nlohmann::json::parse(lin), boxes = nlohmann::json::parse(bin);
-      nlohmann::json l2 = nlohmann::json::array(), b2 = nlohmann::json::object();
+      // Written entry by entry (no document of all copies in memory: the peak RSS measured
+      // below is the process's, and must be the pipeline's).
+      std::ofstream lout(input + "/labels.json"), bout(input + "/boxes.json");
+      lout << "[";
+      bout << "{";
+      std::map<std::string, std::string> source_boxes;
+      for (const auto& [src, frames] : boxes.items()) source_boxes[src] = frames.dump();
       for (int i = 0; i < copies; ++i) {
         auto e = labels[static_cast<std::size_t>(i) % labels.size()];
         const std::string src = e["id"], id = "copy" + std::to_string(i);
         fs::create_symlink(fs::absolute(dir + "/videos/" + src + ".webm"), input + "/videos/" + id + ".webm");
-        b2[id] = boxes[src];
+        if (fs::exists(dir + "/masks/" + src)) fs::create_symlink(fs::absolute(dir + "/masks/" + src), input + "/masks/" + id);
         e["id"] = id;
-        l2.push_back(e);
+        lout << (i ? "," : "") << e.dump();
+        bout << (i ? "," : "") << nlohmann::json(id).dump() << ":" << source_boxes.at(src);
       }
-      std::ofstream(input + "/labels.json") << l2.dump();
-      std::ofstream(input + "/boxes.json") << b2.dump();
+      lout << "]";
+      bout << "}";
     }
     ConstructOptions o;
     o.input_dir = input;
@@ -89,6 +118,7 @@ int main(int argc, char** argv) {
     fs::remove_all(o.store_dir);
     o.threads = threads;
     o.progress = false;
+    if (const char* m = std::getenv("FREEHOI_BENCH_MASKS")) o.masks = m;
     const auto t = Clock::now();
     const ConstructResult r = construct(o);
     const double s = since(t);

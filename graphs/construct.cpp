@@ -22,6 +22,7 @@
 #include "engine/scheduler.hpp"
 #include "engine/store/store_writer.hpp"
 #include "systems/video/annotations.hpp"
+#include "systems/video/something_else_index.hpp"
 #include "systems/video/video_reader.hpp"
 
 namespace freehoi {
@@ -158,7 +159,7 @@ std::string ConstructResult::filter_table() const {
 ConstructResult construct(const ConstructOptions& o) {
   ConstructResult result;
   const ActionGroups groups(o.action_groups);
-  const auto boxes = std::make_shared<const std::map<std::string, ClipBoxes>>(read_something_else(o.input_dir + "/boxes.json"));
+  const auto boxes = std::make_shared<const SomethingElseIndex>(o.input_dir + "/boxes.json");
   std::shared_ptr<const MaskProvider> masks;
   if (o.masks == "grabcut") masks = std::make_shared<GrabCutMaskProvider>();
   else masks = std::make_shared<MaskDirectoryProvider>(o.masks == "files" ? o.input_dir + "/masks" : o.masks);
@@ -172,8 +173,8 @@ ConstructResult construct(const ConstructOptions& o) {
   Scheduler scheduler;
   const ClipFilterSettings filter = o.filter;
   System select = make_system("select_clip", [boxes, filter](const SourceFile& src, const ClipMeta& meta, Quality& q) {
-    const auto it = boxes->find(meta.video_id);
-    const ClipBoxes* b = it == boxes->end() ? nullptr : &it->second;
+    const std::optional<ClipBoxes> clip_boxes = boxes->find(meta.video_id);
+    const ClipBoxes* b = clip_boxes ? &*clip_boxes : nullptr;
     cv::Size size(0, 0);
     if (b && b->error.empty() && !b->frames.empty()) {
       try {
@@ -198,13 +199,17 @@ ConstructResult construct(const ConstructOptions& o) {
     } catch (const std::exception& e) {
       throw ComponentError("SourceFile", e.what());
     }
-    const auto it = boxes->find(meta.video_id);
-    if (it != boxes->end() && !it->second.frames.empty() &&
-        it->second.frames.back().index >= static_cast<int>(clip.frames.size()))
-      throw ComponentError("ClipMeta", "boxes annotate frame " + std::to_string(it->second.frames.back().index + 1) + ", the video has " +
+    const std::optional<ClipBoxes> b = boxes->find(meta.video_id);
+    if (b && !b->frames.empty() && b->frames.back().index >= static_cast<int>(clip.frames.size()))
+      throw ComponentError("ClipMeta", "boxes annotate frame " + std::to_string(b->frames.back().index + 1) + ", the video has " +
                                            std::to_string(clip.frames.size()) + " frames");
-    const std::vector<FrameMasks> m = masks->masks(meta.video_id, clip.frames, it == boxes->end() ? nullptr : &it->second);
-    const PairingResult r = pair_frames(meta.video_id, clip.frames, m, *matcher, pairing);
+    ClipMasks m(*masks, meta.video_id, clip.frames, b ? &*b : nullptr);
+    PairingResult r;
+    try {
+      r = pair_frames(meta.video_id, clip.frames, m, *matcher, pairing);
+    } catch (const std::runtime_error& e) {
+      throw ComponentError("Masks", e.what());  // an unreadable mask file
+    }
     if (!r.ok) throw ComponentError("FramePair", r.reason);
     fp.ref_frame = r.ref_frame;
     fp.hoi_frame = r.hoi_frame;
@@ -215,9 +220,9 @@ ConstructResult construct(const ConstructOptions& o) {
     fp.candidate_frames.assign(r.candidates.begin(), r.candidates.end());
     fp.angle_deg.assign(r.angle_deg.begin(), r.angle_deg.end());
     fp.iou.assign(r.iou.begin(), r.iou.end());
-    out.ref_object_png = png(m[static_cast<std::size_t>(r.ref_frame)].object);
-    out.hoi_object_png = png(m[static_cast<std::size_t>(r.hoi_frame)].object);
-    out.hoi_hand_png = png(m[static_cast<std::size_t>(r.hoi_frame)].hand);
+    out.ref_object_png = png(m.object(r.ref_frame));
+    out.hoi_object_png = png(m.object(r.hoi_frame));
+    out.hoi_hand_png = png(m.hand(r.hoi_frame));
     out.inpaint_png = png(r.inpaint_mask);
   });
   pair.settings_json = "{\"pairing\":" + pairing.to_json() + ",\"masks\":\"" + masks->name() + "\",\"matches\":\"" + matcher->name() + "\"}";

@@ -20,7 +20,8 @@ set(FREEHOI_OTHER_TESTS
   systems/render/test_rasterizer.cpp
   systems/physics/test_losses.cpp
   systems/test_cli_hoi.cpp
-  systems/video/test_video.cpp)
+  systems/video/test_video.cpp
+  systems/video/test_something_else_index.cpp)
 
 function(freehoi_test_target name)
   add_executable(${name} ${FREEHOI_TEST_COMMON} ${ARGN})

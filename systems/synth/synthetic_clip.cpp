@@ -27,7 +27,8 @@ const char* template_for(const std::string& action) {
   if (action == "push") return "Pushing [something] from right to left";
   if (action == "poke") return "Poking [something] so lightly that it doesn't or almost doesn't move";
   if (action == "lift") return "Lifting [something] up completely, then letting it drop down";
-  throw std::invalid_argument("synthetic clip: unknown action '" + action + "' (poke, push, lift)");
+  if (action == "spin") return "Pushing [something] so it spins";
+  throw std::invalid_argument("synthetic clip: unknown action '" + action + "' (poke, push, lift, spin)");
 }
 
 // A patchwork texture: each 8 mm cell of the object gets a colour from a hash of the cell.
@@ -42,6 +43,51 @@ ColorsXf patchwork(const PointsXf& v) {
     for (int k = 0; k < 3; ++k) c(i, k) = 0.15f + 0.8f * static_cast<float>((h >> (8 * k)) & 255) / 255.0f;
   }
   return c;
+}
+
+// The table: a square of side 2 * half_m on y = 0 around the object, in 2 cm tiles of
+// slightly different browns (each tile its own four vertices, so colours do not blend).
+struct Table {
+  PointsXf vertices;
+  FacesXi faces;
+  ColorsXf colors;
+};
+Table make_table(double half_m) {
+  constexpr double tile = 0.02;
+  const int n = static_cast<int>(std::ceil(2 * half_m / tile));
+  Table t;
+  t.vertices.resize(4 * n * n, 3);
+  t.colors.resize(4 * n * n, 3);
+  t.faces.resize(2 * n * n, 3);
+  for (int i = 0, q = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j, ++q) {
+      const float x0 = static_cast<float>(-half_m + i * tile), z0 = static_cast<float>(-half_m + j * tile), d = static_cast<float>(tile);
+      const std::uint64_t h = (static_cast<std::uint64_t>(i) * 73856093u) ^ (static_cast<std::uint64_t>(j) * 19349663u);
+      const float shade = 0.85f + 0.3f * static_cast<float>(h % 97) / 97.0f;
+      const float corners[4][2] = {{x0, z0}, {x0 + d, z0}, {x0 + d, z0 + d}, {x0, z0 + d}};
+      for (int c = 0; c < 4; ++c) {
+        t.vertices.row(4 * q + c) << corners[c][0], 0.0f, corners[c][1];
+        t.colors.row(4 * q + c) << 0.55f * shade, 0.40f * shade, 0.27f * shade;
+      }
+      t.faces.row(2 * q) << 4 * q, 4 * q + 2, 4 * q + 1;
+      t.faces.row(2 * q + 1) << 4 * q, 4 * q + 3, 4 * q + 2;
+    }
+  return t;
+}
+
+// The hand moved rigidly with the object: world = R * p + motion, applied to MANO's
+// parameters (vertices = G (v - j0) + j0 + transl, so G' = R G and transl' = R (j0 + transl)
+// + motion - j0, with j0 + transl the posed root joint).
+ManoParams move_with_object(const ManoParams& h, const Eigen::Vector3f& root, const Eigen::Matrix3d& R, const Eigen::Vector3d& motion) {
+  ManoParams out = h;
+  const Eigen::Vector3d g(h.global_rot[0], h.global_rot[1], h.global_rot[2]);
+  const Eigen::Matrix3d G = g.norm() > 0 ? Eigen::AngleAxisd(g.norm(), g.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  const Eigen::AngleAxisd moved(R * G);
+  const Eigen::Vector3d rot = moved.angle() * moved.axis();
+  const Eigen::Vector3d j0 = root.cast<double>() - Eigen::Vector3d(h.transl[0], h.transl[1], h.transl[2]);
+  const Eigen::Vector3d t = R * root.cast<double>() + motion - j0;
+  for (int c = 0; c < 3; ++c) out.global_rot[static_cast<std::size_t>(c)] = static_cast<float>(rot[c]), out.transl[static_cast<std::size_t>(c)] = static_cast<float>(t[c]);
+  return out;
 }
 
 Box2D box_of(const cv::Mat& mask, const std::string& category, bool* present) {
@@ -70,11 +116,14 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
   base.y() = lo.y();
   object.vertices = (object.vertices.rowwise() - base) * k;
   const ColorsXf texture = patchwork(object.vertices);
-  const ManoParams contact = scripted_placement(model, object, s.action);
-  const Eigen::Vector3d away = s.action == "push" ? Eigen::Vector3d(0.28, 0.02, 0) : Eigen::Vector3d(0.03, 0.30, 0);
+  const ManoParams contact = scripted_placement(model, object, s.action == "spin" ? "push" : s.action);
+  // Push and spin: the hand comes from the upper right (from the right alone, its thumb reached
+  // the object's outline in the image two frames before touching it).
+  const Eigen::Vector3d away = s.action == "push" || s.action == "spin" ? Eigen::Vector3d(0.28, 0.08, 0) : Eigen::Vector3d(0.03, 0.30, 0);
   clip.camera = PinholeCamera::look_at({0.0, 0.14, 0.42}, {0.0, 0.03, 0.0}, {0, 1, 0}, 45, s.width, s.height);
   cv::Mat bg;
   cv::resize(background, bg, {s.width, s.height}, 0, 0, cv::INTER_AREA);
+  const Table table = make_table(0.4);
   const ObjectMesh sealed = seal_mesh(object);
   const MeshDistance surface(sealed.vertices.cast<double>(), sealed.faces);  // object frame
   std::mt19937_64 rng(s.seed);
@@ -83,30 +132,37 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
   const int n = s.frames;
   auto phase = [&](int t) { return static_cast<double>(t) / (n - 1); };
   const double a0 = 0.22, a1 = 0.40, c1 = 0.66, r1 = 0.84;
+  // The object's pose through the contact phase, w in [0, 1]: push slides it 4 cm to the
+  // left, lift raises it 4 cm and sets it back, spin turns it 45 degrees about its vertical
+  // axis, poke leaves it where it is. The hand moves with it while touching.
+  auto object_pose = [&](double w, Eigen::Matrix3d& R, Eigen::Vector3d& motion) {
+    R.setIdentity(), motion.setZero();
+    if (s.action == "push") motion = {-0.04 * w, 0, 0};
+    if (s.action == "lift") motion = {0, 0.04 * std::sin(M_PI * w), 0};
+    if (s.action == "spin") R = Eigen::AngleAxisd(-w * M_PI / 4, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  };
   for (int t = 0; t < n; ++t) {
     const double u = phase(t);
     double offset = 1.0;  // hand offset along `away`, 1 = far
-    Eigen::Vector3d motion = Eigen::Vector3d::Zero();
-    auto object_motion = [&](double w) {  // w in [0, 1] through the contact phase
-      if (s.action == "push") return Eigen::Vector3d(-0.04 * w, 0, 0);
-      if (s.action == "lift") return Eigen::Vector3d(0, 0.04 * std::sin(M_PI * w), 0);
-      return Eigen::Vector3d(0, 0, 0);
-    };
+    double w = 0;         // progress of the object's motion
     if (u < a0) offset = 1.0;
     else if (u < a1) offset = 1.0 - (u - a0) / (a1 - a0);  // linear: no lingering near the object
-    else if (u < c1) offset = 0.0, motion = object_motion((u - a1) / (c1 - a1));
-    else if (u < r1) offset = (u - c1) / (r1 - c1), motion = object_motion(1.0);
-    else motion = object_motion(1.0);
+    else if (u < c1) offset = 0.0, w = (u - a1) / (c1 - a1);
+    else if (u < r1) offset = (u - c1) / (r1 - c1), w = 1;
+    else w = 1;
+    Eigen::Matrix3d R;
+    Eigen::Vector3d motion;
+    object_pose(w, R, motion);
     ManoParams hand = contact;
-    const Eigen::Vector3d shift = motion + offset * away;
-    for (int c = 0; c < 3; ++c) hand.transl[static_cast<std::size_t>(c)] += static_cast<float>(shift[c]);
-    // Fingers open a little while away from the object.
-    for (auto& a : hand.hand_pose) a *= static_cast<float>(1.0 - 0.3 * offset);
+    // The hand keeps its grip on the moved object, and comes and goes along `away` in the
+    // world (sideways in the image, so its approach and retreat show in the masks).
+    hand = move_with_object(hand, pose_hand(model, hand).joints.row(0).transpose(), R, motion);
+    for (int c = 0; c < 3; ++c) hand.transl[static_cast<std::size_t>(c)] += static_cast<float>(offset * away[c]);
     clip.hand.push_back(hand);
     clip.object_offset_m.push_back(motion);
+    clip.object_rotation.push_back(R);
     const HandPose pose = pose_hand(model, hand);
-    PointsXf ov = object.vertices;
-    ov.rowwise() += motion.cast<float>().transpose();
+    PointsXf ov = ((object.vertices.cast<double>() * R.transpose()).rowwise() + motion.transpose()).cast<float>();
     PinholeCamera cam = clip.camera;
     const Eigen::Matrix3d J = (Eigen::AngleAxisd(jitter(rng), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(jitter(rng), Eigen::Vector3d::UnitX()) *
                                Eigen::AngleAxisd(jitter(rng), Eigen::Vector3d::UnitY())).toRotationMatrix();
@@ -120,7 +176,11 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
     hm.vertices = &pose.vertices;
     hm.faces = &model.faces;
     hm.color = {0.86f, 0.66f, 0.55f};
-    const RenderImages both = render(cam, {om, hm});
+    RenderMesh tm;
+    tm.vertices = &table.vertices;
+    tm.faces = &table.faces;
+    tm.vertex_colors = &table.colors;
+    const RenderImages both = render(cam, {om, hm, tm});
     const RenderImages alone = render(cam, {om});
     cv::Mat frame = bg.clone();
     both.color.copyTo(frame, both.mask);
@@ -128,11 +188,12 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
     clip.hand_masks.push_back((both.mesh_index == 1));
     clip.object_masks.push_back((both.mesh_index == 0));
     clip.object_amodal.push_back(alone.mask.clone());
-    // Ground-truth contact: some hand vertex within 2 mm of the (moved) object's surface.
+    // Ground-truth contact: some hand vertex within 2 mm of the (moved) object's surface,
+    // queried in the object's own frame.
     bool touching = false;
-    if (offset < 0.5)  // the object only translates: query in its own frame
+    if (offset < 0.5)
       for (Eigen::Index v = 0; v < pose.vertices.rows() && !touching; ++v)
-        touching = surface.closest(pose.vertices.row(v).cast<double>().transpose() - motion).distance < 2e-3;
+        touching = surface.closest(R.transpose() * (pose.vertices.row(v).cast<double>().transpose() - motion)).distance < 2e-3;
     if (touching) {
       if (clip.contact_first < 0) clip.contact_first = t;
       clip.contact_last = t;
@@ -168,7 +229,7 @@ std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& 
     backgrounds.push_back(cv::imread(f, cv::IMREAD_COLOR));
     if (backgrounds.back().empty()) throw std::runtime_error("background " + f + ": cannot decode");
   }
-  const std::vector<std::string> actions = {"push", "poke", "lift"};
+  const std::vector<std::string> actions = {"push", "poke", "lift", "spin"};
   nlohmann::json labels = nlohmann::json::array(), boxes = nlohmann::json::object();
   std::vector<std::string> ids;
   const int fourcc = o.video_extension == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
@@ -220,7 +281,9 @@ std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& 
     nlohmann::json per = nlohmann::json::array();
     for (int t = 0; t < s.frames; ++t) {
       const auto& h = clip.hand[static_cast<std::size_t>(t)];
+      const Eigen::Matrix3d& R = clip.object_rotation[static_cast<std::size_t>(t)];
       per.push_back({{"object_offset_m", {clip.object_offset_m[static_cast<std::size_t>(t)][0], clip.object_offset_m[static_cast<std::size_t>(t)][1], clip.object_offset_m[static_cast<std::size_t>(t)][2]}},
+                     {"object_R", {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)}},
                      {"hand_pose", h.hand_pose}, {"global_rot", h.global_rot}, {"transl", h.transl}, {"beta", h.beta}});
     }
     gt["per_frame"] = per;

@@ -1,7 +1,8 @@
 // Synthetic clips with ground truth, rendered with freehoi's rasterizer: a real open mesh
-// standing in front of a real photo (OpenCV's sample images), the built-in hand entering,
-// touching it (poke, push or lift, as scripted_placement places it), the object moving as the
-// action implies (push: 4 cm to the left; lift: up 4 cm and back; poke: still), the hand
+// standing on a tiled table in front of a real photo (OpenCV's sample images), the built-in
+// hand entering, touching it (poke, push, lift or spin, as scripted_placement places it), the
+// object moving as the action implies (push: 4 cm to the left; lift: up 4 cm and back; spin:
+// turned 45 degrees about its vertical axis (its right side towards the camera), the hand turning with it; poke: still), the hand
 // leaving; per-frame camera jitter. The object carries a patchwork texture so feature matching
 // has something to find. Ground truth: visible hand and object masks, the amodal object mask,
 // boxes, the camera, the object pose and hand parameters per frame, and the contact frames
@@ -21,7 +22,7 @@
 namespace freehoi {
 
 struct SyntheticClipSettings {
-  std::string action = "push";  // poke, push, lift
+  std::string action = "push";  // poke, push, lift, spin
   int width = 320, height = 240;
   int frames = 48;
   double fps = 12;
@@ -36,7 +37,10 @@ struct SyntheticClip {
   ClipBoxes boxes;                          // Something-Else-style boxes from the visible masks
   int contact_first = -1, contact_last = -1;  // ground-truth contact frames
   PinholeCamera camera;                     // nominal camera (jitter excluded)
-  std::vector<Eigen::Vector3d> object_offset_m;  // object translation per frame (rigid, no rotation)
+  // Object pose per frame: world = object_rotation * p + object_offset_m (p in the object's
+  // rest frame: centred, standing on y = 0, longest side object_size_m).
+  std::vector<Eigen::Vector3d> object_offset_m;
+  std::vector<Eigen::Matrix3d> object_rotation;
   std::vector<ManoParams> hand;             // hand parameters per frame
   std::string template_label, noun;
 };

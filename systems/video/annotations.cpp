@@ -35,6 +35,56 @@ std::string normalized(const std::string& s) {
   return out;
 }
 
+ClipBoxes clip_boxes_from_json(const nlohmann::json& frames) {
+  ClipBoxes clip;
+  auto bad = [&](const std::string& why) {
+    clip.frames.clear();
+    clip.error = why;
+  };
+  if (!frames.is_array()) { bad("frames are not a list"); return clip; }
+  for (std::size_t f = 0; f < frames.size() && clip.error.empty(); ++f) {
+    const auto& fr = frames[f];
+    const std::string where = "frame entry " + std::to_string(f);
+    if (!fr.is_object() || !fr.contains("name") || !fr["name"].is_string()) { bad(where + ": 'name' missing or not a string"); break; }
+    const std::string name = fr["name"].get<std::string>();
+    const auto slash = name.find_last_of('/');
+    const std::string stem = name.substr(slash == std::string::npos ? 0 : slash + 1);
+    int number = 0;
+    try {
+      number = std::stoi(stem);
+    } catch (const std::exception&) {
+      bad(where + ": frame name '" + name + "' has no frame number");
+      break;
+    }
+    AnnotatedFrame a;
+    a.index = number - 1;
+    if (a.index < 0) { bad(where + ": frame number " + std::to_string(number) + " (numbers start at 1)"); break; }
+    if (fr.contains("nr_instances")) {
+      if (!fr["nr_instances"].is_number_integer()) { bad(where + ": 'nr_instances' is not an integer"); break; }
+      a.nr_instances = fr["nr_instances"].get<int>();
+    }
+    if (!fr.contains("labels") || !fr["labels"].is_array()) { bad(where + ": 'labels' missing or not a list"); break; }
+    for (const auto& l : fr["labels"]) {
+      if (!l.is_object() || !l.contains("box2d") || !l["box2d"].is_object() || !l.contains("category") || !l["category"].is_string()) {
+        bad(where + ": a label lacks box2d or category");
+        break;
+      }
+      const auto& b = l["box2d"];
+      Box2D box;
+      bool ok = true;
+      for (const char* k : {"x1", "y1", "x2", "y2"}) ok = ok && b.contains(k) && b[k].is_number();
+      if (!ok) { bad(where + ": box2d needs numeric x1, y1, x2, y2"); break; }
+      box.x1 = b["x1"].get<float>(), box.y1 = b["y1"].get<float>(), box.x2 = b["x2"].get<float>(), box.y2 = b["y2"].get<float>();
+      box.category = l["category"].get<std::string>();
+      if (!(box.x2 > box.x1 && box.y2 > box.y1)) { bad(where + ": box " + box.category + " has x2 <= x1 or y2 <= y1"); break; }
+      a.boxes.push_back(box);
+    }
+    if (clip.error.empty()) clip.frames.push_back(std::move(a));
+  }
+  std::sort(clip.frames.begin(), clip.frames.end(), [](const AnnotatedFrame& a, const AnnotatedFrame& b) { return a.index < b.index; });
+  return clip;
+}
+
 }  // namespace
 
 Ssv2Labels read_ssv2_labels(const std::string& path) {
@@ -68,58 +118,23 @@ Ssv2Labels read_ssv2_labels(const std::string& path) {
   return out;
 }
 
+ClipBoxes parse_clip_boxes(std::string_view json_text) {
+  nlohmann::json frames;
+  try {
+    frames = nlohmann::json::parse(json_text.begin(), json_text.end());
+  } catch (const nlohmann::json::exception& e) {
+    ClipBoxes clip;
+    clip.error = std::string("not JSON (") + e.what() + ")";
+    return clip;
+  }
+  return clip_boxes_from_json(frames);
+}
+
 std::map<std::string, ClipBoxes> read_something_else(const std::string& path) {
   const nlohmann::json j = parse_file(path, "Something-Else boxes");
   if (!j.is_object()) throw std::runtime_error("Something-Else boxes " + path + ": expected a JSON object of video id -> frames");
   std::map<std::string, ClipBoxes> out;
-  for (const auto& [video, frames] : j.items()) {
-    ClipBoxes& clip = out[video];
-    auto bad = [&](const std::string& why) {
-      clip.frames.clear();
-      clip.error = why;
-    };
-    if (!frames.is_array()) { bad("frames are not a list"); continue; }
-    for (std::size_t f = 0; f < frames.size() && clip.error.empty(); ++f) {
-      const auto& fr = frames[f];
-      const std::string where = "frame entry " + std::to_string(f);
-      if (!fr.is_object() || !fr.contains("name") || !fr["name"].is_string()) { bad(where + ": 'name' missing or not a string"); break; }
-      const std::string name = fr["name"].get<std::string>();
-      const auto slash = name.find_last_of('/');
-      const std::string stem = name.substr(slash == std::string::npos ? 0 : slash + 1);
-      int number = 0;
-      try {
-        number = std::stoi(stem);
-      } catch (const std::exception&) {
-        bad(where + ": frame name '" + name + "' has no frame number");
-        break;
-      }
-      AnnotatedFrame a;
-      a.index = number - 1;
-      if (a.index < 0) { bad(where + ": frame number " + std::to_string(number) + " (numbers start at 1)"); break; }
-      if (fr.contains("nr_instances")) {
-        if (!fr["nr_instances"].is_number_integer()) { bad(where + ": 'nr_instances' is not an integer"); break; }
-        a.nr_instances = fr["nr_instances"].get<int>();
-      }
-      if (!fr.contains("labels") || !fr["labels"].is_array()) { bad(where + ": 'labels' missing or not a list"); break; }
-      for (const auto& l : fr["labels"]) {
-        if (!l.is_object() || !l.contains("box2d") || !l["box2d"].is_object() || !l.contains("category") || !l["category"].is_string()) {
-          bad(where + ": a label lacks box2d or category");
-          break;
-        }
-        const auto& b = l["box2d"];
-        Box2D box;
-        bool ok = true;
-        for (const char* k : {"x1", "y1", "x2", "y2"}) ok = ok && b.contains(k) && b[k].is_number();
-        if (!ok) { bad(where + ": box2d needs numeric x1, y1, x2, y2"); break; }
-        box.x1 = b["x1"].get<float>(), box.y1 = b["y1"].get<float>(), box.x2 = b["x2"].get<float>(), box.y2 = b["y2"].get<float>();
-        box.category = l["category"].get<std::string>();
-        if (!(box.x2 > box.x1 && box.y2 > box.y1)) { bad(where + ": box " + box.category + " has x2 <= x1 or y2 <= y1"); break; }
-        a.boxes.push_back(box);
-      }
-      if (clip.error.empty()) clip.frames.push_back(std::move(a));
-    }
-    std::sort(clip.frames.begin(), clip.frames.end(), [](const AnnotatedFrame& a, const AnnotatedFrame& b) { return a.index < b.index; });
-  }
+  for (const auto& [video, frames] : j.items()) out[video] = clip_boxes_from_json(frames);
   return out;
 }
 

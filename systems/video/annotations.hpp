@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace freehoi {
@@ -49,8 +50,11 @@ struct ClipBoxes {
   std::string error;                   // non-empty: the clip's annotation is unusable, and why
 };
 
-// Throws std::runtime_error when the file is missing or its top level is not a JSON object.
+// The whole file at once. Throws std::runtime_error when the file is missing or its top level
+// is not a JSON object. (A construction run reads boxes per clip: SomethingElseIndex.)
 std::map<std::string, ClipBoxes> read_something_else(const std::string& path);
+// One video's entry (the JSON list of its frames); malformed input is the result's error.
+ClipBoxes parse_clip_boxes(std::string_view json_text);
 
 class ActionGroups {
  public:

@@ -4,16 +4,22 @@
 //   - MaskDirectoryProvider (adapter): masks computed outside (SAM2 or any tool), as PNGs
 //     DIR/<video id>/<frame:05d>_hand.png and _object.png (8-bit, nonzero = inside). A missing
 //     file means an empty mask.
+// ClipMasks asks a provider for one frame's mask only when pairing needs it: with GrabCut the
+// masks lie inside their boxes, so frames whose boxes cannot touch never need a hand mask.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "systems/video/annotations.hpp"
 
 namespace freehoi {
+
+enum class MaskKind { kHand, kObject };
 
 struct FrameMasks {
   cv::Mat hand, object;  // CV_8U, 255 inside, 0 outside (frame-sized; all 0 when absent)
@@ -23,17 +29,26 @@ class MaskProvider {
  public:
   virtual ~MaskProvider() = default;
   virtual std::string name() const = 0;
-  // One FrameMasks per frame. boxes may be null (no annotation for the clip).
-  virtual std::vector<FrameMasks> masks(const std::string& video_id, const std::vector<cv::Mat>& frames,
-                                        const ClipBoxes* boxes) const = 0;
+  // The mask of `kind` in frame `index` of the clip: CV_8U, the frame's size, 255 inside and
+  // 0 outside (all 0 when there is none). `boxes` are that frame's annotated boxes, of both
+  // kinds (empty when the frame has none). Throws std::runtime_error for unreadable input.
+  virtual cv::Mat mask(const std::string& video_id, int index, const cv::Mat& frame, const std::vector<Box2D>& boxes,
+                       MaskKind kind) const = 0;
+  // True when every mask lies inside the union of its frame's boxes of the same kind. Pairing
+  // then skips the frames whose boxes cannot touch (their masks cannot either).
+  virtual bool masks_inside_boxes() const { return false; }
+  // Every frame's masks at once. boxes may be null (no annotation for the clip).
+  std::vector<FrameMasks> all_masks(const std::string& video_id, const std::vector<cv::Mat>& frames, const ClipBoxes* boxes) const;
 };
 
 class GrabCutMaskProvider final : public MaskProvider {
  public:
+  // iterations: GrabCut's EM iterations per box (one is enough on boxes this tight).
   explicit GrabCutMaskProvider(int iterations = 1) : iterations_(iterations) {}
   std::string name() const override { return "grabcut-from-boxes (stand-in for SAM2)"; }
-  std::vector<FrameMasks> masks(const std::string& video_id, const std::vector<cv::Mat>& frames,
-                                const ClipBoxes* boxes) const override;
+  cv::Mat mask(const std::string& video_id, int index, const cv::Mat& frame, const std::vector<Box2D>& boxes,
+               MaskKind kind) const override;
+  bool masks_inside_boxes() const override { return true; }
 
  private:
   int iterations_;
@@ -43,11 +58,43 @@ class MaskDirectoryProvider final : public MaskProvider {
  public:
   explicit MaskDirectoryProvider(std::string dir) : dir_(std::move(dir)) {}
   std::string name() const override { return "mask files in " + dir_; }
-  std::vector<FrameMasks> masks(const std::string& video_id, const std::vector<cv::Mat>& frames,
-                                const ClipBoxes* boxes) const override;
+  cv::Mat mask(const std::string& video_id, int index, const cv::Mat& frame, const std::vector<Box2D>& boxes,
+               MaskKind kind) const override;
 
  private:
   std::string dir_;
+};
+
+// The masks of one clip, computed on first use and kept. Not thread-safe (one clip, one
+// worker). The provider, frames and boxes must outlive it.
+class ClipMasks {
+ public:
+  ClipMasks(const MaskProvider& provider, std::string video_id, const std::vector<cv::Mat>& frames, const ClipBoxes* boxes);
+  // Masks given up front (every frame); nothing is computed.
+  explicit ClipMasks(std::vector<FrameMasks> given);
+
+  int frames() const { return static_cast<int>(cache_.size()); }
+  const cv::Mat& get(int index, MaskKind kind);
+  const cv::Mat& hand(int index) { return get(index, MaskKind::kHand); }
+  const cv::Mat& object(int index) { return get(index, MaskKind::kObject); }
+  // False only when the hand and object masks of frame `index`, each dilated by margin_px, are
+  // known to be disjoint without computing them (the provider keeps masks inside their boxes
+  // and the boxes, grown by margin_px, do not meet).
+  bool may_touch(int index, int margin_px) const;
+  // Whether frame `index` has a box of `kind`, when the provider keeps masks inside boxes
+  // (nothing when it does not: only the mask can tell).
+  std::optional<bool> has_box(int index, MaskKind kind) const;
+  double seconds_computing() const { return seconds_; }  // wall time spent in the provider
+  int masks_computed() const { return computed_; }
+
+ private:
+  const MaskProvider* provider_ = nullptr;
+  std::string video_id_;
+  const std::vector<cv::Mat>* frames_ = nullptr;
+  std::vector<std::vector<Box2D>> boxes_;  // per frame
+  std::vector<std::array<std::optional<cv::Mat>, 2>> cache_;
+  double seconds_ = 0;
+  int computed_ = 0;
 };
 
 }  // namespace freehoi

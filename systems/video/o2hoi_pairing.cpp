@@ -31,6 +31,29 @@ double affine_rotation_deg(const cv::Mat& A) {
   return std::atan2(R.at<double>(1, 0), R.at<double>(0, 0)) * 180.0 / M_PI;
 }
 
+namespace {
+
+// SIFT keypoints and descriptors inside `mask` (dilated a little, so corners on the outline
+// count), found on the mask's bounding box grown by a border and returned in frame pixels.
+// The border (32 px) holds the blur support and descriptor window of the scales that find
+// keypoints on objects of SSv2's size.
+void sift_inside(cv::SIFT& sift, const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) {
+  static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
+  keypoints.clear();
+  descriptors.release();
+  cv::Mat grown;
+  cv::dilate(mask, grown, kernel);
+  const cv::Rect bound = cv::boundingRect(grown);
+  if (bound.empty()) return;
+  constexpr int kBorder = 32;
+  const cv::Rect crop = cv::Rect(bound.x - kBorder, bound.y - kBorder, bound.width + 2 * kBorder, bound.height + 2 * kBorder) &
+                        cv::Rect(0, 0, image.cols, image.rows);
+  sift.detectAndCompute(image(crop), grown(crop), keypoints, descriptors);
+  for (auto& k : keypoints) k.pt += cv::Point2f(static_cast<float>(crop.x), static_cast<float>(crop.y));
+}
+
+}  // namespace
+
 Correspondences SiftMatcher::match(const std::string& video_id, int ref_index, const cv::Mat& ref, const cv::Mat& ref_mask, int,
                                    const cv::Mat& image, const cv::Mat& mask) const {
   thread_local cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
@@ -43,21 +66,15 @@ Correspondences SiftMatcher::match(const std::string& video_id, int ref_index, c
     std::vector<cv::KeyPoint> keypoints;
     cv::Mat descriptors;
   } cached;
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
   if (cached.video != video_id || cached.index != ref_index || cached.data != ref.data) {
-    cv::Mat m1;
-    cv::dilate(ref_mask, m1, kernel);
-    cached.keypoints.clear();
-    sift->detectAndCompute(ref, m1, cached.keypoints, cached.descriptors);
+    sift_inside(*sift, ref, ref_mask, cached.keypoints, cached.descriptors);
     cached.video = video_id, cached.index = ref_index, cached.data = ref.data;
   }
   const std::vector<cv::KeyPoint>& k1 = cached.keypoints;
   const cv::Mat& d1 = cached.descriptors;
-  cv::Mat m2;
-  cv::dilate(mask, m2, kernel);
   std::vector<cv::KeyPoint> k2;
   cv::Mat d2;
-  sift->detectAndCompute(image, m2, k2, d2);
+  sift_inside(*sift, image, mask, k2, d2);
   Correspondences c;
   if (k1.size() < 2 || k2.size() < 2) return c;
   cv::BFMatcher bf(cv::NORM_L2);
@@ -111,26 +128,28 @@ std::size_t select_hoi_frame(const std::vector<int>& frames, const std::vector<d
   return closest_to_max([&](std::size_t i) { return std::abs(angle[i]) < s.max_min_angle_deg; });
 }
 
-PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames, const std::vector<FrameMasks>& masks,
+PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames, ClipMasks& masks,
                           const CorrespondenceProvider& matcher, const PairingSettings& s) {
   PairingResult r;
   const int n = static_cast<int>(frames.size());
-  if (n == 0 || masks.size() != frames.size()) {
-    r.reason = "no frames, or masks for " + std::to_string(masks.size()) + " of " + std::to_string(n) + " frames";
+  if (n == 0 || masks.frames() != n) {
+    r.reason = "no frames, or masks for " + std::to_string(masks.frames()) + " of " + std::to_string(n) + " frames";
     return r;
   }
   using Clock = std::chrono::steady_clock;
   auto seconds = [](Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); };
   const auto t_period = Clock::now();
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * s.dilate_px + 1, 2 * s.dilate_px + 1});
-  std::vector<char> interacting(static_cast<std::size_t>(n), 0), object_only(static_cast<std::size_t>(n), 0);
-  r.period_iou.resize(static_cast<std::size_t>(n));
+  // object_only: 1 yes, 0 no, -1 not known yet (the masks cannot touch; whether the object is
+  // there is asked only if the frame could be the reference).
+  std::vector<signed char> interacting(static_cast<std::size_t>(n), 0), object_only(static_cast<std::size_t>(n), -1);
+  r.period_iou.assign(static_cast<std::size_t>(n), 0.0);
   for (int t = 0; t < n; ++t) {
-    const auto& m = masks[static_cast<std::size_t>(t)];
-    const bool has_object = cv::countNonZero(m.object) > 0;
+    if (!masks.may_touch(t, s.dilate_px)) continue;  // IoU 0: not interacting
+    const bool has_object = cv::countNonZero(masks.object(t)) > 0;
     cv::Mat h, o;
-    cv::dilate(m.hand, h, kernel);
-    cv::dilate(m.object, o, kernel);
+    cv::dilate(masks.hand(t), h, kernel);
+    cv::dilate(masks.object(t), o, kernel);
     const double iou = mask_iou(h, o);
     r.period_iou[static_cast<std::size_t>(t)] = iou;
     interacting[static_cast<std::size_t>(t)] = has_object && iou > s.period_iou;
@@ -141,28 +160,43 @@ PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat
     run = interacting[static_cast<std::size_t>(t)] ? run + 1 : 0;
     if (run > best_len) best_len = run, r.period_last = t, r.period_first = t - run + 1;
   }
+  auto finish_masks = [&] {
+    r.masks_s = masks.seconds_computing();
+    r.masks_computed = masks.masks_computed();
+  };
   if (best_len == 0) {
     r.reason = "no interaction period (dilated hand and object masks never overlap)";
+    finish_masks();
     return r;
   }
-  int best_gap = n + 1;
-  for (int t = 0; t < n; ++t) {
-    if (!object_only[static_cast<std::size_t>(t)]) continue;
-    const int gap = t < r.period_first ? r.period_first - t : t > r.period_last ? t - r.period_last : n + 1;
-    if (gap < best_gap) best_gap = gap, r.ref_frame = t;
-  }
+  // The reference: the object-only frame closest to the period, the earlier one on a tie.
+  for (int gap = 1; r.ref_frame < 0 && gap < n; ++gap)
+    for (const int t : {r.period_first - gap, r.period_last + gap}) {
+      if (t < 0 || t >= n) continue;
+      auto& known = object_only[static_cast<std::size_t>(t)];
+      if (known < 0) {
+        const std::optional<bool> box = masks.has_box(t, MaskKind::kObject);
+        known = box == false ? 0 : cv::countNonZero(masks.object(t)) > 0;
+      }
+      if (known > 0) {
+        r.ref_frame = t;
+        break;
+      }
+    }
   if (r.ref_frame < 0) {
     r.reason = "no object-only frame outside the interaction period";
+    finish_masks();
     return r;
   }
-  r.masks_period_s = seconds(t_period);
   const cv::Mat& ref = frames[static_cast<std::size_t>(r.ref_frame)];
-  const cv::Mat& ref_mask = masks[static_cast<std::size_t>(r.ref_frame)].object;
+  const cv::Mat ref_mask = masks.object(r.ref_frame);
+  finish_masks();
+  r.period_s = seconds(t_period) - r.masks_s;
   std::vector<cv::Mat> affines;
   const auto t_match = Clock::now();
   for (int t = r.period_first; t <= r.period_last; ++t) {
-    const Correspondences c = matcher.match(video_id, r.ref_frame, ref, ref_mask, t, frames[static_cast<std::size_t>(t)],
-                                            masks[static_cast<std::size_t>(t)].object);
+    const cv::Mat& object = masks.object(t);
+    const Correspondences c = matcher.match(video_id, r.ref_frame, ref, ref_mask, t, frames[static_cast<std::size_t>(t)], object);
     if (static_cast<int>(c.ref.size()) < s.min_matches) continue;
     cv::Mat inliers;
     cv::Mat A = cv::estimateAffine2D(c.ref, c.other, inliers, cv::RANSAC, s.ransac_px);
@@ -171,7 +205,7 @@ PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat
     cv::warpAffine(ref_mask, warped, A, ref_mask.size(), cv::INTER_NEAREST);
     r.candidates.push_back(t);
     r.angle_deg.push_back(affine_rotation_deg(A));
-    r.iou.push_back(mask_iou(warped, masks[static_cast<std::size_t>(t)].object));
+    r.iou.push_back(mask_iou(warped, object));
     affines.push_back(A);
   }
   r.matching_s = seconds(t_match);
@@ -190,6 +224,12 @@ PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat
   r.selection_s = seconds(t_select);
   r.ok = true;
   return r;
+}
+
+PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames, const std::vector<FrameMasks>& masks,
+                          const CorrespondenceProvider& matcher, const PairingSettings& settings) {
+  ClipMasks given(masks);
+  return pair_frames(video_id, frames, given, matcher, settings);
 }
 
 }  // namespace freehoi

@@ -31,7 +31,9 @@ namespace freehoi {
 
 struct PairingSettings {
   int dilate_px = 5;            // "expanded by several pixels"
-  double period_iou = 0.01;     // IoU of the dilated masks that counts as interaction
+  // IoU of the dilated masks that counts as interaction (the paper gives no value; a fingertip
+  // touching the object gives 0.015-0.02 on the synthetic clips).
+  double period_iou = 0.01;
   double max_min_angle_deg = 1;  // MAX_MIN_ANGLE
   double min_max_angle_deg = 5;  // MIN_MAX_ANGLE
   double dt_iou_thres = 0.02;   // DT_IOU_THRES
@@ -53,6 +55,8 @@ class CorrespondenceProvider {
 };
 
 // SIFT keypoints inside each (dilated) object mask, brute-force matching, ratio test 0.75.
+// SIFT runs on the mask's bounding box plus a border, not the whole frame: its pyramid costs
+// per pixel of the image it is given, and keypoints outside the mask are dropped anyway.
 class SiftMatcher final : public CorrespondenceProvider {
  public:
   explicit SiftMatcher(double ratio = 0.75) : ratio_(ratio) {}
@@ -88,7 +92,10 @@ struct PairingResult {
   std::vector<double> period_iou;    // dilated hand-object IoU of every frame
   cv::Mat inpaint_mask;              // CV_8U
   int rule = 0;                      // which case of the selection rule chose (1, 2, 3)
-  double masks_period_s = 0, matching_s = 0, selection_s = 0;  // time spent per stage
+  // Time spent per stage (seconds): computing masks (only those the pairing asked for), the
+  // interaction period and reference frame, matching and affines, selection.
+  double masks_s = 0, period_s = 0, matching_s = 0, selection_s = 0;
+  int masks_computed = 0;            // hand and object masks the provider was asked for
 };
 
 // Rotation (degrees) of the polar part of a 2x3 affine's linear block.
@@ -101,6 +108,12 @@ std::size_t select_hoi_frame(const std::vector<int>& frames, const std::vector<d
                              const std::vector<double>& iou, const std::vector<double>& diou,
                              const PairingSettings& settings, int* rule = nullptr);
 
+// Pairs one clip. Masks are asked for only where the pairing needs them: every frame whose
+// masks may touch (ClipMasks::may_touch), then object masks outward from the period until the
+// reference frame is found. The result is the same as with every mask computed up front.
+PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames, ClipMasks& masks,
+                          const CorrespondenceProvider& matcher, const PairingSettings& settings = {});
+// The same with every frame's masks given.
 PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames, const std::vector<FrameMasks>& masks,
                           const CorrespondenceProvider& matcher, const PairingSettings& settings = {});
 

@@ -19,6 +19,7 @@
 #include "systems/video/annotations.hpp"
 #include "systems/video/clip_filter.hpp"
 #include "systems/video/o2hoi_pairing.hpp"
+#include "systems/video/something_else_index.hpp"
 #include "systems/video/video_reader.hpp"
 #include "test_util.hpp"
 
@@ -29,7 +30,7 @@ namespace fs = std::filesystem;
 const std::string kSrc = FREEHOI_SOURCE_DIR;
 const std::string kData = kSrc + "/data/open/";
 
-// Three synthetic clips (push, poke, lift) of OpenCV's viz bunny, written once for the suite.
+// Four synthetic clips (push, poke, lift, spin) of OpenCV's viz bunny, written once for the suite.
 struct SynthSet {
   test::TempDir dir;
   std::vector<std::string> ids;
@@ -39,7 +40,7 @@ struct SynthSet {
     o.mesh_files = {kData + "meshes/bunny_viz.ply"};
     o.background_files = {kData + "images/building.jpg", kData + "images/board.jpg"};
     o.hand = kData + "hand/right.glb";
-    o.clips = 3;
+    o.clips = 4;
     ids = write_synthetic_dataset(o);
   }
 };
@@ -88,7 +89,7 @@ TEST(O2hoiPairing, SyntheticClipsWithGroundTruthMasks) {
     const DecodedClip clip = decode_clip(s.dir / ("videos/" + id + ".webm"));
     const auto gt = gt_of(id);
     ASSERT_EQ(static_cast<int>(clip.frames.size()), gt["frames"].get<int>()) << id;
-    const PairingResult r = pair_frames(id, clip.frames, masks.masks(id, clip.frames, nullptr), sift);
+    const PairingResult r = pair_frames(id, clip.frames, masks.all_masks(id, clip.frames, nullptr), sift);
     ASSERT_TRUE(r.ok) << id << ": " << r.reason;
     // The interaction period matches the ground-truth contact frames within one frame.
     EXPECT_LE(std::abs(r.period_first - gt["contact_first"].get<int>()), 1) << id << " period " << r.period_first << "-" << r.period_last;
@@ -111,7 +112,7 @@ TEST(O2hoiPairing, GrabCutMasksGiveAPairAndTheirIouIsReported) {
   int paired = 0;
   for (const auto& id : s.ids) {
     const DecodedClip clip = decode_clip(s.dir / ("videos/" + id + ".webm"));
-    const PairingResult r = pair_frames(id, clip.frames, grabcut.masks(id, clip.frames, &boxes.at(id)), sift);
+    const PairingResult r = pair_frames(id, clip.frames, grabcut.all_masks(id, clip.frames, &boxes.at(id)), sift);
     if (!r.ok) {
       std::printf("[ info ] %s: no pair with GrabCut masks: %s\n", id.c_str(), r.reason.c_str());
       continue;
@@ -123,6 +124,66 @@ TEST(O2hoiPairing, GrabCutMasksGiveAPairAndTheirIouIsReported) {
     EXPECT_GT(iou, 0.3) << id;  // a stand-in: reported, loosely bounded
   }
   EXPECT_GE(paired, 2);
+}
+
+// Pairing asks for masks only where it needs them; the pair must be the one every mask
+// computed up front gives, and the frames it skipped must be ones whose masks cannot touch.
+TEST(O2hoiPairing, MasksOnDemandGiveTheSamePairAsEveryMask) {
+  const auto& s = synth();
+  const auto boxes = read_something_else(s.dir / "boxes.json");
+  const GrabCutMaskProvider grabcut;
+  const SiftMatcher sift;
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {11, 11});
+  for (const auto& id : s.ids) {
+    const DecodedClip clip = decode_clip(s.dir / ("videos/" + id + ".webm"));
+    const std::vector<FrameMasks> every = grabcut.all_masks(id, clip.frames, &boxes.at(id));
+    ClipMasks lazy(grabcut, id, clip.frames, &boxes.at(id));
+    const PairingResult a = pair_frames(id, clip.frames, every, sift), b = pair_frames(id, clip.frames, lazy, sift);
+    ASSERT_EQ(a.ok, b.ok) << id;
+    EXPECT_EQ(a.reason, b.reason) << id;
+    EXPECT_EQ(a.period_first, b.period_first) << id;
+    EXPECT_EQ(a.period_last, b.period_last) << id;
+    EXPECT_EQ(a.ref_frame, b.ref_frame) << id;
+    EXPECT_EQ(a.hoi_frame, b.hoi_frame) << id;
+    EXPECT_EQ(a.candidates, b.candidates) << id;
+    EXPECT_EQ(a.angle_deg, b.angle_deg) << id;
+    EXPECT_EQ(a.iou, b.iou) << id;
+    EXPECT_EQ(a.period_iou, b.period_iou) << id;
+    if (a.ok) {
+      EXPECT_EQ(cv::countNonZero(a.inpaint_mask != b.inpaint_mask), 0) << id;
+    }
+    EXPECT_LT(b.masks_computed, static_cast<int>(clip.frames.size())) << id << ": half the masks of the clip or fewer";
+    EXPECT_EQ(b.masks_computed, lazy.masks_computed());
+    for (int t = 0; t < static_cast<int>(clip.frames.size()); ++t) {
+      if (lazy.may_touch(t, PairingSettings{}.dilate_px)) continue;
+      cv::Mat h, o;
+      cv::dilate(every[static_cast<std::size_t>(t)].hand, h, kernel);
+      cv::dilate(every[static_cast<std::size_t>(t)].object, o, kernel);
+      EXPECT_EQ(cv::countNonZero(h & o), 0) << id << " frame " << t << " was skipped but its masks touch";
+    }
+  }
+}
+
+// The per-clip index reads the same boxes as parsing the whole file.
+TEST(Annotations, SomethingElseIndexReadsWhatTheWholeFileHolds) {
+  const auto& s = synth();
+  const auto whole = read_something_else(s.dir / "boxes.json");
+  const SomethingElseIndex index(s.dir / "boxes.json");
+  ASSERT_EQ(index.size(), whole.size());
+  for (const auto& [id, clip] : whole) {
+    const auto got = index.find(id);
+    ASSERT_TRUE(got) << id;
+    ASSERT_EQ(got->frames.size(), clip.frames.size()) << id;
+    for (std::size_t f = 0; f < clip.frames.size(); ++f) {
+      EXPECT_EQ(got->frames[f].index, clip.frames[f].index);
+      ASSERT_EQ(got->frames[f].boxes.size(), clip.frames[f].boxes.size());
+      for (std::size_t b = 0; b < clip.frames[f].boxes.size(); ++b) {
+        const auto &x = got->frames[f].boxes[b], &y = clip.frames[f].boxes[b];
+        EXPECT_EQ(x.category, y.category);
+        EXPECT_EQ(std::make_tuple(x.x1, x.y1, x.x2, x.y2), std::make_tuple(y.x1, y.y1, y.x2, y.y2));
+      }
+    }
+  }
 }
 
 // Angle of a known affine warp of box.png recovered from SIFT matches within 0.5 degrees.
@@ -320,8 +381,8 @@ TEST(Construct, SameStoreForOneAndTwoThreads) {
     o.progress = false;
     o.contact_sheets_dir = s.dir / ("sheets" + std::to_string(threads));
     const ConstructResult r = construct(o);
-    EXPECT_EQ(r.paired, 3u);
-    EXPECT_EQ(r.remaining[5], 3u);
+    EXPECT_EQ(r.paired, s.ids.size());
+    EXPECT_EQ(r.remaining[5], s.ids.size());
     EXPECT_TRUE(fs::exists(s.dir / ("sheets" + std::to_string(threads) + "/" + s.ids[0] + ".png")));
   }
   unsetenv("SOURCE_DATE_EPOCH");
