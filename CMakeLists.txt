@@ -67,7 +67,8 @@ add_library(freehoi_systems
   systems/physics/mesh_distance.cpp systems/physics/hand_physics.cpp systems/physics/losses.cpp
   systems/physics/refinement_loss.cpp
   systems/video/annotations.cpp systems/video/clip_filter.cpp systems/video/masks.cpp
-  systems/video/o2hoi_pairing.cpp systems/video/something_else_index.cpp systems/video/video_reader.cpp
+  systems/video/o2hoi_pairing.cpp systems/video/something_else_index.cpp systems/video/json_entries.cpp
+  systems/video/video_reader.cpp
   systems/synth/synthetic_clip.cpp
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
   graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp)

@@ -22,6 +22,7 @@
 #include "engine/scheduler.hpp"
 #include "engine/store/store_writer.hpp"
 #include "systems/video/annotations.hpp"
+#include "systems/video/json_entries.hpp"
 #include "systems/video/something_else_index.hpp"
 #include "systems/video/video_reader.hpp"
 
@@ -40,48 +41,69 @@ std::string find_video(const std::string& dir, const std::string& id) {
   return (fs::path(dir) / (id + ".webm")).string();  // missing: decoding reports it
 }
 
+// The clips of labels.json in file order, one entry parsed per clip pulled: the source holds
+// byte ranges, not labels, so its memory does not grow with the dataset.
 class ClipSource final : public EntitySource {
  public:
-  ClipSource(const ConstructOptions& o, const ActionGroups& groups, const std::unordered_set<std::string>& done, ConstructResult& r) {
-    Ssv2Labels labels = read_ssv2_labels(o.input_dir + "/labels.json");
-    r.label_errors = labels.errors;
-    std::sort(labels.clips.begin(), labels.clips.end(), [](const Ssv2Label& a, const Ssv2Label& b) { return a.id < b.id; });
-    std::set<std::string> unknown;
-    for (auto& l : labels.clips) {
-      ++r.labelled;
-      SourceFile src{"ssv2/" + l.id, find_video(o.input_dir + "/videos", l.id), l.placeholders.empty() ? "" : l.placeholders[0]};
-      if (done.count(src.key)) {
-        ++r.skipped;
+  ClipSource(const ConstructOptions& o, const ActionGroups& groups, const std::unordered_set<std::string>& done, ConstructResult& r)
+      : labels_path_(o.input_dir + "/labels.json"),
+        videos_dir_(o.input_dir + "/videos"),
+        entries_(scan_json_entries(labels_path_, JsonTop::kList, "SSv2 labels")),
+        groups_(groups),
+        done_(done),
+        r_(r) {}
+  bool next(EntityRecord& out) override {
+    while (next_ < entries_.size()) {
+      const std::size_t i = next_++;
+      std::string why;
+      std::optional<Ssv2Label> l;
+      try {
+        l = parse_ssv2_label(read_json_entry(labels_path_, entries_[i]), &why);
+      } catch (const std::runtime_error& e) {
+        why = e.what();
+      }
+      if (!l) {
+        r_.label_errors.push_back("entry " + std::to_string(i) + ": " + why);
+        continue;
+      }
+      ++r_.labelled;
+      SourceFile src{"ssv2/" + l->id, find_video(videos_dir_, l->id), l->placeholders.empty() ? "" : l->placeholders[0]};
+      if (done_.count(src.key)) {
+        ++r_.skipped;
         continue;
       }
       ClipMeta meta;
-      meta.video_id = l.id;
-      meta.template_label = l.template_label;
+      meta.video_id = l->id;
+      meta.template_label = l->template_label;
       meta.object_noun = src.category;
       try {
-        meta.label = short_caption(l.template_label, l.placeholders);
+        meta.label = short_caption(l->template_label, l->placeholders);
       } catch (const std::invalid_argument&) {
-        meta.label = l.label;  // the file's own label when slots and placeholders disagree
+        meta.label = l->label;  // the file's own label when slots and placeholders disagree
       }
-      if (const auto g = groups.group_of(l.template_label)) meta.action_group = *g;
-      else unknown.insert(l.template_label);
-      clips_.push_back({src, meta});
+      if (const auto g = groups_.group_of(l->template_label)) meta.action_group = *g;
+      else unknown_.insert(l->template_label);
+      out.set_id(entity_id_from_key(src.key));
+      out.emplace(std::move(src));
+      out.emplace(std::move(meta));
+      return true;
     }
-    r.unknown_templates.assign(unknown.begin(), unknown.end());
+    return false;
   }
-  bool next(EntityRecord& out) override {
-    if (next_ == clips_.size()) return false;
-    const auto& [src, meta] = clips_[next_++];
-    out.set_id(entity_id_from_key(src.key));
-    out.emplace(src);
-    out.emplace(meta);
-    return true;
+  // Entries not yet finished (a resumed run skips at most done.size() of them).
+  std::int64_t size_hint() const override {
+    return static_cast<std::int64_t>(entries_.size() - std::min(entries_.size(), done_.size()));
   }
-  std::int64_t size_hint() const override { return static_cast<std::int64_t>(clips_.size()); }
+  std::vector<std::string> unknown_templates() const { return {unknown_.begin(), unknown_.end()}; }
 
  private:
-  std::vector<std::pair<SourceFile, ClipMeta>> clips_;
+  std::string labels_path_, videos_dir_;
+  std::vector<JsonEntry> entries_;
+  const ActionGroups& groups_;
+  const std::unordered_set<std::string>& done_;
+  ConstructResult& r_;
   std::size_t next_ = 0;
+  std::set<std::string> unknown_;
 };
 
 std::vector<std::uint8_t> png(const cv::Mat& m) {
@@ -169,7 +191,8 @@ ConstructResult construct(const ConstructOptions& o) {
   if (!o.contact_sheets_dir.empty()) fs::create_directories(o.contact_sheets_dir);
 
   StoreWriter writer(o.store_dir, component_catalog(), o.resume ? OpenMode::kAppend : OpenMode::kCreate, o.write);
-  ClipSource source(o, groups, writer.finished_keys(), result);
+  const std::unordered_set<std::string> done = writer.finished_keys();
+  ClipSource source(o, groups, done, result);
   Scheduler scheduler;
   const ClipFilterSettings filter = o.filter;
   System select = make_system("select_clip", [boxes, filter](const SourceFile& src, const ClipMeta& meta, Quality& q) {
@@ -238,6 +261,7 @@ ConstructResult construct(const ConstructOptions& o) {
   writer.close();
   progress.finish();
   result.interrupted = interrupted();
+  result.unknown_templates = source.unknown_templates();
   // The run's filter counts beside the shards (the store keeps the per-clip verdicts).
   nlohmann::json report{{"labelled", result.labelled}, {"skipped", result.skipped}, {"written", result.written},
                         {"paired", result.paired}, {"failed", result.failed}, {"unknown_templates", result.unknown_templates},

@@ -87,35 +87,55 @@ ClipBoxes clip_boxes_from_json(const nlohmann::json& frames) {
 
 }  // namespace
 
+namespace {
+
+// One entry of the labels list; the reason in *why when it is unusable.
+std::optional<Ssv2Label> ssv2_label_from_json(const nlohmann::json& e, std::string* why) {
+  auto bad = [&](const std::string& reason) {
+    *why = reason;
+    return std::nullopt;
+  };
+  if (!e.is_object()) return bad("not an object");
+  for (const char* key : {"id", "label", "template"})
+    if (!e.contains(key) || !e[key].is_string()) return bad(std::string("'") + key + "' missing or not a string");
+  Ssv2Label l;
+  l.id = e["id"].get<std::string>();
+  l.label = e["label"].get<std::string>();
+  l.template_label = e["template"].get<std::string>();
+  if (e.contains("placeholders")) {
+    if (!e["placeholders"].is_array()) return bad("'placeholders' is not a list");
+    for (const auto& p : e["placeholders"]) {
+      if (!p.is_string()) return bad("'placeholders' holds a non-string");
+      l.placeholders.push_back(p.get<std::string>());
+    }
+  }
+  if (l.id.empty()) return bad("empty id");
+  return l;
+}
+
+}  // namespace
+
 Ssv2Labels read_ssv2_labels(const std::string& path) {
   const nlohmann::json j = parse_file(path, "SSv2 labels");
   if (!j.is_array()) throw std::runtime_error("SSv2 labels " + path + ": expected a JSON list of clips");
   Ssv2Labels out;
   for (std::size_t i = 0; i < j.size(); ++i) {
-    const auto& e = j[i];
-    auto bad = [&](const std::string& why) { out.errors.push_back("entry " + std::to_string(i) + ": " + why); };
-    if (!e.is_object()) { bad("not an object"); continue; }
-    Ssv2Label l;
-    bool ok = true;
-    for (const char* key : {"id", "label", "template"}) {
-      if (!e.contains(key) || !e[key].is_string()) { bad(std::string("'") + key + "' missing or not a string"); ok = false; break; }
-    }
-    if (!ok) continue;
-    l.id = e["id"].get<std::string>();
-    l.label = e["label"].get<std::string>();
-    l.template_label = e["template"].get<std::string>();
-    if (e.contains("placeholders")) {
-      if (!e["placeholders"].is_array()) { bad("'placeholders' is not a list"); continue; }
-      for (const auto& p : e["placeholders"]) {
-        if (!p.is_string()) { ok = false; break; }
-        l.placeholders.push_back(p.get<std::string>());
-      }
-      if (!ok) { bad("'placeholders' holds a non-string"); continue; }
-    }
-    if (l.id.empty()) { bad("empty id"); continue; }
-    out.clips.push_back(std::move(l));
+    std::string why;
+    if (auto l = ssv2_label_from_json(j[i], &why)) out.clips.push_back(std::move(*l));
+    else out.errors.push_back("entry " + std::to_string(i) + ": " + why);
   }
   return out;
+}
+
+std::optional<Ssv2Label> parse_ssv2_label(std::string_view json_text, std::string* why) {
+  nlohmann::json e;
+  try {
+    e = nlohmann::json::parse(json_text.begin(), json_text.end());
+  } catch (const nlohmann::json::exception& ex) {
+    *why = std::string("not JSON (") + ex.what() + ")";
+    return std::nullopt;
+  }
+  return ssv2_label_from_json(e, why);
 }
 
 ClipBoxes parse_clip_boxes(std::string_view json_text) {

@@ -29,6 +29,9 @@ struct Ssv2Labels {
 };
 // Throws std::runtime_error when the file is missing or not a JSON list.
 Ssv2Labels read_ssv2_labels(const std::string& path);
+// One entry of the list (a construction run reads entries one at a time: json_entries.hpp);
+// nothing, and the reason in *why, when the entry is unusable.
+std::optional<Ssv2Label> parse_ssv2_label(std::string_view json_text, std::string* why);
 
 struct Box2D {
   float x1 = 0, y1 = 0, x2 = 0, y2 = 0;  // pixels, x2 > x1, y2 > y1

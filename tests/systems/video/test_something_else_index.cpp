@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "systems/video/json_entries.hpp"
 #include "test_util.hpp"
 
 namespace freehoi {
@@ -83,9 +84,9 @@ TEST(SomethingElseIndex, AStructurallyBrokenFileIsAnErrorNamingIt) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"[]", "expected a JSON object"},
       {R"({"a": [{"name": "a/0001.jpg"})", "truncated"},
-      {R"({"a": [], })", "expected a video id after ','"},
+      {R"({"a": [], })", "expected a member name after ','"},
       {R"({"a": "unterminated)", "unterminated string"},
-      {R"({"a": []} x)", "text after the top-level object"},
+      {R"({"a": []} x)", "text after the top level"},
       {R"({"a" [])", "expected ':'"},
       {R"({"a": ]})", "unbalanced ']'"},
       {"", "truncated"}};
@@ -101,6 +102,33 @@ TEST(SomethingElseIndex, AStructurallyBrokenFileIsAnErrorNamingIt) {
     }
   }
   EXPECT_THROW(SomethingElseIndex(dir / "missing.json"), std::runtime_error);
+}
+
+// The same scan over a top-level list (SSv2 labels): each element's bytes, in order.
+TEST(JsonEntries, ListElementsAreTheirExactBytes) {
+  test::TempDir dir;
+  const std::string text = R"( [ {"id": "1", "t": "a, [b] \"c\""} ,"x]"
+  , 3 ,[[],{}]])";
+  write(dir / "l.json", text);
+  const auto entries = scan_json_entries(dir / "l.json", JsonTop::kList, "list");
+  ASSERT_EQ(entries.size(), 4u);
+  const std::vector<std::string> expect = {R"({"id": "1", "t": "a, [b] \"c\""})", R"("x]")", "3", "[[],{}]"};
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    EXPECT_EQ(read_json_entry(dir / "l.json", entries[i]), expect[i]) << i;
+    EXPECT_EQ(entries[i].key, "");
+  }
+  write(dir / "e.json", " [ ] ");
+  EXPECT_TRUE(scan_json_entries(dir / "e.json", JsonTop::kList, "list").empty());
+  for (const auto& [bad, why] : std::vector<std::pair<std::string, std::string>>{
+           {"[1,]", "expected a value after ','"}, {"{}", "expected a JSON list"}, {"[1, [2]", "truncated"}, {"[1}", "unbalanced '}'"}}) {
+    write(dir / "b.json", bad);
+    try {
+      scan_json_entries(dir / "b.json", JsonTop::kList, "list");
+      ADD_FAILURE() << "accepted: " << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << bad << " -> " << e.what();
+    }
+  }
 }
 
 }  // namespace
