@@ -381,8 +381,8 @@ int main(int argc, char** argv) {
   SyntheticDatasetOptions syn;
   syn.out_dir = "out/synthetic-clips";
   auto* synth_cmd = app.add_subcommand(
-      "synth-clips", "render synthetic SSv2-style clips with ground truth (the built-in hand poking, pushing, lifting "
-                     "the bundled meshes in front of OpenCV's sample photos)");
+      "synth-clips", "render synthetic SSv2-style clips with ground truth (the built-in hand poking, pushing, lifting, "
+                     "spinning the bundled meshes on a tiled table in front of OpenCV's sample photos)");
   synth_cmd->add_option("--out", syn.out_dir, "output directory (default out/synthetic-clips)");
   synth_cmd->add_option("--clips", syn.clips, "number of clips (default 12)");
   synth_cmd->add_option("--frames", syn.clip.frames, "frames per clip (default 48, 4 s at 12 fps)");

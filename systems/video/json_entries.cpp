@@ -10,7 +10,8 @@ namespace freehoi {
 // Written here because neither kept JSON library reports where a value lies: nlohmann's SAX
 // callbacks carry no byte offsets, and its DOM is what must be avoided. The scan tracks only
 // strings (with escapes) and bracket depth; member names are decoded by nlohmann.
-std::vector<JsonEntry> scan_json_entries(const std::string& path, JsonTop top, const std::string& what) {
+std::vector<JsonEntry> scan_json_entries(const std::string& path, JsonTop top,
+                                         const std::string& what) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(what + " " + path + ": cannot open");
   auto fail = [&](std::uint64_t at, const std::string& why) {
@@ -26,7 +27,8 @@ std::vector<JsonEntry> scan_json_entries(const std::string& path, JsonTop top, c
   int depth = 0;  // bracket depth inside the current value
   bool in_string = false, escaped = false, key_string = false, value_started = false;
   std::string key_raw, key;
-  std::uint64_t value_begin = 0, value_end = 0, pos = 0;  // value_end: after its last non-space byte
+  std::uint64_t value_begin = 0, value_end = 0,
+                pos = 0;  // value_end: after its last non-space byte
   auto start_value = [&] { expect = Expect::kValue, value_started = false, depth = 0; };
   std::vector<char> buf(1 << 20);
   while (in) {
@@ -35,10 +37,14 @@ std::vector<JsonEntry> scan_json_entries(const std::string& path, JsonTop top, c
     for (std::size_t i = 0; i < got; ++i, ++pos) {
       const char c = buf[i];
       if (in_string) {
-        if (key_string) key_raw += c;
-        else if (expect == Expect::kValue) value_end = pos + 1;
-        if (escaped) escaped = false;
-        else if (c == '\\') escaped = true;
+        if (key_string)
+          key_raw += c;
+        else if (expect == Expect::kValue)
+          value_end = pos + 1;
+        if (escaped)
+          escaped = false;
+        else if (c == '\\')
+          escaped = true;
         else if (c == '"') {
           in_string = false;
           if (key_string) {
@@ -67,7 +73,9 @@ std::vector<JsonEntry> scan_json_entries(const std::string& path, JsonTop top, c
           } else if (c == close) {
             fail(pos, object ? "expected a member name after ','" : "expected a value after ','");
           } else if (object) {
-            if (c != '"') fail(pos, expect == Expect::kNext ? "expected a member name after ','" : "expected a member name");
+            if (c != '"')
+              fail(pos, expect == Expect::kNext ? "expected a member name after ','"
+                                                : "expected a member name");
             in_string = key_string = true, key_raw = "\"";
           } else {
             start_value();
@@ -84,14 +92,19 @@ std::vector<JsonEntry> scan_json_entries(const std::string& path, JsonTop top, c
             value_started = true, value_begin = pos;
           }
           if (!space && !(depth == 0 && (c == ',' || c == close))) value_end = pos + 1;
-          if (c == '"') in_string = true;
-          else if (c == '[' || c == '{') ++depth;
-          else if ((c == ']' || c == '}') && depth > 0) --depth;
+          if (c == '"')
+            in_string = true;
+          else if (c == '[' || c == '{')
+            ++depth;
+          else if ((c == ']' || c == '}') && depth > 0)
+            --depth;
           else if (depth == 0 && (c == ',' || c == close)) {
-            entries.push_back({object ? key : std::string(), value_begin, std::max(value_begin, value_end)});
+            entries.push_back(
+                {object ? key : std::string(), value_begin, std::max(value_begin, value_end)});
             expect = c == ',' ? Expect::kNext : Expect::kDone;
           } else if (depth == 0 && (c == ']' || c == '}')) {
-            fail(pos, std::string("unbalanced '") + c + "'" + (object ? " in the entry of '" + key + "'" : ""));
+            fail(pos, std::string("unbalanced '") + c + "'" +
+                          (object ? " in the entry of '" + key + "'" : ""));
           }
           break;
         case Expect::kDone:
@@ -110,7 +123,9 @@ std::string read_json_entry(const std::string& path, const JsonEntry& entry) {
   std::string text(entry.end - entry.begin, '\0');
   in.seekg(static_cast<std::streamoff>(entry.begin));
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (!in) throw std::runtime_error("cannot read bytes " + std::to_string(entry.begin) + "-" + std::to_string(entry.end) + " of " + path);
+  if (!in)
+    throw std::runtime_error("cannot read bytes " + std::to_string(entry.begin) + "-" +
+                             std::to_string(entry.end) + " of " + path);
   return text;
 }
 

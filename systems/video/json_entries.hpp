@@ -22,7 +22,8 @@ enum class JsonTop { kObject, kList };
 // "<what> <path>: " when the file cannot be read or its structure is broken (unbalanced
 // brackets, an unterminated string, a missing ':' or ',', text after the top level). What an
 // entry holds is not checked here: a malformed entry is found when it is parsed.
-std::vector<JsonEntry> scan_json_entries(const std::string& path, JsonTop top, const std::string& what);
+std::vector<JsonEntry> scan_json_entries(const std::string& path, JsonTop top,
+                                         const std::string& what);
 
 // The text of one entry. Throws std::runtime_error when it cannot be read.
 std::string read_json_entry(const std::string& path, const JsonEntry& entry);

@@ -7,7 +7,8 @@
 namespace freehoi {
 
 SomethingElseIndex::SomethingElseIndex(std::string path) : path_(std::move(path)) {
-  for (auto& e : scan_json_entries(path_, JsonTop::kObject, "Something-Else boxes")) entries_[std::move(e.key)] = {e.begin, e.end};
+  for (auto& e : scan_json_entries(path_, JsonTop::kObject, "Something-Else boxes"))
+    entries_[std::move(e.key)] = {e.begin, e.end};
 }
 
 std::optional<ClipBoxes> SomethingElseIndex::find(const std::string& video_id) const {

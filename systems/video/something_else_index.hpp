@@ -33,7 +33,8 @@ class SomethingElseIndex {
     std::uint64_t begin = 0, end = 0;  // bytes of the entry's value, [begin, end)
   };
   std::string path_;
-  std::unordered_map<std::string, Range> entries_;  // a repeated id: the last entry, as JSON parsers do
+  std::unordered_map<std::string, Range>
+      entries_;  // a repeated id: the last entry, as JSON parsers do
 };
 
 }  // namespace freehoi

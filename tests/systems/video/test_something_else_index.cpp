@@ -1,5 +1,3 @@
-#include "systems/video/something_else_index.hpp"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -7,12 +5,15 @@
 #include <sstream>
 
 #include "systems/video/json_entries.hpp"
+#include "systems/video/something_else_index.hpp"
 #include "test_util.hpp"
 
 namespace freehoi {
 namespace {
 
-void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+void write(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
 
 // Ids with escapes, categories full of brackets, braces, commas and quotes, odd spacing, a
 // repeated id, and entries that are malformed in different ways.
@@ -49,7 +50,8 @@ TEST(SomethingElseIndex, FindsEveryEntryAsPythonsJsonReadsIt) {
     int n_boxes = 0;
     lines >> n_boxes;
     if (id == "badframe") {
-      EXPECT_NE(boxes->error.find("'name' missing or not a string"), std::string::npos) << boxes->error;
+      EXPECT_NE(boxes->error.find("'name' missing or not a string"), std::string::npos)
+          << boxes->error;
       continue;
     }
     ASSERT_EQ(boxes->error, "") << id;
@@ -112,15 +114,19 @@ TEST(JsonEntries, ListElementsAreTheirExactBytes) {
   write(dir / "l.json", text);
   const auto entries = scan_json_entries(dir / "l.json", JsonTop::kList, "list");
   ASSERT_EQ(entries.size(), 4u);
-  const std::vector<std::string> expect = {R"({"id": "1", "t": "a, [b] \"c\""})", R"("x]")", "3", "[[],{}]"};
+  const std::vector<std::string> expect = {R"({"id": "1", "t": "a, [b] \"c\""})", R"("x]")", "3",
+                                           "[[],{}]"};
   for (std::size_t i = 0; i < entries.size(); ++i) {
     EXPECT_EQ(read_json_entry(dir / "l.json", entries[i]), expect[i]) << i;
     EXPECT_EQ(entries[i].key, "");
   }
   write(dir / "e.json", " [ ] ");
   EXPECT_TRUE(scan_json_entries(dir / "e.json", JsonTop::kList, "list").empty());
-  for (const auto& [bad, why] : std::vector<std::pair<std::string, std::string>>{
-           {"[1,]", "expected a value after ','"}, {"{}", "expected a JSON list"}, {"[1, [2]", "truncated"}, {"[1}", "unbalanced '}'"}}) {
+  for (const auto& [bad, why] :
+       std::vector<std::pair<std::string, std::string>>{{"[1,]", "expected a value after ','"},
+                                                        {"{}", "expected a JSON list"},
+                                                        {"[1, [2]", "truncated"},
+                                                        {"[1}", "unbalanced '}'"}}) {
     write(dir / "b.json", bad);
     try {
       scan_json_entries(dir / "b.json", JsonTop::kList, "list");
