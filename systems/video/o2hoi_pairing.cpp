@@ -58,17 +58,21 @@ Correspondences SiftMatcher::match(const std::string& video_id, int ref_index, c
                                    const cv::Mat& image, const cv::Mat& mask) const {
   thread_local cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
   // The reference frame is the same for every candidate of a clip: its keypoints are kept
-  // (per thread) until the next clip or reference.
+  // (per thread) until the next clip, reference or reference mask. The mask is compared by
+  // content: a buffer freed by one clip may be reused, at the same address, by the next.
   thread_local struct {
     std::string video;
     int index = -1;
     const uchar* data = nullptr;
+    cv::Mat mask;
     std::vector<cv::KeyPoint> keypoints;
     cv::Mat descriptors;
   } cached;
-  if (cached.video != video_id || cached.index != ref_index || cached.data != ref.data) {
+  const bool same_mask = !cached.mask.empty() && cached.mask.size() == ref_mask.size() && cached.mask.type() == ref_mask.type() &&
+                         cv::countNonZero(cached.mask != ref_mask) == 0;
+  if (cached.video != video_id || cached.index != ref_index || cached.data != ref.data || !same_mask) {
     sift_inside(*sift, ref, ref_mask, cached.keypoints, cached.descriptors);
-    cached.video = video_id, cached.index = ref_index, cached.data = ref.data;
+    cached.video = video_id, cached.index = ref_index, cached.data = ref.data, cached.mask = ref_mask.clone();
   }
   const std::vector<cv::KeyPoint>& k1 = cached.keypoints;
   const cv::Mat& d1 = cached.descriptors;
