@@ -1,6 +1,7 @@
 #include "systems/video/clip_filter.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -39,6 +40,16 @@ ClipVerdict filter_clip(const ClipBoxes* boxes, int W, int H, const ClipFilterSe
   if (!boxes) return stop("no Something-Else boxes for this clip");
   if (!boxes->error.empty()) return stop("boxes unusable: " + boxes->error);
   if (boxes->frames.empty()) return stop("no annotated frames");
+  // A box beyond the image (more than the border margin) is an annotation that does not
+  // belong to this video: the clip is not usable at all.
+  for (const auto& f : boxes->frames)
+    for (const auto& b : f.boxes)
+      if (b.x1 < -s.border_margin_px || b.y1 < -s.border_margin_px || b.x2 > W + s.border_margin_px || b.y2 > H + s.border_margin_px) {
+        char why[200];
+        std::snprintf(why, sizeof why, "box of %s (%.1f, %.1f)-(%.1f, %.1f) outside the %dx%d image in frame %d", b.category.c_str(), b.x1,
+                      b.y1, b.x2, b.y2, W, H, f.index);
+        return stop(why);
+      }
   v.passed = 1;
   int hand_frames = 0;
   std::set<std::string> objects;
@@ -65,8 +76,6 @@ ClipVerdict filter_clip(const ClipBoxes* boxes, int W, int H, const ClipFilterSe
   for (const auto& f : boxes->frames)
     for (const auto& b : f.boxes) {
       if (b.is_hand()) continue;
-      if (b.x1 < -s.border_margin_px || b.y1 < -s.border_margin_px || b.x2 > W + s.border_margin_px || b.y2 > H + s.border_margin_px)
-        return stop("object box outside the " + std::to_string(W) + "x" + std::to_string(H) + " image in frame " + std::to_string(f.index));
       ++with_object;
       sides.push_back(std::min(b.width(), b.height()));
       areas.push_back(b.area());

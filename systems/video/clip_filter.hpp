@@ -1,6 +1,7 @@
 // Clip selection (appendix, table "multi-stage filtering pipeline"): six steps, each keeping the
 // clips that pass it; a clip's verdict is how many steps it passed and, if it stopped, why.
-//   1 annotated      Something-Else boxes exist for the clip (and parse)
+//   1 annotated      Something-Else boxes exist for the clip, parse, and lie inside the image
+//                    (border_margin_px of slack)
 //   2 single hand    at least one frame has a hand, no frame has two
 //   3 single object  exactly one object category, at most one object box per frame
 //   4 object size    median of the object box's shorter side >= min_object_side_px

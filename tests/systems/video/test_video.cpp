@@ -248,6 +248,8 @@ TEST(ClipFilter, CountsOnAHandBuiltFixture) {
   j["never_touches"] = frames({{cup, hand_far}, {cup, hand_far}, {cup, hand_far}});                // step 6
   j["always_touching"] = frames({{cup, hand_on}, {cup, hand_on}, {cup, hand_on}});                 // step 6
   j["bad_box"] = frames({{box(100, 100, 90, 150, "cup")}});                                        // x2 < x1: step 1
+  j["hand_outside"] = frames({{cup, box(300, 10, 340, 40, "hand")}});                               // beyond 320 px: step 1
+  j["object_outside"] = frames({{box(-30, 100, 40, 150, "cup"), hand_far}});                        // step 1
   std::ofstream(dir / "boxes.json") << j.dump();
   const auto clips = read_something_else(dir / "boxes.json");
   std::map<std::string, int> passed;
@@ -262,6 +264,10 @@ TEST(ClipFilter, CountsOnAHandBuiltFixture) {
   EXPECT_EQ(passed["always_touching"], 5);
   EXPECT_EQ(passed["bad_box"], 0);
   EXPECT_EQ(passed["no_boxes"], 0);
+  EXPECT_EQ(passed["hand_outside"], 0);
+  EXPECT_EQ(passed["object_outside"], 0);
+  const ClipVerdict outside = filter_clip(&clips.at("hand_outside"), 320, 240);
+  EXPECT_NE(outside.reason.find("box of hand (300.0, 10.0)-(340.0, 40.0) outside the 320x240 image in frame 0"), std::string::npos) << outside.reason;
   EXPECT_NE(clips.at("bad_box").error.find("x2 <= x1"), std::string::npos) << clips.at("bad_box").error;
 }
 
