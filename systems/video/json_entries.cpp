@@ -27,8 +27,8 @@ std::vector<JsonEntry> scan_json_entries(const std::string& path, JsonTop top,
   int depth = 0;  // bracket depth inside the current value
   bool in_string = false, escaped = false, key_string = false, value_started = false;
   std::string key_raw, key;
-  std::uint64_t value_begin = 0, value_end = 0,
-                pos = 0;  // value_end: after its last non-space byte
+  // The current value's bytes: value_end is just after its last non-space byte.
+  std::uint64_t value_begin = 0, value_end = 0, pos = 0;
   auto start_value = [&] { expect = Expect::kValue, value_started = false, depth = 0; };
   std::vector<char> buf(1 << 20);
   while (in) {
