@@ -30,7 +30,8 @@ function(freehoi_test_target name)
   target_compile_definitions(${name} PRIVATE
     FREEHOI_BIN="$<TARGET_FILE:freehoi>"
     FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    FREEHOI_PYTHON="/usr/bin/python3")
+    FREEHOI_PYTHON="/usr/bin/python3"
+    FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(${name} freehoi)
 endfunction()

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -30,18 +31,46 @@ namespace fs = std::filesystem;
 const std::string kSrc = FREEHOI_SOURCE_DIR;
 const std::string kData = kSrc + "/data/open/";
 
-// Four synthetic clips (push, poke, lift, spin) of OpenCV's viz bunny, written once for the suite.
+// A directory that outlives the test process (unlike test::TempDir).
+struct KeptDir {
+  std::string p;
+  const std::string& path() const { return p; }
+  std::string operator/(const std::string& name) const { return p + "/" + name; }
+};
+
+// Four synthetic clips (push, poke, lift, spin) of OpenCV's viz bunny, read-only for the tests.
+// ctest runs every test in its own process and under AddressSanitizer one set takes minutes to
+// render, so the set is rendered once per build of this binary (the directory is keyed by the
+// binary's size and time: a rebuilt generator renders a fresh set) and shared. It is written
+// under a temporary name and renamed, so a process running beside never sees half a set.
 struct SynthSet {
-  test::TempDir dir;
+  KeptDir dir;
   std::vector<std::string> ids;
   SynthSet() {
-    SyntheticDatasetOptions o;
-    o.out_dir = dir.path();
-    o.mesh_files = {kData + "meshes/bunny_viz.ply"};
-    o.background_files = {kData + "images/building.jpg", kData + "images/board.jpg"};
-    o.hand = kData + "hand/right.glb";
-    o.clips = 4;
-    ids = write_synthetic_dataset(o);
+    const fs::path exe = fs::read_symlink("/proc/self/exe");
+    const auto stamp = fs::last_write_time(exe).time_since_epoch().count();
+    const fs::path root = fs::path(FREEHOI_TEST_CACHE_DIR);
+    dir.p = (root / ("synth-" + std::to_string(fs::file_size(exe)) + "-" + std::to_string(stamp))).string();
+    if (!fs::exists(dir / "labels.json")) {
+      const std::string tmp = dir.p + ".tmp" + std::to_string(::getpid());
+      fs::remove_all(tmp);
+      SyntheticDatasetOptions o;
+      o.out_dir = tmp;
+      o.mesh_files = {kData + "meshes/bunny_viz.ply"};
+      o.background_files = {kData + "images/building.jpg", kData + "images/board.jpg"};
+      o.hand = kData + "hand/right.glb";
+      o.clips = 4;
+      write_synthetic_dataset(o);
+      std::error_code taken;
+      fs::rename(tmp, dir.p, taken);  // fails when another process renamed its set first
+      if (taken) fs::remove_all(tmp);
+      for (const auto& old : fs::directory_iterator(root))  // sets of earlier builds
+        if (old.path().filename().string().rfind("synth-", 0) == 0 && old.path() != fs::path(dir.p) &&
+            old.path().string().find(".tmp") == std::string::npos)
+          fs::remove_all(old.path(), taken);
+    }
+    std::ifstream in(dir / "labels.json");
+    for (const auto& l : nlohmann::json::parse(in)) ids.push_back(l["id"].get<std::string>());
   }
 };
 const SynthSet& synth() {
@@ -377,23 +406,24 @@ TEST(Construct, RealVideoWithoutHandsIsFilteredWithAReason) {
 
 TEST(Construct, SameStoreForOneAndTwoThreads) {
   const auto& s = synth();
+  test::TempDir out;
   setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
   for (int threads : {1, 2}) {
     ConstructOptions o;
     o.input_dir = s.dir.path();
-    o.store_dir = s.dir / ("store" + std::to_string(threads));
+    o.store_dir = out / ("store" + std::to_string(threads));
     o.action_groups = kSrc + "/data/action_groups.json";
     o.threads = threads;
     o.progress = false;
-    o.contact_sheets_dir = s.dir / ("sheets" + std::to_string(threads));
+    o.contact_sheets_dir = out / ("sheets" + std::to_string(threads));
     const ConstructResult r = construct(o);
     EXPECT_EQ(r.paired, s.ids.size());
     EXPECT_EQ(r.remaining[5], s.ids.size());
-    EXPECT_TRUE(fs::exists(s.dir / ("sheets" + std::to_string(threads) + "/" + s.ids[0] + ".png")));
+    EXPECT_TRUE(fs::exists(out / ("sheets" + std::to_string(threads) + "/" + s.ids[0] + ".png")));
   }
   unsetenv("SOURCE_DATE_EPOCH");
-  std::string out;
-  EXPECT_EQ(test::run_python("compare_stores.py", (s.dir / "store1") + " " + (s.dir / "store2"), &out), 0) << out;
+  std::string compared;
+  EXPECT_EQ(test::run_python("compare_stores.py", (out / "store1") + " " + (out / "store2"), &compared), 0) << compared;
 }
 
 }  // namespace
