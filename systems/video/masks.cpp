@@ -42,7 +42,8 @@ cv::Mat GrabCutMaskProvider::mask(const std::string&, int index, const cv::Mat& 
     if (r.width < 3 || r.height < 3) continue;
     // GrabCut on a window of the box plus a margin of a quarter of its size: the colour models
     // learn the background next to the object, and the cut's cost (per pixel) stays small. A
-    // margin of half the size gave the same masks on the synthetic clips at 1.3x the time.
+    // margin of half the size paired the same synthetic clips, with a slightly lower
+    // IoU(M_inpaint, GT), at 1.3x the time.
     const int mx = std::max(8, r.width / 4), my = std::max(8, r.height / 4);
     const cv::Rect window = cv::Rect(r.x - mx, r.y - my, r.width + 2 * mx, r.height + 2 * my) & image;
     const cv::Rect inner(r.x - window.x, r.y - window.y, r.width, r.height);
