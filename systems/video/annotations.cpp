@@ -115,18 +115,6 @@ std::optional<Ssv2Label> ssv2_label_from_json(const nlohmann::json& e, std::stri
 
 }  // namespace
 
-Ssv2Labels read_ssv2_labels(const std::string& path) {
-  const nlohmann::json j = parse_file(path, "SSv2 labels");
-  if (!j.is_array()) throw std::runtime_error("SSv2 labels " + path + ": expected a JSON list of clips");
-  Ssv2Labels out;
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    std::string why;
-    if (auto l = ssv2_label_from_json(j[i], &why)) out.clips.push_back(std::move(*l));
-    else out.errors.push_back("entry " + std::to_string(i) + ": " + why);
-  }
-  return out;
-}
-
 std::optional<Ssv2Label> parse_ssv2_label(std::string_view json_text, std::string* why) {
   nlohmann::json e;
   try {

@@ -23,13 +23,7 @@ struct Ssv2Label {
   std::vector<std::string> placeholders;   // what fills each [slot]
 };
 
-struct Ssv2Labels {
-  std::vector<Ssv2Label> clips;
-  std::vector<std::string> errors;  // "entry 17: ..." for entries that were skipped
-};
-// Throws std::runtime_error when the file is missing or not a JSON list.
-Ssv2Labels read_ssv2_labels(const std::string& path);
-// One entry of the list (a construction run reads entries one at a time: json_entries.hpp);
+// One entry of the SSv2 labels list (a run reads entries one at a time: json_entries.hpp);
 // nothing, and the reason in *why, when the entry is unusable.
 std::optional<Ssv2Label> parse_ssv2_label(std::string_view json_text, std::string* why);
 
