@@ -12,6 +12,9 @@ endif()
 set(FREEHOI_SANITIZE "" CACHE STRING "sanitizer build: address or thread")
 option(FREEHOI_BUILD_BENCH "build the benchmarks" ON)
 option(FREEHOI_BUILD_TESTS "build the tests" ON)
+# The engine alone (freehoi_core and its tests): oneTBB, HDF5, Eigen and GoogleTest, plus the
+# header-only nlohmann-json; no OpenCV, Ceres, assimp or any product code.
+option(FREEHOI_CORE_ONLY "build only the engine and its tests" OFF)
 
 find_program(CCACHE ccache)
 if(CCACHE)
@@ -34,51 +37,74 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
-find_package(ZLIB REQUIRED)
+find_package(ZLIB REQUIRED)  # HDF5's own deflate dependency; freehoi deflates chunks itself
 find_package(nlohmann_json REQUIRED)
+
+# Core: the ECS, the scheduler, the pipeline helper and the store. It knows no product
+# component: products give it a ComponentCatalog (components and index columns).
+add_library(freehoi_core
+  engine/field.cpp engine/schema.cpp engine/registry.cpp engine/scheduler.cpp
+  engine/cancellation.cpp engine/progress.cpp engine/query.cpp engine/catalog.cpp
+  engine/entity_json.cpp engine/failure.cpp engine/pipeline.cpp
+  engine/store/hdf5.cpp engine/store/chunk_codec.cpp engine/store/dataset_writer.cpp
+  engine/store/shard_buffer.cpp engine/store/shard_file.cpp engine/store/store_writer.cpp
+  engine/store/store_reader.cpp engine/store/chunk_reader.cpp engine/store/index_table.cpp)
+target_include_directories(freehoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(freehoi_core PUBLIC Eigen3::Eigen TBB::tbb ${HDF5_C_LIBRARIES}
+  nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+
+if(FREEHOI_CORE_ONLY)
+  if(FREEHOI_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests/engine)
+  endif()
+  return()
+endif()
+
 find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
 
-# Core: the ECS, the store and the component catalog (everything else builds on it).
-add_library(freehoi_core
-  engine/field.cpp engine/schema.cpp engine/registry.cpp engine/scheduler.cpp
-  engine/cancellation.cpp engine/progress.cpp engine/query.cpp
-  engine/store/hdf5.cpp engine/store/chunk_codec.cpp engine/store/dataset_writer.cpp
-  engine/store/shard_buffer.cpp engine/store/shard_file.cpp engine/store/store_writer.cpp
-  engine/store/store_reader.cpp engine/store/chunk_reader.cpp
-  components/catalog.cpp components/entity_json.cpp)
-target_include_directories(freehoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(freehoi_core PUBLIC Eigen3::Eigen TBB::tbb ${HDF5_C_LIBRARIES}
-  PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
-
 # Systems and graphs of the pipeline stages.
 add_library(freehoi_systems
+  components/catalog.cpp
+  systems/data/data_dir.cpp
   systems/mesh/mesh_file.cpp systems/mesh/import_mesh.cpp systems/mesh/sample_points.cpp
-  systems/mesh/export_mesh.cpp systems/mesh/seal.cpp
-  systems/contact/contact_map.cpp
-  systems/eval/solid_grid.cpp systems/eval/metrics.cpp systems/eval/diversity.cpp
-  systems/eval/point_features.cpp systems/eval/sample_metrics.cpp
+  systems/mesh/export_mesh.cpp systems/mesh/seal.cpp systems/mesh/mesh_distance.cpp
+  systems/contact/contact_map.cpp systems/contact/part_contacts.cpp
+  systems/mesh/solid_grid.cpp systems/eval/metrics.cpp systems/eval/diversity.cpp
+  systems/eval/point_features.cpp systems/eval/sample_metrics.cpp systems/eval/hand_features.cpp
   systems/hand/hand_model.cpp systems/hand/webxr_hand.cpp systems/hand/hand_model_file.cpp
   systems/hand/hand_jacobian.cpp systems/hand/hand_parts.cpp systems/hand/pose_hand_system.cpp
-  systems/hand/scripted_placement.cpp systems/contact/part_contacts.cpp
-  systems/physics/mesh_distance.cpp systems/physics/hand_physics.cpp systems/physics/losses.cpp
-  systems/physics/refinement_loss.cpp
+  systems/hand/scripted_placement.cpp systems/hand/perturb_pose.cpp
+  systems/physics/hand_physics.cpp systems/physics/losses.cpp systems/physics/refinement_loss.cpp
+  systems/physics/refine_hand.cpp
   systems/video/annotations.cpp systems/video/clip_filter.cpp systems/video/masks.cpp
   systems/video/o2hoi_pairing.cpp systems/video/something_else_index.cpp systems/video/json_entries.cpp
-  systems/video/video_reader.cpp
+  systems/video/video_reader.cpp systems/video/select_clip.cpp systems/video/pair_o2hoi.cpp
+  systems/video/contact_sheet.cpp
   systems/synth/synthetic_clip.cpp
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
-  graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp)
+  graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp
+  graphs/contacts.cpp graphs/demo.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
-  nlohmann_json::nlohmann_json nanoflann::nanoflann Ceres::ceres)
+  nanoflann::nanoflann Ceres::ceres)
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(freehoi_systems PRIVATE FREEHOI_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data/open")
+target_compile_definitions(freehoi_systems PRIVATE FREEHOI_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(freehoi cli/freehoi.cpp)
-target_link_libraries(freehoi PRIVATE freehoi_systems CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(freehoi PRIVATE freehoi_systems CLI11::CLI11)
+
+# `cmake --install build --prefix P`: P/bin/freehoi and its data in P/share/freehoi (the
+# action-group table, and the open data scripts/fetch-data gathered: the hand model, meshes and
+# images the demo and synth-clips use). The binary finds them relative to itself.
+include(GNUInstallDirs)
+install(TARGETS freehoi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES data/action_groups.json DESTINATION ${CMAKE_INSTALL_DATADIR}/freehoi)
+install(DIRECTORY data/open/ DESTINATION ${CMAKE_INSTALL_DATADIR}/freehoi/open OPTIONAL
+  PATTERN videos EXCLUDE)  # vtest.avi is a test input, not data a user needs
 
 if(FREEHOI_BUILD_TESTS)
   enable_testing()

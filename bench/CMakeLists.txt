@@ -16,3 +16,12 @@ target_link_libraries(freehoi_contact_bench PRIVATE freehoi_systems)
 # Video front end (video issue): decode/masks/matching split, pairing throughput, memory.
 add_executable(freehoi_video_bench video_bench.cpp)
 target_link_libraries(freehoi_video_bench PRIVATE freehoi_systems nlohmann_json::nlohmann_json)
+
+# The task graph (engine issue): two independent CPU-bound systems, 1 -> 2 threads, beside the
+# same systems chained.
+add_executable(freehoi_dag_bench dag_bench.cpp)
+target_link_libraries(freehoi_dag_bench PRIVATE freehoi_core)
+
+# Evaluation scaling (engine issue): time per sample of `evaluate` at 200 and 2000 samples.
+add_executable(freehoi_eval_bench eval_bench.cpp)
+target_link_libraries(freehoi_eval_bench PRIVATE freehoi_systems)

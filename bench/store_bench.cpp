@@ -44,7 +44,8 @@ std::size_t arg(int argc, char** argv, int i, std::size_t def) {
 // The bytes an entity's components occupy in the store's columns.
 std::vector<std::byte> packed_bytes(const EntityRecord& e) {
   std::vector<std::byte> out;
-  for (auto* info : component_catalog().all()) {
+  for (std::size_t k = 0; k < component_catalog().size(); ++k) {
+    const ComponentInfo* info = &component_catalog().at(k);
     const void* c = e.find(info->type);
     if (!c) continue;
     std::vector<FieldColumn> cols(info->schema.fields.size());
@@ -107,10 +108,16 @@ int ingest(const std::string& dir, std::size_t n, std::size_t bytes, int deflate
   }
   std::uint64_t on_disk = 0;
   for (auto& f : fs::directory_iterator(dir + "/store")) on_disk += fs::file_size(f.path());
-  nlohmann::json j{{"bench", "ingest"},     {"entities", n},           {"payload_bytes", total},
-                   {"deflate", deflate},    {"threads", threads},      {"store_s", best_store},
-                   {"raw_s", best_raw},     {"store_MBps", total / best_store / 1e6},
-                   {"raw_MBps", total / best_raw / 1e6}, {"on_disk_bytes", on_disk}};
+  nlohmann::json j{{"bench", "ingest"},
+                   {"entities", n},
+                   {"payload_bytes", total},
+                   {"deflate", deflate},
+                   {"threads", threads},
+                   {"store_s", best_store},
+                   {"raw_s", best_raw},
+                   {"store_MBps", total / best_store / 1e6},
+                   {"raw_MBps", total / best_raw / 1e6},
+                   {"on_disk_bytes", on_disk}};
   std::printf("%s\n", j.dump().c_str());
   fs::remove_all(dir);
   return 0;
@@ -124,8 +131,10 @@ int make_store(const std::string& dir, std::size_t n, bool index_only) {
   EntityRecord e;
   for (std::size_t i = 0; i < n; ++i) {
     e.clear();
-    if (index_only) bench::make_index_entity(e, i);
-    else bench::make_synthetic_entity(e, i, 10000);
+    if (index_only)
+      bench::make_index_entity(e, i);
+    else
+      bench::make_synthetic_entity(e, i, 10000);
     w.add(e);
   }
   w.close();
@@ -153,8 +162,11 @@ int read_random(const std::string& dir) {
     components += e.find<ObjectPoints>() != nullptr;
   }
   std::sort(us.begin(), us.end());
-  nlohmann::json j{{"bench", "read"}, {"reads", ids.size()}, {"median_us", us[us.size() / 2]},
-                   {"p90_us", us[us.size() * 9 / 10]}, {"with_points", components}};
+  nlohmann::json j{{"bench", "read"},
+                   {"reads", ids.size()},
+                   {"median_us", us[us.size() / 2]},
+                   {"p90_us", us[us.size() * 9 / 10]},
+                   {"with_points", components}};
   std::printf("%s\n", j.dump().c_str());
   return 0;
 }
@@ -164,7 +176,7 @@ int query(const std::string& dir, const std::string& expr) {
   std::size_t matches = 0;
   for (int rep = 0; rep < 7; ++rep) {
     const auto t0 = Clock::now();
-    const Query q(expr);
+    const Query q(expr, component_catalog());
     StoreReader r(dir, component_catalog());
     const IndexTable t = r.load_index(q.columns());
     matches = q.select(t).size();
@@ -220,8 +232,11 @@ int stream(const std::string& dir, std::size_t n, std::size_t bytes) {
   getrusage(RUSAGE_SELF, &ru);
   std::uint64_t on_disk = 0;
   for (auto& f : fs::directory_iterator(dir)) on_disk += fs::file_size(f.path());
-  nlohmann::json j{{"bench", "stream"}, {"entities", n}, {"entity_bytes", bytes},
-                   {"seconds", seconds_since(t0)}, {"peak_rss_MB", ru.ru_maxrss / 1024.0},
+  nlohmann::json j{{"bench", "stream"},
+                   {"entities", n},
+                   {"entity_bytes", bytes},
+                   {"seconds", seconds_since(t0)},
+                   {"peak_rss_MB", ru.ru_maxrss / 1024.0},
                    {"on_disk_MB", on_disk / 1e6}};
   std::printf("%s\n", j.dump().c_str());
   fs::remove_all(dir);
@@ -239,7 +254,8 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "ingest")
       return ingest(dir, arg(argc, argv, 3, 2000), arg(argc, argv, 4, 100000),
-                    static_cast<int>(arg(argc, argv, 5, 0)), static_cast<int>(arg(argc, argv, 6, 2)),
+                    static_cast<int>(arg(argc, argv, 5, 0)),
+                    static_cast<int>(arg(argc, argv, 6, 2)),
                     arg(argc, argv, 7, WriteOptions{}.shard_bytes >> 20));
     if (cmd == "make-read-store") return make_store(dir, arg(argc, argv, 3, 20000), false);
     if (cmd == "make-query-store") return make_store(dir, arg(argc, argv, 3, 1000000), true);

@@ -3,29 +3,26 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "components/catalog.hpp"
-#include "components/failure.hpp"
-#include "components/source_file.hpp"
-#include "components/entity_json.hpp"
 #include "engine/cancellation.hpp"
+#include "engine/entity_json.hpp"
 #include "engine/query.hpp"
 #include "engine/store/hdf5.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/construct.hpp"
+#include "graphs/contacts.hpp"
+#include "graphs/demo.hpp"
 #include "graphs/evaluate.hpp"
-#include "systems/synth/synthetic_clip.hpp"
-#include "graphs/hoi_demo.hpp"
 #include "graphs/import_meshes.hpp"
-#include "components/contact_maps.hpp"
-#include "components/hand_vertices.hpp"
-#include "components/object_mesh.hpp"
-#include <fstream>
+#include "systems/data/data_dir.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/export_mesh.hpp"
 #include "systems/render/previews.hpp"
+#include "systems/synth/synthetic_clip.hpp"
 
 using namespace freehoi;
 
@@ -35,10 +32,14 @@ constexpr int kExitInterrupted = 130;
 
 std::string human_bytes(std::uint64_t b) {
   char buf[32];
-  if (b >= (1ull << 30)) std::snprintf(buf, sizeof buf, "%.2f GiB", b / double(1ull << 30));
-  else if (b >= (1ull << 20)) std::snprintf(buf, sizeof buf, "%.2f MiB", b / double(1ull << 20));
-  else if (b >= (1ull << 10)) std::snprintf(buf, sizeof buf, "%.1f KiB", b / double(1ull << 10));
-  else std::snprintf(buf, sizeof buf, "%llu B", static_cast<unsigned long long>(b));
+  if (b >= (1ull << 30))
+    std::snprintf(buf, sizeof buf, "%.2f GiB", b / double(1ull << 30));
+  else if (b >= (1ull << 20))
+    std::snprintf(buf, sizeof buf, "%.2f MiB", b / double(1ull << 20));
+  else if (b >= (1ull << 10))
+    std::snprintf(buf, sizeof buf, "%.1f KiB", b / double(1ull << 10));
+  else
+    std::snprintf(buf, sizeof buf, "%llu B", static_cast<unsigned long long>(b));
   return buf;
 }
 
@@ -95,23 +96,25 @@ int cmd_info(const std::string& store, bool json, bool verify) {
                 fields.c_str());
   }
   // The reasons of the first few failures, since that is what a user looks for first.
-  const IndexTable index = reader.load_index(kColStatus);
+  const IndexTable index = reader.load_index(kIndexStatus);
   int shown = 0;
   EntityRecord rec;
+  const std::vector<std::string> only{"Failure", "SourceFile"};
   for (std::size_t i = 0; i < index.size() && shown < 10; ++i) {
     if (!index.status[i]) continue;
     if (shown++ == 0) std::printf("\nfailures:\n");
-    const std::vector<std::string> only{"Failure"};
     reader.read(index.entity_id[i], rec, &only);
-    if (const auto* f = rec.find<Failure>()) std::printf("  %s\n", f->message.c_str());
+    const auto* src = rec.find<SourceFile>();
+    if (const auto* f = rec.find<Failure>())
+      std::printf("  %s\n", failure_line(rec.id(), src ? src->key : "", *f).c_str());
   }
   return 0;
 }
 
 int cmd_query(const std::string& store, const std::string& where, bool json) {
-  const Query q(where);
+  const Query q(where, component_catalog());
   StoreReader reader(store, component_catalog());
-  const IndexTable index = reader.load_index(kColAll);
+  const IndexTable index = reader.load_index(json ? kIndexAll : q.columns());
   const auto mask = q.evaluate(index);
   for (std::size_t i = 0; i < mask.size(); ++i) {
     if (!mask[i]) continue;
@@ -121,11 +124,12 @@ int cmd_query(const std::string& store, const std::string& where, bool json) {
     }
     nlohmann::json j;
     j["id"] = std::to_string(index.entity_id[i]);  // string: ids exceed JSON's safe integers
-    j["action_group"] = index.action_group[i] < 0 ? "" : index.action_group_names[index.action_group[i]];
-    j["object_category"] =
-        index.object_category[i] < 0 ? "" : index.object_category_names[index.object_category[i]];
-    j["label7"] = index.label7[i];
-    j["split"] = split_name(index.split[i]);
+    for (const auto& c : index.columns) {
+      if (c.def->kind == IndexColumn::Kind::kBits)
+        j[c.def->name] = c.values[i];
+      else
+        j[c.def->name] = c.text(i);
+    }
     j["status"] = index.status[i] ? "failed" : "ok";
     std::vector<std::string> has;
     for (std::size_t c = 0; c < index.component_names.size(); ++c)
@@ -145,13 +149,16 @@ int cmd_export(const std::string& store, std::uint64_t id, const std::string& fo
   if (!mesh) {
     std::fprintf(stderr, "freehoi: entity %llu has no ObjectMesh%s\n",
                  static_cast<unsigned long long>(id),
-                 rec.find<Failure>() ? (" (it failed: " + rec.find<Failure>()->message + ")").c_str() : "");
+                 rec.find<Failure>()
+                     ? (" (it failed: " + failure_line(id, "", *rec.find<Failure>()) + ")").c_str()
+                     : "");
     return 1;
   }
   if (out.empty()) out = std::to_string(id) + "." + format;
   export_mesh_file(*mesh, out, format);
   std::printf("wrote %s (%lld vertices, %lld faces)\n", out.c_str(),
-              static_cast<long long>(mesh->vertices.rows()), static_cast<long long>(mesh->faces.rows()));
+              static_cast<long long>(mesh->vertices.rows()),
+              static_cast<long long>(mesh->faces.rows()));
   return 0;
 }
 
@@ -163,7 +170,8 @@ nlohmann::json abbreviate(const nlohmann::json& j) {
     return out;
   }
   if (j.is_array() && j.size() > 6)
-    return {{"rows", j.size()}, {"first", nlohmann::json(std::vector<nlohmann::json>(j.begin(), j.begin() + 3))}};
+    return {{"rows", j.size()},
+            {"first", nlohmann::json(std::vector<nlohmann::json>(j.begin(), j.begin() + 3))}};
   return j;
 }
 
@@ -171,17 +179,25 @@ int cmd_show(const std::string& store, std::uint64_t id, bool full) {
   StoreReader reader(store, component_catalog());
   EntityRecord rec;
   reader.read(id, rec);
-  const nlohmann::json j = entity_to_json(rec);
+  const nlohmann::json j = entity_to_json(rec, component_catalog());
   std::cout << (full ? j : abbreviate(j)).dump(2) << "\n";
   return 0;
 }
 
+void report_duplicates(const std::vector<std::string>& duplicates) {
+  for (const auto& d : duplicates) std::printf("not stored: %s\n", d.c_str());
+}
+
 int report_import(const ImportMeshesResult& r, const std::string& store) {
-  std::printf("import-meshes: %zu mesh files, %zu already in the store, %zu written (%zu failed)%s\n",
-              r.found, r.skipped, r.written, r.failed, r.interrupted ? ", INTERRUPTED" : "");
+  std::printf(
+      "import-meshes: %zu mesh files, %zu already in the store, %zu written (%zu failed)%s\n",
+      r.found, r.skipped, r.written, r.failed, r.interrupted ? ", INTERRUPTED" : "");
+  report_duplicates(r.duplicates);
   if (r.interrupted) {
-    std::fprintf(stderr, "freehoi: interrupted; the store %s is closed and consistent, "
-                         "run again with --resume to finish\n", store.c_str());
+    std::fprintf(stderr,
+                 "freehoi: interrupted; the store %s is closed and consistent, "
+                 "run again with --resume to finish\n",
+                 store.c_str());
     return kExitInterrupted;
   }
   return 0;
@@ -194,15 +210,19 @@ int cmd_hand(const std::string& model_name, const std::string& parts_png, const 
   const std::vector<int> labels = label_hand_parts(model);
   std::array<int, kHandParts> count{};
   for (int l : labels) ++count[static_cast<std::size_t>(l)];
-  std::printf("hand model  %s (%s)\n", model.name.c_str(), model.side == HandSide::kLeft ? "left" : "right");
-  std::printf("vertices    %lld, faces %lld, pose blend shapes %s\n", static_cast<long long>(model.num_vertices()),
+  std::printf("hand model  %s (%s)\n", model.name.c_str(),
+              model.side == HandSide::kLeft ? "left" : "right");
+  std::printf("vertices    %lld, faces %lld, pose blend shapes %s\n",
+              static_cast<long long>(model.num_vertices()),
               static_cast<long long>(model.faces.rows()), model.pose_dirs.size() ? "yes" : "none");
   std::printf("fingertips  vertices %d %d %d %d %d\n", model.tip_vertices[0], model.tip_vertices[1],
               model.tip_vertices[2], model.tip_vertices[3], model.tip_vertices[4]);
   std::printf("\n%-16s %8s  category (7-bit label bit)\n", "part", "vertices");
   for (int p = 0; p < kHandParts; ++p)
-    std::printf("%-16s %8d  %s (bit %d)\n", kHandPartNames[static_cast<std::size_t>(p)], count[static_cast<std::size_t>(p)],
-                kHandCategoryNames[static_cast<std::size_t>(hand_part_category(p))], hand_part_category(p));
+    std::printf("%-16s %8d  %s (bit %d)\n", kHandPartNames[static_cast<std::size_t>(p)],
+                count[static_cast<std::size_t>(p)],
+                kHandCategoryNames[static_cast<std::size_t>(hand_part_category(p))],
+                hand_part_category(p));
   if (!parts_png.empty()) {
     write_png(parts_png, render_hand_parts(model));
     std::printf("\nwrote %s (palmar and dorsal views coloured by part)\n", parts_png.c_str());
@@ -214,8 +234,15 @@ int cmd_hand(const std::string& model_name, const std::string& parts_png, const 
   return 0;
 }
 
-int cmd_evaluate(const EvaluateOptions& o, const std::string& format, const std::string& out) {
+int cmd_evaluate(const EvaluateOptions& o, const std::string& format, const std::string& out,
+                 const std::string& per_sample) {
   const EvaluationReport r = evaluate_stores(o);
+  if (!per_sample.empty()) {
+    std::ofstream f(per_sample);
+    f << r.per_sample_csv();
+    if (!f.flush()) throw std::runtime_error("cannot write " + per_sample);
+    std::printf("wrote %s (%zu samples)\n", per_sample.c_str(), r.samples.size());
+  }
   const std::string text = format == "json" ? r.json() : format == "csv" ? r.csv() : r.markdown();
   if (out.empty()) {
     std::cout << text;
@@ -228,31 +255,44 @@ int cmd_evaluate(const EvaluateOptions& o, const std::string& format, const std:
   return r.matched == 0 ? 1 : 0;
 }
 
-int cmd_render(const std::string& store, std::uint64_t id, const std::string& out, int size, bool quiet = false) {
+int cmd_render(const std::string& store, std::uint64_t id, const std::string& out, int size) {
   StoreReader reader(store, component_catalog());
-  if (!reader.contains(id)) throw std::runtime_error("store " + store + " has no entity " + std::to_string(id));
+  if (!reader.contains(id))
+    throw std::runtime_error("store " + store + " has no entity " + std::to_string(id));
   EntityRecord e(id);
   reader.read(id, e);
-  SampleView view;
-  view.object = e.find<ObjectMesh>();
-  const auto* hand = e.find<HandVertices>();
-  HandModel model;
-  if (hand && hand->vertices.rows()) {
-    model = load_hand_model(hand->model);
-    if (model.num_vertices() != hand->vertices.rows())
-      throw std::runtime_error("entity " + std::to_string(id) + ": HandVertices has " + std::to_string(hand->vertices.rows()) +
-                               " vertices, model " + hand->model + " " + std::to_string(model.num_vertices()));
-    view.hand_vertices = &hand->vertices;
-    view.hand_faces = &model.faces;
-    if (const auto* c = e.find<ContactMaps>(); c && c->hand.size() == static_cast<std::size_t>(hand->vertices.rows()))
-      view.hand_contact = &c->hand;
-  }
-  if (!view.object && !view.hand_vertices)
-    throw std::runtime_error("entity " + std::to_string(id) + " has neither ObjectMesh nor HandVertices to render");
   const std::string path = out.empty() ? std::to_string(id) + ".png" : out;
-  write_png(path, render_sample(view, size));
-  if (!quiet) std::printf("wrote %s (front, side, top; hand contacts in red)\n", path.c_str());
+  write_png(path, render_entity(e, size));
+  std::printf("wrote %s (front, side, top; hand contacts in red)\n", path.c_str());
   return 0;
+}
+
+void print_physics(const char* what, const EvaluationReport& r) {
+  std::printf("  %-34s PD %.3f cm, PV %.3f cm3, contact ratio %.3f (%zu samples)\n", what,
+              r.overall.pd_cm, r.overall.pv_cm3, r.overall.contact_ratio, r.overall.samples);
+}
+
+int cmd_demo(const DemoOptions& o) {
+  const DemoResult r = run_demo(o);
+  if (int rc = report_import(r.import, r.objects)) return rc;
+  std::printf("\n");
+  if (int rc = cmd_info(r.objects, false, true)) return rc;
+  std::printf(
+      "\n%s: %zu samples (built-in WebXR hand placed by script: poke, push, lift), %zu failed\n",
+      r.placed.c_str(), r.placed_result.written, r.placed_result.failed);
+  std::printf("%s: the same refined with the physical losses (refine_hand), %zu failed\n",
+              r.hoi.c_str(), r.hoi_result.failed);
+  std::printf(
+      "%s: %zu samples (the refined ones with +-0.15 rad pose and +-4 mm translation noise)\n",
+      r.noisy.c_str(), r.noisy_result.written);
+  if (r.interrupted) return kExitInterrupted;
+  std::printf("\npenetration of the scripted samples (freehoi evaluate --pred S --gt S):\n");
+  print_physics("scripted placement", r.placed_physics);
+  print_physics("placement + refine_hand", r.refined_physics);
+  std::printf(
+      "\nfreehoi evaluate --pred %s --gt %s\n\n%s\nrendered %d samples and the hand parts to %s/\n",
+      r.noisy.c_str(), r.hoi.c_str(), r.evaluation.markdown().c_str(), r.rendered, r.png.c_str());
+  return r.evaluation.matched ? 0 : 1;
 }
 
 int main(int argc, char** argv) {
@@ -274,28 +314,34 @@ int main(int argc, char** argv) {
 
   auto* query = app.add_subcommand("query", "ids of the entities matching an expression");
   query->add_option("STORE", store, "store directory")->required();
-  query->add_option("--where", where,
-                    "e.g. 'group=push and label:0', 'object=bunny', 'status=failed', "
-                    "'has:ObjectPoints', 'split=train', 'label=0b0000011'")
+  query
+      ->add_option("--where", where,
+                   "e.g. 'group=push and label:0', 'object=bunny', 'status=failed', "
+                   "'has:ObjectPoints', 'split=train', 'label=0b0000011'")
       ->required();
   query->add_flag("--json", json, "one JSON object per line instead of bare ids");
 
   auto* exp = app.add_subcommand("export", "write an entity's object mesh with assimp");
   exp->add_option("STORE", store, "store directory")->required();
   exp->add_option("--id", id, "entity id (from query)")->required();
-  exp->add_option("--format", format, "obj, ply or glb")->check(CLI::IsMember({"obj", "ply", "glb"}));
+  exp->add_option("--format", format, "obj, ply or glb")
+      ->check(CLI::IsMember({"obj", "ply", "glb"}));
   exp->add_option("--out", out, "output file (default ID.FORMAT)");
 
   auto add_import_options = [&](CLI::App* c) {
     c->add_option("--threads", imp.threads, "worker threads (default: all cores)");
-    c->add_option("--points", imp.sample.num_points, "N_O surface points per object (default 3000)");
+    c->add_option("--points", imp.sample.num_points,
+                  "N_O surface points per object (default 3000)");
     c->add_option("--seed", imp.sample.seed, "sampling seed (default 0)");
     c->add_option("--unit-scale", imp.load.unit_scale_m, "metres per file unit (default 1)");
     c->add_flag("--drop-degenerate", imp.load.drop_degenerate_faces,
                 "drop zero-area faces instead of failing the mesh");
-    c->add_option("--deflate", imp.write.deflate_level, "zlib level 1-9, 0 = uncompressed (default 1)");
-    c->add_option("--shard-entities", imp.write.shard_entities, "entities per shard (default 65536; a shard also closes at 32 MiB)");
-    c->add_option("--max-in-flight", imp.max_in_flight, "entities in memory at once (default 4 x threads)");
+    c->add_option("--deflate", imp.write.deflate_level,
+                  "zlib level 1-9, 0 = uncompressed (default 1)");
+    c->add_option("--shard-entities", imp.write.shard_entities,
+                  "entities per shard (default 65536; a shard also closes at 32 MiB)");
+    c->add_option("--max-in-flight", imp.max_in_flight,
+                  "entities in memory at once (default 4 x threads)");
     c->add_flag("!--no-progress", imp.progress, "no progress line");
   };
   auto* import = app.add_subcommand("import-meshes",
@@ -307,12 +353,17 @@ int main(int argc, char** argv) {
   add_import_options(import);
 
   auto* demo = app.add_subcommand(
-      "demo", "import the bundled open meshes (scripts/fetch-data puts them in data/open/meshes) "
-              "and print the store's info");
-  imp.input_dir = "data/open/meshes";
-  imp.store_dir = "out/demo-store";
-  demo->add_option("--data", imp.input_dir, "mesh directory (default data/open/meshes)");
-  demo->add_option("--out", imp.store_dir, "store directory (default out/demo-store)");
+      "demo",
+      "the main job on the bundled open meshes: import them, place the built-in hand by script "
+      "(poke, push, lift) and refine it with the physical losses, evaluate a noisy copy, render "
+      "PNGs");
+  DemoOptions dem;
+  std::string demo_data, demo_out = "out/demo-store";
+  demo->add_option("--data", demo_data,
+                   "mesh directory (default: open/meshes of the data directory)");
+  demo->add_option(
+      "--out", demo_out,
+      "store directory (default out/demo-store; -hoi, -hoi-placed, -hoi-noisy, -png beside it)");
   add_import_options(demo);
 
   bool full = false;
@@ -325,36 +376,56 @@ int main(int argc, char** argv) {
 
   std::string hand_model = "builtin-right", parts_png, save_model;
   auto* hand = app.add_subcommand(
-      "hand", "describe a hand model and its 17 parts; render them to PNG. The default is the "
-              "built-in WebXR hand (MIT, not MANO: geometric shape space, no pose blend shapes); "
-              "mano-right/mano-left need your own MANO files converted by scripts/convert-mano");
-  hand->add_option("--model", hand_model, "builtin-right, builtin-left, mano-right, mano-left, or a .h5/.glb file");
+      "hand",
+      "describe a hand model and its 17 parts; render them to PNG. The default is the "
+      "built-in WebXR hand (MIT, not MANO: geometric shape space, no pose blend shapes); "
+      "mano-right/mano-left need your own MANO files converted by scripts/convert-mano");
+  hand->add_option("--model", hand_model,
+                   "builtin-right, builtin-left, mano-right, mano-left, or a .h5/.glb file");
   hand->add_option("--parts-png", parts_png, "write palmar and dorsal views coloured by part");
   hand->add_option("--save", save_model, "write the model as an HDF5 hand-model file");
 
   EvaluateOptions ev;
   std::string ev_format = "md", ev_out, pv = "halo";
   double pitch_mm = 0;
+  std::string per_sample;
   auto* evaluate = app.add_subcommand(
-      "evaluate", "the paper's Table 1 (P-IoU, P-F1, MPVPE, PD, PV, entropy, cluster size, P-FID, "
-                  "contact ratio; per action group when present) for a prediction store against a "
-                  "ground-truth store, matched by entity id");
-  evaluate->add_option("--pred", ev.prediction_store, "store of predictions (HandVertices, Joints21, PartContacts or ContactMaps)")->required();
-  evaluate->add_option("--gt", ev.ground_truth_store, "store of ground truth (HandVertices, PartContacts or ContactMaps, ObjectMesh)")->required();
+      "evaluate",
+      "the paper's Table 1 (P-IoU, P-F1, MPVPE, PD, PV, entropy, cluster size, P-FID, "
+      "contact ratio; per action group when present) for a prediction store against a "
+      "ground-truth store, matched by entity id");
+  evaluate
+      ->add_option("--pred", ev.prediction_store,
+                   "store of predictions (HandVertices, Joints21, PartContacts or ContactMaps)")
+      ->required();
+  evaluate
+      ->add_option("--gt", ev.ground_truth_store,
+                   "store of ground truth (HandVertices, PartContacts or ContactMaps, ObjectMesh)")
+      ->required();
   evaluate->add_option("--name", ev.method, "method name for the table row");
-  evaluate->add_option("--format", ev_format, "md, csv or json")->check(CLI::IsMember({"md", "csv", "json"}));
+  evaluate->add_option("--format", ev_format, "md, csv or json")
+      ->check(CLI::IsMember({"md", "csv", "json"}));
   evaluate->add_option("--out", ev_out, "write the table to this file");
-  evaluate->add_option("--pv", pv, "penetration-volume convention: halo (grid over the boxes' intersection, 1 mm) or grasptta (object surface voxels, 5 mm)")
+  evaluate
+      ->add_option("--pv", pv,
+                   "penetration-volume convention: halo (grid over the boxes' intersection, 1 mm) "
+                   "or grasptta (object surface voxels, 5 mm)")
       ->check(CLI::IsMember({"halo", "grasptta"}));
   evaluate->add_option("--pv-pitch-mm", pitch_mm, "grid pitch (default: the convention's)");
-  evaluate->add_option("--features", ev.features,
-                       "P-FID features: 'geometric' (built-in D2 shape distribution, NOT Point-E's PointNet++, "
-                       "not comparable to the paper) or an HDF5 file of features computed outside");
+  evaluate->add_option(
+      "--features", ev.features,
+      "P-FID features: 'geometric' (built-in D2 shape distribution, NOT Point-E's PointNet++, "
+      "not comparable to the paper) or an HDF5 file of features computed outside");
+  evaluate->add_option(
+      "--per-sample", per_sample,
+      "also write one CSV line per sample (id, source key, action group, object category, "
+      "P-IoU, P-F1, MPVPE mm, PD cm, PV cm3, contact)");
   evaluate->add_option("--threads", ev.threads, "worker threads (default: all cores)");
   evaluate->add_flag("!--no-progress", ev.progress, "no progress line");
 
   int render_size = 400;
-  auto* render_cmd = app.add_subcommand("render", "PNG of one entity: object and hand from three views, hand contacts in red");
+  auto* render_cmd = app.add_subcommand(
+      "render", "PNG of one entity: object and hand from three views, hand contacts in red");
   render_cmd->add_option("STORE", store, "store directory")->required();
   render_cmd->add_option("--id", id, "entity id")->required();
   render_cmd->add_option("--out", out, "PNG file (default ID.png)");
@@ -362,33 +433,76 @@ int main(int argc, char** argv) {
 
   ConstructOptions con;
   auto* construct_cmd = app.add_subcommand(
-      "construct", "WildO2 front end: SSv2 clips -> six-step filter -> masks -> O2HOI frame pairs, into a store. "
-                   "Built-in stand-ins: GrabCut masks from the boxes (not SAM2), SIFT matches (not RoMa)");
-  construct_cmd->add_option("DIR", con.input_dir, "labels.json (SSv2), boxes.json (Something-Else), videos/, optional masks/")->required();
+      "construct",
+      "WildO2 front end: SSv2 clips -> six-step filter -> masks -> O2HOI frame pairs, into a "
+      "store. "
+      "Built-in stand-ins: GrabCut masks from the boxes (not SAM2), SIFT matches (not RoMa)");
+  construct_cmd
+      ->add_option("DIR", con.input_dir,
+                   "labels.json (SSv2), boxes.json (Something-Else), videos/, optional masks/")
+      ->required();
   construct_cmd->add_option("--out", con.store_dir, "store directory")->required();
   construct_cmd->add_flag("--resume", con.resume, "continue a store: skip clips it already holds");
-  construct_cmd->add_option("--masks", con.masks, "grabcut (default, stand-in for SAM2), files (DIR/masks) or a mask directory");
-  construct_cmd->add_option("--matches", con.matches, "sift (default, stand-in for RoMa) or a directory of correspondence files");
-  construct_cmd->add_option("--contact-sheets", con.contact_sheets_dir, "write one PNG per paired clip here");
-  construct_cmd->add_option("--action-groups", con.action_groups, "action-group table (default data/action_groups.json)");
-  construct_cmd->add_option("--min-object-px", con.filter.min_object_side_px, "filter step 4: shorter box side, px (default 24)");
-  construct_cmd->add_option("--max-object-frac", con.filter.max_object_area_frac, "filter step 5: box area / image area (default 0.5)");
+  construct_cmd->add_option(
+      "--masks", con.masks,
+      "grabcut (default, stand-in for SAM2), files (DIR/masks) or a mask directory");
+  construct_cmd->add_option(
+      "--matches", con.matches,
+      "sift (default, stand-in for RoMa) or a directory of correspondence files");
+  construct_cmd->add_option("--contact-sheets", con.contact_sheets_dir,
+                            "write one PNG per paired clip here");
+  construct_cmd->add_option(
+      "--action-groups", con.action_groups,
+      "action-group table (default: the data directory's action_groups.json)");
+  construct_cmd->add_option("--min-object-px", con.filter.min_object_side_px,
+                            "filter step 4: shorter box side, px (default 24)");
+  construct_cmd->add_option("--max-object-frac", con.filter.max_object_area_frac,
+                            "filter step 5: box area / image area (default 0.5)");
   construct_cmd->add_option("--dt-iou", con.pairing.dt_iou_thres, "DT_IOU_THRES (default 0.02)");
   construct_cmd->add_option("--threads", con.threads, "worker threads (default: all cores)");
-  construct_cmd->add_option("--max-in-flight", con.max_in_flight, "clips in memory at once (default 4 x threads)");
+  construct_cmd->add_option("--max-in-flight", con.max_in_flight,
+                            "clips in memory at once (default 4 x threads)");
   construct_cmd->add_flag("!--no-progress", con.progress, "no progress line");
 
   SyntheticDatasetOptions syn;
   syn.out_dir = "out/synthetic-clips";
   auto* synth_cmd = app.add_subcommand(
-      "synth-clips", "render synthetic SSv2-style clips with ground truth (the built-in hand poking, pushing, lifting, "
-                     "spinning the bundled meshes on a tiled table in front of OpenCV's sample photos)");
+      "synth-clips",
+      "render synthetic SSv2-style clips with ground truth (the built-in hand poking, pushing, "
+      "lifting, "
+      "spinning the bundled meshes on a tiled table in front of OpenCV's sample photos)");
   synth_cmd->add_option("--out", syn.out_dir, "output directory (default out/synthetic-clips)");
   synth_cmd->add_option("--clips", syn.clips, "number of clips (default 12)");
   synth_cmd->add_option("--frames", syn.clip.frames, "frames per clip (default 48, 4 s at 12 fps)");
-  synth_cmd->add_option("--meshes", syn.mesh_files, "mesh files (default: bunny_viz, cat, horse from data/open/meshes)");
-  synth_cmd->add_option("--backgrounds", syn.background_files, "background photos (default: OpenCV samples in data/open/images)");
+  synth_cmd->add_option(
+      "--meshes", syn.mesh_files,
+      "mesh files (default: bunny_viz, cat, horse from the data directory's open/meshes)");
+  synth_cmd->add_option("--backgrounds", syn.background_files,
+                        "background photos (default: OpenCV samples in open/images)");
   synth_cmd->add_option("--format", syn.video_extension, ".webm (VP9, default), .mp4 or .avi");
+
+  auto* data_dir_cmd = app.add_subcommand(
+      "data-dir",
+      "print the data directory in use: $FREEHOI_DATA_DIR, else ../share/freehoi beside the "
+      "binary (an installed freehoi), else the source tree's data/");
+
+  ContactsOptions cts;
+  auto* contacts_cmd = app.add_subcommand(
+      "contacts",
+      "contact maps (the paper's algorithm) and the 17 part contacts with the 7-bit label for "
+      "every "
+      "sample with ObjectPoints and HandVertices, into a new store (other samples are copied)");
+  contacts_cmd->add_option("STORE", cts.input_store, "input store")->required();
+  contacts_cmd->add_option("--out", cts.out_store, "output store")->required();
+  contacts_cmd->add_flag("--resume", cts.resume,
+                         "continue the output store: skip samples it already holds");
+  contacts_cmd->add_option("--alpha", cts.settings.alpha,
+                           "upper vote quantile kept as candidates (default 0.4)");
+  contacts_cmd->add_option("--beta", cts.settings.beta, "distance quantile (default 0.2)");
+  contacts_cmd->add_option("--gamma", cts.settings.gamma,
+                           "expansion radius in mean k-NN distances (default 0.2)");
+  contacts_cmd->add_option("--threads", cts.threads, "worker threads (default: all cores)");
+  contacts_cmd->add_flag("!--no-progress", cts.progress, "no progress line");
 
   CLI11_PARSE(app, argc, argv);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keep stdout and stderr lines in order
@@ -400,82 +514,65 @@ int main(int argc, char** argv) {
     if (*show) return cmd_show(store, id, full);
     if (*import) return report_import(import_meshes(imp), imp.store_dir);
     if (*demo) {
-      std::error_code ec;
-      const std::string hoi = imp.store_dir + "-hoi", noisy = imp.store_dir + "-hoi-noisy", png = imp.store_dir + "-png";
-      for (const auto& d : {imp.store_dir, hoi, noisy, png}) std::filesystem::remove_all(d, ec);
-      const int rc = report_import(import_meshes(imp), imp.store_dir);
-      if (rc) return rc;
-      std::printf("\n");
-      if (int r = cmd_info(imp.store_dir, false, true)) return r;
-      // Scripted hands on the imported objects, and a noisy copy to evaluate against them.
-      HoiDemoOptions h;
-      h.objects_store = imp.store_dir;
-      h.out_store = hoi;
-      h.threads = imp.threads;
-      h.progress = imp.progress;
-      const HoiDemoResult gt = build_hoi_demo(h);
-      std::printf("\n%s: %zu samples (built-in WebXR hand placed by script: poke, push, lift), %zu failed\n",
-                  hoi.c_str(), gt.written, gt.failed);
-      h.out_store = noisy;
-      h.pose_noise_rad = 0.15;
-      h.translation_noise_m = 0.004;
-      h.seed = 1;
-      const HoiDemoResult pr = build_hoi_demo(h);
-      std::printf("%s: %zu samples (the same with +-0.15 rad pose and +-4 mm translation noise)\n\n", noisy.c_str(), pr.written);
-      if (gt.interrupted || pr.interrupted) return kExitInterrupted;
-      std::filesystem::create_directories(png);
-      write_png(png + "/hand_parts.png", render_hand_parts(load_hand_model("builtin-right")));
-      StoreReader reader(hoi, component_catalog());
-      int rendered = 0;
-      for (EntityId e : reader.ids()) {
-        std::string name;
-        EntityRecord r(e);
-        reader.read(e, r);
-        if (r.find<Failure>()) continue;
-        if (const auto* src = r.find<SourceFile>()) name = src->key;
-        for (auto& c : name) if (c == '/' || c == '#' || c == ' ') c = '_';
-        cmd_render(hoi, e, png + "/" + name + ".png", 320, true);
-        ++rendered;
-      }
-      EvaluateOptions ev;
-      ev.prediction_store = noisy;
-      ev.ground_truth_store = hoi;
-      ev.method = "noisy scripted poses";
-      ev.threads = imp.threads;
-      ev.progress = imp.progress;
-      const EvaluationReport report = evaluate_stores(ev);
-      std::ofstream(png + "/evaluation.md") << report.markdown();
-      std::printf("\nfreehoi evaluate --pred %s --gt %s\n\n%s\nrendered %d samples and the hand parts to %s/\n", noisy.c_str(),
-                  hoi.c_str(), report.markdown().c_str(), rendered, png.c_str());
-      return report.matched ? 0 : 1;
+      dem.import = imp;
+      dem.import.input_dir = demo_data;
+      dem.import.store_dir = demo_out;
+      dem.threads = imp.threads;
+      dem.progress = imp.progress;
+      return cmd_demo(dem);
+    }
+    if (*data_dir_cmd) {
+      std::printf("%s\n", data_dir().c_str());
+      return 0;
+    }
+    if (*contacts_cmd) {
+      const ContactsResult r = compute_contacts(cts);
+      std::printf(
+          "contacts: %zu samples read, %zu already in the output, %zu written, %zu with contact "
+          "maps, %zu failed%s\n",
+          r.read, r.skipped, r.written, r.with_contacts, r.failed,
+          r.interrupted ? ", INTERRUPTED" : "");
+      report_duplicates(r.duplicates);
+      return r.interrupted ? kExitInterrupted : 0;
     }
     if (*hand) return cmd_hand(hand_model, parts_png, save_model);
     if (*evaluate) {
       ev.metrics.pv_convention = pv == "halo" ? PvConvention::kHalo : PvConvention::kGraspTta;
       ev.metrics.pv_pitch_m = pitch_mm * 1e-3;
-      return cmd_evaluate(ev, ev_format, ev_out);
+      return cmd_evaluate(ev, ev_format, ev_out, per_sample);
     }
     if (*render_cmd) return cmd_render(store, id, out, render_size);
     if (*construct_cmd) {
       const ConstructResult r = construct(con);
-      std::printf("construct: %zu labelled clips, %zu already in the store, %zu written, %zu paired, %zu failed or filtered\n\n%s",
-                  r.labelled, r.skipped, r.written, r.paired, r.failed, r.filter_table().c_str());
-      for (const auto& t : r.unknown_templates) std::printf("unknown template (no action group): %s\n", t.c_str());
+      std::printf(
+          "construct: %zu labelled clips, %zu already in the store, %zu written, %zu paired, %zu "
+          "failed or filtered\n\n%s",
+          r.labelled, r.skipped, r.written, r.paired, r.failed, r.filter_table().c_str());
+      for (const auto& t : r.unknown_templates)
+        std::printf("unknown template (no action group): %s\n", t.c_str());
       for (const auto& e : r.label_errors) std::printf("labels.json %s\n", e.c_str());
-      std::printf("\nwhy clips stopped: freehoi query %s --where status=failed --json; freehoi info %s\n", con.store_dir.c_str(), con.store_dir.c_str());
+      report_duplicates(r.duplicates);
+      std::printf(
+          "\nwhy clips stopped: freehoi query %s --where status=failed --json; freehoi info %s\n",
+          con.store_dir.c_str(), con.store_dir.c_str());
       return r.interrupted ? kExitInterrupted : 0;
     }
     if (*synth_cmd) {
-      if (syn.mesh_files.empty()) syn.mesh_files = {"data/open/meshes/bunny_viz.ply", "data/open/meshes/cat.3ds", "data/open/meshes/horse.3ds"};
+      if (syn.mesh_files.empty())
+        for (const char* m : {"bunny_viz.ply", "cat.3ds", "horse.3ds"})
+          syn.mesh_files.push_back(data_path(std::string("open/meshes/") + m));
       if (syn.background_files.empty())
-        syn.background_files = {"data/open/images/building.jpg", "data/open/images/home.jpg", "data/open/images/board.jpg", "data/open/images/fruits.jpg"};
+        for (const char* b : {"building.jpg", "home.jpg", "board.jpg", "fruits.jpg"})
+          syn.background_files.push_back(data_path(std::string("open/images/") + b));
       const auto ids = write_synthetic_dataset(syn);
-      std::printf("synth-clips: %zu clips in %s (videos/, labels.json, boxes.json, masks/, gt/)\n", ids.size(), syn.out_dir.c_str());
+      std::printf("synth-clips: %zu clips in %s (videos/, labels.json, boxes.json, masks/, gt/)\n",
+                  ids.size(), syn.out_dir.c_str());
       return 0;
     }
     if (*schema) {
       nlohmann::json j = nlohmann::json::array();
-      for (auto* c : component_catalog().all()) j.push_back(nlohmann::json::parse(c->schema.to_json()));
+      for (std::size_t c = 0; c < component_catalog().size(); ++c)
+        j.push_back(nlohmann::json::parse(component_catalog().at(c).schema.to_json()));
       std::cout << j.dump(2) << "\n";
       return 0;
     }

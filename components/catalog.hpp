@@ -1,12 +1,20 @@
-// The catalog of every persistable component. Their order fixes the presence bits of the store
-// index: append new components at the end, never reorder.
+// The product's catalog: every persistable component, in the order that fixes the presence
+// bits of the store index (append new components at the end, never reorder), and the index
+// columns derived from them (engine/index_column.hpp):
+//
+//   column           query key  kind   filled from
+//   action_group     group      name   ClipMeta.action_group
+//   object_category  object     name   ClipMeta.object_noun, else SourceFile.category
+//   label7           label      7 bits PartContacts.label7
+//   split            split      enum   Split.split (none, train, val, test)
+//
+// (the engine adds entity_id, presence, status and source_key itself).
 #pragma once
 
 #include "components/camera.hpp"
 #include "components/captions.hpp"
 #include "components/clip_meta.hpp"
 #include "components/contact_maps.hpp"
-#include "components/failure.hpp"
 #include "components/frame_pair.hpp"
 #include "components/hand_vertices.hpp"
 #include "components/joints21.hpp"
@@ -15,18 +23,13 @@
 #include "components/object_mesh.hpp"
 #include "components/object_points.hpp"
 #include "components/part_contacts.hpp"
-#include "components/provenance.hpp"
 #include "components/quality.hpp"
-#include "components/source_file.hpp"
 #include "components/split.hpp"
 #include "components/text_features.hpp"
-#include "engine/component_info.hpp"
-
-// X(Type) for every persistable component, in presence-bit order.
-#define FREEHOI_COMPONENTS(X)                                                        \
-  X(SourceFile) X(ClipMeta) X(FramePair) X(Masks) X(ObjectMesh) X(ObjectPoints)    \
-  X(Camera) X(ManoParams) X(HandVertices) X(Joints21) X(ContactMaps) X(PartContacts) \
-  X(Captions) X(TextFeatures) X(Split) X(Quality) X(Failure) X(Provenance)
+#include "engine/catalog.hpp"
+#include "engine/failure.hpp"
+#include "engine/provenance.hpp"
+#include "engine/source_file.hpp"
 
 namespace freehoi {
 

@@ -6,9 +6,6 @@
 namespace freehoi {
 
 enum class SplitKind : std::uint8_t { kNone = 0, kTrain = 1, kVal = 2, kTest = 3 };
-const char* split_name(std::uint8_t split);
-// Parses "none", "train", "val", "test"; returns false otherwise.
-bool parse_split(const std::string& name, std::uint8_t* out);
 
 struct Split {
   static constexpr const char* kName = "Split";

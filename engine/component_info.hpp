@@ -1,77 +1,90 @@
-// Type-erased description of a persistable component type: its schema and the functions that
-// move it between C++ objects, pools and store columns. The catalog (components/catalog.hpp)
-// lists every component the product knows, in the order that fixes presence bits.
+// ComponentInfo: the one run-time descriptor of a component type. It names the type, makes its
+// pool (batch mode) and its box (streaming mode), and, for persistable components, carries
+// their schema and the functions that move them in and out of store columns.
+//
+// A persistable component has `kName`, `kVersion` and one `visit` listing its members
+// (engine/field.hpp); the same visit yields the schema, the writer, the reader and the JSON
+// form. Any other type (a system's scratch data, a test's struct) is transient: it lives in
+// pools and records but is never stored.
 #pragma once
 
 #include <memory>
-#include <string_view>
+#include <string>
+#include <typeinfo>
 #include <vector>
 
 #include "engine/columns.hpp"
-#include "engine/component_access.hpp"
 #include "engine/component_type.hpp"
 #include "engine/schema.hpp"
 #include "engine/sparse_set.hpp"
 
 namespace freehoi {
 
+struct ComponentInfo;
+
+// Owns one component of any type (streaming mode keeps an entity's components in these).
+struct AnyBox {
+  virtual ~AnyBox() = default;
+  void* ptr = nullptr;
+  const ComponentInfo* info = nullptr;
+};
+template <class T>
+struct Box final : AnyBox {
+  Box() { ptr = &value; }
+  T value{};
+};
+
+template <class T>
+concept Persistable = requires {
+  T::kName;
+  T::kVersion;
+};
+
 struct ComponentInfo {
-  ComponentSchema schema;
+  std::string name;  // kName, or the C++ type name of a transient component
   ComponentTypeId type = 0;
   std::unique_ptr<PoolBase> (*make_pool)() = nullptr;
   std::unique_ptr<AnyBox> (*make_box)() = nullptr;
+
+  // Persistable components only (persistent == true).
+  bool persistent = false;
+  ComponentSchema schema;
   // Appends *component (of this type) as one row of `columns` (one per schema field).
   void (*pack)(const void* component, std::vector<FieldColumn>& columns) = nullptr;
   // Fills *component from one row's field data; throws std::runtime_error on size mismatch.
   void (*unpack)(std::vector<FieldData>& fields, void* component) = nullptr;
 };
 
+// The descriptor of T; one static object per type, alive for the whole process.
 template <class C>
 const ComponentInfo& component_info() {
   static const ComponentInfo info = [] {
     ComponentInfo i;
-    i.schema = schema_of<C>();
     i.type = component_type_id<C>();
     i.make_pool = []() -> std::unique_ptr<PoolBase> { return std::make_unique<Pool<C>>(); };
-    i.make_box = []() -> std::unique_ptr<AnyBox> { return std::make_unique<Box<C>>(); };
-    i.pack = [](const void* c, std::vector<FieldColumn>& cols) {
-      ColumnPacker p{&cols};
-      C::visit(*static_cast<const C*>(c), p);
+    i.make_box = []() -> std::unique_ptr<AnyBox> {
+      auto b = std::make_unique<Box<C>>();
+      b->info = &component_info<C>();
+      return b;
     };
-    i.unpack = [](std::vector<FieldData>& fields, void* c) {
-      ColumnUnpacker u{&fields};
-      C::visit(*static_cast<C*>(c), u);
-    };
+    if constexpr (Persistable<C>) {
+      i.name = C::kName;
+      i.persistent = true;
+      i.schema = schema_of<C>();
+      i.pack = [](const void* c, std::vector<FieldColumn>& cols) {
+        ColumnPacker p{&cols};
+        C::visit(*static_cast<const C*>(c), p);
+      };
+      i.unpack = [](std::vector<FieldData>& fields, void* c) {
+        ColumnUnpacker u{&fields};
+        C::visit(*static_cast<C*>(c), u);
+      };
+    } else {
+      i.name = typeid(C).name();
+    }
     return i;
   }();
   return info;
 }
-
-// Ordered list of the persistable component types. Index in the list = presence bit.
-class ComponentCatalog {
- public:
-  explicit ComponentCatalog(std::vector<const ComponentInfo*> infos) : infos_(std::move(infos)) {}
-  const std::vector<const ComponentInfo*>& all() const { return infos_; }
-  std::size_t size() const { return infos_.size(); }
-  const ComponentInfo& at(std::size_t i) const { return *infos_[i]; }
-  // Position in all(), or -1.
-  int find(std::string_view name) const {
-    for (std::size_t i = 0; i < infos_.size(); ++i)
-      if (infos_[i]->schema.name == name) return static_cast<int>(i);
-    return -1;
-  }
-  int find(ComponentTypeId type) const {
-    for (std::size_t i = 0; i < infos_.size(); ++i)
-      if (infos_[i]->type == type) return static_cast<int>(i);
-    return -1;
-  }
-  template <class C>
-  int index_of() const {
-    return find(component_type_id<C>());
-  }
-
- private:
-  std::vector<const ComponentInfo*> infos_;
-};
 
 }  // namespace freehoi

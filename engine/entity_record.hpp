@@ -1,5 +1,9 @@
 // EntityRecord: one entity and its components travelling alone through a streaming pipeline.
 // It owns its components, so in-flight entities share nothing and need no locks.
+//
+// Thread rule: systems that do not conflict may work on one record at the same time (each on
+// its own components) once reserve() has made room for every type they touch; emplacing a type
+// beyond that room is a structural change.
 #pragma once
 
 #include <memory>
@@ -18,38 +22,47 @@ class EntityRecord final : public ComponentAccess {
   void* find(ComponentTypeId type) const override {
     return type < boxes_.size() && boxes_[type] ? boxes_[type]->ptr : nullptr;
   }
-  void* emplace(const ComponentRef& ref) override { return emplace(ref.type, ref.make_box); }
-  void* emplace(ComponentTypeId type, std::unique_ptr<AnyBox> (*make_box)()) {
-    if (type >= boxes_.size()) boxes_.resize(type + 1);
-    if (!boxes_[type]) boxes_[type] = make_box();
-    return boxes_[type]->ptr;
+  void* emplace(const ComponentInfo& info) override {
+    if (info.type >= boxes_.size()) boxes_.resize(info.type + 1);
+    if (!boxes_[info.type]) boxes_[info.type] = info.make_box();
+    return boxes_[info.type]->ptr;
   }
-  void clear() { boxes_.clear(); }
   void remove(ComponentTypeId type) override {
     if (type < boxes_.size()) boxes_[type].reset();
   }
+  // Room for component types below `types` (no reallocation while systems run).
+  void reserve(ComponentTypeId types) {
+    if (boxes_.size() < types) boxes_.resize(types);
+  }
+  void clear() {
+    for (auto& b : boxes_) b.reset();
+  }
   template <class T>
   T& emplace(T value) {
-    static const ComponentRef ref = component_ref<T>();
-    T& slot = *static_cast<T*>(emplace(ref));
+    T& slot = ComponentAccess::emplace<T>();
     slot = std::move(value);
     return slot;
   }
+  using ComponentAccess::emplace;
   using ComponentAccess::find;
+
+  // Every component it holds (for moving it into a registry).
+  const std::vector<std::unique_ptr<AnyBox>>& boxes() const { return boxes_; }
 
  private:
   EntityId id_;
   std::vector<std::unique_ptr<AnyBox>> boxes_;  // by ComponentTypeId
 };
 
-// One registry entity seen as a ComponentAccess (batch mode). Lives on the stack of a loop.
+// One registry entity seen as a ComponentAccess (batch mode). Lives on the stack of a loop and
+// keeps a pointer to the registry, which must outlive it.
 class Registry;
 class RegistryAccess final : public ComponentAccess {
  public:
   RegistryAccess(Registry& r, Slot s);
   EntityId id() const override;
   void* find(ComponentTypeId type) const override;
-  void* emplace(const ComponentRef& ref) override;
+  void* emplace(const ComponentInfo& info) override;
   void remove(ComponentTypeId type) override;
 
  private:

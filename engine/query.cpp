@@ -2,15 +2,16 @@
 
 #include <cctype>
 
-#include "components/split.hpp"
-
 namespace freehoi {
 
 struct Query::Node {
-  enum Kind { kAnd, kOr, kNot, kHas, kLabelBit, kCompare } kind;
+  enum Kind { kAnd, kOr, kNot, kHas, kBit, kStatus, kCompare } kind;
   std::unique_ptr<Node> a, b;
-  std::string key, value;
-  bool negate = false;  // for "!="
+  int column = -1;        // kBit, kCompare: the catalog's index column
+  int component = -1;     // kHas: presence bit
+  std::string value;      // kCompare on a name column
+  std::uint8_t code = 0;  // kBit: the bit; kStatus, kCompare on enum/bits: the code
+  bool negate = false;    // for "!="
 };
 
 namespace {
@@ -20,6 +21,11 @@ struct Token {
   std::string text;
   std::size_t pos;
 };
+
+bool word_char(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ':' || c == '-' ||
+         c == '.';
+}
 
 std::vector<Token> tokenize(const std::string& s) {
   std::vector<Token> out;
@@ -44,13 +50,10 @@ std::vector<Token> tokenize(const std::string& s) {
       if (i == s.size()) throw QueryError("unterminated string at position " + std::to_string(p));
       ++i;
       out.push_back({Token::kString, text, p});
-    } else if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ':' || c == '-' ||
-               c == '.') {
+    } else if (word_char(c)) {
       const std::size_t p = i;
       std::string text;
-      while (i < s.size() && (std::isalnum(static_cast<unsigned char>(s[i])) || s[i] == '_' ||
-                              s[i] == ':' || s[i] == '-' || s[i] == '.'))
-        text += s[i++];
+      while (i < s.size() && word_char(s[i])) text += s[i++];
       out.push_back({Token::kWord, text, p});
     } else {
       throw QueryError(std::string("unexpected '") + c + "' at position " + std::to_string(i));
@@ -60,9 +63,25 @@ std::vector<Token> tokenize(const std::string& s) {
   return out;
 }
 
+// Parses a bit field's whole value: decimal or 0b binary, within `bits` bits.
+bool parse_bits(const std::string& v, int bits, std::uint8_t* out) {
+  const bool bin = v.starts_with("0b");
+  const std::string digits = bin ? v.substr(2) : v;
+  if (digits.empty() || digits.size() > 10) return false;
+  unsigned long n = 0;
+  for (char c : digits) {
+    const int d = c - '0';
+    if (d < 0 || d > (bin ? 1 : 9)) return false;
+    n = n * (bin ? 2 : 10) + static_cast<unsigned long>(d);
+  }
+  if (n >= (1ul << bits)) return false;
+  *out = static_cast<std::uint8_t>(n);
+  return true;
+}
+
 class Parser {
  public:
-  explicit Parser(const std::string& s) : t_(tokenize(s)) {}
+  Parser(const std::string& s, const ComponentCatalog& catalog) : t_(tokenize(s)), cat_(catalog) {}
   std::unique_ptr<Query::Node> parse() {
     auto n = expr();
     if (peek().type != Token::kEnd) fail("unexpected '" + peek().text + "'");
@@ -71,24 +90,31 @@ class Parser {
 
  private:
   using NodeP = std::unique_ptr<Query::Node>;
+  using Kind = IndexColumn::Kind;
   const Token& peek() const { return t_[i_]; }
   const Token& take() { return t_[i_++]; }
   bool word(const char* w) const { return peek().type == Token::kWord && peek().text == w; }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw QueryError(what + " at position " + std::to_string(peek().pos));
+  [[noreturn]] void fail(const std::string& what, std::size_t pos) const {
+    throw QueryError(what + " at position " + std::to_string(pos));
   }
-  NodeP binary(Query::Node::Kind k, NodeP a, NodeP b) {
+  [[noreturn]] void fail(const std::string& what) const { fail(what, peek().pos); }
+  NodeP node(Query::Node::Kind k, NodeP a = nullptr, NodeP b = nullptr) {
     auto n = std::make_unique<Query::Node>();
     n->kind = k;
     n->a = std::move(a);
     n->b = std::move(b);
     return n;
   }
+  std::string keys() const {
+    std::string k = "status";
+    for (const auto& c : cat_.index_columns()) k += ", " + c.key;
+    return k + ", has:COMPONENT";
+  }
   NodeP expr() {
     NodeP n = term();
     while (word("or")) {
       take();
-      n = binary(Query::Node::kOr, std::move(n), term());
+      n = node(Query::Node::kOr, std::move(n), term());
     }
     return n;
   }
@@ -96,14 +122,14 @@ class Parser {
     NodeP n = factor();
     while (word("and")) {
       take();
-      n = binary(Query::Node::kAnd, std::move(n), factor());
+      n = node(Query::Node::kAnd, std::move(n), factor());
     }
     return n;
   }
   NodeP factor() {
     if (word("not")) {
       take();
-      return binary(Query::Node::kNot, factor(), nullptr);
+      return node(Query::Node::kNot, factor());
     }
     if (peek().type == Token::kOpen) {
       take();
@@ -114,67 +140,77 @@ class Parser {
     }
     if (peek().type != Token::kWord) fail("expected a test");
     const Token tok = take();
-    auto n = std::make_unique<Query::Node>();
-    if (tok.text.starts_with("has:")) {
-      n->kind = Query::Node::kHas;
-      n->value = tok.text.substr(4);
-      if (n->value.empty()) fail("has: needs a component name");
+    if (const auto colon = tok.text.find(':'); colon != std::string::npos) {
+      const std::string key = tok.text.substr(0, colon), arg = tok.text.substr(colon + 1);
+      if (key == "has") {
+        if (arg.empty()) fail("has: needs a component name", tok.pos);
+        auto n = node(Query::Node::kHas);
+        n->component = cat_.find(arg);
+        if (n->component < 0) fail("has: unknown component '" + arg + "'", tok.pos);
+        return n;
+      }
+      const int c = cat_.find_column(key);
+      if (c < 0 || cat_.index_columns()[static_cast<std::size_t>(c)].kind != Kind::kBits)
+        fail("'" + key + ":' needs a bit-field key (keys: " + keys() + ")", tok.pos);
+      const int bits = cat_.index_columns()[static_cast<std::size_t>(c)].bits;
+      auto n = node(Query::Node::kBit);
+      n->column = c;
+      if (arg.size() != 1 || arg[0] < '0' || arg[0] - '0' >= bits)
+        fail(key + ": needs a bit number 0-" + std::to_string(bits - 1), tok.pos);
+      n->code = static_cast<std::uint8_t>(arg[0] - '0');
       return n;
     }
-    if (tok.text.starts_with("label:")) {
-      n->kind = Query::Node::kLabelBit;
-      n->value = tok.text.substr(6);
-      if (n->value.size() != 1 || n->value[0] < '0' || n->value[0] > '6')
-        fail("label: needs a bit number 0-6");
-      return n;
+    auto n = node(Query::Node::kCompare);
+    const IndexColumn* def = nullptr;
+    if (tok.text == "status") {
+      n->kind = Query::Node::kStatus;
+    } else {
+      n->column = cat_.find_column(tok.text);
+      if (n->column < 0) fail("unknown key '" + tok.text + "' (keys: " + keys() + ")", tok.pos);
+      def = &cat_.index_columns()[static_cast<std::size_t>(n->column)];
     }
-    static const char* kKeys[] = {"group", "object", "split", "status", "label"};
-    bool known = false;
-    for (const char* k : kKeys) known |= tok.text == k;
-    if (!known)
-      throw QueryError("unknown key '" + tok.text + "' at position " + std::to_string(tok.pos) +
-                       " (keys: group, object, split, status, label, has:NAME, label:BIT)");
-    n->kind = Query::Node::kCompare;
-    n->key = tok.text;
     if (peek().type != Token::kEq && peek().type != Token::kNe) fail("expected = or !=");
     n->negate = take().type == Token::kNe;
     if (peek().type != Token::kWord && peek().type != Token::kString) fail("expected a value");
     n->value = take().text;
-    if (n->key == "split") {
-      std::uint8_t v;
-      if (!parse_split(n->value, &v)) fail("split must be none, train, val or test");
-    } else if (n->key == "status" && n->value != "ok" && n->value != "failed") {
-      fail("status must be ok or failed");
-    } else if (n->key == "label") {
-      try {
-        const bool bin = n->value.starts_with("0b");
-        std::size_t used = 0;
-        const unsigned long v = std::stoul(bin ? n->value.substr(2) : n->value, &used, bin ? 2 : 10);
-        if (used != n->value.size() - (bin ? 2 : 0) || v > 127) fail("label must be 0-127");
-      } catch (const std::logic_error&) {
-        fail("label must be a number 0-127");
+    if (!def) {
+      if (n->value != "ok" && n->value != "failed") fail("status must be ok or failed");
+      n->code = n->value == "failed" ? 1 : 0;
+    } else if (def->kind == Kind::kEnum) {
+      bool found = false;
+      for (std::size_t v = 0; v < def->values.size(); ++v)
+        if (def->values[v] == n->value) n->code = static_cast<std::uint8_t>(v), found = true;
+      if (!found) {
+        std::string names;
+        for (const auto& v : def->values) names += (names.empty() ? "" : ", ") + v;
+        fail(def->key + " must be one of " + names);
       }
+    } else if (def->kind == Kind::kBits) {
+      if (!parse_bits(n->value, def->bits, &n->code))
+        fail(def->key + " must be a number 0-" + std::to_string((1 << def->bits) - 1));
     }
     return n;
   }
 
   std::vector<Token> t_;
+  const ComponentCatalog& cat_;
   std::size_t i_ = 0;
 };
 
-std::uint32_t columns_of(const Query::Node& n) {
+IndexSelection columns_of(const Query::Node& n) {
   switch (n.kind) {
     case Query::Node::kAnd:
-    case Query::Node::kOr: return columns_of(*n.a) | columns_of(*n.b);
-    case Query::Node::kNot: return columns_of(*n.a);
-    case Query::Node::kHas: return kColPresence;
-    case Query::Node::kLabelBit: return kColLabel7;
+    case Query::Node::kOr:
+      return columns_of(*n.a) | columns_of(*n.b);
+    case Query::Node::kNot:
+      return columns_of(*n.a);
+    case Query::Node::kHas:
+      return kIndexPresence;
+    case Query::Node::kStatus:
+      return kIndexStatus;
+    case Query::Node::kBit:
     case Query::Node::kCompare:
-      if (n.key == "group") return kColActionGroup;
-      if (n.key == "object") return kColObjectCategory;
-      if (n.key == "split") return kColSplit;
-      if (n.key == "status") return kColStatus;
-      return kColLabel7;
+      return index_column_bit(static_cast<std::size_t>(n.column));
   }
   return 0;
 }
@@ -190,9 +226,10 @@ void fill_mask(std::vector<std::uint8_t>& out, const std::vector<T>& col, Pred p
 void eval(const Query::Node& n, const IndexTable& t, std::vector<std::uint8_t>& out) {
   const std::size_t rows = t.size();
   out.assign(rows, 0);
-  auto need = [&](std::size_t have, const char* what) {
-    if (have != rows) throw QueryError(std::string("index column ") + what + " was not loaded");
+  auto need = [&](std::size_t have, const std::string& what) {
+    if (have != rows) throw QueryError("index column " + what + " was not loaded");
   };
+  const bool neg = n.negate;
   switch (n.kind) {
     case Query::Node::kAnd:
     case Query::Node::kOr: {
@@ -211,60 +248,49 @@ void eval(const Query::Node& n, const IndexTable& t, std::vector<std::uint8_t>& 
       return;
     case Query::Node::kHas: {
       need(t.presence.size(), "presence");
-      int bit = -1;
-      for (std::size_t i = 0; i < t.component_names.size(); ++i)
-        if (t.component_names[i] == n.value) bit = static_cast<int>(i);
-      if (bit < 0) throw QueryError("has: unknown component '" + n.value + "'");
-      const std::uint64_t m = std::uint64_t{1} << bit;
+      const std::uint64_t m = std::uint64_t{1} << n.component;
       fill_mask(out, t.presence, [m](std::uint64_t p) { return (p & m) != 0; });
       return;
     }
-    case Query::Node::kLabelBit: {
-      need(t.label7.size(), "label7");
-      const std::uint8_t m = static_cast<std::uint8_t>(1u << (n.value[0] - '0'));
-      fill_mask(out, t.label7, [m](std::uint8_t l) { return (l & m) != 0; });
+    case Query::Node::kStatus: {
+      need(t.status.size(), "status");
+      const std::uint8_t v = n.code;
+      fill_mask(out, t.status, [v, neg](std::uint8_t s) { return (s == v) != neg; });
       return;
     }
-    case Query::Node::kCompare: break;
+    case Query::Node::kBit:
+    case Query::Node::kCompare:
+      break;
   }
-  const bool neg = n.negate;
-  auto coded = [&](const std::vector<std::int32_t>& col, const std::vector<std::string>& names) {
+  if (static_cast<std::size_t>(n.column) >= t.columns.size())
+    throw QueryError("the index has no column for this query");
+  const IndexTable::Column& col = t.columns[static_cast<std::size_t>(n.column)];
+  const std::string& name = col.def ? col.def->name : "?";
+  if (n.kind == Query::Node::kBit) {
+    need(col.values.size(), name);
+    const std::uint8_t m = static_cast<std::uint8_t>(1u << n.code);
+    fill_mask(out, col.values, [m](std::uint8_t l) { return (l & m) != 0; });
+  } else if (col.def->kind == IndexColumn::Kind::kName) {
+    need(col.codes.size(), name);
     std::int32_t code = -2;  // matches nothing
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == n.value) code = static_cast<std::int32_t>(i);
-    fill_mask(out, col, [code, neg](std::int32_t c) { return (c == code) != neg; });
-  };
-  if (n.key == "group") {
-    need(t.action_group.size(), "action_group");
-    coded(t.action_group, t.action_group_names);
-  } else if (n.key == "object") {
-    need(t.object_category.size(), "object_category");
-    coded(t.object_category, t.object_category_names);
-  } else if (n.key == "split") {
-    need(t.split.size(), "split");
-    std::uint8_t v = 0;
-    parse_split(n.value, &v);
-    fill_mask(out, t.split, [v, neg](std::uint8_t s) { return (s == v) != neg; });
-  } else if (n.key == "status") {
-    need(t.status.size(), "status");
-    const std::uint8_t v = n.value == "failed" ? 1 : 0;
-    fill_mask(out, t.status, [v, neg](std::uint8_t s) { return (s == v) != neg; });
+    for (std::size_t i = 0; i < col.names.size(); ++i)
+      if (col.names[i] == n.value) code = static_cast<std::int32_t>(i);
+    fill_mask(out, col.codes, [code, neg](std::int32_t c) { return (c == code) != neg; });
   } else {
-    need(t.label7.size(), "label7");
-    const bool bin = n.value.starts_with("0b");
-    const auto v = static_cast<std::uint8_t>(std::stoul(bin ? n.value.substr(2) : n.value, nullptr,
-                                                        bin ? 2 : 10));
-    fill_mask(out, t.label7, [v, neg](std::uint8_t l) { return (l == v) != neg; });
+    need(col.values.size(), name);
+    const std::uint8_t v = n.code;
+    fill_mask(out, col.values, [v, neg](std::uint8_t s) { return (s == v) != neg; });
   }
 }
 
 }  // namespace
 
-Query::Query(const std::string& expression) : root_(Parser(expression).parse()) {}
+Query::Query(const std::string& expression, const ComponentCatalog& catalog)
+    : root_(Parser(expression, catalog).parse()) {}
 Query::~Query() = default;
 Query::Query(Query&&) noexcept = default;
 
-std::uint32_t Query::columns() const { return columns_of(*root_); }
+IndexSelection Query::columns() const { return columns_of(*root_); }
 
 std::vector<std::uint8_t> Query::evaluate(const IndexTable& index) const {
   std::vector<std::uint8_t> out;

@@ -5,14 +5,13 @@
 //   term   := factor { "and" factor }
 //   factor := "not" factor | "(" expr ")" | test
 //   test   := "has:" COMPONENT                  entity has that component
-//           | "label:" BIT                      bit BIT (0-6) of the 7-bit label is set
+//           | KEY ":" BIT                       bit BIT of a bit-field column is set
 //           | KEY ("=" | "==" | "!=") VALUE
-//   KEY    := group | object | split | status | label
-//     group  = action group name          object = object category
-//     split  = none|train|val|test        status = ok|failed
-//     label  = the whole 7-bit label (decimal, or binary as 0b1000001)
+//   KEY    := status (ok|failed, the engine's) or the key of one of the catalog's index
+//             columns (engine/index_column.hpp): a name column compares strings, an enum
+//             column its value names, a bit field its whole value (decimal or 0b binary)
 //   VALUE  := a word, or a "double-quoted string"
-// Examples: group=push and label:0      object="water bottle" or not has:Captions
+// With the product's catalog: group=push and label:0      object="water bottle" or not has:Captions
 //
 // The parser is hand-written: it is 150 lines and no packaged library parses this little
 // language better; expressions are evaluated column-wise over the index (one byte per row).
@@ -20,9 +19,11 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "engine/catalog.hpp"
 #include "engine/store/index_table.hpp"
 
 namespace freehoi {
@@ -34,15 +35,15 @@ class QueryError : public std::runtime_error {
 
 class Query {
  public:
-  // Parses; throws QueryError with the position of the problem.
-  explicit Query(const std::string& expression);
+  // Parses against the catalog's keys and components; throws QueryError with the position of
+  // the problem. The catalog must outlive the query.
+  Query(const std::string& expression, const ComponentCatalog& catalog);
   ~Query();
   Query(Query&&) noexcept;
 
-  // Which index columns evaluation needs (IndexColumn bits).
-  std::uint32_t columns() const;
-  // One byte per index row: 1 where the row matches. Unknown names match nothing; an unknown
-  // component name in has: throws QueryError.
+  // Which parts of the index evaluation needs.
+  IndexSelection columns() const;
+  // One byte per index row: 1 where the row matches. Names absent from the index match nothing.
   std::vector<std::uint8_t> evaluate(const IndexTable& index) const;
   // Ids of the matching rows, in store order.
   std::vector<EntityId> select(const IndexTable& index) const;

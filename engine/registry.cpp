@@ -50,10 +50,10 @@ std::vector<Slot> Registry::slots() const {
   return out;
 }
 
-PoolBase& Registry::prepare(ComponentTypeId type, std::unique_ptr<PoolBase> (*make)()) {
-  if (type >= pools_.size()) pools_.resize(type + 1);
-  if (!pools_[type]) pools_[type] = make();
-  return *pools_[type];
+PoolBase& Registry::prepare(const ComponentInfo& info) {
+  if (info.type >= pools_.size()) pools_.resize(info.type + 1);
+  if (!pools_[info.type]) pools_[info.type] = info.make_pool();
+  return *pools_[info.type];
 }
 
 }  // namespace freehoi
@@ -62,14 +62,22 @@ PoolBase& Registry::prepare(ComponentTypeId type, std::unique_ptr<PoolBase> (*ma
 
 namespace freehoi {
 
+void Registry::adopt(EntityRecord& record) {
+  create(record.id());
+  const Slot s = slot(record.id());
+  for (const auto& box : record.boxes())
+    if (box) prepare(*box->info).emplace_moved(s, box->ptr);
+  record.clear();
+}
+
 RegistryAccess::RegistryAccess(Registry& r, Slot s) : reg_(&r), slot_(s) {}
 EntityId RegistryAccess::id() const { return reg_->id(slot_); }
 void* RegistryAccess::find(ComponentTypeId type) const {
   PoolBase* p = reg_->pool(type);
   return p ? p->find_raw(slot_) : nullptr;
 }
-void* RegistryAccess::emplace(const ComponentRef& ref) {
-  PoolBase& p = reg_->prepare(ref.type, ref.make_pool);
+void* RegistryAccess::emplace(const ComponentInfo& info) {
+  PoolBase& p = reg_->prepare(info);
   if (void* c = p.find_raw(slot_)) return c;
   return p.emplace_default(slot_);
 }

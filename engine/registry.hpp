@@ -25,6 +25,8 @@
 
 namespace freehoi {
 
+class EntityRecord;
+
 template <class... T>
 struct Exclude {};
 template <class... T>
@@ -54,11 +56,9 @@ class Registry {
 
   template <class T>
   Pool<T>& prepare() {
-    return static_cast<Pool<T>&>(
-        prepare(component_type_id<T>(), [] { return std::unique_ptr<PoolBase>(new Pool<T>); }));
+    return static_cast<Pool<T>&>(prepare(component_info<T>()));
   }
-  PoolBase& prepare(ComponentTypeId type, std::unique_ptr<PoolBase> (*make)());
-  PoolBase& prepare(const ComponentInfo& info) { return prepare(info.type, info.make_pool); }
+  PoolBase& prepare(const ComponentInfo& info);
   PoolBase* pool(ComponentTypeId type) const {
     return type < pools_.size() ? pools_[type].get() : nullptr;
   }
@@ -90,6 +90,10 @@ class Registry {
   void remove(EntityId e) {
     if (Pool<T>* p = pool<T>()) p->erase(checked_slot(e));
   }
+
+  // Creates an entity with the record's id and moves every component of the record into it
+  // (a streaming run's results gathered for whole-set work). Throws if the id exists.
+  void adopt(EntityRecord& record);
 
   template <class... I, class... E>
   View<std::tuple<I...>, std::tuple<E...>> view(Exclude<E...> = {});

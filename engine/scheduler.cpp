@@ -7,29 +7,29 @@
 #include <tbb/task_arena.h>
 
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cstdlib>
 #include <deque>
 #include <sstream>
 
-#include "components/failure.hpp"
-#include "components/provenance.hpp"
-#include "components/source_file.hpp"
+#include "engine/failure.hpp"
+#include "engine/provenance.hpp"
 
 namespace freehoi {
 
 namespace {
 
 bool conflicts(const System& a, const System& b) {
-  auto touches = [](const std::vector<ComponentRef>& list, ComponentTypeId t) {
-    for (const auto& r : list)
-      if (r.type == t) return true;
+  auto touches = [](const std::vector<const ComponentInfo*>& list, ComponentTypeId t) {
+    for (const ComponentInfo* r : list)
+      if (r->type == t) return true;
     return false;
   };
-  for (const auto& w : a.writes)
-    if (touches(b.reads, w.type) || touches(b.writes, w.type)) return true;
-  for (const auto& r : a.reads)
-    if (touches(b.writes, r.type)) return true;
+  for (const ComponentInfo* w : a.writes)
+    if (touches(b.reads, w->type) || touches(b.writes, w->type)) return true;
+  for (const ComponentInfo* r : a.reads)
+    if (touches(b.writes, r->type)) return true;
   return false;
 }
 
@@ -37,41 +37,39 @@ int thread_count(int requested) {
   return requested > 0 ? requested : tbb::this_task_arena::max_concurrency();
 }
 
-std::string describe(const ComponentAccess& e) {
-  std::string s = "entity " + std::to_string(e.id());
-  if (const auto* src = e.find<SourceFile>(); src && !src->key.empty()) s += " (" + src->key + ")";
-  return s;
-}
-
-std::string failure_message(const ComponentAccess& e, const System& sys, const char* what) {
-  return describe(e) + ": " + sys.name + ": " + what;
-}
-
 void stamp_provenance(ComponentAccess& e, const std::vector<System>& systems, std::uint64_t ran,
                       std::int64_t time_s) {
-  static const ComponentRef ref = component_ref<Provenance>();
-  auto& p = *static_cast<Provenance*>(e.emplace(ref));
+  auto& p = e.emplace<Provenance>();
   for (std::size_t i = 0; i < systems.size(); ++i) {
     if (!(ran >> i & 1)) continue;
+    const std::string text = systems[i].settings.dump();
     p.systems.push_back(systems[i].name);
     p.versions.push_back(systems[i].version);
-    p.params_hash.push_back(entity_id_from_key(systems[i].settings_json));
-    p.params.push_back(systems[i].settings_json);
+    p.params_hash.push_back(entity_id_from_key(text));
+    p.params.push_back(text);
   }
   p.time_unix_s = time_s;
 }
 
-// Runs system `sys` on one entity; on an exception removes its writes and returns the message.
-bool run_one(const System& sys, ComponentAccess& e, std::string* error) {
+// Runs system `sys` on one entity; on an exception fills *failure and returns false.
+bool run_one(const System& sys, ComponentAccess& e, Failure* failure) {
   try {
     sys.run(e);
     return true;
+  } catch (const ComponentError& ex) {
+    *failure = Failure{sys.name, ex.component(), ex.message(), ex.category(), ex.detail().dump()};
   } catch (const std::exception& ex) {
-    *error = failure_message(e, sys, ex.what());
+    *failure = Failure{sys.name, "", ex.what(), "", "{}"};
   } catch (...) {
-    *error = failure_message(e, sys, "unknown exception");
+    *failure = Failure{sys.name, "", "unknown exception", "", "{}"};
   }
   return false;
+}
+
+bool has_reads(const System& sys, const ComponentAccess& e) {
+  for (const ComponentInfo* r : sys.reads)
+    if (!e.find(r->type)) return false;
+  return true;
 }
 
 }  // namespace
@@ -122,39 +120,42 @@ std::string Scheduler::to_dot() const {
 RunStats Scheduler::run_batch(Registry& reg, const RunOptions& options) {
   // Sync point: every pool any system touches exists before anything runs in parallel.
   for (const System& s : systems_) {
-    for (const auto& r : s.reads) reg.prepare(r.type, r.make_pool);
-    for (const auto& w : s.writes) reg.prepare(w.type, w.make_pool);
+    for (const ComponentInfo* r : s.reads) reg.prepare(*r);
+    for (const ComponentInfo* w : s.writes) reg.prepare(*w);
   }
-  reg.prepare<Failure>();
+  Pool<Failure>& failures = reg.prepare<Failure>();
   reg.prepare<Provenance>();
 
   const std::vector<Slot> all = reg.slots();
   Slot capacity = 0;
   for (Slot s : all) capacity = std::max(capacity, s + 1);
   std::vector<std::atomic<std::uint64_t>> failed(capacity), ran(capacity);
-  std::vector<tbb::concurrent_vector<std::pair<Slot, std::string>>> errors(systems_.size());
+  // Entities that come failed are passed through: every system sees them as failed upstream.
+  for (Slot s : failures.dense()) failed[s].store(~std::uint64_t{0});
+  std::vector<tbb::concurrent_vector<std::pair<Slot, Failure>>> errors(systems_.size());
   std::atomic<bool> stop{false};
   const std::size_t n_systems = systems_.size();
 
   auto run_system = [&](std::size_t i) {
     if (stop.load()) return;
     const System& sys = systems_[i];
+    const std::uint64_t blocked = ancestors_[i] | (std::uint64_t{1} << i);
     // Candidates: entities with all reads, none of whose ancestors failed.
     std::vector<PoolBase*> reads;
-    for (const auto& r : sys.reads) reads.push_back(reg.pool(r.type));
+    for (const ComponentInfo* r : sys.reads) reads.push_back(reg.pool(r->type));
     const std::vector<Slot>* base = &all;
     for (PoolBase* p : reads)
       if (base == &all || p->size() < base->size()) base = &p->dense();
     std::vector<Slot> slots;
     slots.reserve(base->size());
     for (Slot s : *base) {
-      bool ok = (failed[s].load(std::memory_order_relaxed) & ancestors_[i]) == 0;
+      bool ok = (failed[s].load(std::memory_order_relaxed) & blocked) == 0;
       for (PoolBase* p : reads) ok = ok && p->contains(s);
       if (ok) slots.push_back(s);
     }
     // Sync point (this system's own write pools only): default-emplace its writes.
-    for (const auto& w : sys.writes) {
-      PoolBase* p = reg.pool(w.type);
+    for (const ComponentInfo* w : sys.writes) {
+      PoolBase* p = reg.pool(w->type);
       for (Slot s : slots)
         if (!p->contains(s)) p->emplace_default(s);
     }
@@ -165,21 +166,21 @@ RunStats Scheduler::run_batch(Registry& reg, const RunOptions& options) {
                           stop.store(true);
                           return;
                         }
-                        std::string error;
+                        Failure failure;
                         for (std::size_t k = range.begin(); k != range.end(); ++k) {
                           const Slot s = slots[k];
                           RegistryAccess e(reg, s);
-                          if (run_one(sys, e, &error)) {
+                          if (run_one(sys, e, &failure)) {
                             ran[s].fetch_or(std::uint64_t{1} << i, std::memory_order_relaxed);
                           } else {
                             failed[s].fetch_or(std::uint64_t{1} << i, std::memory_order_relaxed);
-                            errors[i].emplace_back(s, std::move(error));
+                            errors[i].emplace_back(s, std::move(failure));
                           }
                         }
                       });
     // Sync point: a failed entity keeps none of this system's writes.
-    for (auto& [s, msg] : errors[i])
-      for (const auto& w : sys.writes) reg.pool(w.type)->erase(s);
+    for (auto& [s, f] : errors[i])
+      for (const ComponentInfo* w : sys.writes) reg.pool(w->type)->erase(s);
   };
 
   tbb::task_arena arena(thread_count(options.threads));
@@ -203,21 +204,21 @@ RunStats Scheduler::run_batch(Registry& reg, const RunOptions& options) {
   RunStats stats;
   stats.entities = all.size();
   stats.cancelled = stop.load();
-  Pool<Failure>& failures = *reg.pool<Failure>();
   for (std::size_t i = 0; i < n_systems; ++i) {
-    for (auto& [s, msg] : errors[i]) {
+    for (auto& [s, f] : errors[i]) {
       const std::uint64_t mask = failed[s].load();
       if ((mask & ((std::uint64_t{1} << i) - 1)) != 0) continue;  // an earlier system failed
-      failures.emplace(s, Failure{systems_[i].name, msg});
+      failures.emplace(s, std::move(f));
+      ++stats.failed;
     }
   }
-  for (Slot s : all) stats.failed += failed[s].load() != 0;
   if (options.record_provenance && !stats.cancelled) {
     const std::int64_t t = options.time_unix_s ? options.time_unix_s : run_time_unix_s();
     for (Slot s : all) {
-      if (!ran[s].load()) continue;
+      const std::uint64_t r = ran[s].load();
+      if (!r) continue;
       RegistryAccess e(reg, s);
-      stamp_provenance(e, systems_, ran[s].load(), t);
+      stamp_provenance(e, systems_, r, t);
     }
   }
   return stats;
@@ -225,20 +226,23 @@ RunStats Scheduler::run_batch(Registry& reg, const RunOptions& options) {
 
 namespace {
 
-// One entity in flight and what happened to it so far.
+// One entity in flight and what happened to it so far. Systems running at the same time on
+// it set their own bits and their own failure slot only.
 struct Item {
   EntityRecord record;
-  std::uint64_t failed = 0, ran = 0;
-  std::size_t first_failure = 0;
-  std::string message;
+  std::atomic<std::uint64_t> failed{0}, ran{0};
+  std::vector<Failure> failures;  // by system index; meaningful where `failed` has the bit
 };
 
 // What travels through the graph: a few consecutive entities, so that the flow graph's
 // per-message cost is shared (a no-op system costs ~0.1 us per entity instead of ~2 us).
 struct Packet {
   std::uint64_t seq = 0;
-  std::vector<Item> items;
+  std::unique_ptr<Item[]> items;
   std::size_t count = 0;  // items[0..count) are in use
+  // Per system with several parents: how many have not finished this packet yet; the last
+  // entry counts the systems without children (the join before the sequencer).
+  std::unique_ptr<std::atomic<int>[]> pending;
 };
 
 }  // namespace
@@ -252,7 +256,25 @@ RunStats Scheduler::run_streaming(EntitySource& source, EntitySink& sink,
   // The limiter counts packets; a packet holds up to `batch` entities.
   const std::size_t packets_in_flight = std::max<std::size_t>(1, in_flight / batch);
   const std::int64_t t = options.time_unix_s ? options.time_unix_s : run_time_unix_s();
+  const std::size_t n = systems_.size();
   RunStats stats;
+
+  // Room in every record for each type a system touches, so that concurrent systems never
+  // grow a record's table.
+  ComponentTypeId types =
+      std::max(component_info<Failure>().type, component_info<Provenance>().type);
+  for (const System& s : systems_) {
+    for (const ComponentInfo* c : s.reads) types = std::max(types, c->type);
+    for (const ComponentInfo* c : s.writes) types = std::max(types, c->type);
+  }
+  ++types;
+  std::vector<std::size_t> sinks;  // systems without children
+  for (std::size_t i = 0; i < n; ++i)
+    if (children_[i].empty()) sinks.push_back(i);
+  auto reset_gates = [&](Packet& p) {
+    for (std::size_t i = 0; i < n; ++i) p.pending[i].store(static_cast<int>(parents_[i].size()));
+    p.pending[n].store(static_cast<int>(sinks.size()));
+  };
 
   // Packets are recycled through a free list: the source (serial) allocates only when the
   // list is empty, so at most packets_in_flight + a few packets ever exist.
@@ -275,19 +297,24 @@ RunStats Scheduler::run_streaming(EntitySource& source, EntitySink& sink,
       if (!free_list.try_pop(p)) {
         owned.push_back(std::make_unique<Packet>());
         p = owned.back().get();
-        p->items.resize(batch);
+        p->items.reset(new Item[batch]);
+        for (std::size_t k = 0; k < batch; ++k) p->items[k].failures.resize(n);
+        p->pending.reset(new std::atomic<int>[n + 1]);
       }
       p->count = 0;
       while (p->count < batch) {
         Item& it = p->items[p->count];
         it.record.clear();
         it.record.set_id(kNullEntity);
-        it.failed = it.ran = 0;
-        it.message.clear();
+        it.failed.store(0, std::memory_order_relaxed);
+        it.ran.store(0, std::memory_order_relaxed);
         if (!source.next(it.record)) {
           exhausted = true;
           break;
         }
+        it.record.reserve(types);
+        if (it.record.find<Failure>())
+          it.failed.store(~std::uint64_t{0}, std::memory_order_relaxed);
         ++p->count;
       }
       if (p->count == 0) {
@@ -296,44 +323,75 @@ RunStats Scheduler::run_streaming(EntitySource& source, EntitySink& sink,
         return nullptr;
       }
       p->seq = next_seq++;
+      reset_gates(*p);
       return p;
     });
     limiter_node<Packet*> limiter(g, packets_in_flight);
+
+    // One node per system, then the gates that wait for all of a system's parents.
     std::vector<std::unique_ptr<function_node<Packet*, Packet*>>> stages;
-    for (std::size_t i = 0; i < systems_.size(); ++i) {
-      stages.push_back(std::make_unique<function_node<Packet*, Packet*>>(
-          g, unlimited, [this, i](Packet* p) {
+    for (std::size_t i = 0; i < n; ++i) {
+      stages.push_back(
+          std::make_unique<function_node<Packet*, Packet*>>(g, unlimited, [this, i](Packet* p) {
             const System& sys = systems_[i];
+            // An ancestor failed, or the entity came failed (all bits set).
+            const std::uint64_t blocked = ancestors_[i] | (std::uint64_t{1} << i);
             for (std::size_t k = 0; k < p->count; ++k) {
               Item& it = p->items[k];
-              if (it.failed & ancestors_[i]) continue;
-              bool has_reads = true;
-              for (const auto& r : sys.reads) has_reads = has_reads && it.record.find(r.type);
-              if (!has_reads) continue;
-              std::string error;
-              if (run_one(sys, it.record, &error)) {
-                it.ran |= std::uint64_t{1} << i;
+              if (it.failed.load(std::memory_order_acquire) & blocked) continue;
+              if (!has_reads(sys, it.record)) continue;
+              if (run_one(sys, it.record, &it.failures[i])) {
+                it.ran.fetch_or(std::uint64_t{1} << i, std::memory_order_relaxed);
               } else {
-                for (const auto& w : sys.writes) it.record.remove(w.type);
-                if (!it.failed || i < it.first_failure) {
-                  it.first_failure = i;
-                  it.message = std::move(error);
-                }
-                it.failed |= std::uint64_t{1} << i;
+                for (const ComponentInfo* w : sys.writes) it.record.remove(w->type);
+                it.failed.fetch_or(std::uint64_t{1} << i, std::memory_order_acq_rel);
               }
             }
             return p;
           }));
     }
+    using Gate = multifunction_node<Packet*, std::tuple<Packet*>>;
+    auto make_gate = [&](std::size_t slot) {
+      return std::make_unique<Gate>(g, unlimited, [slot](Packet* p, Gate::output_ports_type& out) {
+        if (p->pending[slot].fetch_sub(1, std::memory_order_acq_rel) == 1)
+          std::get<0>(out).try_put(p);
+      });
+    };
+    std::vector<std::unique_ptr<Gate>> gates;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (parents_[j].empty()) {
+        make_edge(limiter, *stages[j]);
+      } else if (parents_[j].size() == 1) {
+        make_edge(*stages[parents_[j][0]], *stages[j]);
+      } else {
+        gates.push_back(make_gate(j));
+        for (std::size_t p : parents_[j]) make_edge(*stages[p], *gates.back());
+        make_edge(output_port<0>(*gates.back()), *stages[j]);
+      }
+    }
     sequencer_node<Packet*> order(g, [](Packet* const& p) { return p->seq; });
+    if (n == 0) {
+      make_edge(limiter, order);
+    } else if (sinks.size() == 1) {
+      make_edge(*stages[sinks[0]], order);
+    } else {
+      gates.push_back(make_gate(n));
+      for (std::size_t s : sinks) make_edge(*stages[s], *gates.back());
+      make_edge(output_port<0>(*gates.back()), order);
+    }
+
     function_node<Packet*, continue_msg> writer(g, serial, [&](Packet* p) {
       for (std::size_t k = 0; k < p->count; ++k) {
         Item& it = p->items[k];
-        if (it.failed) {
-          it.record.emplace(Failure{systems_[it.first_failure].name, it.message});
+        const bool came_failed = it.record.find<Failure>() != nullptr;
+        const std::uint64_t failed = came_failed ? 0 : it.failed.load();
+        if (failed) {
+          const auto first = static_cast<std::size_t>(std::countr_zero(failed));
+          it.record.emplace(std::move(it.failures[first]));
           ++stats.failed;
         }
-        if (options.record_provenance && it.ran) stamp_provenance(it.record, systems_, it.ran, t);
+        const std::uint64_t ran = it.ran.load();
+        if (options.record_provenance && ran) stamp_provenance(it.record, systems_, ran, t);
         sink.consume(it.record);
         ++stats.entities;
         it.record.clear();
@@ -343,13 +401,6 @@ RunStats Scheduler::run_streaming(EntitySource& source, EntitySink& sink,
     });
 
     make_edge(src, limiter);
-    if (stages.empty()) {
-      make_edge(limiter, order);
-    } else {
-      make_edge(limiter, *stages.front());
-      for (std::size_t i = 1; i < stages.size(); ++i) make_edge(*stages[i - 1], *stages[i]);
-      make_edge(*stages.back(), order);
-    }
     make_edge(order, writer);
     make_edge(writer, limiter.decrementer());
     src.activate();

@@ -3,23 +3,30 @@
 //
 // Graph: systems keep the order they were added in. A later system depends on an earlier one
 // when they touch a common component and at least one of them writes it (write-write,
-// write-read, read-write). Systems without such a conflict run concurrently.
+// write-read, read-write). Systems without such a conflict run concurrently, in both modes.
 //
 // Batch mode (run_batch): all entities are in a Registry; each system is a continue_node that
 // runs data-parallel over the entities that have its reads. Structural edits (default-emplacing
 // a system's writes, removing a failed entity's writes, adding Failure and Provenance) happen
 // only at sync points: before and after each system's parallel loop, on pools no concurrent
-// system touches, and after the whole graph.
+// system touches, and after the whole graph. Use it for whole-set work: the registry holds
+// every entity at once.
 //
-// Streaming mode (run_streaming): entities come one at a time from an EntitySource, travel
-// through one function_node per system (in dependency order), a few at a time (`batch`), with
-// at most `max_in_flight` entities alive, are put back in source order by a sequencer_node and
-// go to one serial EntitySink (the store writer). Memory is bounded by max_in_flight (and the
-// store's shard buffers), not by the entity count.
+// Streaming mode (run_streaming): entities come one at a time from an EntitySource, a few at a
+// time (`batch`) per message, with at most `max_in_flight` entities alive. Each system is a
+// function_node; a message goes from the source to every system without parents, and a system
+// with several parents starts on it once all of them have finished it (a gate counts them), so
+// independent systems work on the same entities at the same time. When every last system has
+// finished a message, a sequencer_node puts messages back in source order before one serial
+// EntitySink (the store writer). Memory is bounded by max_in_flight (and the store's shard
+// buffers), not by the entity count.
 //
-// Failures: an exception thrown by a system for one entity becomes a Failure{system, message}
-// on that entity; the system's writes for it are removed, systems downstream of it skip the
-// entity, everything else still runs. Results do not depend on the thread count.
+// Failures: an exception thrown by a system for one entity becomes a Failure on that entity
+// (system, component, message, category and detail from a ComponentError); the system's writes
+// for it are removed, systems downstream of it skip the entity, everything else still runs.
+// When several systems fail, the Failure is the earliest one's (in the order added). An entity
+// that arrives with a Failure (from a source, or read from a store) is passed through: no
+// system runs on it. Results do not depend on the thread count.
 #pragma once
 
 #include <cstdint>
@@ -52,7 +59,7 @@ class EntitySink {
 };
 
 struct RunOptions {
-  int threads = 0;                // 0 = all cores
+  int threads = 0;  // 0 = all cores
   // Streaming only: entities alive in the graph at once (0 = 4 x threads x batch), and how
   // many consecutive entities travel together as one flow-graph message.
   std::size_t max_in_flight = 0;
@@ -65,13 +72,13 @@ struct RunOptions {
 
 struct RunStats {
   std::size_t entities = 0;  // entities that went through the graph
-  std::size_t failed = 0;
+  std::size_t failed = 0;    // of those, failed in this run (not counting those that came failed)
   bool cancelled = false;
 };
 
 class Scheduler {
  public:
-  // Adds a system; returns its index.
+  // Adds a system; returns its index. At most 64 systems.
   std::size_t add(System system);
   const std::vector<System>& systems() const { return systems_; }
 
@@ -82,7 +89,9 @@ class Scheduler {
   // Graphviz text of the dependency graph.
   std::string to_dot() const;
 
+  // The registry must not be touched by anyone else while this runs.
   RunStats run_batch(Registry& registry, const RunOptions& options = {});
+  // Source and sink are called from one thread at a time (not always the same one).
   RunStats run_streaming(EntitySource& source, EntitySink& sink, const RunOptions& options = {});
 
  private:

@@ -82,6 +82,8 @@ class PoolBase : public SparseSet {
   virtual ~PoolBase() = default;
   virtual void* find_raw(Slot s) = 0;
   virtual void* emplace_default(Slot s) = 0;
+  // Inserts or replaces with the value at `value` (of this pool's type), moved from.
+  virtual void* emplace_moved(Slot s, void* value) = 0;
   virtual void erase(Slot s) = 0;
   virtual void clear() = 0;
 };
@@ -117,6 +119,9 @@ class Pool final : public PoolBase {
   }
   void* find_raw(Slot s) override { return find(s); }
   void* emplace_default(Slot s) override { return &emplace(s, T{}); }
+  void* emplace_moved(Slot s, void* value) override {
+    return &emplace(s, std::move(*static_cast<T*>(value)));
+  }
   std::vector<T>& values() { return values_; }
 
  private:

@@ -8,11 +8,13 @@
 //   auto sample = make_system("sample_points",
 //       [](EntityId id, const ObjectMesh& mesh, ObjectPoints& out) { ... });
 //
-// A system reports a bad sample by throwing (ComponentError names the component); the
-// scheduler turns that into a Failure component on the entity and the run goes on.
+// A system reports a bad sample by throwing (ComponentError names the component and can carry
+// a category and structured detail); the scheduler turns that into a Failure component on the
+// entity (engine/failure.hpp) and the run goes on.
 #pragma once
 
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -24,22 +26,34 @@
 
 namespace freehoi {
 
-// What a system throws when one component of one entity is unusable.
+// What a system throws when one component of one entity is unusable. `detail` (a JSON object)
+// and `category` go into the Failure's fields of the same names.
 class ComponentError : public std::runtime_error {
  public:
-  ComponentError(std::string component, const std::string& what)
-      : std::runtime_error(component + ": " + what), component_(std::move(component)) {}
+  ComponentError(std::string component, const std::string& message,
+                 nlohmann::json detail = nlohmann::json::object(), std::string category = "")
+      : std::runtime_error(component + ": " + message),
+        component_(std::move(component)),
+        message_(message),
+        detail_(std::move(detail)),
+        category_(std::move(category)) {}
   const std::string& component() const { return component_; }
+  const std::string& message() const { return message_; }
+  const nlohmann::json& detail() const { return detail_; }
+  const std::string& category() const { return category_; }
 
  private:
-  std::string component_;
+  std::string component_, message_;
+  nlohmann::json detail_;
+  std::string category_;
 };
 
 struct System {
   std::string name;
   std::string version = "1";
-  std::string settings_json = "{}";  // the system's parameters, recorded in Provenance
-  std::vector<ComponentRef> reads, writes;
+  // The system's parameters as a JSON value, recorded in Provenance as canonical text.
+  nlohmann::json settings = nlohmann::json::object();
+  std::vector<const ComponentInfo*> reads, writes;
   std::function<void(ComponentAccess&)> run;  // one entity; may throw
 };
 
@@ -66,10 +80,10 @@ void declare(System& s) {
   if constexpr (std::is_same_v<T, EntityId>) {
   } else if constexpr (std::is_const_v<std::remove_reference_t<A>>) {
     static_assert(std::is_lvalue_reference_v<A>, "read components as const T&");
-    s.reads.push_back(component_ref<T>());
+    s.reads.push_back(&component_info<T>());
   } else {
     static_assert(std::is_lvalue_reference_v<A>, "write components as T&");
-    s.writes.push_back(component_ref<T>());
+    s.writes.push_back(&component_info<T>());
   }
 }
 
@@ -81,8 +95,8 @@ decltype(auto) fetch(ComponentAccess& e) {
   } else if constexpr (std::is_const_v<std::remove_reference_t<A>>) {
     return static_cast<const T&>(*e.find<T>());
   } else {
-    static const ComponentRef ref = component_ref<T>();
-    return static_cast<T&>(*static_cast<T*>(e.emplace(ref)));
+    static const ComponentInfo& info = component_info<T>();
+    return static_cast<T&>(*static_cast<T*>(e.emplace(info)));
   }
 }
 

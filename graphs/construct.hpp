@@ -24,9 +24,9 @@ struct ConstructOptions {
   std::string input_dir;
   std::string store_dir;
   bool resume = false;
-  std::string action_groups = "data/action_groups.json";
-  std::string masks = "grabcut";  // "grabcut", "files" (input_dir/masks) or a directory
-  std::string matches = "sift";   // "sift" or a directory of correspondence files
+  std::string action_groups;       // "" = the data directory's action_groups.json
+  std::string masks = "grabcut";   // "grabcut", "files" (input_dir/masks) or a directory
+  std::string matches = "sift";    // "sift" or a directory of correspondence files
   std::string contact_sheets_dir;  // "" = none
   ClipFilterSettings filter;
   PairingSettings pairing;
@@ -39,8 +39,9 @@ struct ConstructOptions {
 struct ConstructResult {
   std::size_t labelled = 0, skipped = 0, written = 0, paired = 0, failed = 0;
   std::array<std::size_t, kClipFilterSteps> remaining{};  // clips left after each filter step
-  std::vector<std::string> unknown_templates;              // SSv2 templates with no action group
-  std::vector<std::string> label_errors;                   // skipped label entries
+  std::vector<std::string> unknown_templates;             // SSv2 templates with no action group
+  std::vector<std::string> label_errors;                  // skipped label entries
+  std::vector<std::string> duplicates;                    // clips given twice, not stored
   bool interrupted = false;
   // The appendix's filtering table with this run's counts (markdown).
   std::string filter_table() const;

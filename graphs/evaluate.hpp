@@ -1,10 +1,13 @@
 // The evaluate graph: a store of predictions against a store of ground truth, matched by
 // entity id, into the paper's Table 1 (and its per-verb table when samples carry action groups).
 //
-//   PredictionSource (pred entity + its ground truth) -> sample_metrics -> MetricsSink
-//
-// then, over all samples: means of the per-sample metrics, diversity (K-means on canonical
-// keypoints) of the predictions, and P-FID between predicted and ground-truth hand clouds.
+//   per sample, streaming:  PredictionSource (pred entity; its ground truth in a cache)
+//                             -> sample_metrics  (MPVPE, P-IoU/F1, PD, PV, contact)
+//                             -> hand_features   (P-FID features; independent, runs alongside)
+//                             -> a registry of the results (heavy components dropped)
+//   whole set, batch mode:  canonical_keypoints over the registry, then per group: means of
+//                           the per-sample metrics, diversity (K-means of the canonical
+//                           keypoints) and P-FID (Fréchet distance of the feature sets).
 #pragma once
 
 #include <string>
@@ -32,17 +35,30 @@ struct EvaluationRow {
   double p_iou, p_f1, mpvpe_mm, pd_cm, pv_cm3, contact_ratio, entropy, cluster_size_cm, p_fid;
 };
 
+// One evaluated sample (`--per-sample`): NaN where a metric could not be computed.
+struct SampleRow {
+  EntityId id = 0;
+  std::string source_key, action_group, object_category;
+  double p_iou, p_f1, mpvpe_mm, pd_cm, pv_cm3, contact;
+};
+
 struct EvaluationReport {
   EvaluationRow overall;
   std::vector<EvaluationRow> per_verb;  // sorted by sample count, largest first
+  std::vector<SampleRow> samples;       // the evaluated samples, in prediction-store order
   std::size_t predictions = 0, matched = 0, failed = 0;
   std::vector<std::string> errors;  // one line per failed sample (entity, component, what)
-  std::string settings_json, features;
+  nlohmann::json settings;
+  std::string features;
   bool interrupted = false;
 
   std::string markdown() const;
   std::string csv() const;
   std::string json() const;
+  // One line per sample: entity_id, source_key, action_group, object_category, then the
+  // per-sample metrics of Table 1 with their units in the header (empty where NaN). The mean
+  // of a column equals the overall row's value (diversity and P-FID are set metrics).
+  std::string per_sample_csv() const;
 };
 
 EvaluationReport evaluate_stores(const EvaluateOptions& options);

@@ -1,25 +1,32 @@
 // The HOI demo graph: the objects of an imported store, each rescaled to hand size, with the
-// built-in hand placed by script (poke, push, lift), posed, and given contact maps and part
-// contacts, into a new store. With pose noise it makes a "noisy prediction" of the same
-// samples, so `freehoi evaluate` has something to measure. Scripted poses are not data: they
-// exercise the pipeline on real meshes.
+// built-in hand placed by script (poke, push, lift), refined with the physical losses so it
+// touches instead of sinking in, posed, and given contact maps and part contacts, into a new
+// store. With pose noise it makes a "noisy prediction" of the same samples, so `freehoi
+// evaluate` has something to measure. Scripted poses are not data: they exercise the pipeline
+// on real meshes.
 //
-//   ObjectsSource (object x action) -> scripted_placement -> [perturb_pose] -> pose_hand
-//     -> contact_map -> part_contacts -> StoreWriter
+//   ObjectsSource (object x action) -> scripted_placement -> [refine_hand] -> [perturb_pose]
+//     -> pose_hand -> contact_map -> part_contacts -> store
+// or, to perturb samples made before (`samples_store`):
+//   StoreSource -> perturb_pose -> pose_hand -> contact_map -> part_contacts -> store
 #pragma once
 
 #include <string>
 
 #include "engine/store/write_options.hpp"
+#include "systems/physics/refine_hand.hpp"
 
 namespace freehoi {
 
 struct HoiDemoOptions {
   std::string objects_store;  // from import-meshes (ObjectMesh + ObjectPoints)
+  std::string samples_store;  // instead: samples with ManoParams (a store this graph wrote)
   std::string out_store;
   std::string hand = "builtin-right";
   double object_size_m = 0.12;  // longest side of each object after rescaling
-  double pose_noise_rad = 0;    // per hand-pose value, uniform in [-x, x] (0: none)
+  bool refine = true;           // run refine_hand after the placement
+  RefineHandSettings refinement;
+  double pose_noise_rad = 0;  // per hand-pose value, uniform in [-x, x] (0: none)
   double translation_noise_m = 0;
   std::uint64_t seed = 0;
   int threads = 0;

@@ -2,12 +2,10 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
 
 #include "components/catalog.hpp"
-#include "engine/cancellation.hpp"
-#include "engine/progress.hpp"
-#include "engine/scheduler.hpp"
-#include "engine/store/store_writer.hpp"
+#include "engine/pipeline.hpp"
 #include "systems/mesh/import_mesh.hpp"
 
 namespace freehoi {
@@ -16,29 +14,35 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The mesh files under a directory, sorted by key so the store's row order does not depend on
+// the directory listing order.
 class MeshDirectorySource final : public EntitySource {
  public:
-  MeshDirectorySource(const std::string& dir, const std::unordered_set<std::string>& done,
-                      ImportMeshesResult* result) {
+  MeshDirectorySource(const std::string& dir, ImportMeshesResult& result) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) throw std::invalid_argument(dir + " is not a directory");
-    for (auto it = fs::recursive_directory_iterator(dir, ec); it != fs::end(it); ++it) {
-      if (!it->is_regular_file()) continue;
-      std::string ext = it->path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-      const auto& known = mesh_file_extensions();
-      if (std::find(known.begin(), known.end(), ext) == known.end()) continue;
-      const std::string key = fs::relative(it->path(), dir).generic_string();
-      ++result->found;
-      if (done.count(key)) {
-        ++result->skipped;
+    std::set<fs::path> visited{fs::canonical(dir, ec)};  // directories, to stop symlink loops
+    const auto& known = mesh_file_extensions();
+    for (auto it = fs::recursive_directory_iterator(
+             dir, fs::directory_options::follow_directory_symlink, ec);
+         it != fs::end(it); it.increment(ec)) {
+      if (ec) break;
+      if (it->is_directory(ec)) {
+        if (!visited.insert(fs::canonical(it->path(), ec)).second) it.disable_recursion_pending();
         continue;
       }
+      if (!it->is_regular_file(ec)) continue;  // follows file symlinks; dangling ones are skipped
+      std::string ext = it->path().extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+      if (std::find(known.begin(), known.end(), ext) == known.end()) continue;
+      // The path as the user's folder spells it: fs::relative would resolve symlinks.
+      const std::string key = it->path().lexically_relative(dir).generic_string();
       files_.push_back({key, fs::absolute(it->path()).string(), it->path().stem().string()});
     }
-    // Sorted, so the store's row order does not depend on the directory listing order.
+    if (ec) throw std::runtime_error("listing " + dir + ": " + ec.message());
     std::sort(files_.begin(), files_.end(),
               [](const SourceFile& a, const SourceFile& b) { return a.key < b.key; });
+    result.found = files_.size();
   }
   bool next(EntityRecord& out) override {
     if (next_ == files_.size()) return false;
@@ -54,43 +58,27 @@ class MeshDirectorySource final : public EntitySource {
   std::size_t next_ = 0;
 };
 
-class StoreSink final : public EntitySink {
- public:
-  StoreSink(StoreWriter& w, Progress& p) : writer_(w), progress_(p) {}
-  void consume(EntityRecord& e) override {
-    writer_.add(e);
-    progress_.tick();
-  }
-
- private:
-  StoreWriter& writer_;
-  Progress& progress_;
-};
-
 }  // namespace
 
 ImportMeshesResult import_meshes(const ImportMeshesOptions& o) {
   ImportMeshesResult result;
-  StoreWriter writer(o.store_dir, component_catalog(),
-                     o.resume ? OpenMode::kAppend : OpenMode::kCreate, o.write);
-  MeshDirectorySource source(o.input_dir, writer.finished_keys(), &result);
-
-  Scheduler scheduler;
-  scheduler.add(make_import_mesh_system(o.load));
-  scheduler.add(make_sample_points_system(o.sample));
-
-  Progress progress("import-meshes", source.size_hint(), 1.0, o.progress);
-  StoreSink sink(writer, progress);
-  RunOptions run;
-  run.threads = o.threads;
-  run.max_in_flight = o.max_in_flight;
-  run.should_stop = [] { return interrupted(); };
-  const RunStats stats = scheduler.run_streaming(source, sink, run);
-  writer.close();
-  progress.finish();
-  result.written = stats.entities;
-  result.failed = stats.failed;
-  result.interrupted = stats.cancelled;
+  Scheduler graph;
+  graph.add(make_import_mesh_system(o.load));
+  graph.add(make_sample_points_system(o.sample));
+  MeshDirectorySource source(o.input_dir, result);
+  StoreWriter store(o.store_dir, component_catalog(),
+                    o.resume ? OpenMode::kAppend : OpenMode::kCreate, o.write);
+  PipelineOptions run;
+  run.name = "import-meshes";
+  run.progress = o.progress;
+  run.run.threads = o.threads;
+  run.run.max_in_flight = o.max_in_flight;
+  const PipelineSummary s = run_to_store(graph, source, store, run);
+  result.skipped = s.skipped;
+  result.written = s.stored;
+  result.failed = s.failed;
+  result.duplicates = s.duplicates;
+  result.interrupted = s.interrupted;
   return result;
 }
 

@@ -1,14 +1,17 @@
 // The import-meshes graph: a directory of mesh files -> a store of ObjectMesh + ObjectPoints
 // (+ Quality, Provenance, SourceFile), streamed with bounded memory.
 //
-//   MeshDirectorySource -> import_mesh -> sample_points -> StoreWriter
+//   MeshDirectorySource -> import_mesh -> sample_points -> store
 //
-// Each file's entity id is the hash of its path relative to the input directory, so re-runs
-// and resumed runs give every file the same id.
+// Each file's key is its path relative to the input directory as the folder spells it
+// (symlinks are not resolved: 300 links to one mesh are 300 entities), and its entity id the
+// hash of that key, so re-runs and resumed runs give every file the same id. Symlinked
+// directories are followed (a directory reached twice is read once).
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/store/write_options.hpp"
 #include "systems/mesh/mesh_file.hpp"
@@ -31,10 +34,11 @@ struct ImportMeshesOptions {
 };
 
 struct ImportMeshesResult {
-  std::size_t found = 0;    // mesh files in the input directory
-  std::size_t skipped = 0;  // already in the store (resume)
-  std::size_t written = 0;  // entities written by this run
-  std::size_t failed = 0;   // of those, with a Failure
+  std::size_t found = 0;                // mesh files in the input directory
+  std::size_t skipped = 0;              // already in the store (resume)
+  std::size_t written = 0;              // entities written by this run
+  std::size_t failed = 0;               // of those, with a Failure
+  std::vector<std::string> duplicates;  // entities not stored: their id was already there
   bool interrupted = false;
 };
 

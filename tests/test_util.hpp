@@ -1,10 +1,8 @@
-// Helpers shared by the tests.
+// Helpers shared by every test (the engine's and the product's).
 #pragma once
 
 #include <cstdint>
 #include <string>
-
-#include "engine/entity_record.hpp"
 
 namespace freehoi::test {
 
@@ -20,10 +18,21 @@ class TempDir {
   std::string path_;
 };
 
-// Gives `e` every catalog component, with sizes and values that depend on `seed` (so entities
-// differ) and cover every field kind: empty and non-empty ragged rows, strings with non-ASCII
-// bytes, string lists with empty strings.
-void fill_every_component(EntityRecord& e, std::uint64_t seed);
+// A tmpfs of a given size mounted at `dir` (created) for disk-full and read-only tests; needs
+// root (or CAP_SYS_ADMIN). ok() is false, with why(), where mounting is not allowed.
+class TmpfsMount {
+ public:
+  TmpfsMount(std::string dir, int size_mb);
+  ~TmpfsMount();  // unmounts
+  bool ok() const { return ok_; }
+  const std::string& why() const { return why_; }
+  bool resize(int size_mb);  // mount -o remount,size=...
+  bool read_only(bool ro);   // mount -o remount,ro / rw
+
+ private:
+  std::string dir_, why_;
+  bool ok_ = false;
+};
 
 // Runs a command through /bin/sh; returns its exit status; output goes to `output` if given.
 int run_command(const std::string& command, std::string* output = nullptr);
@@ -31,9 +40,5 @@ int run_command(const std::string& command, std::string* output = nullptr);
 // Runs tests/python/SCRIPT with Debian's /usr/bin/python3 (which sees numpy, scipy, h5py)
 // and the given arguments; returns its exit status, its output in `output`.
 int run_python(const std::string& script, const std::string& args, std::string* output = nullptr);
-
-// A closed triangle mesh of a sphere (icosahedron subdivided `levels` times), radius in m,
-// written as an OBJ file.
-void write_sphere_obj(const std::string& path, double radius_m, int levels);
 
 }  // namespace freehoi::test

@@ -1,12 +1,13 @@
 #include "engine/store/hdf5.hpp"
 
-#include <mutex>
-
 namespace freehoi::h5 {
 
 void quiet() {
-  static std::once_flag once;
-  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+  // The thread-safe HDF5 keeps one error stack, and one automatic-printing setting, per thread.
+  thread_local bool done = false;
+  if (done) return;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  done = true;
 }
 
 namespace {
@@ -37,27 +38,49 @@ void check_status(herr_t status, const std::string& what) {
 void Handle::reset() {
   if (id_ < 0) return;
   switch (H5Iget_type(id_)) {
-    case H5I_FILE: H5Fclose(id_); break;
-    case H5I_GROUP: H5Gclose(id_); break;
-    case H5I_DATASET: H5Dclose(id_); break;
-    case H5I_DATASPACE: H5Sclose(id_); break;
-    case H5I_DATATYPE: H5Tclose(id_); break;
-    case H5I_ATTR: H5Aclose(id_); break;
-    case H5I_GENPROP_LST: H5Pclose(id_); break;
-    default: break;
+    case H5I_FILE:
+      H5Fclose(id_);
+      break;
+    case H5I_GROUP:
+      H5Gclose(id_);
+      break;
+    case H5I_DATASET:
+      H5Dclose(id_);
+      break;
+    case H5I_DATASPACE:
+      H5Sclose(id_);
+      break;
+    case H5I_DATATYPE:
+      H5Tclose(id_);
+      break;
+    case H5I_ATTR:
+      H5Aclose(id_);
+      break;
+    case H5I_GENPROP_LST:
+      H5Pclose(id_);
+      break;
+    default:
+      break;
   }
   id_ = H5I_INVALID_HID;
 }
 
 hid_t native_type(DType d) {
   switch (d) {
-    case DType::kU8: return H5T_NATIVE_UINT8;
-    case DType::kI32: return H5T_NATIVE_INT32;
-    case DType::kU32: return H5T_NATIVE_UINT32;
-    case DType::kI64: return H5T_NATIVE_INT64;
-    case DType::kU64: return H5T_NATIVE_UINT64;
-    case DType::kF32: return H5T_NATIVE_FLOAT;
-    case DType::kF64: return H5T_NATIVE_DOUBLE;
+    case DType::kU8:
+      return H5T_NATIVE_UINT8;
+    case DType::kI32:
+      return H5T_NATIVE_INT32;
+    case DType::kU32:
+      return H5T_NATIVE_UINT32;
+    case DType::kI64:
+      return H5T_NATIVE_INT64;
+    case DType::kU64:
+      return H5T_NATIVE_UINT64;
+    case DType::kF32:
+      return H5T_NATIVE_FLOAT;
+    case DType::kF64:
+      return H5T_NATIVE_DOUBLE;
   }
   return H5T_NATIVE_UINT8;
 }
@@ -213,8 +236,8 @@ void RowReader::read(DType dtype, std::uint64_t begin, std::uint64_t end,
   count[0] = end - begin;
   check_status(H5Sselect_hyperslab(space_, H5S_SELECT_SET, start, nullptr, count, nullptr),
                "select rows");
-  Handle mspace(check(H5Screate_simple(static_cast<int>(dims_.size()), count, nullptr),
-                      "memory space"));
+  Handle mspace(
+      check(H5Screate_simple(static_cast<int>(dims_.size()), count, nullptr), "memory space"));
   check_status(H5Dread(dset_, native_type(dtype), mspace, space_, H5P_DEFAULT, out.data()),
                "read rows");
 }

@@ -14,12 +14,20 @@
 
 namespace freehoi::h5 {
 
+// What goes wrong with a store. `os_error` is the errno of a failed system call (ENOSPC, EROFS,
+// EACCES, ENOENT, ...) or 0 when the problem is the store's content.
 class StoreError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit StoreError(const std::string& what, int os_error = 0)
+      : std::runtime_error(what), os_error_(os_error) {}
+  int os_error() const { return os_error_; }
+
+ private:
+  int os_error_;
 };
 
-// Turns off HDF5's automatic error printing (freehoi reports errors itself). Idempotent.
+// Turns off HDF5's automatic error printing on the calling thread (HDF5 keeps the setting per
+// thread; freehoi reports errors itself). Call it on every thread before using HDF5; cheap.
 void quiet();
 
 // The innermost message on HDF5's error stack, or "".
@@ -50,6 +58,12 @@ class Handle {
   operator hid_t() const { return id_; }
   bool valid() const { return id_ >= 0; }
   void reset();
+  // Gives up ownership (after the identifier was closed by hand).
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
 
  private:
   hid_t id_ = H5I_INVALID_HID;

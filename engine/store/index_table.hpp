@@ -7,31 +7,40 @@
 #include <vector>
 
 #include "engine/entity.hpp"
+#include "engine/index_column.hpp"
 
 namespace freehoi {
 
-enum IndexColumn : std::uint32_t {
-  kColPresence = 1u << 0,
-  kColActionGroup = 1u << 1,
-  kColObjectCategory = 1u << 2,
-  kColLabel7 = 1u << 3,
-  kColSplit = 1u << 4,
-  kColStatus = 1u << 5,
-  kColAll = 0x3f,
-};
+// Which parts of the index to load: a bit mask. entity_id is always loaded.
+using IndexSelection = std::uint64_t;
+inline constexpr IndexSelection kIndexPresence = 1u << 0;
+inline constexpr IndexSelection kIndexStatus = 1u << 1;
+// Product column i of the catalog.
+constexpr IndexSelection index_column_bit(std::size_t i) { return IndexSelection{1} << (2 + i); }
+inline constexpr IndexSelection kIndexAll = ~IndexSelection{0};
+
+enum class EntityStatus : std::uint8_t { kOk = 0, kFailed = 1 };
 
 struct IndexTable {
-  std::vector<EntityId> entity_id;  // always loaded
-  std::vector<std::uint64_t> presence;  // bit i = catalog component i
-  std::vector<std::int32_t> action_group;     // code into action_group_names, -1 none
-  std::vector<std::int32_t> object_category;  // code into object_category_names, -1 none
-  std::vector<std::uint8_t> label7;
-  std::vector<std::uint8_t> split;
-  std::vector<std::uint8_t> status;
-  std::vector<std::string> action_group_names;
-  std::vector<std::string> object_category_names;
+  // One product column over all rows (empty when not loaded).
+  struct Column {
+    const IndexColumn* def = nullptr;
+    bool loaded = false;
+    std::vector<std::int32_t> codes;   // kName: into names, -1 for none
+    std::vector<std::string> names;    // kName: global name table; kEnum: the value names
+    std::vector<std::uint8_t> values;  // kEnum, kBits
+    // The row's value as text ("" for none; kBits as a decimal number).
+    std::string text(std::size_t row) const;
+  };
+
+  std::vector<EntityId> entity_id;           // always loaded
+  std::vector<std::uint64_t> presence;       // bit i = catalog component i
+  std::vector<std::uint8_t> status;          // EntityStatus
   std::vector<std::string> component_names;  // catalog order
+  std::vector<Column> columns;               // catalog's index columns, in order
   std::size_t size() const { return entity_id.size(); }
+  // The column with this query key or dataset name, or nullptr.
+  const Column* column(const std::string& key_or_name) const;
 };
 
 }  // namespace freehoi

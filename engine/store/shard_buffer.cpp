@@ -2,7 +2,8 @@
 
 #include <stdexcept>
 
-#include "components/catalog.hpp"
+#include "engine/failure.hpp"
+#include "engine/source_file.hpp"
 
 namespace freehoi {
 
@@ -15,7 +16,6 @@ std::int32_t NameTable::code(const std::string& name) {
 
 ShardBuffer::ShardBuffer(const ComponentCatalog& c, std::size_t expected_bytes)
     : catalog(&c), expected_bytes_(expected_bytes) {
-  if (c.size() > 64) throw std::invalid_argument("more than 64 components in the catalog");
   clear();
 }
 
@@ -29,14 +29,14 @@ void ShardBuffer::clear() {
   };
   entity_id.clear();
   presence.clear();
-  action_group.clear();
-  object_category.clear();
-  label7.clear();
-  split.clear();
   status.clear();
   reset(source_key);
-  action_group_names = {};
-  object_category_names = {};
+  index_columns.resize(catalog->index_columns().size());
+  for (auto& col : index_columns) {
+    col.codes.clear();
+    col.names = {};
+    col.values.clear();
+  }
   if (components.size() != catalog->size()) {
     components.assign(catalog->size(), {});
     for (std::size_t i = 0; i < catalog->size(); ++i)
@@ -76,23 +76,21 @@ void ShardBuffer::add(const ComponentAccess& e) {
   }
   entity_id.push_back(e.id());
   presence.push_back(bits);
-
-  const auto* clip = e.find<ClipMeta>();
+  status.push_back(
+      static_cast<std::uint8_t>(e.find<Failure>() ? EntityStatus::kFailed : EntityStatus::kOk));
+  const auto& defs = catalog->index_columns();
+  for (std::size_t i = 0; i < defs.size(); ++i) {
+    IndexColumnBuffer& col = index_columns[i];
+    if (defs[i].kind == IndexColumn::Kind::kName)
+      col.codes.push_back(col.names.code(defs[i].name_of(e)));
+    else
+      col.values.push_back(defs[i].code_of(e));
+  }
   const auto* source = e.find<SourceFile>();
-  const auto* parts = e.find<PartContacts>();
-  const auto* sp = e.find<Split>();
-  action_group.push_back(action_group_names.code(clip ? clip->action_group : ""));
-  std::string category = clip && !clip->object_noun.empty() ? clip->object_noun : "";
-  if (category.empty() && source) category = source->category;
-  object_category.push_back(object_category_names.code(category));
-  label7.push_back(parts ? parts->label7 : 0);
-  split.push_back(sp ? sp->split : 0);
-  status.push_back(static_cast<std::uint8_t>(e.find<Failure>() ? EntityStatus::kFailed
-                                                               : EntityStatus::kOk));
   const std::string key = source ? source->key : "";
   append_bytes(source_key.data, key.data(), key.size());
   source_key.offsets.push_back(source_key.offsets.back() + key.size());
-  bytes_ += 40 + key.size();
+  bytes_ += 24 + 4 * defs.size() + key.size();
 }
 
 }  // namespace freehoi

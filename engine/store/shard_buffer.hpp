@@ -1,5 +1,6 @@
 // ShardBuffer: the entities of one shard, packed column by column in memory until the shard is
-// written. Adding an entity also derives its row of the index table from its components.
+// written. Adding an entity also derives its row of the index table from its components: the
+// engine's columns (id, presence, status, source key) and the catalog's index columns.
 #pragma once
 
 #include <cstdint>
@@ -7,29 +8,27 @@
 #include <unordered_map>
 #include <vector>
 
+#include "engine/catalog.hpp"
 #include "engine/columns.hpp"
 #include "engine/component_access.hpp"
-#include "engine/component_info.hpp"
+#include "engine/store/index_table.hpp"
 
 namespace freehoi {
 
-// Interned strings of one index column (action group, object category): codes in order of
-// first appearance, -1 for "".
+// Interned strings of one kName index column: codes in order of first appearance, -1 for "".
 struct NameTable {
   std::vector<std::string> names;
   std::unordered_map<std::string, std::int32_t> codes;
   std::int32_t code(const std::string& name);
 };
 
-enum class EntityStatus : std::uint8_t { kOk = 0, kFailed = 1 };
-
 struct ShardBuffer {
-  // `expected_bytes`: about how much the shard will hold (WriteOptions::shard_bytes); used to
-  // size the columns once from the first entity instead of growing them by doubling.
+  // `catalog` must outlive the buffer. `expected_bytes`: about how much the shard will hold
+  // (WriteOptions::shard_bytes); used to size the columns once from the first entity instead
+  // of growing them by doubling.
   explicit ShardBuffer(const ComponentCatalog& catalog, std::size_t expected_bytes = 0);
 
-  // Packs every catalog component the entity has. Throws std::invalid_argument when the entity
-  // has more components than presence bits (64) can hold or its id is already in this shard.
+  // Packs every catalog component the entity has and its index row.
   void add(const ComponentAccess& entity);
   std::size_t entities() const { return entity_id.size(); }
   std::size_t bytes() const { return bytes_; }
@@ -37,16 +36,19 @@ struct ShardBuffer {
 
   const ComponentCatalog* catalog;
 
-  // Index table, one row per entity.
+  // Engine index columns, one row per entity.
   std::vector<std::uint64_t> entity_id;
   std::vector<std::uint64_t> presence;  // bit i = catalog component i present
-  std::vector<std::int32_t> action_group;
-  std::vector<std::int32_t> object_category;
-  std::vector<std::uint8_t> label7;
-  std::vector<std::uint8_t> split;
-  std::vector<std::uint8_t> status;  // EntityStatus
-  FieldColumn source_key;            // String column
-  NameTable action_group_names, object_category_names;
+  std::vector<std::uint8_t> status;     // EntityStatus
+  FieldColumn source_key;               // String column
+
+  // Product index columns, in catalog order.
+  struct IndexColumnBuffer {
+    std::vector<std::int32_t> codes;   // kName
+    NameTable names;                   // kName
+    std::vector<std::uint8_t> values;  // kEnum, kBits
+  };
+  std::vector<IndexColumnBuffer> index_columns;
 
   // Per catalog component: the ids of the entities that have it, and its field columns.
   struct ComponentColumns {

@@ -9,5 +9,8 @@ inline constexpr const char* kShardPrefix = "shard-";
 inline constexpr const char* kShardSuffix = ".h5";
 inline constexpr const char* kTmpSuffix = ".tmp";
 inline constexpr const char* kLockFile = ".lock";
+// Written when a store is created, so that a store without shards yet is still recognised
+// (and a directory that is neither, such as /etc, is not taken for an empty store).
+inline constexpr const char* kMarkerFile = "freehoi-store.json";
 
 }  // namespace freehoi::store_format

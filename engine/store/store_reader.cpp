@@ -21,7 +21,7 @@ namespace {
 // One field of one component in one shard, opened and validated on first use.
 struct FieldReader {
   Handle values;
-  h5::RowReader rows;  // row reads of `values`
+  h5::RowReader rows;                       // row reads of `values`
   std::vector<std::uint64_t> offsets;       // Ragged/String/StringList: rows + 1
   std::vector<std::uint64_t> item_offsets;  // StringList
   std::uint64_t value_rows = 0;
@@ -122,7 +122,7 @@ struct StoreReader::Shard {
     }
     return presence;
   }
-  std::vector<int> bit_to_catalog;      // shard bit -> catalog index, -1 if unknown
+  std::vector<int> bit_to_catalog;  // shard bit -> catalog index, -1 if unknown
   std::vector<std::string> unknown_components;
   std::vector<ComponentReader> comps;  // by catalog index
 };
@@ -135,16 +135,23 @@ StoreReader::StoreReader(std::string dir, const ComponentCatalog& catalog)
   std::vector<std::pair<int, std::string>> files;
   for (const auto& entry : fs::directory_iterator(dir_)) {
     const std::string name = entry.path().filename().string();
-    if (!name.starts_with(store_format::kShardPrefix) || !name.ends_with(store_format::kShardSuffix))
+    if (!name.starts_with(store_format::kShardPrefix) ||
+        !name.ends_with(store_format::kShardSuffix))
       continue;
     const std::string digits =
         name.substr(std::string(store_format::kShardPrefix).size(),
                     name.size() - std::string(store_format::kShardPrefix).size() -
                         std::string(store_format::kShardSuffix).size());
-    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit)) continue;
+    if (digits.empty() ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      continue;
     files.emplace_back(std::stoi(digits), entry.path().string());
   }
   std::sort(files.begin(), files.end());
+  if (files.empty() && !fs::exists(fs::path(dir_) / store_format::kMarkerFile, ec) &&
+      !fs::exists(fs::path(dir_) / store_format::kLockFile, ec))
+    throw StoreError(dir_ + " is not a freehoi store (no shard files and no " +
+                     store_format::kMarkerFile + ")");
   for (auto& [number, path] : files) {
     auto s = std::make_unique<Shard>();
     s->path = path;
@@ -167,9 +174,9 @@ StoreReader::StoreReader(std::string dir, const ComponentCatalog& catalog)
     s->rows = static_cast<std::uint64_t>(rows);
     if (!h5::exists(s->file, "index")) throw StoreError(what + ": no /index group");
     Handle index(check(H5Gopen2(s->file, "index", H5P_DEFAULT), what + ": open /index"));
-    // The index columns exist with the right length (read later, when needed).
-    for (const char* column : {"entity_id", "presence", "action_group", "object_category",
-                               "label7", "split", "status"}) {
+    // The engine's index columns exist (read later, when needed; product columns are checked
+    // when a query loads them).
+    for (const char* column : {"entity_id", "presence", "status", "source_key"}) {
       if (H5Lexists(index, column, H5P_DEFAULT) <= 0)
         throw StoreError(what + ": missing index column " + column);
     }
@@ -211,13 +218,18 @@ std::size_t StoreReader::entities() const {
 std::size_t StoreReader::shards() const { return shards_.size(); }
 int StoreReader::next_shard_number() const { return next_shard_; }
 
-bool StoreReader::contains(EntityId id) const {
-  for (auto& s : shards_) {
-    const auto& ids = s->get_ids();
-    if (std::find(ids.begin(), ids.end(), id) != ids.end()) return true;
+const std::unordered_map<EntityId, StoreReader::Location>& StoreReader::where() const {
+  if (!where_) {
+    where_ = std::make_unique<std::unordered_map<EntityId, Location>>();
+    where_->reserve(entities());
+    for (std::uint32_t s = 0; s < shards_.size(); ++s)
+      for (std::uint32_t r = 0; r < shards_[s]->rows; ++r)
+        where_->emplace(shards_[s]->get_ids()[r], Location{s, r});
   }
-  return false;
+  return *where_;
 }
+
+bool StoreReader::contains(EntityId id) const { return where().count(id) != 0; }
 
 std::vector<EntityId> StoreReader::ids() const {
   std::vector<EntityId> out;
@@ -239,7 +251,7 @@ void StoreReader::for_each_index_row(
     check_offsets(offsets, s->rows, shape.rows, s->path + ": /index/source_key");
     for (std::size_t r = 0; r < s->rows; ++r)
       fn(s->get_ids()[r], std::string(reinterpret_cast<const char*>(bytes.data()) + offsets[r],
-                                offsets[r + 1] - offsets[r]));
+                                      offsets[r + 1] - offsets[r]));
   }
 }
 
@@ -321,14 +333,10 @@ void read_field(const FieldSchema& f, FieldReader& fr, std::uint32_t row, FieldD
 }  // namespace
 
 void StoreReader::read(EntityId id, EntityRecord& out, const std::vector<std::string>* only) {
-  if (!where_) {
-    where_ = std::make_unique<std::unordered_map<EntityId, Location>>();
-    for (std::uint32_t s = 0; s < shards_.size(); ++s)
-      for (std::uint32_t r = 0; r < shards_[s]->rows; ++r)
-        where_->emplace(shards_[s]->get_ids()[r], Location{s, r});
-  }
-  auto it = where_->find(id);
-  if (it == where_->end()) throw StoreError("entity " + std::to_string(id) + " is not in " + dir_);
+  const auto& where_map = where();
+  auto it = where_map.find(id);
+  if (it == where_map.end())
+    throw StoreError("entity " + std::to_string(id) + " is not in " + dir_);
   Shard& s = *shards_[it->second.shard];
   const std::uint64_t bits = s.get_presence()[it->second.row];
   out.clear();
@@ -353,7 +361,7 @@ void StoreReader::read(EntityId id, EntityRecord& out, const std::vector<std::st
       }
       read_field(info.schema.fields[f], cr.fields[f], row_it->second, data[f]);
     }
-    void* dst = out.emplace(info.type, info.make_box);
+    void* dst = out.emplace(info);
     try {
       info.unpack(data, dst);
     } catch (const std::exception& e) {
@@ -363,36 +371,38 @@ void StoreReader::read(EntityId id, EntityRecord& out, const std::vector<std::st
   }
 }
 
-IndexTable StoreReader::load_index(std::uint32_t columns) const {
+IndexTable StoreReader::load_index(IndexSelection selection) const {
   IndexTable t;
   // One allocation per column (page faults and regrowth cost more than the reads).
   const std::size_t total = entities();
   t.entity_id.reserve(total);
-  if (columns & kColPresence) t.presence.reserve(total);
-  if (columns & kColActionGroup) t.action_group.reserve(total);
-  if (columns & kColObjectCategory) t.object_category.reserve(total);
-  if (columns & kColLabel7) t.label7.reserve(total);
-  if (columns & kColSplit) t.split.reserve(total);
-  if (columns & kColStatus) t.status.reserve(total);
-  for (auto* info : catalog_->all()) t.component_names.push_back(info->schema.name);
-  std::unordered_map<std::string, std::int32_t> ag_code, oc_code;
-  auto remap = [](const std::vector<std::string>& local, std::vector<std::string>& names,
-                  std::unordered_map<std::string, std::int32_t>& codes) {
-    std::vector<std::int32_t> map;
-    for (const auto& n : local) {
-      auto [it, inserted] = codes.emplace(n, static_cast<std::int32_t>(names.size()));
-      if (inserted) names.push_back(n);
-      map.push_back(it->second);
-    }
-    return map;
-  };
+  if (selection & kIndexPresence) t.presence.reserve(total);
+  if (selection & kIndexStatus) t.status.reserve(total);
+  for (std::size_t c = 0; c < catalog_->size(); ++c)
+    t.component_names.push_back(catalog_->at(c).name);
+  const auto& defs = catalog_->index_columns();
+  t.columns.resize(defs.size());
+  std::vector<std::unordered_map<std::string, std::int32_t>> global_codes(defs.size());
+  for (std::size_t i = 0; i < defs.size(); ++i) {
+    auto& col = t.columns[i];
+    col.def = &defs[i];
+    col.loaded = (selection & index_column_bit(i)) != 0;
+    if (!col.loaded) continue;
+    if (defs[i].kind == IndexColumn::Kind::kName)
+      col.codes.reserve(total);
+    else
+      col.values.reserve(total);
+    if (defs[i].kind == IndexColumn::Kind::kEnum) col.names = defs[i].values;
+  }
   for (auto& sp : shards_) {
     Shard& s = *sp;
     const std::string what = s.path;
     Handle index(check(H5Gopen2(s.file, "index", H5P_DEFAULT), what + ": open /index"));
-    if (s.ids_loaded) t.entity_id.insert(t.entity_id.end(), s.ids.begin(), s.ids.end());
-    else append_column(index, "entity_id", DType::kU64, s.rows, what, t.entity_id);
-    if (columns & kColPresence) {
+    if (s.ids_loaded)
+      t.entity_id.insert(t.entity_id.end(), s.ids.begin(), s.ids.end());
+    else
+      append_column(index, "entity_id", DType::kU64, s.rows, what, t.entity_id);
+    if (selection & kIndexPresence) {
       bool identity = true;
       for (std::size_t b = 0; b < s.bit_to_catalog.size(); ++b)
         identity &= s.bit_to_catalog[b] == static_cast<int>(b);
@@ -407,35 +417,50 @@ IndexTable StoreReader::load_index(std::uint32_t columns) const {
         t.presence.push_back(mapped);
       }
     }
-    auto coded = [&](const char* column, const char* names_table, std::vector<std::int32_t>& out,
-                     std::vector<std::string>& names,
-                     std::unordered_map<std::string, std::int32_t>& codes) {
-      const auto local = h5::read_string_table(index, names_table);
-      const auto map = remap(local, names, codes);
-      const std::size_t at = out.size();
-      append_column(index, column, DType::kI32, s.rows, what, out);
-      bool identity = true;
-      for (std::size_t k = 0; k < map.size(); ++k) identity &= map[k] == static_cast<std::int32_t>(k);
-      const auto size = static_cast<std::int32_t>(map.size());
-      for (std::size_t r = at; r < out.size(); ++r) {
-        const std::int32_t c = out[r];
-        if (c >= size || c < -1)
-          throw StoreError(what + ": index column " + column + " has code " + std::to_string(c) +
-                           " outside its name table");
-        if (!identity && c >= 0) out[r] = map[static_cast<std::size_t>(c)];
+    if (selection & kIndexStatus)
+      append_column(index, "status", DType::kU8, s.rows, what, t.status);
+    for (std::size_t i = 0; i < defs.size(); ++i) {
+      auto& col = t.columns[i];
+      if (!col.loaded) continue;
+      const IndexColumn& d = defs[i];
+      if (H5Lexists(index, d.name.c_str(), H5P_DEFAULT) <= 0)
+        throw StoreError(what + ": has no index column " + d.name +
+                         " (written by a product with another catalog?)");
+      if (d.kind != IndexColumn::Kind::kName) {
+        append_column(index, d.name.c_str(), DType::kU8, s.rows, what, col.values);
+        if (d.kind == IndexColumn::Kind::kEnum) {
+          const std::size_t n = d.values.size();
+          for (std::size_t r = col.values.size() - s.rows; r < col.values.size(); ++r)
+            if (col.values[r] >= n)
+              throw StoreError(what + ": index column " + d.name + " has code " +
+                               std::to_string(col.values[r]) + ", beyond its " + std::to_string(n) +
+                               " names");
+        }
+        continue;
       }
-    };
-    if (columns & kColActionGroup)
-      coded("action_group", "action_group_names", t.action_group, t.action_group_names, ag_code);
-    if (columns & kColObjectCategory)
-      coded("object_category", "object_category_names", t.object_category,
-            t.object_category_names, oc_code);
-    auto bytes = [&](const char* column, std::vector<std::uint8_t>& out) {
-      append_column(index, column, DType::kU8, s.rows, what, out);
-    };
-    if (columns & kColLabel7) bytes("label7", t.label7);
-    if (columns & kColSplit) bytes("split", t.split);
-    if (columns & kColStatus) bytes("status", t.status);
+      // Shard-local codes -> global codes.
+      const auto local = h5::read_string_table(index, (d.name + "_names").c_str());
+      std::vector<std::int32_t> map;
+      for (const auto& n : local) {
+        auto [it, inserted] =
+            global_codes[i].emplace(n, static_cast<std::int32_t>(col.names.size()));
+        if (inserted) col.names.push_back(n);
+        map.push_back(it->second);
+      }
+      const std::size_t at = col.codes.size();
+      append_column(index, d.name.c_str(), DType::kI32, s.rows, what, col.codes);
+      bool identity = true;
+      for (std::size_t k = 0; k < map.size(); ++k)
+        identity &= map[k] == static_cast<std::int32_t>(k);
+      const auto size = static_cast<std::int32_t>(map.size());
+      for (std::size_t r = at; r < col.codes.size(); ++r) {
+        const std::int32_t c = col.codes[r];
+        if (c >= size || c < -1)
+          throw StoreError(what + ": index column " + d.name + " has code " + std::to_string(c) +
+                           " outside its name table");
+        if (!identity && c >= 0) col.codes[r] = map[static_cast<std::size_t>(c)];
+      }
+    }
   }
   return t;
 }
@@ -445,7 +470,7 @@ StoreInfo StoreReader::info() const {
   info.shards = shards_.size();
   info.components.resize(catalog_->size());
   for (std::size_t c = 0; c < catalog_->size(); ++c) {
-    info.components[c].name = catalog_->at(c).schema.name;
+    info.components[c].name = catalog_->at(c).name;
     info.components[c].schema_version = catalog_->at(c).schema.version;
     info.components[c].schema = &catalog_->at(c).schema;
   }
@@ -476,8 +501,8 @@ StoreInfo StoreReader::info() const {
               auto* a = static_cast<Acc*>(p);
               a->stored += H5Dget_storage_size(o);
               const hid_t sp = H5Dget_space(o), t = H5Dget_type(o);
-              a->raw += static_cast<std::uint64_t>(H5Sget_simple_extent_npoints(sp)) *
-                        H5Tget_size(t);
+              a->raw +=
+                  static_cast<std::uint64_t>(H5Sget_simple_extent_npoints(sp)) * H5Tget_size(t);
               H5Sclose(sp);
               H5Tclose(t);
             }
@@ -489,7 +514,7 @@ StoreInfo StoreReader::info() const {
       info.components[c].raw_bytes += acc.raw;
     }
   }
-  auto status = load_index(kColStatus).status;
+  auto status = load_index(kIndexStatus).status;
   for (auto st : status) info.failed += st != 0;
   return info;
 }

@@ -5,7 +5,11 @@
 // or foreign files. Field datasets are checked (dtype, shape, offsets) when first read, and
 // every ragged offset is bounds-checked, so a corrupt file gives an error, never a crash.
 //
+// A directory is a store when it holds shards or the marker a writer leaves on creation; any
+// other directory (for instance /etc) is refused as "not a freehoi store".
+//
 // Open it only while nothing writes to the store. Not thread-safe (it caches open datasets).
+// The catalog must outlive the reader.
 #pragma once
 
 #include <functional>
@@ -13,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/component_info.hpp"
+#include "engine/catalog.hpp"
 #include "engine/entity_record.hpp"
 #include "engine/store/index_table.hpp"
 
@@ -42,6 +46,7 @@ class StoreReader {
   std::size_t entities() const;
   std::size_t shards() const;
   int next_shard_number() const;
+  // O(1) after the first call (which loads every shard's ids).
   bool contains(EntityId id) const;
   // Every entity's id, in store order.
   std::vector<EntityId> ids() const;
@@ -52,8 +57,9 @@ class StoreReader {
   // Throws h5::StoreError naming the entity, component and problem.
   void read(EntityId id, EntityRecord& out, const std::vector<std::string>* only = nullptr);
 
-  // Loads the index columns in `columns` (IndexColumn bits) from every shard.
-  IndexTable load_index(std::uint32_t columns = kColAll) const;
+  // Loads the parts of the index in `selection` from every shard. A catalog index column that
+  // a shard lacks is a StoreError naming both.
+  IndexTable load_index(IndexSelection selection = kIndexAll) const;
   StoreInfo info() const;
   // Reads and checks every row of every component; throws on the first problem.
   void verify();
@@ -68,8 +74,9 @@ class StoreReader {
   };
   std::string dir_;
   const ComponentCatalog* catalog_;
+  const std::unordered_map<EntityId, Location>& where() const;
   std::vector<std::unique_ptr<Shard>> shards_;
-  std::unique_ptr<std::unordered_map<EntityId, Location>> where_;
+  mutable std::unique_ptr<std::unordered_map<EntityId, Location>> where_;
   int next_shard_ = 0;
 };
 

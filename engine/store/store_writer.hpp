@@ -6,22 +6,26 @@
 // is in exactly one finished shard or in none, and a resumed run skips the source keys that
 // finished shards hold.
 //
-// Writing a full shard (compression, HDF5 writes, fsync, rename) happens on a background
-// thread while the next shard fills, with one shard in flight at most, so memory is bounded by
-// two shard buffers. An error there is rethrown by the next add(), flush() or close().
+// Writing a full shard (compression, HDF5, the file write, fsync, rename) happens on a
+// background thread while the next shard fills, with one shard in flight at most, so memory is
+// bounded by two shard buffers and one shard's file image. An error there is rethrown by the
+// next add(), flush() or close() as an h5::StoreError naming the store, the shard and the
+// cause (disk full, read-only, directory gone); the shards finished before it stay intact, and
+// the writer accepts nothing more.
 //
 // Only one writer may have a store open (an flock on STORE/.lock enforces it). Not
 // thread-safe: one serial writer node calls it (shard compression inside is parallel).
+// The catalog must outlive the writer.
 #pragma once
 
 #include <exception>
 #include <memory>
-#include <thread>
 #include <string>
+#include <thread>
 #include <unordered_set>
 
+#include "engine/catalog.hpp"
 #include "engine/component_access.hpp"
-#include "engine/component_info.hpp"
 #include "engine/store/shard_buffer.hpp"
 #include "engine/store/write_options.hpp"
 
@@ -34,14 +38,17 @@ enum class OpenMode {
 
 class StoreWriter {
  public:
+  // Throws h5::StoreError: the directory is not a store, is read-only, cannot be created, or
+  // another process writes it.
   StoreWriter(std::string dir, const ComponentCatalog& catalog, OpenMode mode,
               WriteOptions options = {});
-  ~StoreWriter();  // flushes; errors there are logged, call close() to see them
+  ~StoreWriter();  // closes; an error not yet reported is printed as one line
   StoreWriter(const StoreWriter&) = delete;
   StoreWriter& operator=(const StoreWriter&) = delete;
 
   // Source keys and ids already in finished shards (for --resume and duplicate checks).
   const std::unordered_set<std::string>& finished_keys() const { return keys_; }
+  // O(1): ids in finished shards and those added since.
   bool contains(EntityId id) const { return ids_.count(id) != 0; }
 
   // Buffers one entity; writes a shard when the buffer is full. Throws std::invalid_argument
@@ -59,6 +66,7 @@ class StoreWriter {
 
  private:
   void settle_commit();
+  void check_usable() const;
 
   std::string dir_;
   const ComponentCatalog* catalog_;
@@ -66,11 +74,13 @@ class StoreWriter {
   ShardBuffer buffer_, in_flight_;
   std::thread committer_;
   std::exception_ptr commit_error_;
+  std::string failed_;  // set once a shard could not be written: why
+  std::string in_flight_name_;
   std::unordered_set<std::string> keys_;
   std::unordered_set<EntityId> ids_;
   int next_shard_ = 0;
   int lock_fd_ = -1;
-  std::size_t written_ = 0, shards_written_ = 0;
+  std::size_t written_ = 0, shards_written_ = 0, shards_before_ = 0;
   bool closed_ = false;
 };
 

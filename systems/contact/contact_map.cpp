@@ -126,7 +126,8 @@ std::vector<std::uint8_t> one_side(const PointsXd& cloud, const Tree& tree,
     hits.clear();
     tree.index->radiusSearch(p, r * r * (1 + 1e-9) + 1e-300, hits, params);
     for (const auto& [i, d] : hits)
-      if (std::sqrt(squared_distance(cloud, i, cloud, c)) <= r) mask[static_cast<std::size_t>(i)] = 1;
+      if (std::sqrt(squared_distance(cloud, i, cloud, c)) <= r)
+        mask[static_cast<std::size_t>(i)] = 1;
   }
   for (Eigen::Index c : core) mask[static_cast<std::size_t>(c)] = 1;
   return mask;
@@ -134,7 +135,8 @@ std::vector<std::uint8_t> one_side(const PointsXd& cloud, const Tree& tree,
 
 void check_cloud(const PointsXd& p, const char* what) {
   if (p.rows() == 0) throw std::invalid_argument(std::string(what) + " cloud is empty");
-  if (!p.allFinite()) throw std::invalid_argument(std::string(what) + " cloud has non-finite points");
+  if (!p.allFinite())
+    throw std::invalid_argument(std::string(what) + " cloud has non-finite points");
 }
 
 }  // namespace
@@ -174,21 +176,20 @@ ContactMapResult compute_contact_maps(const PointsXd& object_m, const PointsXd& 
   for (Eigen::Index j : nn_of_hand) ++vote_o[static_cast<std::size_t>(j)];
   for (Eigen::Index i : nn_of_object) ++vote_h[static_cast<std::size_t>(i)];
   ContactMapResult r;
-  r.object = one_side(object_m, object_tree, vote_o, d2_object, s, &r.object_core, &r.object_fallback);
+  r.object =
+      one_side(object_m, object_tree, vote_o, d2_object, s, &r.object_core, &r.object_fallback);
   r.hand = one_side(hand_m, hand_tree, vote_h, d2_hand, s, &r.hand_core, &r.hand_fallback);
   return r;
 }
 
-std::string ContactMapSettings::to_json() const {
-  return nlohmann::json{{"alpha", alpha},       {"beta", beta}, {"epsilon_m2", epsilon_m2},
-                        {"gamma", gamma},       {"knn", knn},
-                        {"fallback_quantile", fallback_quantile}}
-      .dump();
+nlohmann::json ContactMapSettings::to_json() const {
+  return nlohmann::json{{"alpha", alpha}, {"beta", beta}, {"epsilon_m2", epsilon_m2},
+                        {"gamma", gamma}, {"knn", knn},   {"fallback_quantile", fallback_quantile}};
 }
 
 System make_contact_map_system(const ContactMapSettings& settings) {
-  System s = make_system("contact_map", [settings](const ObjectPoints& obj, const HandVertices& hand,
-                                                   ContactMaps& out) {
+  System s = make_system("contact_map", [settings](const ObjectPoints& obj,
+                                                   const HandVertices& hand, ContactMaps& out) {
     if (obj.points.rows() == 0) throw ComponentError("ObjectPoints", "no points");
     if (hand.vertices.rows() == 0) throw ComponentError("HandVertices", "no vertices");
     PointsXd o = (obj.points.cast<double>() * static_cast<double>(obj.scale_m)).rowwise() +
@@ -200,7 +201,7 @@ System make_contact_map_system(const ContactMapSettings& settings) {
     out.object = r.object;
     out.hand = r.hand;
   });
-  s.settings_json = settings.to_json();
+  s.settings = settings.to_json();
   return s;
 }
 

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -34,9 +35,8 @@ struct ContactMapSettings {
   double gamma = 0.2;              // expansion radius, in units of the mean k-NN distance
   int knn = 8;                     // k of the mean k-NN distance
   double fallback_quantile = 0.1;  // used when no candidate passes the distance test
-  std::string to_json() const;
+  nlohmann::json to_json() const;
 };
-
 
 struct ContactMapResult {
   std::vector<std::uint8_t> object, hand;  // 0/1 per point

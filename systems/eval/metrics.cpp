@@ -2,20 +2,22 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
-#include <stdexcept>
-#include <array>
-#include <tuple>
 #include <set>
+#include <stdexcept>
+#include <tuple>
 
-#include "systems/eval/solid_grid.hpp"
-#include "systems/physics/mesh_distance.hpp"
+#include "systems/mesh/mesh_distance.hpp"
+#include "systems/mesh/solid_grid.hpp"
 
 namespace freehoi {
 
 namespace {
-Eigen::Vector3d vec(const PointsXf& v, Eigen::Index i) { return v.row(i).transpose().cast<double>(); }
+Eigen::Vector3d vec(const PointsXf& v, Eigen::Index i) {
+  return v.row(i).transpose().cast<double>();
+}
 }  // namespace
 
 double mpvpe_mm(const PointsXf& pred, const PointsXf& gt) {
@@ -34,7 +36,8 @@ double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
 std::vector<double> surface_distances(const PointsXf& points, const ObjectMesh& m) {
   const MeshDistance surface(m.vertices.cast<double>(), m.faces);
   std::vector<double> out(static_cast<std::size_t>(points.rows()));
-  for (Eigen::Index i = 0; i < points.rows(); ++i) out[static_cast<std::size_t>(i)] = surface.closest(vec(points, i)).distance;
+  for (Eigen::Index i = 0; i < points.rows(); ++i)
+    out[static_cast<std::size_t>(i)] = surface.closest(vec(points, i)).distance;
   return out;
 }
 
@@ -67,7 +70,6 @@ bool in_contact(const PointsXf& hand, const ObjectMesh& object, double threshold
     if (d <= threshold) return true;
   return false;
 }
-
 
 }  // namespace freehoi
 
@@ -103,7 +105,8 @@ double trace_sqrt_product(const Eigen::MatrixXd& s1, const Eigen::MatrixXd& s2) 
   const Eigen::VectorXd l1 = e1.eigenvalues().cwiseMax(0.0).cwiseSqrt();
   const Eigen::MatrixXd root1 = e1.eigenvectors() * l1.asDiagonal() * e1.eigenvectors().transpose();
   const Eigen::MatrixXd m = root1 * s2 * root1;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> em(0.5 * (m + m.transpose()), Eigen::EigenvaluesOnly);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> em(0.5 * (m + m.transpose()),
+                                                    Eigen::EigenvaluesOnly);
   return em.eigenvalues().cwiseMax(0.0).cwiseSqrt().sum();
 }
 
@@ -128,18 +131,21 @@ double frechet_distance(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 
 namespace freehoi {
 
-double penetration_volume_surface_voxels_cm3(const ObjectMesh& sealed_hand, const ObjectMesh& object, double pitch_m) {
+double penetration_volume_surface_voxels_cm3(const ObjectMesh& sealed_hand,
+                                             const ObjectMesh& object, double pitch_m) {
   if (!(pitch_m > 0)) throw std::invalid_argument("penetration volume: pitch must be > 0");
   if (object.faces.rows() == 0 || sealed_hand.faces.rows() == 0) return 0.0;
   const Box3 box = bounding_box(object.vertices);
   // The voxel grid covers the object's box; points on its upper faces belong to the last voxel.
   Eigen::Vector3i cells;
-  for (int c = 0; c < 3; ++c) cells[c] = std::max(1, static_cast<int>(std::ceil((box.hi[c] - box.lo[c]) / pitch_m - 1e-9)));
+  for (int c = 0; c < 3; ++c)
+    cells[c] = std::max(1, static_cast<int>(std::ceil((box.hi[c] - box.lo[c]) / pitch_m - 1e-9)));
   // Surface voxels: every voxel a triangle passes through, found by sampling each triangle
   // at a spacing of a quarter voxel.
   std::set<std::array<int, 3>> voxels;
   for (Eigen::Index f = 0; f < object.faces.rows(); ++f) {
-    const Eigen::Vector3d a = vec(object.vertices, object.faces(f, 0)), b = vec(object.vertices, object.faces(f, 1)),
+    const Eigen::Vector3d a = vec(object.vertices, object.faces(f, 0)),
+                          b = vec(object.vertices, object.faces(f, 1)),
                           c = vec(object.vertices, object.faces(f, 2));
     const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
     const int n = std::max(1, static_cast<int>(std::ceil(4 * longest / pitch_m)));
@@ -148,14 +154,18 @@ double penetration_volume_surface_voxels_cm3(const ObjectMesh& sealed_hand, cons
         const Eigen::Vector3d p = a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n);
         const Eigen::Vector3d q = ((p - box.lo) / pitch_m).array().floor();
         std::array<int, 3> cell;
-        for (int d = 0; d < 3; ++d) cell[static_cast<std::size_t>(d)] = std::clamp(static_cast<int>(q[d]), 0, cells[d] - 1);
+        for (int d = 0; d < 3; ++d)
+          cell[static_cast<std::size_t>(d)] = std::clamp(static_cast<int>(q[d]), 0, cells[d] - 1);
         voxels.insert(cell);
       }
   }
   PointsXf centres(static_cast<Eigen::Index>(voxels.size()), 3);
   Eigen::Index k = 0;
   for (const auto& v : voxels)
-    centres.row(k++) = (box.lo + pitch_m * (Eigen::Vector3d(v[0], v[1], v[2]) + Eigen::Vector3d::Constant(0.5))).cast<float>().transpose();
+    centres.row(k++) =
+        (box.lo + pitch_m * (Eigen::Vector3d(v[0], v[1], v[2]) + Eigen::Vector3d::Constant(0.5)))
+            .cast<float>()
+            .transpose();
   const auto inside = inside_points(sealed_hand.vertices, sealed_hand.faces, centres);
   const double count = static_cast<double>(std::count(inside.begin(), inside.end(), 1));
   return count * pitch_m * pitch_m * pitch_m * 1e6;

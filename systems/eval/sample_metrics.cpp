@@ -15,49 +15,37 @@
 
 namespace freehoi {
 
-std::string SampleMetricsSettings::to_json() const {
-  return nlohmann::json{{"pv_convention", pv_convention == PvConvention::kHalo ? "halo" : "grasptta"},
-                        {"pv_pitch_m", pitch()},
-                        {"contact_threshold_m", contact_threshold_m},
-                        {"part_min_vertices", part_min_vertices}}
-      .dump();
+nlohmann::json SampleMetricsSettings::to_json() const {
+  return nlohmann::json{
+      {"pv_convention", pv_convention == PvConvention::kHalo ? "halo" : "grasptta"},
+      {"pv_pitch_m", pitch()},
+      {"contact_threshold_m", contact_threshold_m},
+      {"part_min_vertices", part_min_vertices}};
 }
 
 namespace {
 
-// Hand models by name with their part labels, loaded once (shared by all worker threads).
-struct LabelledModel {
-  HandModel model;
-  std::vector<int> labels;
-};
-std::shared_ptr<const LabelledModel> labelled_model(const std::string& name) {
-  static std::mutex mutex;
-  static std::map<std::string, std::shared_ptr<const LabelledModel>> cache;
-  std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = cache[name];
-  if (!slot) {
-    auto m = std::make_shared<LabelledModel>();
-    try {
-      m->model = load_hand_model(name);
-    } catch (const std::exception& e) {
-      throw ComponentError("HandVertices", "hand model '" + name + "': " + e.what());
-    }
-    m->labels = label_hand_parts(m->model);
-    slot = m;
+std::shared_ptr<const LabelledHand> labelled_model(const std::string& name) {
+  try {
+    return labelled_hand(name);
+  } catch (const std::exception& e) {
+    throw ComponentError("HandVertices", "hand model '" + name + "': " + e.what());
   }
-  return slot;
 }
 
 // Part contacts of one side: its PartContacts, else derived from its ContactMaps.
-bool part_contacts_of(const ComponentAccess& e, const LabelledModel& m, int min_vertices, PartContacts& out, const char* side) {
+bool part_contacts_of(const ComponentAccess& e, const LabelledHand& m, int min_vertices,
+                      PartContacts& out, const char* side) {
   if (const auto* p = e.find<PartContacts>()) {
     out = *p;
     return true;
   }
   if (const auto* c = e.find<ContactMaps>()) {
     if (c->hand.size() != m.labels.size())
-      throw ComponentError("ContactMaps", std::string(side) + " hand map has " + std::to_string(c->hand.size()) +
-                                              " values, the hand model " + m.model.name + " " + std::to_string(m.labels.size()));
+      throw ComponentError("ContactMaps", std::string(side) + " hand map has " +
+                                              std::to_string(c->hand.size()) +
+                                              " values, the hand model " + m.model.name + " " +
+                                              std::to_string(m.labels.size()));
     out = part_contacts_from_map(m.labels, c->hand, min_vertices);
     return true;
   }
@@ -66,32 +54,40 @@ bool part_contacts_of(const ComponentAccess& e, const LabelledModel& m, int min_
 
 }  // namespace
 
-System make_sample_metrics_system(GroundTruthLookup ground_truth, const SampleMetricsSettings& settings) {
+System make_sample_metrics_system(GroundTruthLookup ground_truth,
+                                  const SampleMetricsSettings& settings) {
   System s;
   s.name = "sample_metrics";
-  s.settings_json = settings.to_json();
-  s.reads = {component_ref<HandVertices>()};
-  s.writes = {component_ref<Quality>()};
+  s.settings = settings.to_json();
+  s.reads = {&component_info<HandVertices>()};
+  s.writes = {&component_info<Quality>()};
   s.run = [ground_truth, settings](ComponentAccess& e) {
     const auto gt = ground_truth(e.id());
-    if (!gt) throw ComponentError("HandVertices", "the ground-truth store has no entity with this id");
+    if (!gt)
+      throw ComponentError("HandVertices", "the ground-truth store has no entity with this id");
     const auto& pred_hand = *e.find<HandVertices>();
     const auto* gt_hand = gt->find<HandVertices>();
-    if (!gt_hand) throw ComponentError("HandVertices", "the ground-truth entity has no HandVertices");
+    if (!gt_hand)
+      throw ComponentError("HandVertices", "the ground-truth entity has no HandVertices");
     if (pred_hand.vertices.rows() != gt_hand->vertices.rows())
-      throw ComponentError("HandVertices", "prediction has " + std::to_string(pred_hand.vertices.rows()) +
-                                               " vertices, ground truth " + std::to_string(gt_hand->vertices.rows()));
-    if (!pred_hand.vertices.allFinite()) throw ComponentError("HandVertices", "prediction has non-finite vertices");
-    Quality& q = *static_cast<Quality*>(e.emplace(component_ref<Quality>()));
+      throw ComponentError("HandVertices", "prediction has " +
+                                               std::to_string(pred_hand.vertices.rows()) +
+                                               " vertices, ground truth " +
+                                               std::to_string(gt_hand->vertices.rows()));
+    if (!pred_hand.vertices.allFinite())
+      throw ComponentError("HandVertices", "prediction has non-finite vertices");
+    Quality& q = e.emplace<Quality>();
     q.set("mpvpe_mm", mpvpe_mm(pred_hand.vertices, gt_hand->vertices));
     const auto model = labelled_model(pred_hand.model);
     if (model->model.num_vertices() != pred_hand.vertices.rows())
-      throw ComponentError("HandVertices", "has " + std::to_string(pred_hand.vertices.rows()) + " vertices, its model " +
-                                               pred_hand.model + " " + std::to_string(model->model.num_vertices()));
+      throw ComponentError("HandVertices", "has " + std::to_string(pred_hand.vertices.rows()) +
+                                               " vertices, its model " + pred_hand.model + " " +
+                                               std::to_string(model->model.num_vertices()));
     PartContacts pp, gp;
     if (part_contacts_of(e, *model, settings.part_min_vertices, pp, "predicted") &&
         part_contacts_of(*gt, *model, settings.part_min_vertices, gp, "ground-truth")) {
-      const std::vector<std::uint8_t> a(pp.parts.begin(), pp.parts.end()), b(gp.parts.begin(), gp.parts.end());
+      const std::vector<std::uint8_t> a(pp.parts.begin(), pp.parts.end()),
+          b(gp.parts.begin(), gp.parts.end());
       const PartScores ps = part_scores(a, b);
       q.set("p_iou", ps.iou);
       q.set("p_f1", ps.f1);
@@ -107,8 +103,11 @@ System make_sample_metrics_system(GroundTruthLookup ground_truth, const SampleMe
       q.set("pd_cm", penetration_depth_cm(pred_hand.vertices, sealed_object));
       q.set("pv_cm3", settings.pv_convention == PvConvention::kHalo
                           ? penetration_volume_cm3(sealed_hand, sealed_object, settings.pitch())
-                          : penetration_volume_surface_voxels_cm3(sealed_hand, sealed_object, settings.pitch()));
-      q.set("contact", in_contact(pred_hand.vertices, sealed_object, settings.contact_threshold_m) ? 1.0 : 0.0);
+                          : penetration_volume_surface_voxels_cm3(sealed_hand, sealed_object,
+                                                                  settings.pitch()));
+      q.set("contact", in_contact(pred_hand.vertices, sealed_object, settings.contact_threshold_m)
+                           ? 1.0
+                           : 0.0);
     }
   };
   return s;

@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "engine/entity_record.hpp"
 #include "engine/system.hpp"
@@ -27,13 +28,16 @@ struct SampleMetricsSettings {
   double pv_pitch_m = 0;              // 0: the convention's default
   double contact_threshold_m = 5e-3;  // GraspTTA's contact distance
   int part_min_vertices = 1;          // vertices in contact for a part to count
-  double pitch() const { return pv_pitch_m > 0 ? pv_pitch_m : pv_convention == PvConvention::kHalo ? 1e-3 : 5e-3; }
-  std::string to_json() const;
+  double pitch() const {
+    return pv_pitch_m > 0 ? pv_pitch_m : pv_convention == PvConvention::kHalo ? 1e-3 : 5e-3;
+  }
+  nlohmann::json to_json() const;
 };
 
 // Returns the ground-truth entity of `id`, or null when the ground-truth store lacks it.
 using GroundTruthLookup = std::function<std::shared_ptr<const EntityRecord>(EntityId)>;
 
-System make_sample_metrics_system(GroundTruthLookup ground_truth, const SampleMetricsSettings& settings = {});
+System make_sample_metrics_system(GroundTruthLookup ground_truth,
+                                  const SampleMetricsSettings& settings = {});
 
 }  // namespace freehoi

@@ -34,27 +34,27 @@
 
 namespace freehoi {
 
-
 struct HandModel {
   static constexpr int kJoints = 16;
   static constexpr int kShape = 10;
   static constexpr int kPoseFeatures = 135;  // 15 joints x 9 entries of (R - I), row-major
   // MANO's kinematic tree: parent of joint j (-1 for the wrist). Joint order: 0 wrist, 1-3
   // index, 4-6 middle, 7-9 pinky, 10-12 ring, 13-15 thumb (MCP/CMC to distal).
-  static constexpr std::array<int, 16> kParents = {-1, 0, 1, 2, 0, 4, 5, 0, 7, 8, 0, 10, 11, 0, 13, 14};
+  static constexpr std::array<int, 16> kParents = {-1, 0, 1, 2,  0,  4, 5,  0,
+                                                   7,  8, 0, 10, 11, 0, 13, 14};
   // 21-keypoint order: entry k is joint k' (< 16) or fingertip k' - 16 (thumb..pinky).
-  static constexpr std::array<int, 21> kKeypointOrder = {0, 13, 14, 15, 16, 1, 2, 3, 17, 4, 5,
-                                                         6, 18, 10, 11, 12, 19, 7, 8, 9, 20};
+  static constexpr std::array<int, 21> kKeypointOrder = {0, 13, 14, 15, 16, 1,  2, 3, 17, 4, 5,
+                                                         6, 18, 10, 11, 12, 19, 7, 8, 9,  20};
 
-  std::string name;                // "builtin-webxr-right", "mano-right", ...
+  std::string name;  // "builtin-webxr-right", "mano-right", ...
   HandSide side = HandSide::kRight;
-  PointsXd v_template;             // (V, 3) rest vertices, metres
-  FacesXi faces;                   // (F, 3)
+  PointsXd v_template;  // (V, 3) rest vertices, metres
+  FacesXi faces;        // (F, 3)
   using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   RowMatrixXd shape_dirs;  // (3V, 10): row 3v+c = offset of vertex v, axis c, per unit beta, m
   RowMatrixXd pose_dirs;   // (3V, 135) or empty (no pose blend shapes), m
-  Eigen::Matrix<double, 16, 3, Eigen::RowMajor> joint_template;  // rest joints, metres
-  Eigen::Matrix<double, 48, 10> joint_shape_dirs;                // row 3j+c per unit beta, m
+  Eigen::Matrix<double, 16, 3, Eigen::RowMajor> joint_template;        // rest joints, metres
+  Eigen::Matrix<double, 48, 10> joint_shape_dirs;                      // row 3j+c per unit beta, m
   Eigen::Matrix<double, Eigen::Dynamic, 16, Eigen::RowMajor> weights;  // (V, 16), rows sum to 1
   std::array<int, 5> tip_vertices{};  // fingertip vertex of thumb, index, middle, ring, pinky
   // Pose PCA: hand_pose = pca_mean + coeffs * pca_components.topRows(n) (rows are components).
@@ -76,8 +76,8 @@ HandModel load_hand_model_file(const std::string& path);
 void save_hand_model(const HandModel& model, const std::string& path);
 
 // Resolves a model by name or path: "builtin-right" / "builtin-left" (or the full
-// "builtin-webxr-*" names) load the WebXR hand from $FREEHOI_DATA/hand (default ./data/open,
-// else the source tree's data/open);
+// "builtin-webxr-*" names) load the WebXR hand from open/hand/ of the data directory
+// (systems/data/data_dir.hpp);
 // "mano-right" / "mano-left" load $FREEHOI_MANO_DIR/mano_{right,left}.h5; a path ending in
 // .h5 or .glb loads that file.
 HandModel load_hand_model(const std::string& name_or_path);

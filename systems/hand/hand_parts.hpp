@@ -22,6 +22,8 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "components/part_contacts.hpp"
@@ -47,9 +49,18 @@ Eigen::Vector3d bone_palmar_direction(const HandModel& model, int joint);
 // Part label (0-16) of every vertex of the model.
 std::vector<int> label_hand_parts(const HandModel& model);
 
+// A hand model by name (load_hand_model) with its part labels, loaded and labelled once per
+// process and shared by every thread. Throws std::runtime_error when the model cannot be loaded.
+struct LabelledHand {
+  HandModel model;
+  std::vector<int> labels;  // label_hand_parts(model)
+};
+std::shared_ptr<const LabelledHand> labelled_hand(const std::string& name);
+
 // Per-part contact from a per-vertex hand contact map: part p is in contact when at least
 // `min_vertices` of its vertices are. Throws std::invalid_argument on a size mismatch.
-PartContacts part_contacts_from_map(const std::vector<int>& labels, const std::vector<std::uint8_t>& hand_contact,
+PartContacts part_contacts_from_map(const std::vector<int>& labels,
+                                    const std::vector<std::uint8_t>& hand_contact,
                                     int min_vertices = 1);
 std::uint8_t label7_from_parts(const std::array<std::uint8_t, 17>& parts);
 

@@ -5,8 +5,8 @@
 
 #include "components/clip_meta.hpp"
 #include "systems/hand/hand_parts.hpp"
+#include "systems/mesh/mesh_distance.hpp"
 #include "systems/mesh/seal.hpp"
-#include "systems/physics/mesh_distance.hpp"
 
 namespace freehoi {
 
@@ -20,7 +20,8 @@ namespace {
 // Bends joint j by `angle` rad about its flexion axis (towards the palm).
 void bend(const HandModel& m, ManoParams& p, int j, double angle) {
   const Eigen::Vector3d axis = bone_axis(m, j).cross(bone_palmar_direction(m, j)).normalized();
-  for (int c = 0; c < 3; ++c) p.hand_pose[static_cast<std::size_t>(3 * (j - 1) + c)] = static_cast<float>(angle * axis[c]);
+  for (int c = 0; c < 3; ++c)
+    p.hand_pose[static_cast<std::size_t>(3 * (j - 1) + c)] = static_cast<float>(angle * axis[c]);
 }
 
 Eigen::Vector3d vertex_normal(const ObjectMesh& o, Eigen::Index v) {
@@ -28,7 +29,8 @@ Eigen::Vector3d vertex_normal(const ObjectMesh& o, Eigen::Index v) {
   for (Eigen::Index f = 0; f < o.faces.rows(); ++f)
     for (int k = 0; k < 3; ++k)
       if (o.faces(f, k) == v) {
-        const Eigen::Vector3d a = o.vertices.row(o.faces(f, 0)).cast<double>(), b = o.vertices.row(o.faces(f, 1)).cast<double>(),
+        const Eigen::Vector3d a = o.vertices.row(o.faces(f, 0)).cast<double>(),
+                              b = o.vertices.row(o.faces(f, 1)).cast<double>(),
                               c = o.vertices.row(o.faces(f, 2)).cast<double>();
         n += (b - a).cross(c - a);
       }
@@ -43,15 +45,20 @@ void set_rotation(ManoParams& p, const Eigen::Matrix3d& R) {
 
 }  // namespace
 
-ManoParams scripted_placement(const HandModel& m, const ObjectMesh& object, const std::string& action, double max_depth_m) {
-  if (std::find(scripted_actions().begin(), scripted_actions().end(), action) == scripted_actions().end())
-    throw ComponentError("ClipMeta", "no scripted placement for action group '" + action + "' (poke, push, lift)");
+ManoParams scripted_placement(const HandModel& m, const ObjectMesh& object,
+                              const std::string& action, double max_depth_m) {
+  if (std::find(scripted_actions().begin(), scripted_actions().end(), action) ==
+      scripted_actions().end())
+    throw ComponentError(
+        "ClipMeta", "no scripted placement for action group '" + action + "' (poke, push, lift)");
   if (object.vertices.rows() == 0) throw ComponentError("ObjectMesh", "has no vertices");
   ManoParams p;
   p.side = static_cast<std::uint8_t>(m.side);
   Eigen::Index target;
-  if (action == "push") object.vertices.col(0).maxCoeff(&target);
-  else object.vertices.col(1).maxCoeff(&target);
+  if (action == "push")
+    object.vertices.col(0).maxCoeff(&target);
+  else
+    object.vertices.col(1).maxCoeff(&target);
   const Eigen::Vector3d point = object.vertices.row(target).cast<double>().transpose();
   Eigen::Vector3d normal = vertex_normal(object, target);
   if (action == "push" && normal.x() < 0.3) normal = Eigen::Vector3d::UnitX();
@@ -59,19 +66,25 @@ ManoParams scripted_placement(const HandModel& m, const ObjectMesh& object, cons
   const Eigen::Vector3d palmar = palmar_direction(m);
   // Keypoints (21 order): 5 index MCP, 8 index tip; palm centre ~ mean of wrist and MCPs.
   auto palm_centre = [](const HandPose& h) {
-    return Eigen::Vector3d(((h.joints.row(0) + h.joints.row(5) + h.joints.row(9) + h.joints.row(13) + h.joints.row(17)) / 5.0f).cast<double>().transpose());
+    return Eigen::Vector3d(((h.joints.row(0) + h.joints.row(5) + h.joints.row(9) +
+                             h.joints.row(13) + h.joints.row(17)) /
+                            5.0f)
+                               .cast<double>()
+                               .transpose());
   };
   Eigen::Vector3d anchor_target;
   if (action == "poke") {
     for (int j : {4, 5, 6, 7, 8, 9, 10, 11, 12}) bend(m, p, j, 1.3);
     for (int j : {14, 15}) bend(m, p, j, 0.6);
     const HandPose local = pose_hand(m, p);
-    const Eigen::Vector3d finger = (local.joints.row(8) - local.joints.row(5)).cast<double>().transpose().normalized();
+    const Eigen::Vector3d finger =
+        (local.joints.row(8) - local.joints.row(5)).cast<double>().transpose().normalized();
     set_rotation(p, Eigen::Quaterniond::FromTwoVectors(finger, -normal).toRotationMatrix());
     anchor_target = point - 1e-3 * normal;
     const HandPose rotated = pose_hand(m, p);
     const Eigen::Vector3d tip = rotated.joints.row(8).cast<double>().transpose();
-    for (int c = 0; c < 3; ++c) p.transl[static_cast<std::size_t>(c)] = static_cast<float>(anchor_target[c] - tip[c]);
+    for (int c = 0; c < 3; ++c)
+      p.transl[static_cast<std::size_t>(c)] = static_cast<float>(anchor_target[c] - tip[c]);
   } else {
     if (action == "lift")
       for (int j = 1; j < 16; ++j)
@@ -81,7 +94,8 @@ ManoParams scripted_placement(const HandModel& m, const ObjectMesh& object, cons
     // The palm's skin is about 1.5 cm in front of the palm's joints.
     anchor_target = point + 0.014 * normal;
     const Eigen::Vector3d c = palm_centre(rotated);
-    for (int k = 0; k < 3; ++k) p.transl[static_cast<std::size_t>(k)] = static_cast<float>(anchor_target[k] - c[k]);
+    for (int k = 0; k < 3; ++k)
+      p.transl[static_cast<std::size_t>(k)] = static_cast<float>(anchor_target[k] - c[k]);
   }
   // Walk out of the object.
   const ObjectMesh sealed = seal_mesh(object);
@@ -105,10 +119,11 @@ ManoParams scripted_placement(const HandModel& m, const ObjectMesh& object, cons
 }
 
 System make_scripted_placement_system(std::shared_ptr<const HandModel> model) {
-  System s = make_system("scripted_placement", [model](const ObjectMesh& object, const ClipMeta& meta, ManoParams& out) {
-    out = scripted_placement(*model, object, meta.action_group);
-  });
-  s.settings_json = "{\"model\":\"" + model->name + "\",\"max_depth_m\":0.002}";
+  System s = make_system("scripted_placement",
+                         [model](const ObjectMesh& object, const ClipMeta& meta, ManoParams& out) {
+                           out = scripted_placement(*model, object, meta.action_group);
+                         });
+  s.settings = {{"model", model->name}, {"max_depth_m", 2e-3}};
   return s;
 }
 

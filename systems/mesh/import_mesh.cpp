@@ -2,7 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "components/source_file.hpp"
+#include "engine/source_file.hpp"
 
 namespace freehoi {
 
@@ -12,9 +12,8 @@ System make_import_mesh_system(const MeshLoadSettings& settings) {
     validate_mesh(mesh);
   });
   s.version = "1";
-  s.settings_json = nlohmann::json{{"unit_scale_m", settings.unit_scale_m},
-                                   {"drop_degenerate_faces", settings.drop_degenerate_faces}}
-                        .dump();
+  s.settings = {{"unit_scale_m", settings.unit_scale_m},
+                {"drop_degenerate_faces", settings.drop_degenerate_faces}};
   return s;
 }
 

@@ -73,7 +73,8 @@ ObjectPoints sample_surface_points(const ObjectMesh& mesh, int num_points, std::
   if (!(radius > 0)) throw ComponentError("ObjectPoints", "all sampled points coincide");
   out.points.resize(num_points, 3);
   for (int k = 0; k < num_points; ++k)
-    out.points.row(k) = ((pts[static_cast<std::size_t>(k)] - centre) / radius).cast<float>().transpose();
+    out.points.row(k) =
+        ((pts[static_cast<std::size_t>(k)] - centre) / radius).cast<float>().transpose();
   out.scale_m = static_cast<float>(radius);
   out.centre_m = centre.cast<float>();
   return out;
@@ -90,8 +91,7 @@ System make_sample_points_system(const SamplePointsSettings& settings) {
     quality.set("num_vertices", static_cast<double>(mesh.vertices.rows()));
     quality.set("num_faces", static_cast<double>(mesh.faces.rows()));
   });
-  s.settings_json =
-      nlohmann::json{{"num_points", settings.num_points}, {"seed", settings.seed}}.dump();
+  s.settings = {{"num_points", settings.num_points}, {"seed", settings.seed}};
   return s;
 }
 

@@ -14,10 +14,11 @@ LossTerm zero_term(Eigen::Index nv) {
   return t;
 }
 
-std::vector<Eigen::Index> selected(const std::vector<std::uint8_t>& map, Eigen::Index expected, const char* what) {
+std::vector<Eigen::Index> selected(const std::vector<std::uint8_t>& map, Eigen::Index expected,
+                                   const char* what) {
   if (static_cast<Eigen::Index>(map.size()) != expected)
-    throw std::invalid_argument(std::string(what) + " has " + std::to_string(map.size()) + " values for " +
-                                std::to_string(expected) + " points");
+    throw std::invalid_argument(std::string(what) + " has " + std::to_string(map.size()) +
+                                " values for " + std::to_string(expected) + " points");
   std::vector<Eigen::Index> idx;
   for (std::size_t i = 0; i < map.size(); ++i)
     if (map[i]) idx.push_back(static_cast<Eigen::Index>(i));
@@ -49,7 +50,8 @@ SoftNearest soft_nearest(const Eigen::Vector3d& y, const PointsXd& P, double tau
 }
 
 // (d soft_nearest / d y)^T g = (2 / tau) sum_i w_i (P_i - m)((P_i - m) . g).
-Eigen::Vector3d soft_nearest_vjp(const SoftNearest& s, const PointsXd& P, double tau, const Eigen::Vector3d& g) {
+Eigen::Vector3d soft_nearest_vjp(const SoftNearest& s, const PointsXd& P, double tau,
+                                 const Eigen::Vector3d& g) {
   Eigen::Vector3d out = Eigen::Vector3d::Zero();
   for (Eigen::Index i = 0; i < P.rows(); ++i) {
     const double w = s.w[static_cast<std::size_t>(i)];
@@ -62,8 +64,8 @@ Eigen::Vector3d soft_nearest_vjp(const SoftNearest& s, const PointsXd& P, double
 
 // Adds (d soft_nearest(y) / d P_j)^T g to grad.row(j) for every j:
 // w_j g + (2 / tau) w_j (y - P_j)((P_j - m) . g).
-void soft_nearest_vjp_points(const SoftNearest& s, const PointsXd& P, double tau, const Eigen::Vector3d& y,
-                             const Eigen::Vector3d& g, PointsXd& grad) {
+void soft_nearest_vjp_points(const SoftNearest& s, const PointsXd& P, double tau,
+                             const Eigen::Vector3d& y, const Eigen::Vector3d& g, PointsXd& grad) {
   for (Eigen::Index j = 0; j < P.rows(); ++j) {
     const double w = s.w[static_cast<std::size_t>(j)];
     if (w < 1e-300) continue;
@@ -73,54 +75,82 @@ void soft_nearest_vjp_points(const SoftNearest& s, const PointsXd& P, double tau
 }
 
 Eigen::Vector3d sign(const Eigen::Vector3d& r) {
-  return {r.x() > 0 ? 1.0 : r.x() < 0 ? -1.0 : 0.0, r.y() > 0 ? 1.0 : r.y() < 0 ? -1.0 : 0.0, r.z() > 0 ? 1.0 : r.z() < 0 ? -1.0 : 0.0};
+  return {r.x() > 0   ? 1.0
+          : r.x() < 0 ? -1.0
+                      : 0.0,
+          r.y() > 0   ? 1.0
+          : r.y() < 0 ? -1.0
+                      : 0.0,
+          r.z() > 0   ? 1.0
+          : r.z() < 0 ? -1.0
+                      : 0.0};
 }
 
 }  // namespace
 
-LossTerm penetration_loss(const PointsXd& V, const HandPhysics& hand, const MeshDistance& object, const PointsXd& O) {
+LossTerm penetration_loss(const PointsXd& V, const HandPhysics& hand, const MeshDistance& object,
+                          const PointsXd& O, const InsideTest* object_inside) {
   LossTerm t = zero_term(V.rows());
   // Hand vertices inside the object: d(depth^2)/dv = 2 (v - c), c the closest surface point.
   for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    if (object_inside && !object_inside->inside(V.row(v).transpose())) continue;
     const ClosestPoint cp = object.closest(V.row(v).transpose());
-    if (cp.signed_distance >= 0) continue;
+    if (!object_inside && cp.signed_distance >= 0) continue;
     t.value += cp.distance * cp.distance / static_cast<double>(V.rows());
-    t.grad_vertices.row(v) += 2.0 * (V.row(v) - cp.point.transpose()) / static_cast<double>(V.rows());
+    t.grad_vertices.row(v) +=
+        2.0 * (V.row(v) - cp.point.transpose()) / static_cast<double>(V.rows());
   }
   if (O.rows() == 0) return t;
   // Object points inside the sealed hand: the closest point c = sum_k b_k s_k moves with the
   // sealed vertices s_k; d(depth^2)/ds_k = 2 b_k (c - o).
   const PointsXd S = sealed_positions(hand.seal, V);
+  // Only object points inside the hand's box can be inside the hand.
+  const Eigen::RowVector3d lo = S.colwise().minCoeff(), hi = S.colwise().maxCoeff();
+  std::vector<Eigen::Index> near;
+  for (Eigen::Index i = 0; i < O.rows(); ++i)
+    if ((O.row(i).array() >= lo.array()).all() && (O.row(i).array() <= hi.array()).all())
+      near.push_back(i);
+  if (near.empty()) return t;
   const MeshDistance surface(S, hand.seal.faces);
   PointsXd grad_sealed = PointsXd::Zero(S.rows(), 3);
-  for (Eigen::Index i = 0; i < O.rows(); ++i) {
+  for (Eigen::Index i : near) {
     const Eigen::Vector3d o = O.row(i).transpose();
     const ClosestPoint cp = surface.closest(o);
     if (cp.signed_distance >= 0) continue;
     t.value += cp.distance * cp.distance / static_cast<double>(O.rows());
     for (int k = 0; k < 3; ++k)
-      grad_sealed.row(hand.seal.faces(cp.face, k)) += (2.0 * cp.barycentric[static_cast<std::size_t>(k)] * (cp.point - o) / static_cast<double>(O.rows())).transpose();
+      grad_sealed.row(hand.seal.faces(cp.face, k)) +=
+          (2.0 * cp.barycentric[static_cast<std::size_t>(k)] * (cp.point - o) /
+           static_cast<double>(O.rows()))
+              .transpose();
   }
   // Back to the model's vertices: welded vertex -> its representative, a loop centroid ->
   // equally to the loop's vertices.
-  for (int i = 0; i < hand.seal.welded_count; ++i) t.grad_vertices.row(hand.seal.representative[static_cast<std::size_t>(i)]) += grad_sealed.row(i);
+  for (int i = 0; i < hand.seal.welded_count; ++i)
+    t.grad_vertices.row(hand.seal.representative[static_cast<std::size_t>(i)]) +=
+        grad_sealed.row(i);
   for (std::size_t k = 0; k < hand.seal.loops.size(); ++k) {
     const auto& loop = hand.seal.loops[k];
-    const Eigen::RowVector3d g = grad_sealed.row(hand.seal.welded_count + static_cast<Eigen::Index>(k)) / static_cast<double>(loop.size());
-    for (int i : loop) t.grad_vertices.row(hand.seal.representative[static_cast<std::size_t>(i)]) += g;
+    const Eigen::RowVector3d g =
+        grad_sealed.row(hand.seal.welded_count + static_cast<Eigen::Index>(k)) /
+        static_cast<double>(loop.size());
+    for (int i : loop)
+      t.grad_vertices.row(hand.seal.representative[static_cast<std::size_t>(i)]) += g;
   }
   return t;
 }
 
-LossTerm contact_loss(const PointsXd& V, const std::vector<std::uint8_t>& hand_contact, const MeshDistance& object,
-                      const PointsXd& O, const std::vector<std::uint8_t>& object_contact) {
+LossTerm contact_loss(const PointsXd& V, const std::vector<std::uint8_t>& hand_contact,
+                      const MeshDistance& object, const PointsXd& O,
+                      const std::vector<std::uint8_t>& object_contact) {
   LossTerm t = zero_term(V.rows());
   const auto ch = selected(hand_contact, V.rows(), "hand contact map");
   const auto co = selected(object_contact, O.rows(), "object contact map");
   for (Eigen::Index v : ch) {
     const ClosestPoint cp = object.closest(V.row(v).transpose());
     t.value += cp.distance * cp.distance / static_cast<double>(ch.size());
-    t.grad_vertices.row(v) += 2.0 * (V.row(v) - cp.point.transpose()) / static_cast<double>(ch.size());
+    t.grad_vertices.row(v) +=
+        2.0 * (V.row(v) - cp.point.transpose()) / static_cast<double>(ch.size());
   }
   // Nearest hand vertex by exhaustive search: |C_O| x V is ~10^5 distances, less than
   // building a k-d tree over the hand for every pose.
@@ -133,8 +163,9 @@ LossTerm contact_loss(const PointsXd& V, const std::vector<std::uint8_t>& hand_c
   return t;
 }
 
-LossTerm cycle_loss(const PointsXd& V, const std::vector<std::uint8_t>& hand_contact, const PointsXd& O,
-                    const std::vector<std::uint8_t>& object_contact, double tau) {
+LossTerm cycle_loss(const PointsXd& V, const std::vector<std::uint8_t>& hand_contact,
+                    const PointsXd& O, const std::vector<std::uint8_t>& object_contact,
+                    double tau) {
   if (!(tau > 0)) throw std::invalid_argument("cycle loss: tau must be > 0");
   LossTerm t = zero_term(V.rows());
   const auto ch = selected(hand_contact, V.rows(), "hand contact map");
@@ -166,25 +197,31 @@ LossTerm cycle_loss(const PointsXd& V, const std::vector<std::uint8_t>& hand_con
 LossTerm anatomy_loss(const AnatomyLimits& a, const std::array<double, 45>& pose) {
   LossTerm t;
   for (int j = 1; j < 16; ++j) {
-    const Eigen::Vector3d aa(pose[static_cast<std::size_t>(3 * (j - 1))], pose[static_cast<std::size_t>(3 * (j - 1) + 1)],
+    const Eigen::Vector3d aa(pose[static_cast<std::size_t>(3 * (j - 1))],
+                             pose[static_cast<std::size_t>(3 * (j - 1) + 1)],
                              pose[static_cast<std::size_t>(3 * (j - 1) + 2)]);
     const Eigen::Matrix3d& F = a.frame[static_cast<std::size_t>(j)];
     const Eigen::Vector3d angle = F.transpose() * aa;
     Eigen::Vector3d d_angle = Eigen::Vector3d::Zero();
     for (int c = 0; c < 3; ++c) {
-      const double lo = a.limits[static_cast<std::size_t>(j)](c, 0), hi = a.limits[static_cast<std::size_t>(j)](c, 1);
-      if (angle[c] > hi) t.value += (angle[c] - hi) * (angle[c] - hi), d_angle[c] = 2 * (angle[c] - hi);
-      if (angle[c] < lo) t.value += (lo - angle[c]) * (lo - angle[c]), d_angle[c] = -2 * (lo - angle[c]);
+      const double lo = a.limits[static_cast<std::size_t>(j)](c, 0),
+                   hi = a.limits[static_cast<std::size_t>(j)](c, 1);
+      if (angle[c] > hi)
+        t.value += (angle[c] - hi) * (angle[c] - hi), d_angle[c] = 2 * (angle[c] - hi);
+      if (angle[c] < lo)
+        t.value += (lo - angle[c]) * (lo - angle[c]), d_angle[c] = -2 * (lo - angle[c]);
     }
     t.grad_pose.segment<3>(3 * (j - 1)) = F * d_angle;
   }
   return t;
 }
 
-LossTerm self_penetration_loss(const SelfCollisionProxy& proxy, const PointsXd& V, const Keypoints21d& K) {
+LossTerm self_penetration_loss(const SelfCollisionProxy& proxy, const PointsXd& V,
+                               const Keypoints21d& K) {
   if (static_cast<Eigen::Index>(proxy.active.size()) != V.rows())
-    throw std::invalid_argument("self-penetration: proxy built for " + std::to_string(proxy.active.size()) +
-                                " vertices, hand has " + std::to_string(V.rows()));
+    throw std::invalid_argument("self-penetration: proxy built for " +
+                                std::to_string(proxy.active.size()) + " vertices, hand has " +
+                                std::to_string(V.rows()));
   LossTerm t = zero_term(V.rows());
   const double n = static_cast<double>(V.rows());
   for (Eigen::Index v = 0; v < V.rows(); ++v) {

@@ -9,8 +9,9 @@
 
 #include <vector>
 
+#include "systems/mesh/mesh_distance.hpp"
+#include "systems/mesh/solid_grid.hpp"
 #include "systems/physics/hand_physics.hpp"
-#include "systems/physics/mesh_distance.hpp"
 
 namespace freehoi {
 
@@ -18,7 +19,7 @@ using Keypoints21d = Eigen::Matrix<double, 21, 3, Eigen::RowMajor>;
 
 struct LossTerm {
   double value = 0;
-  PointsXd grad_vertices;        // dL/d vertex, (V, 3)
+  PointsXd grad_vertices;  // dL/d vertex, (V, 3)
   Keypoints21d grad_keypoints = Keypoints21d::Zero();
   Eigen::Matrix<double, 45, 1> grad_pose = Eigen::Matrix<double, 45, 1>::Zero();  // direct, rad
 };
@@ -26,8 +27,12 @@ struct LossTerm {
 // Penetration, both ways: mean over hand vertices inside the object of their squared depth,
 // plus mean over object points inside the sealed hand of theirs.
 //   hand_vertices (V, 3) m; object: the object's closed surface; object_points (N, 3) m.
-LossTerm penetration_loss(const PointsXd& hand_vertices, const HandPhysics& hand, const MeshDistance& object,
-                          const PointsXd& object_points);
+// Which hand vertices are inside the object: the sign of `object`'s signed distance, or, when
+// `object_inside` is given, its ray-parity test (what the PD and PV metrics use; right also on
+// sealed real meshes whose triangles are not consistently oriented).
+LossTerm penetration_loss(const PointsXd& hand_vertices, const HandPhysics& hand,
+                          const MeshDistance& object, const PointsXd& object_points,
+                          const InsideTest* object_inside = nullptr);
 
 // Contact attraction towards given contact maps: mean over the hand's contact vertices of
 // their squared distance to the object surface, plus mean over the object's contact points of

@@ -4,7 +4,8 @@
 // with the refiner's weights of the paper's loss-weight table (l_pene 100, l_contact 100,
 // l_cyc 10, l_self 10000, l_anatomy 0.1). L_global (0.1) needs the ground-truth pose and
 // belongs to training, not here. The gradient with respect to the 61 hand parameters chains
-// each term's vertex/keypoint gradient through the hand model's Jacobian.
+// each term's vertex/keypoint gradient through the hand model's Jacobian. A term whose weight
+// is 0 is not computed (its value is reported as 0).
 #pragma once
 
 #include <vector>
@@ -26,24 +27,27 @@ struct PhysicsWeights {
 // The object side of a sample and the contact maps the hand should realize.
 struct HoiScene {
   const MeshDistance* object_surface = nullptr;  // closed object mesh, metres; not owned
+  const InsideTest* object_inside = nullptr;     // optional parity inside test; not owned
   PointsXd object_points;                        // (N_O, 3) metres
   std::vector<std::uint8_t> object_contact;      // (N_O,), may be all 0
   std::vector<std::uint8_t> hand_contact;        // (V,), may be all 0
 };
 
 struct RefinementLoss {
-  double total = 0;  // L_refiner
+  double total = 0;                                                       // L_refiner
   double penetration = 0, contact = 0, cycle = 0, self = 0, anatomy = 0;  // unweighted terms
-  HandParameterVector gradient = HandParameterVector::Zero();  // d total / d parameters
+  HandParameterVector gradient = HandParameterVector::Zero();             // d total / d parameters
 };
 
-RefinementLoss refinement_loss(const HandModel& model, const HandPhysics& physics, const HandParameterVector& params,
-                               const HoiScene& scene, const PhysicsWeights& weights = {},
-                               bool with_gradient = true);
-inline RefinementLoss refinement_loss(const HandModel& model, const HandPhysics& physics, const ManoParams& params,
-                                      const HoiScene& scene, const PhysicsWeights& weights = {},
+RefinementLoss refinement_loss(const HandModel& model, const HandPhysics& physics,
+                               const HandParameterVector& params, const HoiScene& scene,
+                               const PhysicsWeights& weights = {}, bool with_gradient = true);
+inline RefinementLoss refinement_loss(const HandModel& model, const HandPhysics& physics,
+                                      const ManoParams& params, const HoiScene& scene,
+                                      const PhysicsWeights& weights = {},
                                       bool with_gradient = true) {
-  return refinement_loss(model, physics, pack_hand_parameters(params), scene, weights, with_gradient);
+  return refinement_loss(model, physics, pack_hand_parameters(params), scene, weights,
+                         with_gradient);
 }
 
 }  // namespace freehoi

@@ -4,6 +4,9 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "components/contact_maps.hpp"
+#include "components/hand_vertices.hpp"
+#include "engine/system.hpp"
 #include "systems/hand/hand_parts.hpp"
 
 namespace freehoi {
@@ -15,7 +18,8 @@ Eigen::Vector3f hand_part_color(int part) {
       Eigen::Vector3f(0.85f, 0.85f, 0.15f), Eigen::Vector3f(0.60f, 0.25f, 0.80f),
       Eigen::Vector3f(0.95f, 0.40f, 0.70f)};
   if (part < 5) return finger[static_cast<std::size_t>(part)];
-  if (part < 10) return 0.45f * finger[static_cast<std::size_t>(part - 5)] + Eigen::Vector3f::Constant(0.55f);
+  if (part < 10)
+    return 0.45f * finger[static_cast<std::size_t>(part - 5)] + Eigen::Vector3f::Constant(0.55f);
   if (part < 15) return 0.55f * finger[static_cast<std::size_t>(part - 10)];
   return part == 15 ? Eigen::Vector3f(0.30f, 0.75f, 0.35f) : Eigen::Vector3f(0.30f, 0.45f, 0.85f);
 }
@@ -30,15 +34,18 @@ cv::Mat render_hand_parts(const HandModel& model, int view_size) {
   const std::vector<int> labels = label_hand_parts(model);
   const PointsXf vertices = model.v_template.cast<float>();
   ColorsXf colors(vertices.rows(), 3);
-  for (Eigen::Index v = 0; v < vertices.rows(); ++v) colors.row(v) = hand_part_color(labels[static_cast<std::size_t>(v)]).transpose();
+  for (Eigen::Index v = 0; v < vertices.rows(); ++v)
+    colors.row(v) = hand_part_color(labels[static_cast<std::size_t>(v)]).transpose();
   RenderMesh mesh;
   mesh.vertices = &vertices;
   mesh.faces = &model.faces;
   mesh.vertex_colors = &colors;
   const Eigen::Vector3d palmar = palmar_direction(model);
   const Eigen::Vector3d up = bone_axis(model, 0);
-  const PinholeCamera palm_view = PinholeCamera::framing(vertices, -palmar, up, view_size, view_size);
-  const PinholeCamera back_view = PinholeCamera::framing(vertices, palmar, up, view_size, view_size);
+  const PinholeCamera palm_view =
+      PinholeCamera::framing(vertices, -palmar, up, view_size, view_size);
+  const PinholeCamera back_view =
+      PinholeCamera::framing(vertices, palmar, up, view_size, view_size);
   const cv::Mat a = render(palm_view, {mesh}).color, b = render(back_view, {mesh}).color;
   const int legend_w = 190;
   cv::Mat out(view_size, 2 * view_size + legend_w, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -48,11 +55,13 @@ cv::Mat render_hand_parts(const HandModel& model, int view_size) {
   cv::putText(out, "dorsal", {view_size + 10, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.7, {0, 0, 0}, 2);
   for (int p = 0; p < kHandParts; ++p) {
     const int y = 16 + p * 22;
-    cv::rectangle(out, cv::Rect(2 * view_size + 8, y - 12, 16, 16), bgr(hand_part_color(p)), cv::FILLED);
+    cv::rectangle(out, cv::Rect(2 * view_size + 8, y - 12, 16, 16), bgr(hand_part_color(p)),
+                  cv::FILLED);
     cv::putText(out, kHandPartNames[static_cast<std::size_t>(p)], {2 * view_size + 30, y + 2},
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1);
   }
-  cv::putText(out, model.name, {10, view_size - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {60, 60, 60}, 1);
+  cv::putText(out, model.name, {10, view_size - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {60, 60, 60},
+              1);
   return out;
 }
 
@@ -66,10 +75,12 @@ cv::Mat render_sample(const SampleView& s, int view_size) {
     m.vertices = &s.object->vertices;
     m.faces = &s.object->faces;
     m.color = {0.75f, 0.75f, 0.72f};
-    if (s.object_contact && s.object_contact->size() == static_cast<std::size_t>(s.object->vertices.rows())) {
+    if (s.object_contact &&
+        s.object_contact->size() == static_cast<std::size_t>(s.object->vertices.rows())) {
       object_colors.resize(s.object->vertices.rows(), 3);
       for (Eigen::Index v = 0; v < object_colors.rows(); ++v)
-        object_colors.row(v) = ((*s.object_contact)[static_cast<std::size_t>(v)] ? red : m.color).transpose();
+        object_colors.row(v) =
+            ((*s.object_contact)[static_cast<std::size_t>(v)] ? red : m.color).transpose();
       m.vertex_colors = &object_colors;
     }
     meshes.push_back(m);
@@ -97,11 +108,15 @@ cv::Mat render_sample(const SampleView& s, int view_size) {
     all = joined;
   }
   if (meshes.empty()) throw std::invalid_argument("render_sample: nothing to draw");
-  const std::array<Eigen::Vector3d, 3> dirs = {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, -1, -0.01)};
-  const std::array<Eigen::Vector3d, 3> ups = {Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, -1)};
+  const std::array<Eigen::Vector3d, 3> dirs = {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(-1, 0, 0),
+                                               Eigen::Vector3d(0, -1, -0.01)};
+  const std::array<Eigen::Vector3d, 3> ups = {Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 1, 0),
+                                              Eigen::Vector3d(0, 0, -1)};
   cv::Mat out(view_size, 3 * view_size, CV_8UC3);
   for (int i = 0; i < 3; ++i) {
-    const PinholeCamera cam = PinholeCamera::framing(all, dirs[static_cast<std::size_t>(i)], ups[static_cast<std::size_t>(i)], view_size, view_size);
+    const PinholeCamera cam =
+        PinholeCamera::framing(all, dirs[static_cast<std::size_t>(i)],
+                               ups[static_cast<std::size_t>(i)], view_size, view_size);
     render(cam, meshes).color.copyTo(out(cv::Rect(i * view_size, 0, view_size, view_size)));
   }
   return out;
@@ -115,6 +130,33 @@ void write_png(const std::string& path, const cv::Mat& image) {
     throw std::runtime_error("cannot write " + path + ": " + e.what());
   }
   if (!ok) throw std::runtime_error("cannot write " + path);
+}
+
+cv::Mat render_entity(const ComponentAccess& e, int size) {
+  SampleView view;
+  view.object = e.find<ObjectMesh>();
+  const auto* hand = e.find<HandVertices>();
+  std::shared_ptr<const LabelledHand> model;
+  if (hand && hand->vertices.rows()) {
+    try {
+      model = labelled_hand(hand->model);
+    } catch (const std::exception& ex) {
+      throw ComponentError("HandVertices", "hand model '" + hand->model + "': " + ex.what());
+    }
+    if (model->model.num_vertices() != hand->vertices.rows())
+      throw ComponentError("HandVertices", "has " + std::to_string(hand->vertices.rows()) +
+                                               " vertices, model " + hand->model + " " +
+                                               std::to_string(model->model.num_vertices()));
+    view.hand_vertices = &hand->vertices;
+    view.hand_faces = &model->model.faces;
+    if (const auto* c = e.find<ContactMaps>();
+        c && c->hand.size() == static_cast<std::size_t>(hand->vertices.rows()))
+      view.hand_contact = &c->hand;
+  }
+  if (!view.object && !view.hand_vertices)
+    throw ComponentError("ObjectMesh",
+                         "the entity has neither ObjectMesh nor HandVertices to render");
+  return render_sample(view, size);
 }
 
 }  // namespace freehoi

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "components/object_mesh.hpp"
+#include "engine/component_access.hpp"
 #include "systems/hand/hand_model.hpp"
 #include "systems/render/rasterizer.hpp"
 
@@ -19,16 +20,21 @@ Eigen::Vector3f hand_part_color(int part);
 cv::Mat render_hand_parts(const HandModel& model, int view_size = 480);
 
 struct SampleView {
-  const ObjectMesh* object = nullptr;         // optional
+  const ObjectMesh* object = nullptr;                         // optional
   const std::vector<std::uint8_t>* object_contact = nullptr;  // per object *vertex*, optional
-  const PointsXf* hand_vertices = nullptr;    // optional
+  const PointsXf* hand_vertices = nullptr;                    // optional
   const FacesXi* hand_faces = nullptr;
-  const std::vector<std::uint8_t>* hand_contact = nullptr;    // per hand vertex, optional
-  const std::vector<int>* hand_labels = nullptr;              // colour the hand by part instead
+  const std::vector<std::uint8_t>* hand_contact = nullptr;  // per hand vertex, optional
+  const std::vector<int>* hand_labels = nullptr;            // colour the hand by part instead
 };
 
 // Three views (front, side, top) of a sample side by side; contacts in red. BGR image.
 cv::Mat render_sample(const SampleView& sample, int view_size = 400);
+
+// The three views of one entity: its ObjectMesh and its HandVertices (posed with the faces of
+// the hand model they name), hand contacts from ContactMaps. Throws ComponentError when the
+// entity has neither, or its vertices do not fit their model.
+cv::Mat render_entity(const ComponentAccess& entity, int view_size = 400);
 
 // cv::imwrite with a clear error naming the file.
 void write_png(const std::string& path, const cv::Mat& image);

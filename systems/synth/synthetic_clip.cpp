@@ -11,9 +11,9 @@
 #include <random>
 
 #include "systems/hand/scripted_placement.hpp"
+#include "systems/mesh/mesh_distance.hpp"
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/seal.hpp"
-#include "systems/physics/mesh_distance.hpp"
 #include "systems/render/rasterizer.hpp"
 #include "systems/video/annotations.hpp"
 
@@ -25,10 +25,12 @@ namespace {
 
 const char* template_for(const std::string& action) {
   if (action == "push") return "Pushing [something] from right to left";
-  if (action == "poke") return "Poking [something] so lightly that it doesn't or almost doesn't move";
+  if (action == "poke")
+    return "Poking [something] so lightly that it doesn't or almost doesn't move";
   if (action == "lift") return "Lifting [something] up completely, then letting it drop down";
   if (action == "spin") return "Pushing [something] so it spins";
-  throw std::invalid_argument("synthetic clip: unknown action '" + action + "' (poke, push, lift, spin)");
+  throw std::invalid_argument("synthetic clip: unknown action '" + action +
+                              "' (poke, push, lift, spin)");
 }
 
 // A patchwork texture: each 8 mm cell of the object gets a colour from a hash of the cell.
@@ -37,10 +39,12 @@ ColorsXf patchwork(const PointsXf& v) {
   for (Eigen::Index i = 0; i < v.rows(); ++i) {
     std::uint64_t h = 1469598103934665603ull;
     for (int k = 0; k < 3; ++k) {
-      h ^= static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v(i, k) / 0.008f)) + 1000);
+      h ^= static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v(i, k) / 0.008f)) +
+                                      1000);
       h *= 1099511628211ull;
     }
-    for (int k = 0; k < 3; ++k) c(i, k) = 0.15f + 0.8f * static_cast<float>((h >> (8 * k)) & 255) / 255.0f;
+    for (int k = 0; k < 3; ++k)
+      c(i, k) = 0.15f + 0.8f * static_cast<float>((h >> (8 * k)) & 255) / 255.0f;
   }
   return c;
 }
@@ -61,8 +65,10 @@ Table make_table(double half_m) {
   t.faces.resize(2 * n * n, 3);
   for (int i = 0, q = 0; i < n; ++i)
     for (int j = 0; j < n; ++j, ++q) {
-      const float x0 = static_cast<float>(-half_m + i * tile), z0 = static_cast<float>(-half_m + j * tile), d = static_cast<float>(tile);
-      const std::uint64_t h = (static_cast<std::uint64_t>(i) * 73856093u) ^ (static_cast<std::uint64_t>(j) * 19349663u);
+      const float x0 = static_cast<float>(-half_m + i * tile),
+                  z0 = static_cast<float>(-half_m + j * tile), d = static_cast<float>(tile);
+      const std::uint64_t h =
+          (static_cast<std::uint64_t>(i) * 73856093u) ^ (static_cast<std::uint64_t>(j) * 19349663u);
       const float shade = 0.85f + 0.3f * static_cast<float>(h % 97) / 97.0f;
       const float corners[4][2] = {{x0, z0}, {x0 + d, z0}, {x0 + d, z0 + d}, {x0, z0 + d}};
       for (int c = 0; c < 4; ++c) {
@@ -78,15 +84,21 @@ Table make_table(double half_m) {
 // The hand moved rigidly with the object: world = R * p + motion, applied to MANO's
 // parameters (vertices = G (v - j0) + j0 + transl, so G' = R G and transl' = R (j0 + transl)
 // + motion - j0, with j0 + transl the posed root joint).
-ManoParams move_with_object(const ManoParams& h, const Eigen::Vector3f& root, const Eigen::Matrix3d& R, const Eigen::Vector3d& motion) {
+ManoParams move_with_object(const ManoParams& h, const Eigen::Vector3f& root,
+                            const Eigen::Matrix3d& R, const Eigen::Vector3d& motion) {
   ManoParams out = h;
   const Eigen::Vector3d g(h.global_rot[0], h.global_rot[1], h.global_rot[2]);
-  const Eigen::Matrix3d G = g.norm() > 0 ? Eigen::AngleAxisd(g.norm(), g.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d G = g.norm() > 0
+                                ? Eigen::AngleAxisd(g.norm(), g.normalized()).toRotationMatrix()
+                                : Eigen::Matrix3d::Identity();
   const Eigen::AngleAxisd moved(R * G);
   const Eigen::Vector3d rot = moved.angle() * moved.axis();
-  const Eigen::Vector3d j0 = root.cast<double>() - Eigen::Vector3d(h.transl[0], h.transl[1], h.transl[2]);
+  const Eigen::Vector3d j0 =
+      root.cast<double>() - Eigen::Vector3d(h.transl[0], h.transl[1], h.transl[2]);
   const Eigen::Vector3d t = R * root.cast<double>() + motion - j0;
-  for (int c = 0; c < 3; ++c) out.global_rot[static_cast<std::size_t>(c)] = static_cast<float>(rot[c]), out.transl[static_cast<std::size_t>(c)] = static_cast<float>(t[c]);
+  for (int c = 0; c < 3; ++c)
+    out.global_rot[static_cast<std::size_t>(c)] = static_cast<float>(rot[c]),
+    out.transl[static_cast<std::size_t>(c)] = static_cast<float>(t[c]);
   return out;
 }
 
@@ -100,27 +112,32 @@ Box2D box_of(const cv::Mat& mask, const std::string& category, bool* present) {
   return b;
 }
 
-
 }  // namespace
 
-SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& noun, const HandModel& model,
-                                    const cv::Mat& background, const SyntheticClipSettings& s) {
+SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& noun,
+                                    const HandModel& model, const cv::Mat& background,
+                                    const SyntheticClipSettings& s) {
   SyntheticClip clip;
   clip.template_label = template_for(s.action);
   clip.noun = noun;
   // The object, centred on its box and standing on y = 0, longest side object_size_m.
   ObjectMesh object = input;
-  const Eigen::RowVector3f lo = object.vertices.colwise().minCoeff(), hi = object.vertices.colwise().maxCoeff();
+  const Eigen::RowVector3f lo = object.vertices.colwise().minCoeff(),
+                           hi = object.vertices.colwise().maxCoeff();
   const float k = static_cast<float>(s.object_size_m) / std::max((hi - lo).maxCoeff(), 1e-9f);
   Eigen::RowVector3f base = 0.5f * (lo + hi);
   base.y() = lo.y();
   object.vertices = (object.vertices.rowwise() - base) * k;
   const ColorsXf texture = patchwork(object.vertices);
-  const ManoParams contact = scripted_placement(model, object, s.action == "spin" ? "push" : s.action);
+  const ManoParams contact =
+      scripted_placement(model, object, s.action == "spin" ? "push" : s.action);
   // Push and spin: the hand comes from the upper right (from the right alone, its thumb reached
   // the object's outline in the image two frames before touching it).
-  const Eigen::Vector3d away = s.action == "push" || s.action == "spin" ? Eigen::Vector3d(0.28, 0.08, 0) : Eigen::Vector3d(0.03, 0.30, 0);
-  clip.camera = PinholeCamera::look_at({0.0, 0.14, 0.42}, {0.0, 0.03, 0.0}, {0, 1, 0}, 45, s.width, s.height);
+  const Eigen::Vector3d away = s.action == "push" || s.action == "spin"
+                                   ? Eigen::Vector3d(0.28, 0.08, 0)
+                                   : Eigen::Vector3d(0.03, 0.30, 0);
+  clip.camera =
+      PinholeCamera::look_at({0.0, 0.14, 0.42}, {0.0, 0.03, 0.0}, {0, 1, 0}, 45, s.width, s.height);
   cv::Mat bg;
   cv::resize(background, bg, {s.width, s.height}, 0, 0, cv::INTER_AREA);
   const Table table = make_table(0.4);
@@ -139,17 +156,23 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
     R.setIdentity(), motion.setZero();
     if (s.action == "push") motion = {-0.04 * w, 0, 0};
     if (s.action == "lift") motion = {0, 0.04 * std::sin(M_PI * w), 0};
-    if (s.action == "spin") R = Eigen::AngleAxisd(-w * M_PI / 4, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    if (s.action == "spin")
+      R = Eigen::AngleAxisd(-w * M_PI / 4, Eigen::Vector3d::UnitY()).toRotationMatrix();
   };
   for (int t = 0; t < n; ++t) {
     const double u = phase(t);
     double offset = 1.0;  // hand offset along `away`, 1 = far
     double w = 0;         // progress of the object's motion
-    if (u < a0) offset = 1.0;
-    else if (u < a1) offset = 1.0 - (u - a0) / (a1 - a0);  // linear: no lingering near the object
-    else if (u < c1) offset = 0.0, w = (u - a1) / (c1 - a1);
-    else if (u < r1) offset = (u - c1) / (r1 - c1), w = 1;
-    else w = 1;
+    if (u < a0)
+      offset = 1.0;
+    else if (u < a1)
+      offset = 1.0 - (u - a0) / (a1 - a0);  // linear: no lingering near the object
+    else if (u < c1)
+      offset = 0.0, w = (u - a1) / (c1 - a1);
+    else if (u < r1)
+      offset = (u - c1) / (r1 - c1), w = 1;
+    else
+      w = 1;
     Eigen::Matrix3d R;
     Eigen::Vector3d motion;
     object_pose(w, R, motion);
@@ -157,15 +180,19 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
     // The hand keeps its grip on the moved object, and comes and goes along `away` in the
     // world (sideways in the image, so its approach and retreat show in the masks).
     hand = move_with_object(hand, pose_hand(model, hand).joints.row(0).transpose(), R, motion);
-    for (int c = 0; c < 3; ++c) hand.transl[static_cast<std::size_t>(c)] += static_cast<float>(offset * away[c]);
+    for (int c = 0; c < 3; ++c)
+      hand.transl[static_cast<std::size_t>(c)] += static_cast<float>(offset * away[c]);
     clip.hand.push_back(hand);
     clip.object_offset_m.push_back(motion);
     clip.object_rotation.push_back(R);
     const HandPose pose = pose_hand(model, hand);
-    PointsXf ov = ((object.vertices.cast<double>() * R.transpose()).rowwise() + motion.transpose()).cast<float>();
+    PointsXf ov = ((object.vertices.cast<double>() * R.transpose()).rowwise() + motion.transpose())
+                      .cast<float>();
     PinholeCamera cam = clip.camera;
-    const Eigen::Matrix3d J = (Eigen::AngleAxisd(jitter(rng), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(jitter(rng), Eigen::Vector3d::UnitX()) *
-                               Eigen::AngleAxisd(jitter(rng), Eigen::Vector3d::UnitY())).toRotationMatrix();
+    const Eigen::Matrix3d J = (Eigen::AngleAxisd(jitter(rng), Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(jitter(rng), Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(jitter(rng), Eigen::Vector3d::UnitY()))
+                                  .toRotationMatrix();
     cam.R = J * cam.R;
     cam.t = J * cam.t;
     RenderMesh om;
@@ -193,7 +220,10 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
     bool touching = false;
     if (offset < 0.5)
       for (Eigen::Index v = 0; v < pose.vertices.rows() && !touching; ++v)
-        touching = surface.closest(R.transpose() * (pose.vertices.row(v).cast<double>().transpose() - motion)).distance < 2e-3;
+        touching =
+            surface
+                .closest(R.transpose() * (pose.vertices.row(v).cast<double>().transpose() - motion))
+                .distance < 2e-3;
     if (touching) {
       if (clip.contact_first < 0) clip.contact_first = t;
       clip.contact_last = t;
@@ -212,7 +242,8 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
 }
 
 std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& o) {
-  if (o.mesh_files.empty() || o.background_files.empty()) throw std::invalid_argument("synthetic dataset: needs meshes and backgrounds");
+  if (o.mesh_files.empty() || o.background_files.empty())
+    throw std::invalid_argument("synthetic dataset: needs meshes and backgrounds");
   fs::create_directories(o.out_dir + "/videos");
   fs::create_directories(o.out_dir + "/gt");
   const HandModel model = load_hand_model(o.hand);
@@ -232,7 +263,7 @@ std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& 
   const std::vector<std::string> actions = {"push", "poke", "lift", "spin"};
   nlohmann::json labels = nlohmann::json::array(), boxes = nlohmann::json::object();
   std::vector<std::string> ids;
-  const int fourcc = o.video_extension == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
+  const int fourcc = o.video_extension == ".avi"   ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
                      : o.video_extension == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
                                                    : cv::VideoWriter::fourcc('v', 'p', '0', '9');
   for (int i = 0; i < o.clips; ++i) {
@@ -242,10 +273,13 @@ std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& 
     s.action = actions[static_cast<std::size_t>(i) % actions.size()];
     s.seed = o.clip.seed * 1000003 + static_cast<std::uint64_t>(i);
     const std::size_t m = (static_cast<std::size_t>(i) / actions.size()) % meshes.size();
-    const SyntheticClip clip = render_synthetic_clip(meshes[m], nouns[m], model, backgrounds[static_cast<std::size_t>(i) % backgrounds.size()], s);
+    const SyntheticClip clip =
+        render_synthetic_clip(meshes[m], nouns[m], model,
+                              backgrounds[static_cast<std::size_t>(i) % backgrounds.size()], s);
     const std::string video = o.out_dir + "/videos/" + id + o.video_extension;
     cv::VideoWriter w(video, cv::CAP_FFMPEG, fourcc, s.fps, {s.width, s.height});
-    if (!w.isOpened()) throw std::runtime_error("cannot write " + video + " with OpenCV's FFmpeg backend");
+    if (!w.isOpened())
+      throw std::runtime_error("cannot write " + video + " with OpenCV's FFmpeg backend");
     for (const auto& f : clip.frames) w.write(f);
     w.release();
     const std::string mdir = o.out_dir + "/masks/" + id;
@@ -262,29 +296,53 @@ std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& 
       const auto& af = clip.boxes.frames[static_cast<std::size_t>(t)];
       nlohmann::json labs = nlohmann::json::array();
       for (const auto& b : af.boxes)
-        labs.push_back({{"box2d", {{"x1", b.x1}, {"y1", b.y1}, {"x2", b.x2}, {"y2", b.y2}}}, {"category", b.category}, {"standard_category", b.is_hand() ? "hand" : "0000"}});
+        labs.push_back({{"box2d", {{"x1", b.x1}, {"y1", b.y1}, {"x2", b.x2}, {"y2", b.y2}}},
+                        {"category", b.category},
+                        {"standard_category", b.is_hand() ? "hand" : "0000"}});
       char fname[48];
       std::snprintf(fname, sizeof fname, "%s/%04d.jpg", id, t + 1);
-      frames.push_back({{"name", fname}, {"gt_placeholders", {clip.noun}}, {"nr_instances", af.nr_instances}, {"labels", labs}});
+      frames.push_back({{"name", fname},
+                        {"gt_placeholders", {clip.noun}},
+                        {"nr_instances", af.nr_instances},
+                        {"labels", labs}});
     }
     boxes[id] = frames;
-    labels.push_back({{"id", id}, {"label", short_caption(clip.template_label, {clip.noun})}, {"template", clip.template_label}, {"placeholders", {clip.noun}}});
+    labels.push_back({{"id", id},
+                      {"label", short_caption(clip.template_label, {clip.noun})},
+                      {"template", clip.template_label},
+                      {"placeholders", {clip.noun}}});
     nlohmann::json gt;
     gt["action"] = s.action;
     gt["fps"] = s.fps;
     gt["frames"] = s.frames;
     gt["contact_first"] = clip.contact_first;
     gt["contact_last"] = clip.contact_last;
-    gt["camera"] = {{"fx", clip.camera.fx}, {"fy", clip.camera.fy}, {"cx", clip.camera.cx}, {"cy", clip.camera.cy}, {"width", s.width}, {"height", s.height},
-                    {"R", {clip.camera.R(0, 0), clip.camera.R(0, 1), clip.camera.R(0, 2), clip.camera.R(1, 0), clip.camera.R(1, 1), clip.camera.R(1, 2), clip.camera.R(2, 0), clip.camera.R(2, 1), clip.camera.R(2, 2)}},
+    gt["camera"] = {{"fx", clip.camera.fx},
+                    {"fy", clip.camera.fy},
+                    {"cx", clip.camera.cx},
+                    {"cy", clip.camera.cy},
+                    {"width", s.width},
+                    {"height", s.height},
+                    {"R",
+                     {clip.camera.R(0, 0), clip.camera.R(0, 1), clip.camera.R(0, 2),
+                      clip.camera.R(1, 0), clip.camera.R(1, 1), clip.camera.R(1, 2),
+                      clip.camera.R(2, 0), clip.camera.R(2, 1), clip.camera.R(2, 2)}},
                     {"t", {clip.camera.t[0], clip.camera.t[1], clip.camera.t[2]}}};
     nlohmann::json per = nlohmann::json::array();
     for (int t = 0; t < s.frames; ++t) {
       const auto& h = clip.hand[static_cast<std::size_t>(t)];
       const Eigen::Matrix3d& R = clip.object_rotation[static_cast<std::size_t>(t)];
-      per.push_back({{"object_offset_m", {clip.object_offset_m[static_cast<std::size_t>(t)][0], clip.object_offset_m[static_cast<std::size_t>(t)][1], clip.object_offset_m[static_cast<std::size_t>(t)][2]}},
-                     {"object_R", {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)}},
-                     {"hand_pose", h.hand_pose}, {"global_rot", h.global_rot}, {"transl", h.transl}, {"beta", h.beta}});
+      per.push_back(
+          {{"object_offset_m",
+            {clip.object_offset_m[static_cast<std::size_t>(t)][0],
+             clip.object_offset_m[static_cast<std::size_t>(t)][1],
+             clip.object_offset_m[static_cast<std::size_t>(t)][2]}},
+           {"object_R",
+            {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)}},
+           {"hand_pose", h.hand_pose},
+           {"global_rot", h.global_rot},
+           {"transl", h.transl},
+           {"beta", h.beta}});
     }
     gt["per_frame"] = per;
     gt["camera_jitter_deg"] = s.camera_jitter_deg;

@@ -8,13 +8,16 @@
 namespace freehoi {
 
 const std::array<const char*, kClipFilterSteps> kClipFilterStepNames = {
-    "annotated", "single hand", "single object", "minimum object size", "object visibility", "frame stability"};
+    "annotated",           "single hand",       "single object",
+    "minimum object size", "object visibility", "frame stability"};
 
-std::string ClipFilterSettings::to_json() const {
-  return nlohmann::json{{"min_object_side_px", min_object_side_px}, {"max_object_area_frac", max_object_area_frac},
-                        {"border_margin_px", border_margin_px},     {"max_border_frac", max_border_frac},
-                        {"box_dilate_px", box_dilate_px},           {"min_interaction_frames", min_interaction_frames}}
-      .dump();
+nlohmann::json ClipFilterSettings::to_json() const {
+  return nlohmann::json{{"min_object_side_px", min_object_side_px},
+                        {"max_object_area_frac", max_object_area_frac},
+                        {"border_margin_px", border_margin_px},
+                        {"max_border_frac", max_border_frac},
+                        {"box_dilate_px", box_dilate_px},
+                        {"min_interaction_frames", min_interaction_frames}};
 }
 
 namespace {
@@ -44,10 +47,12 @@ ClipVerdict filter_clip(const ClipBoxes* boxes, int W, int H, const ClipFilterSe
   // belong to this video: the clip is not usable at all.
   for (const auto& f : boxes->frames)
     for (const auto& b : f.boxes)
-      if (b.x1 < -s.border_margin_px || b.y1 < -s.border_margin_px || b.x2 > W + s.border_margin_px || b.y2 > H + s.border_margin_px) {
+      if (b.x1 < -s.border_margin_px || b.y1 < -s.border_margin_px ||
+          b.x2 > W + s.border_margin_px || b.y2 > H + s.border_margin_px) {
         char why[200];
-        std::snprintf(why, sizeof why, "box of %s (%.1f, %.1f)-(%.1f, %.1f) outside the %dx%d image in frame %d", b.category.c_str(), b.x1,
-                      b.y1, b.x2, b.y2, W, H, f.index);
+        std::snprintf(why, sizeof why,
+                      "box of %s (%.1f, %.1f)-(%.1f, %.1f) outside the %dx%d image in frame %d",
+                      b.category.c_str(), b.x1, b.y1, b.x2, b.y2, W, H, f.index);
         return stop(why);
       }
   v.passed = 1;
@@ -56,10 +61,13 @@ ClipVerdict filter_clip(const ClipBoxes* boxes, int W, int H, const ClipFilterSe
   for (const auto& f : boxes->frames) {
     int hands = 0;
     for (const auto& b : f.boxes) {
-      if (b.is_hand()) ++hands;
-      else objects.insert(b.category);
+      if (b.is_hand())
+        ++hands;
+      else
+        objects.insert(b.category);
     }
-    if (hands > 1) return stop(std::to_string(hands) + " hands in frame " + std::to_string(f.index));
+    if (hands > 1)
+      return stop(std::to_string(hands) + " hands in frame " + std::to_string(f.index));
     hand_frames += hands;
   }
   if (hand_frames == 0) return stop("no hand in any frame");
@@ -68,7 +76,8 @@ ClipVerdict filter_clip(const ClipBoxes* boxes, int W, int H, const ClipFilterSe
   for (const auto& f : boxes->frames) {
     int objs = 0;
     for (const auto& b : f.boxes) objs += !b.is_hand();
-    if (objs > 1) return stop(std::to_string(objs) + " object boxes in frame " + std::to_string(f.index));
+    if (objs > 1)
+      return stop(std::to_string(objs) + " object boxes in frame " + std::to_string(f.index));
   }
   v.passed = 3;
   std::vector<double> sides, areas;
@@ -79,15 +88,23 @@ ClipVerdict filter_clip(const ClipBoxes* boxes, int W, int H, const ClipFilterSe
       ++with_object;
       sides.push_back(std::min(b.width(), b.height()));
       areas.push_back(b.area());
-      if (b.x1 <= s.border_margin_px || b.y1 <= s.border_margin_px || b.x2 >= W - s.border_margin_px || b.y2 >= H - s.border_margin_px) ++border;
+      if (b.x1 <= s.border_margin_px || b.y1 <= s.border_margin_px ||
+          b.x2 >= W - s.border_margin_px || b.y2 >= H - s.border_margin_px)
+        ++border;
     }
   if (median(sides) < s.min_object_side_px)
-    return stop("object's median shorter side " + std::to_string(median(sides)) + " px < " + std::to_string(s.min_object_side_px));
+    return stop("object's median shorter side " + std::to_string(median(sides)) + " px < " +
+                std::to_string(s.min_object_side_px));
   v.passed = 4;
-  if (median(areas) > s.max_object_area_frac * W * H) return stop("object covers more than " + std::to_string(s.max_object_area_frac) + " of the image");
-  if (border > s.max_border_frac * with_object) return stop("object touches the image border in " + std::to_string(border) + " of " + std::to_string(with_object) + " frames");
+  if (median(areas) > s.max_object_area_frac * W * H)
+    return stop("object covers more than " + std::to_string(s.max_object_area_frac) +
+                " of the image");
+  if (border > s.max_border_frac * with_object)
+    return stop("object touches the image border in " + std::to_string(border) + " of " +
+                std::to_string(with_object) + " frames");
   v.passed = 5;
-  // Interaction: frames whose dilated hand and object boxes overlap; object-only: object, no overlap.
+  // Interaction: frames whose dilated hand and object boxes overlap; object-only: object, no
+  // overlap.
   int best_len = 0, run = 0, best_end = -1, prev = -2;
   std::vector<std::pair<int, bool>> state;  // frame, interacting
   for (const auto& f : boxes->frames) {
@@ -102,7 +119,8 @@ ClipVerdict filter_clip(const ClipBoxes* boxes, int W, int H, const ClipFilterSe
     if (run > best_len) best_len = run, best_end = f.index;
   }
   if (best_len < s.min_interaction_frames)
-    return stop("no interaction period of " + std::to_string(s.min_interaction_frames) + " consecutive frames");
+    return stop("no interaction period of " + std::to_string(s.min_interaction_frames) +
+                " consecutive frames");
   const int first = best_end - best_len + 1;
   const bool object_only = std::any_of(state.begin(), state.end(), [&](const auto& p) {
     return !p.second && (p.first < first || p.first > best_end);

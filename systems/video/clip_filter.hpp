@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "systems/video/annotations.hpp"
@@ -27,7 +28,7 @@ struct ClipFilterSettings {
   double max_border_frac = 0.25;
   double box_dilate_px = 6;
   int min_interaction_frames = 2;
-  std::string to_json() const;
+  nlohmann::json to_json() const;
 };
 
 constexpr int kClipFilterSteps = 6;
@@ -38,6 +39,7 @@ struct ClipVerdict {
   std::string reason;  // why the next step failed; empty when selected
 };
 
-ClipVerdict filter_clip(const ClipBoxes* boxes, int image_width, int image_height, const ClipFilterSettings& settings = {});
+ClipVerdict filter_clip(const ClipBoxes* boxes, int image_width, int image_height,
+                        const ClipFilterSettings& settings = {});
 
 }  // namespace freehoi

@@ -10,11 +10,14 @@
 
 namespace freehoi {
 
-std::string PairingSettings::to_json() const {
-  return nlohmann::json{{"dilate_px", dilate_px},   {"period_iou", period_iou},       {"max_min_angle_deg", max_min_angle_deg},
-                        {"min_max_angle_deg", min_max_angle_deg}, {"dt_iou_thres", dt_iou_thres},
-                        {"ransac_px", ransac_px}, {"min_matches", min_matches}}
-      .dump();
+nlohmann::json PairingSettings::to_json() const {
+  return nlohmann::json{{"dilate_px", dilate_px},
+                        {"period_iou", period_iou},
+                        {"max_min_angle_deg", max_min_angle_deg},
+                        {"min_max_angle_deg", min_max_angle_deg},
+                        {"dt_iou_thres", dt_iou_thres},
+                        {"ransac_px", ransac_px},
+                        {"min_matches", min_matches}};
 }
 
 double mask_iou(const cv::Mat& a, const cv::Mat& b) {
@@ -37,7 +40,8 @@ namespace {
 // count), found on the mask's bounding box grown by a border and returned in frame pixels.
 // The border (32 px) holds the blur support and descriptor window of the scales that find
 // keypoints on objects of SSv2's size.
-void sift_inside(cv::SIFT& sift, const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) {
+void sift_inside(cv::SIFT& sift, const cv::Mat& image, const cv::Mat& mask,
+                 std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) {
   static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
   keypoints.clear();
   descriptors.release();
@@ -46,16 +50,19 @@ void sift_inside(cv::SIFT& sift, const cv::Mat& image, const cv::Mat& mask, std:
   const cv::Rect bound = cv::boundingRect(grown);
   if (bound.empty()) return;
   constexpr int kBorder = 32;
-  const cv::Rect crop = cv::Rect(bound.x - kBorder, bound.y - kBorder, bound.width + 2 * kBorder, bound.height + 2 * kBorder) &
+  const cv::Rect crop = cv::Rect(bound.x - kBorder, bound.y - kBorder, bound.width + 2 * kBorder,
+                                 bound.height + 2 * kBorder) &
                         cv::Rect(0, 0, image.cols, image.rows);
   sift.detectAndCompute(image(crop), grown(crop), keypoints, descriptors);
-  for (auto& k : keypoints) k.pt += cv::Point2f(static_cast<float>(crop.x), static_cast<float>(crop.y));
+  for (auto& k : keypoints)
+    k.pt += cv::Point2f(static_cast<float>(crop.x), static_cast<float>(crop.y));
 }
 
 }  // namespace
 
-Correspondences SiftMatcher::match(const std::string& video_id, int ref_index, const cv::Mat& ref, const cv::Mat& ref_mask, int,
-                                   const cv::Mat& image, const cv::Mat& mask) const {
+Correspondences SiftMatcher::match(const std::string& video_id, int ref_index, const cv::Mat& ref,
+                                   const cv::Mat& ref_mask, int, const cv::Mat& image,
+                                   const cv::Mat& mask) const {
   thread_local cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
   // The reference frame is the same for every candidate of a clip: its keypoints are kept
   // (per thread) until the next clip, reference or reference mask. The mask is compared by
@@ -68,11 +75,14 @@ Correspondences SiftMatcher::match(const std::string& video_id, int ref_index, c
     std::vector<cv::KeyPoint> keypoints;
     cv::Mat descriptors;
   } cached;
-  const bool same_mask = !cached.mask.empty() && cached.mask.size() == ref_mask.size() && cached.mask.type() == ref_mask.type() &&
+  const bool same_mask = !cached.mask.empty() && cached.mask.size() == ref_mask.size() &&
+                         cached.mask.type() == ref_mask.type() &&
                          cv::countNonZero(cached.mask != ref_mask) == 0;
-  if (cached.video != video_id || cached.index != ref_index || cached.data != ref.data || !same_mask) {
+  if (cached.video != video_id || cached.index != ref_index || cached.data != ref.data ||
+      !same_mask) {
     sift_inside(*sift, ref, ref_mask, cached.keypoints, cached.descriptors);
-    cached.video = video_id, cached.index = ref_index, cached.data = ref.data, cached.mask = ref_mask.clone();
+    cached.video = video_id, cached.index = ref_index, cached.data = ref.data,
+    cached.mask = ref_mask.clone();
   }
   const std::vector<cv::KeyPoint>& k1 = cached.keypoints;
   const cv::Mat& d1 = cached.descriptors;
@@ -92,7 +102,8 @@ Correspondences SiftMatcher::match(const std::string& video_id, int ref_index, c
   return c;
 }
 
-Correspondences CorrespondenceFileProvider::match(const std::string& video_id, int ref_index, const cv::Mat&, const cv::Mat&, int index,
+Correspondences CorrespondenceFileProvider::match(const std::string& video_id, int ref_index,
+                                                  const cv::Mat&, const cv::Mat&, int index,
                                                   const cv::Mat&, const cv::Mat&) const {
   char name[32];
   std::snprintf(name, sizeof name, "%05d_%05d.txt", ref_index, index);
@@ -103,8 +114,9 @@ Correspondences CorrespondenceFileProvider::match(const std::string& video_id, i
   return c;
 }
 
-std::size_t select_hoi_frame(const std::vector<int>& frames, const std::vector<double>& angle, const std::vector<double>& iou,
-                             const std::vector<double>& diou, const PairingSettings& s, int* rule) {
+std::size_t select_hoi_frame(const std::vector<int>& frames, const std::vector<double>& angle,
+                             const std::vector<double>& iou, const std::vector<double>& diou,
+                             const PairingSettings& s, int* rule) {
   const std::size_t n = frames.size();
   std::size_t i_max = 0, i_min_angle = 0;
   double min_abs = 1e300, max_abs = 0;
@@ -116,7 +128,9 @@ std::size_t select_hoi_frame(const std::vector<int>& frames, const std::vector<d
   auto closest_to_max = [&](auto&& allowed) {
     std::size_t best = n;
     for (std::size_t i = 0; i < n; ++i)
-      if (allowed(i) && (best == n || std::abs(frames[i] - frames[i_max]) < std::abs(frames[best] - frames[i_max]))) best = i;
+      if (allowed(i) && (best == n || std::abs(frames[i] - frames[i_max]) <
+                                          std::abs(frames[best] - frames[i_max])))
+        best = i;
     return best;
   };
   if (min_abs > s.max_min_angle_deg) {
@@ -125,28 +139,35 @@ std::size_t select_hoi_frame(const std::vector<int>& frames, const std::vector<d
   }
   if (max_abs < s.min_max_angle_deg) {
     if (rule) *rule = 2;
-    const std::size_t b = closest_to_max([&](std::size_t i) { return std::abs(diou[i]) < s.dt_iou_thres; });
+    const std::size_t b =
+        closest_to_max([&](std::size_t i) { return std::abs(diou[i]) < s.dt_iou_thres; });
     return b == n ? i_max : b;
   }
   if (rule) *rule = 3;
   return closest_to_max([&](std::size_t i) { return std::abs(angle[i]) < s.max_min_angle_deg; });
 }
 
-PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames, ClipMasks& masks,
-                          const CorrespondenceProvider& matcher, const PairingSettings& s) {
+PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames,
+                          ClipMasks& masks, const CorrespondenceProvider& matcher,
+                          const PairingSettings& s) {
   PairingResult r;
   const int n = static_cast<int>(frames.size());
   if (n == 0 || masks.frames() != n) {
-    r.reason = "no frames, or masks for " + std::to_string(masks.frames()) + " of " + std::to_string(n) + " frames";
+    r.reason = "no frames, or masks for " + std::to_string(masks.frames()) + " of " +
+               std::to_string(n) + " frames";
     return r;
   }
   using Clock = std::chrono::steady_clock;
-  auto seconds = [](Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); };
+  auto seconds = [](Clock::time_point a) {
+    return std::chrono::duration<double>(Clock::now() - a).count();
+  };
   const auto t_period = Clock::now();
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * s.dilate_px + 1, 2 * s.dilate_px + 1});
+  const cv::Mat kernel =
+      cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * s.dilate_px + 1, 2 * s.dilate_px + 1});
   // object_only: 1 yes, 0 no, -1 not known yet (the masks cannot touch; whether the object is
   // there is asked only if the frame could be the reference).
-  std::vector<signed char> interacting(static_cast<std::size_t>(n), 0), object_only(static_cast<std::size_t>(n), -1);
+  std::vector<signed char> interacting(static_cast<std::size_t>(n), 0),
+      object_only(static_cast<std::size_t>(n), -1);
   r.period_iou.assign(static_cast<std::size_t>(n), 0.0);
   for (int t = 0; t < n; ++t) {
     if (!masks.may_touch(t, s.dilate_px)) continue;  // IoU 0: not interacting
@@ -200,7 +221,8 @@ PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat
   const auto t_match = Clock::now();
   for (int t = r.period_first; t <= r.period_last; ++t) {
     const cv::Mat& object = masks.object(t);
-    const Correspondences c = matcher.match(video_id, r.ref_frame, ref, ref_mask, t, frames[static_cast<std::size_t>(t)], object);
+    const Correspondences c = matcher.match(video_id, r.ref_frame, ref, ref_mask, t,
+                                            frames[static_cast<std::size_t>(t)], object);
     if (static_cast<int>(c.ref.size()) < s.min_matches) continue;
     cv::Mat inliers;
     cv::Mat A = cv::estimateAffine2D(c.ref, c.other, inliers, cv::RANSAC, s.ransac_px);
@@ -230,7 +252,8 @@ PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat
   return r;
 }
 
-PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames, const std::vector<FrameMasks>& masks,
+PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames,
+                          const std::vector<FrameMasks>& masks,
                           const CorrespondenceProvider& matcher, const PairingSettings& settings) {
   ClipMasks given(masks);
   return pair_frames(video_id, frames, given, matcher, settings);

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -30,16 +31,16 @@
 namespace freehoi {
 
 struct PairingSettings {
-  int dilate_px = 5;            // "expanded by several pixels"
+  int dilate_px = 5;  // "expanded by several pixels"
   // IoU of the dilated masks that counts as interaction (the paper gives no value; a fingertip
   // touching the object gives 0.015-0.02 on the synthetic clips).
   double period_iou = 0.01;
   double max_min_angle_deg = 1;  // MAX_MIN_ANGLE
   double min_max_angle_deg = 5;  // MIN_MAX_ANGLE
-  double dt_iou_thres = 0.02;   // DT_IOU_THRES
-  double ransac_px = 3;         // RANSAC reprojection threshold
+  double dt_iou_thres = 0.02;    // DT_IOU_THRES
+  double ransac_px = 3;          // RANSAC reprojection threshold
   int min_matches = 6;
-  std::string to_json() const;
+  nlohmann::json to_json() const;
 };
 
 struct Correspondences {
@@ -50,8 +51,9 @@ class CorrespondenceProvider {
  public:
   virtual ~CorrespondenceProvider() = default;
   virtual std::string name() const = 0;
-  virtual Correspondences match(const std::string& video_id, int ref_index, const cv::Mat& ref, const cv::Mat& ref_mask,
-                                int index, const cv::Mat& image, const cv::Mat& mask) const = 0;
+  virtual Correspondences match(const std::string& video_id, int ref_index, const cv::Mat& ref,
+                                const cv::Mat& ref_mask, int index, const cv::Mat& image,
+                                const cv::Mat& mask) const = 0;
 };
 
 // SIFT keypoints inside each (dilated) object mask, brute-force matching, ratio test 0.75.
@@ -61,8 +63,9 @@ class SiftMatcher final : public CorrespondenceProvider {
  public:
   explicit SiftMatcher(double ratio = 0.75) : ratio_(ratio) {}
   std::string name() const override { return "sift-ratio-test (stand-in for RoMa)"; }
-  Correspondences match(const std::string& video_id, int ref_index, const cv::Mat& ref, const cv::Mat& ref_mask, int index,
-                        const cv::Mat& image, const cv::Mat& mask) const override;
+  Correspondences match(const std::string& video_id, int ref_index, const cv::Mat& ref,
+                        const cv::Mat& ref_mask, int index, const cv::Mat& image,
+                        const cv::Mat& mask) const override;
 
  private:
   double ratio_;
@@ -74,8 +77,8 @@ class CorrespondenceFileProvider final : public CorrespondenceProvider {
  public:
   explicit CorrespondenceFileProvider(std::string dir) : dir_(std::move(dir)) {}
   std::string name() const override { return "correspondence files in " + dir_; }
-  Correspondences match(const std::string& video_id, int ref_index, const cv::Mat&, const cv::Mat&, int index, const cv::Mat&,
-                        const cv::Mat&) const override;
+  Correspondences match(const std::string& video_id, int ref_index, const cv::Mat&, const cv::Mat&,
+                        int index, const cv::Mat&, const cv::Mat&) const override;
 
  private:
   std::string dir_;
@@ -83,19 +86,19 @@ class CorrespondenceFileProvider final : public CorrespondenceProvider {
 
 struct PairingResult {
   bool ok = false;
-  std::string reason;                // why no pair, when !ok
+  std::string reason;  // why no pair, when !ok
   int period_first = -1, period_last = -1;
   int ref_frame = -1, hoi_frame = -1;
-  cv::Mat affine_hoi;                // 2x3 CV_64F, reference pixels -> interaction pixels
-  std::vector<int> candidates;       // frames of T_HOI that got an affine
+  cv::Mat affine_hoi;           // 2x3 CV_64F, reference pixels -> interaction pixels
+  std::vector<int> candidates;  // frames of T_HOI that got an affine
   std::vector<double> angle_deg, iou, diou;
-  std::vector<double> period_iou;    // dilated hand-object IoU of every frame
-  cv::Mat inpaint_mask;              // CV_8U
-  int rule = 0;                      // which case of the selection rule chose (1, 2, 3)
+  std::vector<double> period_iou;  // dilated hand-object IoU of every frame
+  cv::Mat inpaint_mask;            // CV_8U
+  int rule = 0;                    // which case of the selection rule chose (1, 2, 3)
   // Time spent per stage (seconds): computing masks (only those the pairing asked for), the
   // interaction period and reference frame, matching and affines, selection.
   double masks_s = 0, period_s = 0, matching_s = 0, selection_s = 0;
-  int masks_computed = 0;            // hand and object masks the provider was asked for
+  int masks_computed = 0;  // hand and object masks the provider was asked for
 };
 
 // Rotation (degrees) of the polar part of a 2x3 affine's linear block.
@@ -111,10 +114,13 @@ std::size_t select_hoi_frame(const std::vector<int>& frames, const std::vector<d
 // Pairs one clip. Masks are asked for only where the pairing needs them: every frame whose
 // masks may touch (ClipMasks::may_touch), then object masks outward from the period until the
 // reference frame is found. The result is the same as with every mask computed up front.
-PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames, ClipMasks& masks,
-                          const CorrespondenceProvider& matcher, const PairingSettings& settings = {});
+PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames,
+                          ClipMasks& masks, const CorrespondenceProvider& matcher,
+                          const PairingSettings& settings = {});
 // The same with every frame's masks given.
-PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames, const std::vector<FrameMasks>& masks,
-                          const CorrespondenceProvider& matcher, const PairingSettings& settings = {});
+PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat>& frames,
+                          const std::vector<FrameMasks>& masks,
+                          const CorrespondenceProvider& matcher,
+                          const PairingSettings& settings = {});
 
 }  // namespace freehoi

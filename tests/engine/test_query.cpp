@@ -3,25 +3,39 @@
 #include <functional>
 #include <random>
 
-#include "components/catalog.hpp"
 #include "engine/query.hpp"
+#include "engine/test_catalog.hpp"
 
 namespace freehoi {
 namespace {
 
+using test::test_catalog;
+
+// A random index shaped like the test catalog's: columns group, object, label (7 bits), split.
 IndexTable random_index(std::size_t n) {
+  const ComponentCatalog& cat = test_catalog();
   IndexTable t;
-  for (auto* c : component_catalog().all()) t.component_names.push_back(c->schema.name);
-  t.action_group_names = {"push", "grasp", "poke"};
-  t.object_category_names = {"bunny", "water bottle"};
+  for (std::size_t c = 0; c < cat.size(); ++c) t.component_names.push_back(cat.at(c).name);
+  t.columns.resize(cat.index_columns().size());
+  for (std::size_t i = 0; i < t.columns.size(); ++i) {
+    t.columns[i].def = &cat.index_columns()[i];
+    t.columns[i].loaded = true;
+  }
+  auto& group = t.columns[0];
+  auto& object = t.columns[1];
+  auto& label = t.columns[2];
+  auto& split = t.columns[3];
+  group.names = {"push", "grasp", "poke"};
+  object.names = {"bunny", "water bottle"};
+  split.names = cat.index_columns()[3].values;
   std::mt19937 rng(3);
   for (std::size_t i = 0; i < n; ++i) {
     t.entity_id.push_back(i * 11);
-    t.presence.push_back(rng() & 0x3ffff);
-    t.action_group.push_back(static_cast<std::int32_t>(rng() % 4) - 1);
-    t.object_category.push_back(static_cast<std::int32_t>(rng() % 3) - 1);
-    t.label7.push_back(static_cast<std::uint8_t>(rng() % 128));
-    t.split.push_back(static_cast<std::uint8_t>(rng() % 4));
+    t.presence.push_back(rng() & 0x1ff);
+    group.codes.push_back(static_cast<std::int32_t>(rng() % 4) - 1);
+    object.codes.push_back(static_cast<std::int32_t>(rng() % 3) - 1);
+    label.values.push_back(static_cast<std::uint8_t>(rng() % 128));
+    split.values.push_back(static_cast<std::uint8_t>(rng() % 4));
     t.status.push_back(static_cast<std::uint8_t>(rng() % 2));
   }
   return t;
@@ -29,26 +43,33 @@ IndexTable random_index(std::size_t n) {
 
 TEST(Query, MatchesBruteForce) {
   const IndexTable t = random_index(5000);
-  const int failure_bit = component_catalog().index_of<Failure>();
-  const int points_bit = component_catalog().index_of<ObjectPoints>();
+  const auto& group = t.columns[0].codes;
+  const auto& object = t.columns[1].codes;
+  const auto& label7 = t.columns[2].values;
+  const auto& split = t.columns[3].values;
+  const int failure_bit = test_catalog().index_of<Failure>();
+  const int cloud_bit = test_catalog().index_of<test::Cloud>();
   struct Case {
     std::string expr;
     std::function<bool(std::size_t)> want;
   };
   const std::vector<Case> cases = {
-      {"group=push and label:0", [&](std::size_t i) { return t.action_group[i] == 0 && (t.label7[i] & 1); }},
+      {"group=push and label:0", [&](std::size_t i) { return group[i] == 0 && (label7[i] & 1); }},
       {"object=\"water bottle\" or not has:Failure",
-       [&](std::size_t i) { return t.object_category[i] == 1 || !(t.presence[i] >> failure_bit & 1); }},
+       [&](std::size_t i) { return object[i] == 1 || !(t.presence[i] >> failure_bit & 1); }},
       {"split=train and (status=failed or label=0b0000011)",
-       [&](std::size_t i) { return t.split[i] == 1 && (t.status[i] == 1 || t.label7[i] == 3); }},
-      {"group != grasp and has:ObjectPoints and label:6",
-       [&](std::size_t i) { return t.action_group[i] != 1 && (t.presence[i] >> points_bit & 1) && (t.label7[i] & 64); }},
+       [&](std::size_t i) { return split[i] == 1 && (t.status[i] == 1 || label7[i] == 3); }},
+      {"group != grasp and has:Cloud and label:6",
+       [&](std::size_t i) {
+         return group[i] != 1 && (t.presence[i] >> cloud_bit & 1) && (label7[i] & 64);
+       }},
       {"not not status==ok", [&](std::size_t i) { return t.status[i] == 0; }},
       {"group=nonexistent", [&](std::size_t) { return false; }},
-      {"label=5 or split=none", [&](std::size_t i) { return t.label7[i] == 5 || t.split[i] == 0; }},
+      {"label=5 or split=none", [&](std::size_t i) { return label7[i] == 5 || split[i] == 0; }},
+      {"action_group=poke", [&](std::size_t i) { return group[i] == 2; }},  // the column's name
   };
   for (const Case& c : cases) {
-    const Query q(c.expr);
+    const Query q(c.expr, test_catalog());
     const auto mask = q.evaluate(t);
     std::size_t matches = 0;
     for (std::size_t i = 0; i < t.size(); ++i) {
@@ -57,21 +78,26 @@ TEST(Query, MatchesBruteForce) {
     }
     EXPECT_EQ(q.select(t).size(), matches);
   }
-  EXPECT_EQ(Query("group=push").columns(), static_cast<std::uint32_t>(kColActionGroup));
+  EXPECT_EQ(Query("group=push", test_catalog()).columns(), index_column_bit(0));
+  EXPECT_EQ(Query("status=ok or has:Cloud", test_catalog()).columns(),
+            kIndexStatus | kIndexPresence);
 }
 
 TEST(Query, ErrorsSayWhere) {
   for (const char* bad : {"", "group", "group=", "colour=red", "label:9", "split=holdout",
                           "(group=push", "group=push and", "label=300", "status=fine", "a $ b",
-                          "object=\"unterminated"}) {
-    EXPECT_THROW(Query q(bad), QueryError) << bad;
+                          "object=\"unterminated", "has:NoSuchThing", "group:1", "label:7"}) {
+    EXPECT_THROW(Query q(bad, test_catalog()), QueryError) << bad;
   }
   try {
-    Query q("group=push or colour=red");
+    Query q("group=push or colour=red", test_catalog());
+    ADD_FAILURE() << "parsed an unknown key";
   } catch (const QueryError& e) {
     EXPECT_NE(std::string(e.what()).find("position 14"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("keys: status, group, object, label, split"),
+              std::string::npos)
+        << e.what();
   }
-  EXPECT_THROW(Query("has:NoSuchThing").evaluate(random_index(3)), QueryError);
 }
 
 }  // namespace

@@ -3,14 +3,17 @@
 #include <algorithm>
 #include <set>
 
-#include "components/catalog.hpp"
 #include "engine/registry.hpp"
 #include "engine/store/store_reader.hpp"
 #include "engine/store/store_writer.hpp"
+#include "engine/test_catalog.hpp"
 #include "test_util.hpp"
 
 namespace freehoi {
 namespace {
+
+using test::test_catalog;
+using test::Tier;
 
 struct Position {
   float x = 0;
@@ -93,28 +96,42 @@ TEST(Registry, IdsSurviveSaveAndLoad) {
     const EntityId id = entity_id_from_key("clip-" + std::to_string(i));
     r.create(id);
     r.emplace(id, SourceFile{"clip-" + std::to_string(i), "", ""});
-    r.emplace(id, Split{static_cast<std::uint8_t>(i % 4)});
+    r.emplace(id, Tier{static_cast<std::uint8_t>(i % 4)});
     ids.push_back(id);
   }
   {
-    StoreWriter w(dir / "store", component_catalog(), OpenMode::kCreate);
+    StoreWriter w(dir / "store", test_catalog(), OpenMode::kCreate);
     for (Slot s : r.slots()) w.add(RegistryAccess(r, s));
     w.close();
   }
-  StoreReader reader(dir / "store", component_catalog());
+  StoreReader reader(dir / "store", test_catalog());
   EXPECT_EQ(reader.ids(), ids);
   Registry loaded;
   EntityRecord rec;
   for (EntityId id : reader.ids()) {
     reader.read(id, rec);
     loaded.create(id);
-    loaded.emplace(id, *rec.find<Split>());
+    loaded.emplace(id, *rec.find<Tier>());
     loaded.emplace(id, *rec.find<SourceFile>());
   }
   for (int i = 0; i < 50; ++i) {
     EXPECT_EQ(loaded.get<SourceFile>(ids[i]).key, "clip-" + std::to_string(i));
-    EXPECT_EQ(loaded.get<Split>(ids[i]).split, i % 4);
+    EXPECT_EQ(loaded.get<Tier>(ids[i]).split, i % 4);
   }
+}
+
+// A streaming run's results moved into a registry keep every component, by id.
+TEST(Registry, AdoptMovesARecordsComponents) {
+  Registry r;
+  EntityRecord rec(77);
+  rec.emplace(Position{4});
+  rec.emplace(Tier{2});
+  r.adopt(rec);
+  EXPECT_EQ(rec.find<Position>(), nullptr);  // moved out
+  EXPECT_EQ(r.get<Position>(77).x, 4);
+  EXPECT_EQ(r.get<Tier>(77).split, 2);
+  EntityRecord again(77);
+  EXPECT_THROW(r.adopt(again), std::invalid_argument);
 }
 
 }  // namespace

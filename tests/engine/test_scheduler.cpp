@@ -4,11 +4,14 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <thread>
 
-#include "components/catalog.hpp"
+#include "engine/failure.hpp"
+#include "engine/pipeline.hpp"
+#include "engine/provenance.hpp"
 #include "engine/scheduler.hpp"
-#include "graphs/import_meshes.hpp"
+#include "engine/test_catalog.hpp"
 #include "test_util.hpp"
 
 namespace freehoi {
@@ -120,7 +123,8 @@ TEST(SchedulerBatch, ExceptionsBecomeFailures) {
   Scheduler s;
   s.add(make_system("make_x", [](const Z& z, X& x) {
     if (z.v % 3 == 0)
-      throw ComponentError("Z", "value " + std::to_string(z.v) + " is a multiple of 3");
+      throw ComponentError("Z", "value " + std::to_string(z.v) + " is a multiple of 3",
+                           {{"value", z.v}}, "bad input");
     x.v = z.v;
   }));
   s.add(make_system("x_to_y", [](const X& x, Y& y) { y.v = 2 * x.v; }));
@@ -135,8 +139,12 @@ TEST(SchedulerBatch, ExceptionsBecomeFailures) {
     if (i % 3 == 0) {
       const Failure& f = r.get<Failure>(e);
       EXPECT_EQ(f.system, "make_x");
-      EXPECT_NE(f.message.find("entity " + std::to_string(e)), std::string::npos) << f.message;
-      EXPECT_NE(f.message.find("Z: value " + std::to_string(i)), std::string::npos) << f.message;
+      EXPECT_EQ(f.component, "Z");
+      EXPECT_EQ(f.message, "value " + std::to_string(i) + " is a multiple of 3");
+      EXPECT_EQ(f.category, "bad input");
+      EXPECT_EQ(nlohmann::json::parse(f.detail), (nlohmann::json{{"value", i}}));
+      EXPECT_EQ(failure_line(e, "k", f),
+                "entity " + std::to_string(e) + " (k): make_x: Z: " + f.message);
       EXPECT_FALSE(r.has<X>(e));  // the failed system's write was removed
       EXPECT_FALSE(r.has<Y>(e));  // the downstream system skipped it
       EXPECT_EQ(r.get<Provenance>(e).systems, std::vector<std::string>{"independent"});
@@ -234,27 +242,178 @@ TEST(SchedulerStreaming, OrderFailuresAndBoundedInFlight) {
   }
 }
 
-// Same inputs and seed, 1 or 2 threads: the stores must hold the same datasets.
+// A message reaches a system with two parents only once both have finished it, and what they
+// wrote is there (diamond a -> b, c -> d).
+TEST(SchedulerStreaming, DiamondJoinsBeforeTheChild) {
+  Scheduler s;
+  s.add(make_system("a", [](const Z& z, X& x) { x.v = z.v; }));
+  s.add(make_system("b", [](const X& x, Y& y) {
+    volatile double acc = 0;
+    for (int k = 0; k < (x.v % 5) * 3000; ++k) acc = acc + k;
+    y.v = x.v + 1;
+  }));
+  s.add(make_system("c", [](const X& x, W& w) { w.v = x.v + 2; }));
+  s.add(make_system("d", [](EntityId id, const Y& y, const W& w, test::Tier& t) {
+    if (y.v != w.v - 1) throw std::logic_error("d ran before b or c had finished");
+    t.split = static_cast<std::uint8_t>(y.v % 4);
+  }));
+  EXPECT_EQ(s.parents(3), (std::vector<std::size_t>{1, 2}));
+  VectorSource src(3000);
+  struct : EntitySink {
+    int bad = 0, n = 0;
+    void consume(EntityRecord& e) override {
+      ++n;
+      const auto* t = e.find<test::Tier>();
+      if (e.find<Failure>() || !t || t->split != (e.find<Z>()->v + 1) % 4) ++bad;
+    }
+  } sink;
+  RunOptions opt;
+  opt.threads = 2;
+  opt.batch = 3;
+  s.run_streaming(src, sink, opt);
+  EXPECT_EQ(sink.n, 3000);
+  EXPECT_EQ(sink.bad, 0);
+}
+
+// Two independent CPU-bound systems work on the same entity at the same time in streaming
+// mode (each waits for the other to have started; run one after the other they would both
+// time out), while a system that depends on one of them never overlaps it.
+TEST(SchedulerStreaming, IndependentSystemsOverlapOnOneEntity) {
+  using Clock = std::chrono::steady_clock;
+  std::atomic<int> started{0};
+  std::atomic<std::int64_t> p_end{0}, after_start{0};
+  auto spin_until_both = [&] {
+    started++;
+    const auto until = Clock::now() + std::chrono::seconds(10);
+    volatile double acc = 0;
+    while (started.load() < 2 && Clock::now() < until) acc = acc + 1;  // CPU-bound wait
+    return started.load() >= 2;
+  };
+  bool p_met = false, q_met = false;
+  Scheduler s;
+  s.add(make_system("p", [&](const Z&, X& x) {
+    p_met = spin_until_both();
+    x.v = 1;
+    p_end = Clock::now().time_since_epoch().count();
+  }));
+  s.add(make_system("q", [&](const Z&, W& w) {
+    q_met = spin_until_both();
+    w.v = 2;
+  }));
+  s.add(make_system("after_p", [&](const X& x, Y& y) {
+    after_start = Clock::now().time_since_epoch().count();
+    y.v = x.v;
+  }));
+  EXPECT_FALSE(s.depends_on(1, 0));
+  EXPECT_TRUE(s.depends_on(2, 0));
+  VectorSource src(1);
+  VectorSink sink(src);
+  RunOptions opt;
+  opt.threads = 2;
+  s.run_streaming(src, sink, opt);
+  ASSERT_EQ(sink.order.size(), 1u);
+  EXPECT_TRUE(p_met && q_met) << "independent systems p and q did not run at the same time";
+  EXPECT_GE(after_start.load(), p_end.load()) << "after_p started before p had finished";
+  EXPECT_EQ(sink.ys[0], 1);
+}
+
+// An entity that arrives failed (read from a store, or failed by its source) is passed
+// through untouched: no system runs on it and its Failure is kept.
+TEST(SchedulerStreaming, EntitiesThatComeFailedPassThrough) {
+  struct FailingSource : EntitySource {
+    int i = 0;
+    bool next(EntityRecord& out) override {
+      if (i == 10) return false;
+      out.set_id(static_cast<EntityId>(i));
+      out.emplace(Z{i});
+      if (i % 2) out.emplace(Failure{"reader", "Z", "came bad", "", "{}"});
+      ++i;
+      return true;
+    }
+  } src;
+  std::atomic<int> runs{0};
+  Scheduler s;
+  s.add(make_system("x", [&](const Z& z, X& x) {
+    ++runs;
+    x.v = z.v;
+  }));
+  struct : EntitySink {
+    int failed = 0, with_x = 0;
+    void consume(EntityRecord& e) override {
+      if (const auto* f = e.find<Failure>()) failed += f->system == "reader";
+      with_x += e.find<X>() != nullptr;
+    }
+  } sink;
+  const RunStats st = s.run_streaming(src, sink);
+  EXPECT_EQ(runs.load(), 5);
+  EXPECT_EQ(sink.failed, 5);
+  EXPECT_EQ(sink.with_x, 5);
+  EXPECT_EQ(st.failed, 0u);  // none failed in this run
+}
+
+// Source of test entities for stores: a Meta and a Cloud seed per entity.
+class SeedSource : public EntitySource {
+ public:
+  explicit SeedSource(int n) : n_(n) {}
+  bool next(EntityRecord& out) override {
+    if (i_ == n_) return false;
+    const std::string key = "seed/" + std::to_string(i_);
+    out.set_id(entity_id_from_key(key));
+    out.emplace(SourceFile{key, "", i_ % 2 ? "odd" : "even"});
+    out.emplace(Z{i_++});
+    return true;
+  }
+  std::int64_t size_hint() const override { return n_; }
+
+ private:
+  int n_, i_ = 0;
+};
+
+// Two independent CPU-bound systems (they run concurrently) and a third that joins them; the
+// store must come out the same with 1 and 2 threads.
+void add_two_cpu_systems(Scheduler& s) {
+  s.add(make_system("cloud", [](EntityId id, const Z& z, test::Cloud& c) {
+    std::mt19937_64 rng(id);
+    std::uniform_real_distribution<float> u(-1, 1);
+    c.points.resize(64 + z.v % 17, 3);
+    for (Eigen::Index r = 0; r < c.points.rows(); ++r)
+      for (int k = 0; k < 3; ++k) c.points(r, k) = u(rng);
+    volatile double acc = 0;
+    for (int k = 0; k < 20000; ++k) acc = acc + std::sqrt(double(k));
+    c.scale_m = static_cast<float>(c.points.norm());
+    if (z.v % 11 == 5) throw ComponentError("Z", "eleven", {{"z", z.v}});
+  }));
+  s.add(make_system("labels", [](EntityId id, const Z& z, test::Labels& l) {
+    std::mt19937_64 rng(id ^ 0x5eed);
+    volatile double acc = 0;
+    for (int k = 0; k < 20000; ++k) acc = acc + std::sqrt(double(k));
+    l.label7 = static_cast<std::uint8_t>(rng() % 128);
+    l.parts[static_cast<std::size_t>(z.v % 17)] = 1;
+  }));
+  s.add(make_system("meta", [](const test::Cloud& c, const test::Labels& l, test::Meta& m) {
+    m.group = l.label7 % 2 ? "push" : "lift";
+    m.fps = c.scale_m;
+  }));
+}
+
 TEST(SchedulerDeterminism, SameStoreWithOneAndTwoThreads) {
   test::TempDir dir;
-  const std::string meshes = dir / "meshes";
-  std::filesystem::create_directories(meshes + "/sub");
-  for (int i = 0; i < 24; ++i)
-    test::write_sphere_obj(meshes + (i % 3 ? "/" : "/sub/") + "s" + std::to_string(i) + ".obj",
-                           0.02 + 0.005 * i, 1 + i % 3);
-  std::ofstream(meshes + "/broken.obj") << "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n";
   setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
   for (int threads : {1, 2}) {
-    ImportMeshesOptions o;
-    o.input_dir = meshes;
-    o.store_dir = dir / ("store" + std::to_string(threads));
-    o.threads = threads;
-    o.progress = false;
-    o.sample.num_points = 500;
-    o.write.shard_entities = 5;
-    const auto res = import_meshes(o);
-    EXPECT_EQ(res.written, 25u);
-    EXPECT_EQ(res.failed, 1u);
+    Scheduler s;
+    add_two_cpu_systems(s);
+    WriteOptions wo;
+    wo.shard_entities = 37;
+    StoreWriter store(dir / ("store" + std::to_string(threads)), test::test_catalog(),
+                      OpenMode::kCreate, wo);
+    SeedSource src(200);
+    PipelineOptions po;
+    po.run.threads = threads;
+    po.progress = false;
+    const PipelineSummary sum = run_to_store(s, src, store, po);
+    EXPECT_EQ(sum.stored, 200u);
+    EXPECT_EQ(sum.failed, 18u);  // z % 11 == 5
+    EXPECT_EQ(sum.failures.at("cloud"), 18u);
   }
   unsetenv("SOURCE_DATE_EPOCH");
   std::string out;

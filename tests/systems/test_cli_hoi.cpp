@@ -5,11 +5,11 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "components/catalog.hpp"
+#include "engine/store/store_reader.hpp"
 #include "graphs/hoi_demo.hpp"
 #include "graphs/import_meshes.hpp"
-#include "engine/store/store_reader.hpp"
-#include "components/catalog.hpp"
-#include "test_util.hpp"
+#include "product_util.hpp"
 
 namespace freehoi {
 namespace {
@@ -20,7 +20,11 @@ const std::string kHand = std::string(FREEHOI_SOURCE_DIR) + "/data/open/hand/rig
 TEST(Cli, HandRenderAndEvaluate) {
   test::TempDir dir;
   std::string out;
-  ASSERT_EQ(test::run_command(kBin + " hand --model " + kHand + " --parts-png " + (dir / "parts.png") + " --save " + (dir / "m.h5"), &out), 0) << out;
+  ASSERT_EQ(test::run_command(kBin + " hand --model " + kHand + " --parts-png " +
+                                  (dir / "parts.png") + " --save " + (dir / "m.h5"),
+                              &out),
+            0)
+      << out;
   EXPECT_NE(out.find("thumb pad"), std::string::npos);
   EXPECT_FALSE(cv::imread(dir / "parts.png").empty());
   EXPECT_NE(test::run_command(kBin + " hand --model nonsense 2>&1", &out), 0);
@@ -46,19 +50,31 @@ TEST(Cli, HandRenderAndEvaluate) {
 
   StoreReader reader(dir / "gt", component_catalog());
   const EntityId id = reader.ids().front();
-  ASSERT_EQ(test::run_command(kBin + " render " + (dir / "gt") + " --id " + std::to_string(id) + " --out " + (dir / "s.png") + " --size 100", &out), 0) << out;
+  ASSERT_EQ(test::run_command(kBin + " render " + (dir / "gt") + " --id " + std::to_string(id) +
+                                  " --out " + (dir / "s.png") + " --size 100",
+                              &out),
+            0)
+      << out;
   const cv::Mat img = cv::imread(dir / "s.png");
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(img.cols, 300);
   EXPECT_NE(test::run_command(kBin + " render " + (dir / "gt") + " --id 12345 2>&1", &out), 0);
   EXPECT_NE(out.find("no entity 12345"), std::string::npos) << out;
 
-  ASSERT_EQ(test::run_command(kBin + " evaluate --no-progress --pred " + (dir / "pred") + " --gt " + (dir / "gt") + " --format json", &out), 0) << out;
+  ASSERT_EQ(test::run_command(kBin + " evaluate --no-progress --pred " + (dir / "pred") + " --gt " +
+                                  (dir / "gt") + " --format json",
+                              &out),
+            0)
+      << out;
   const auto j = nlohmann::json::parse(out);
   EXPECT_EQ(j["matched"], 3);
   EXPECT_GT(j["overall"]["mpvpe_mm"].get<double>(), 0.5);
   EXPECT_EQ(j["per_verb"].size(), 3u);
-  ASSERT_EQ(test::run_command(kBin + " evaluate --no-progress --pv grasptta --pred " + (dir / "pred") + " --gt " + (dir / "gt"), &out), 0) << out;
+  ASSERT_EQ(test::run_command(kBin + " evaluate --no-progress --pv grasptta --pred " +
+                                  (dir / "pred") + " --gt " + (dir / "gt"),
+                              &out),
+            0)
+      << out;
   EXPECT_NE(out.find("| Method | samples | P-IoU"), std::string::npos) << out;
   EXPECT_NE(out.find("grasptta"), std::string::npos) << out;
 }

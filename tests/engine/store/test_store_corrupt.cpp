@@ -5,10 +5,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "components/catalog.hpp"
+#include "engine/entity_json.hpp"
 #include "engine/store/hdf5.hpp"
 #include "engine/store/store_reader.hpp"
 #include "engine/store/store_writer.hpp"
+#include "engine/test_catalog.hpp"
 #include "test_util.hpp"
 
 namespace freehoi {
@@ -24,7 +25,7 @@ std::string read_all(const std::string& p) {
 // Opens and reads everything; returns "" on success or the error text.
 std::string open_and_verify(const std::string& store) {
   try {
-    StoreReader r(store, component_catalog());
+    StoreReader r(store, test::test_catalog());
     r.verify();
     (void)r.load_index();
     (void)r.info();
@@ -37,10 +38,10 @@ std::string open_and_verify(const std::string& store) {
 class CorruptStore : public ::testing::Test {
  protected:
   void SetUp() override {
-    StoreWriter w(dir_ / "s", component_catalog(), OpenMode::kCreate);
+    StoreWriter w(dir_ / "s", test::test_catalog(), OpenMode::kCreate);
     for (int i = 0; i < 20; ++i) {
       EntityRecord e(entity_id_from_key("e" + std::to_string(i)));
-      test::fill_every_component(e, static_cast<std::uint64_t>(i) * 7 + 1);
+      test::fill_test_entity(e, static_cast<std::uint64_t>(i) * 7 + 1);
       w.add(e);
     }
     w.close();
@@ -64,22 +65,60 @@ TEST_F(CorruptStore, TruncatedFilesAreErrors) {
   }
 }
 
-TEST_F(CorruptStore, FlippedBytesAreErrorsNotCrashes) {
-  int detected = 0, tried = 0;
-  // Flip one byte at 97 positions spread over the file (metadata, index and component chunks).
-  for (int k = 0; k < 97; ++k) {
+// Everything a reader can see of the store: every entity's components and the index.
+std::string contents(const std::string& store) {
+  StoreReader r(store, test::test_catalog());
+  nlohmann::json j = nlohmann::json::array();
+  EntityRecord e;
+  for (EntityId id : r.ids()) {
+    r.read(id, e);
+    j.push_back(entity_to_json(e, test::test_catalog()));
+  }
+  const IndexTable t = r.load_index();
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    nlohmann::json row = {t.entity_id[i], t.presence[i], t.status[i]};
+    for (const auto& c : t.columns) row.push_back(c.text(i));
+    j.push_back(row);
+  }
+  return j.dump();
+}
+
+TEST_F(CorruptStore, FlippedBytesAreErrorsOrChangeNothing) {
+  const std::string want = contents(dir_ / "s");
+  int detected = 0, harmless = 0, tried = 0;
+  std::vector<std::size_t> silent;
+  // Flip one byte at 197 positions spread over the file (metadata, index and component chunks).
+  for (int k = 0; k < 197; ++k) {
     std::string bytes = original_;
-    const std::size_t pos = (bytes.size() - 1) * static_cast<std::size_t>(k) / 96;
+    const std::size_t pos = (bytes.size() - 1) * static_cast<std::size_t>(k) / 196;
     bytes[pos] = static_cast<char>(bytes[pos] ^ 0x5a);
     write(bytes);
     ++tried;
-    detected += open_and_verify(dir_ / "s") != "";
+    if (open_and_verify(dir_ / "s") != "") {
+      ++detected;
+      continue;
+    }
+    std::string got;
+    try {
+      got = contents(dir_ / "s");
+    } catch (const std::exception&) {
+      ++detected;
+      continue;
+    }
+    if (got == want)
+      ++harmless;
+    else
+      silent.push_back(pos);
   }
-  std::printf("flipped bytes detected: %d of %d\n", detected, tried);
-  // Chunks carry Fletcher-32 and zlib's Adler-32, metadata HDF5's checksums; what can go
-  // unnoticed are bytes HDF5 never reads (free space, padding) and the small variable-length
-  // name tables.
-  EXPECT_GE(detected, tried * 8 / 10);
+  std::printf(
+      "flipped bytes: %d detected, %d changed nothing, %zu changed values unnoticed (of %d)\n",
+      detected, harmless, silent.size(), tried);
+  // Chunks carry Fletcher-32 and zlib's Adler-32, object headers HDF5's checksums, and a wrong
+  // chunk-index entry leads to a chunk whose checksum fails. What goes unnoticed is what HDF5
+  // never reads (free space, unused chunk-index slots, padding), which changes nothing, and the
+  // small variable-length name tables of the index (the global heap has no checksum).
+  EXPECT_GE(detected, tried / 3);
+  EXPECT_LE(silent.size(), 2u) << "first at byte " << (silent.empty() ? 0 : silent[0]);
 }
 
 TEST_F(CorruptStore, ForeignFilesAreErrors) {

@@ -3,24 +3,28 @@
 #include <filesystem>
 #include <fstream>
 
-#include "components/catalog.hpp"
-#include "components/entity_json.hpp"
+#include "engine/entity_json.hpp"
 #include "engine/store/hdf5.hpp"
 #include "engine/store/store_reader.hpp"
 #include "engine/store/store_writer.hpp"
+#include "engine/test_catalog.hpp"
 #include "test_util.hpp"
 
 namespace freehoi {
 namespace {
 
+using test::test_catalog;
+
 std::vector<EntityRecord> make_entities(int n, std::uint64_t first_seed = 0) {
   std::vector<EntityRecord> out(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     out[i].set_id(entity_id_from_key("entity-" + std::to_string(first_seed + i)));
-    test::fill_every_component(out[i], first_seed + static_cast<std::uint64_t>(i));
+    test::fill_test_entity(out[i], first_seed + static_cast<std::uint64_t>(i));
   }
   return out;
 }
+
+nlohmann::json as_json(const EntityRecord& e) { return entity_to_json(e, test_catalog()); }
 
 class StoreRoundTrip : public ::testing::TestWithParam<int> {};
 
@@ -32,98 +36,119 @@ TEST_P(StoreRoundTrip, EveryComponentComesBackUnchanged) {
   wo.shard_entities = 7;  // several shards, the last one partial
   wo.chunk_bytes = 256;   // many chunks per dataset, with padded edge chunks
   {
-    StoreWriter w(dir / "s", component_catalog(), OpenMode::kCreate, wo);
+    StoreWriter w(dir / "s", test_catalog(), OpenMode::kCreate, wo);
     for (auto& e : entities) w.add(e);
     w.close();
     EXPECT_EQ(w.entities_written(), 40u);
     EXPECT_EQ(w.shards_written(), 6u);
   }
-  StoreReader r(dir / "s", component_catalog());
+  StoreReader r(dir / "s", test_catalog());
   ASSERT_EQ(r.entities(), 40u);
   EXPECT_EQ(r.shards(), 6u);
   EntityRecord back;
   for (auto& e : entities) {
+    EXPECT_TRUE(r.contains(e.id()));
     r.read(e.id(), back);
-    EXPECT_EQ(entity_to_json(back), entity_to_json(e)) << "entity " << e.id();
+    EXPECT_EQ(as_json(back), as_json(e)) << "entity " << e.id();
   }
+  EXPECT_FALSE(r.contains(12345));
   // Only some components.
-  const std::vector<std::string> only{"Camera", "Split"};
+  const std::vector<std::string> only{"Pose", "Tier"};
   r.read(entities[3].id(), back, &only);
-  EXPECT_NE(back.find<Camera>(), nullptr);
-  EXPECT_EQ(back.find<ObjectMesh>(), nullptr);
+  EXPECT_NE(back.find<test::Pose>(), nullptr);
+  EXPECT_EQ(back.find<test::Cloud>(), nullptr);
   EXPECT_THROW(r.read(12345, back), h5::StoreError);
 }
 INSTANTIATE_TEST_SUITE_P(Compression, StoreRoundTrip, ::testing::Values(0, 1, 6));
 
-TEST(Store, IndexTableHoldsDerivedColumns) {
+TEST(Store, IndexTableHoldsDeclaredColumns) {
   test::TempDir dir;
   auto entities = make_entities(30);
   {
-    StoreWriter w(dir / "s", component_catalog(), OpenMode::kCreate);
+    StoreWriter w(dir / "s", test_catalog(), OpenMode::kCreate);
     for (auto& e : entities) w.add(e);
   }
-  StoreReader r(dir / "s", component_catalog());
+  StoreReader r(dir / "s", test_catalog());
   const IndexTable t = r.load_index();
   ASSERT_EQ(t.size(), 30u);
+  const auto* group = t.column("group");
+  const auto* object = t.column("object_category");
+  const auto* label = t.column("label");
+  const auto* split = t.column("split");
+  ASSERT_TRUE(group && object && label && split);
   for (std::size_t i = 0; i < 30; ++i) {
     const auto& e = entities[i];
     EXPECT_EQ(t.entity_id[i], e.id());
-    EXPECT_EQ(t.action_group_names[t.action_group[i]], e.find<ClipMeta>()->action_group);
-    EXPECT_EQ(t.object_category_names[t.object_category[i]], e.find<ClipMeta>()->object_noun);
-    EXPECT_EQ(t.label7[i], e.find<PartContacts>()->label7);
-    EXPECT_EQ(t.split[i], e.find<Split>()->split);
+    EXPECT_EQ(group->text(i), e.find<test::Meta>()->group);
+    EXPECT_EQ(object->text(i), e.find<test::Meta>()->object);
+    EXPECT_EQ(label->values[i], e.find<test::Labels>()->label7);
+    EXPECT_EQ(split->values[i], e.find<test::Tier>()->split);
+    EXPECT_EQ(split->text(i), (std::vector<std::string>{"none", "train", "val",
+                                                        "test"}[e.find<test::Tier>()->split]));
     EXPECT_EQ(t.status[i], e.find<Failure>() ? 1 : 0);
     EXPECT_EQ(t.presence[i],
-              (1ull << component_catalog().size()) - 1 -
-                  (e.find<Failure>() ? 0 : 1ull << component_catalog().index_of<Failure>()));
+              (1ull << test_catalog().size()) - 1 -
+                  (e.find<Failure>() ? 0 : 1ull << test_catalog().index_of<Failure>()));
   }
+  // Only what is asked for is loaded.
+  const IndexTable some = r.load_index(kIndexStatus | index_column_bit(3));
+  EXPECT_TRUE(some.presence.empty());
+  EXPECT_EQ(some.status.size(), 30u);
+  EXPECT_FALSE(some.columns[0].loaded);
+  EXPECT_TRUE(some.columns[3].loaded);
 }
 
 TEST(Store, AppendAddsShardsAndRejectsDuplicates) {
   test::TempDir dir;
   auto first = make_entities(10), second = make_entities(5, 100);
   {
-    StoreWriter w(dir / "s", component_catalog(), OpenMode::kCreate);
+    StoreWriter w(dir / "s", test_catalog(), OpenMode::kCreate);
     for (auto& e : first) w.add(e);
   }
-  EXPECT_THROW(StoreWriter(dir / "s", component_catalog(), OpenMode::kCreate), h5::StoreError);
+  EXPECT_THROW(StoreWriter(dir / "s", test_catalog(), OpenMode::kCreate), h5::StoreError);
   {
-    StoreWriter w(dir / "s", component_catalog(), OpenMode::kAppend);
+    StoreWriter w(dir / "s", test_catalog(), OpenMode::kAppend);
     EXPECT_TRUE(w.contains(first[0].id()));
     EXPECT_EQ(w.finished_keys().count("key/3"), 1u);
     EXPECT_THROW(w.add(first[2]), std::invalid_argument);
     // A second writer on the same store is refused while the first holds it.
-    EXPECT_THROW(StoreWriter(dir / "s", component_catalog(), OpenMode::kAppend), h5::StoreError);
+    try {
+      StoreWriter(dir / "s", test_catalog(), OpenMode::kAppend);
+      ADD_FAILURE() << "a second writer opened the store";
+    } catch (const h5::StoreError& e) {
+      EXPECT_NE(std::string(e.what()).find("being written by another process"), std::string::npos)
+          << e.what();
+    }
     for (auto& e : second) w.add(e);
   }
-  StoreReader r(dir / "s", component_catalog());
+  StoreReader r(dir / "s", test_catalog());
   EXPECT_EQ(r.entities(), 15u);
   EXPECT_EQ(r.shards(), 2u);
   EntityRecord back;
   r.read(second[4].id(), back);
-  EXPECT_EQ(entity_to_json(back), entity_to_json(second[4]));
+  EXPECT_EQ(as_json(back), as_json(second[4]));
 }
 
 TEST(Store, UnknownSchemaVersionIsRefused) {
   test::TempDir dir;
   auto entities = make_entities(3);
   {
-    StoreWriter w(dir / "s", component_catalog(), OpenMode::kCreate);
+    StoreWriter w(dir / "s", test_catalog(), OpenMode::kCreate);
     for (auto& e : entities) w.add(e);
   }
   const std::string shard = dir / "s/shard-000000.h5";
   {
     h5::Handle f(H5Fopen(shard.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
     ASSERT_TRUE(f.valid());
-    h5::Handle g(H5Gopen2(f, "components/Camera", H5P_DEFAULT));
+    h5::Handle g(H5Gopen2(f, "components/Pose", H5P_DEFAULT));
     ASSERT_EQ(H5Adelete(g, "schema_version"), 0);
     h5::write_attr_i64(g, "schema_version", 99);
   }
   try {
-    StoreReader r(dir / "s", component_catalog());
+    StoreReader r(dir / "s", test_catalog());
     FAIL() << "opened a store with schema version 99";
   } catch (const h5::StoreError& e) {
-    EXPECT_NE(std::string(e.what()).find("Camera has schema version 99"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("Pose has schema version 99"), std::string::npos)
         << e.what();
   }
 }
@@ -136,11 +161,11 @@ TEST(Store, H5pyReadsEveryComponent) {
   WriteOptions wo;
   wo.shard_entities = 10;
   {
-    StoreWriter w(dir / "s", component_catalog(), OpenMode::kCreate, wo);
+    StoreWriter w(dir / "s", test_catalog(), OpenMode::kCreate, wo);
     for (auto& e : entities) w.add(e);
   }
   nlohmann::json expected = nlohmann::json::array();
-  for (auto& e : entities) expected.push_back({{"id", e.id()}, {"components", entity_to_json(e)}});
+  for (auto& e : entities) expected.push_back({{"id", e.id()}, {"components", as_json(e)}});
   std::ofstream(dir / "expected.json") << expected.dump();
   std::string out;
   const int rc =

@@ -1,29 +1,29 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 
 #include "components/catalog.hpp"
-#include "components/contact_maps.hpp"
-#include "engine/store/store_reader.hpp"
-#include <filesystem>
 #include "components/clip_meta.hpp"
+#include "components/contact_maps.hpp"
 #include "components/hand_vertices.hpp"
 #include "components/joints21.hpp"
 #include "components/object_mesh.hpp"
 #include "components/part_contacts.hpp"
-#include "components/source_file.hpp"
+#include "engine/source_file.hpp"
+#include "engine/store/store_reader.hpp"
 #include "engine/store/store_writer.hpp"
 #include "graphs/evaluate.hpp"
 #include "graphs/hoi_demo.hpp"
 #include "graphs/import_meshes.hpp"
+#include "product_util.hpp"
 #include "systems/eval/diversity.hpp"
 #include "systems/eval/metrics.hpp"
 #include "systems/eval/point_features.hpp"
 #include "systems/hand/hand_model.hpp"
-#include "test_util.hpp"
 
 namespace freehoi {
 namespace {
@@ -34,9 +34,11 @@ ObjectMesh box(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
   ObjectMesh m;
   m.vertices.resize(8, 3);
   for (int i = 0; i < 8; ++i)
-    m.vertices.row(i) << ((i & 1) ? hi.x() : lo.x()), ((i & 2) ? hi.y() : lo.y()), ((i & 4) ? hi.z() : lo.z());
+    m.vertices.row(i) << ((i & 1) ? hi.x() : lo.x()), ((i & 2) ? hi.y() : lo.y()),
+        ((i & 4) ? hi.z() : lo.z());
   m.faces.resize(12, 3);
-  m.faces << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5;
+  m.faces << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4,
+      6, 1, 3, 5, 3, 7, 5;
   return m;
 }
 
@@ -58,9 +60,13 @@ TEST(Diversity, MatchesSklearnKMeansOnSeparatedClusters) {
   const DiversityScores d = kmeans_diversity(X, 20, 0);
   test::TempDir dir;
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm = X;
-  std::ofstream(dir / "x.f64", std::ios::binary).write(reinterpret_cast<const char*>(rm.data()), static_cast<std::streamsize>(rm.size() * 8));
+  std::ofstream(dir / "x.f64", std::ios::binary)
+      .write(reinterpret_cast<const char*>(rm.data()), static_cast<std::streamsize>(rm.size() * 8));
   std::string out;
-  ASSERT_EQ(test::run_python("kmeans_reference.py", (dir / "x.f64") + " " + std::to_string(rows) + " 63 20", &out), 0) << out;
+  ASSERT_EQ(test::run_python("kmeans_reference.py",
+                             (dir / "x.f64") + " " + std::to_string(rows) + " 63 20", &out),
+            0)
+      << out;
   const auto j = nlohmann::json::parse(out);
   EXPECT_NEAR(d.entropy, j["entropy"].get<double>(), 1e-9);
   EXPECT_NEAR(d.cluster_size_cm, j["cluster_size"].get<double>(), 1e-6);
@@ -173,17 +179,24 @@ TEST(Evaluate, TableValuesAreExactOnConstructedStores) {
   // Every format carries the numbers.
   const auto j = nlohmann::json::parse(r.json());
   EXPECT_NEAR(j["overall"]["p_iou"].get<double>(), 0.5, 1e-12);
-  EXPECT_NE(r.markdown().find("| test | 5 | 0.500 | 0.667 | 1.00 |"), std::string::npos) << r.markdown();
+  EXPECT_NE(r.markdown().find("| test | 5 | 0.500 | 0.667 | 1.00 |"), std::string::npos)
+      << r.markdown();
   EXPECT_NE(r.csv().find("overall,test,5,0.500000,0.666667,1.000"), std::string::npos) << r.csv();
 
   // The features-file adapter: P-FID from given features equals the Frechet distance of them.
   std::string out;
-  ASSERT_EQ(test::run_command("/usr/bin/python3 -c \"import h5py, numpy as np\n"
-                              "f = h5py.File('" + (dir / "f.h5") + "', 'w')\n"
-                              "ids = np.array([100, 102, 103, 104, 105], dtype=np.uint64)\n"
-                              "r = np.random.default_rng(0)\n"
-                              "f['pred/ids'] = ids; f['pred/features'] = r.normal(size=(5, 4))\n"
-                              "f['gt/ids'] = ids; f['gt/features'] = r.normal(size=(5, 4)) + 1\"", &out), 0) << out;
+  ASSERT_EQ(
+      test::run_command("/usr/bin/python3 -c \"import h5py, numpy as np\n"
+                        "f = h5py.File('" +
+                            (dir / "f.h5") +
+                            "', 'w')\n"
+                            "ids = np.array([100, 102, 103, 104, 105], dtype=np.uint64)\n"
+                            "r = np.random.default_rng(0)\n"
+                            "f['pred/ids'] = ids; f['pred/features'] = r.normal(size=(5, 4))\n"
+                            "f['gt/ids'] = ids; f['gt/features'] = r.normal(size=(5, 4)) + 1\"",
+                        &out),
+      0)
+      << out;
   o.features = dir / "f.h5";
   const EvaluationReport rf = evaluate_stores(o);
   const FeatureFileExtractor fx(dir / "f.h5");
@@ -222,7 +235,8 @@ TEST(HoiDemo, SameStoreForOneAndTwoThreads) {
   }
   unsetenv("SOURCE_DATE_EPOCH");
   std::string out;
-  EXPECT_EQ(test::run_python("compare_stores.py", (dir / "hoi1") + " " + (dir / "hoi2"), &out), 0) << out;
+  EXPECT_EQ(test::run_python("compare_stores.py", (dir / "hoi1") + " " + (dir / "hoi2"), &out), 0)
+      << out;
   // Each scripted sample touches its object: contact maps are not empty on either side.
   StoreReader reader(dir / "hoi1", component_catalog());
   for (EntityId id : reader.ids()) {

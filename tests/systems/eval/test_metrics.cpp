@@ -4,10 +4,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "product_util.hpp"
 #include "systems/eval/metrics.hpp"
-#include "systems/eval/solid_grid.hpp"
 #include "systems/mesh/mesh_file.hpp"
-#include "test_util.hpp"
+#include "systems/mesh/solid_grid.hpp"
 
 namespace freehoi {
 namespace {

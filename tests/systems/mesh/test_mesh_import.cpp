@@ -122,7 +122,8 @@ TEST(MeshImport, BadMeshesGiveClearErrors) {
       validate_mesh(load_mesh_file(path, {}));
       ADD_FAILURE() << c.file << " was accepted";
     } catch (const ComponentError& e) {
-      EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << c.file << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos)
+          << c.file << ": " << e.what();
     }
   }
   // Index range and emptiness are validate_mesh's own checks too (assimp may catch them first).
@@ -167,7 +168,10 @@ TEST(MeshImport, RunGoesOnPastBadFilesAndExportRoundTrips) {
   r.read(entity_id_from_key("inf.obj"), e);
   ASSERT_NE(e.find<Failure>(), nullptr);
   EXPECT_EQ(e.find<Failure>()->system, "import_mesh");
-  EXPECT_NE(e.find<Failure>()->message.find("inf.obj"), std::string::npos);
+  EXPECT_EQ(e.find<Failure>()->component, "ObjectMesh");
+  EXPECT_NE(failure_line(e.id(), e.find<SourceFile>()->key, *e.find<Failure>())
+                .find("(inf.obj): import_mesh: ObjectMesh: "),
+            std::string::npos);
   EXPECT_EQ(e.find<ObjectMesh>(), nullptr);
   r.read(entity_id_from_key("box.glb"), e);
   ASSERT_NE(e.find<ObjectMesh>(), nullptr);

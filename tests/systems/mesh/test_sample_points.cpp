@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
+#include "product_util.hpp"
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/sample_points.hpp"
-#include "test_util.hpp"
 
 namespace freehoi {
 namespace {

@@ -4,16 +4,16 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/persistence.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "components/catalog.hpp"
 #include "components/clip_meta.hpp"
-#include "components/failure.hpp"
 #include "components/frame_pair.hpp"
 #include "components/masks.hpp"
+#include "engine/failure.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/construct.hpp"
 #include "systems/synth/synthetic_clip.hpp"
@@ -50,7 +50,8 @@ struct SynthSet {
     const fs::path exe = fs::read_symlink("/proc/self/exe");
     const auto stamp = fs::last_write_time(exe).time_since_epoch().count();
     const fs::path root = fs::path(FREEHOI_TEST_CACHE_DIR);
-    dir.p = (root / ("synth-" + std::to_string(fs::file_size(exe)) + "-" + std::to_string(stamp))).string();
+    dir.p = (root / ("synth-" + std::to_string(fs::file_size(exe)) + "-" + std::to_string(stamp)))
+                .string();
     if (!fs::exists(dir / "labels.json")) {
       const std::string tmp = dir.p + ".tmp" + std::to_string(::getpid());
       fs::remove_all(tmp);
@@ -65,8 +66,8 @@ struct SynthSet {
       fs::rename(tmp, dir.p, taken);  // fails when another process renamed its set first
       if (taken) fs::remove_all(tmp);
       for (const auto& old : fs::directory_iterator(root))  // sets of earlier builds
-        if (old.path().filename().string().rfind("synth-", 0) == 0 && old.path() != fs::path(dir.p) &&
-            old.path().string().find(".tmp") == std::string::npos)
+        if (old.path().filename().string().rfind("synth-", 0) == 0 &&
+            old.path() != fs::path(dir.p) && old.path().string().find(".tmp") == std::string::npos)
           fs::remove_all(old.path(), taken);
     }
     std::ifstream in(dir / "labels.json");
@@ -90,9 +91,11 @@ cv::Mat read_mask(const std::string& id, int frame, const char* kind) {
 }
 
 // The selection rule, written again from the paper's formula for the test.
-int rule_choice(const std::vector<int>& f, const std::vector<double>& a, const std::vector<double>& iou, double dt) {
+int rule_choice(const std::vector<int>& f, const std::vector<double>& a,
+                const std::vector<double>& iou, double dt) {
   std::vector<double> d(iou.size());
-  for (std::size_t i = 0; i < iou.size(); ++i) d[i] = iou.size() == 1 ? 0 : i == 0 ? iou[1] - iou[0] : iou[i] - iou[i - 1];
+  for (std::size_t i = 0; i < iou.size(); ++i)
+    d[i] = iou.size() == 1 ? 0 : i == 0 ? iou[1] - iou[0] : iou[i] - iou[i - 1];
   double mn = 1e9, mx = 0;
   int arg_mn = 0, i_max = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -104,7 +107,9 @@ int rule_choice(const std::vector<int>& f, const std::vector<double>& a, const s
   int best = -1;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const bool ok = mx < 5.0 ? std::abs(d[i]) < dt : std::abs(a[i]) < 1.0;
-    if (ok && (best < 0 || std::abs(f[i] - f[static_cast<std::size_t>(i_max)]) < std::abs(f[static_cast<std::size_t>(best)] - f[static_cast<std::size_t>(i_max)])))
+    if (ok && (best < 0 || std::abs(f[i] - f[static_cast<std::size_t>(i_max)]) <
+                               std::abs(f[static_cast<std::size_t>(best)] -
+                                        f[static_cast<std::size_t>(i_max)])))
       best = static_cast<int>(i);
   }
   return best < 0 ? f[static_cast<std::size_t>(i_max)] : f[static_cast<std::size_t>(best)];
@@ -118,14 +123,19 @@ TEST(O2hoiPairing, SyntheticClipsWithGroundTruthMasks) {
     const DecodedClip clip = decode_clip(s.dir / ("videos/" + id + ".webm"));
     const auto gt = gt_of(id);
     ASSERT_EQ(static_cast<int>(clip.frames.size()), gt["frames"].get<int>()) << id;
-    const PairingResult r = pair_frames(id, clip.frames, masks.all_masks(id, clip.frames, nullptr), sift);
+    const PairingResult r =
+        pair_frames(id, clip.frames, masks.all_masks(id, clip.frames, nullptr), sift);
     ASSERT_TRUE(r.ok) << id << ": " << r.reason;
     // The interaction period matches the ground-truth contact frames within one frame.
-    EXPECT_LE(std::abs(r.period_first - gt["contact_first"].get<int>()), 1) << id << " period " << r.period_first << "-" << r.period_last;
-    EXPECT_LE(std::abs(r.period_last - gt["contact_last"].get<int>()), 1) << id << " period " << r.period_first << "-" << r.period_last;
+    EXPECT_LE(std::abs(r.period_first - gt["contact_first"].get<int>()), 1)
+        << id << " period " << r.period_first << "-" << r.period_last;
+    EXPECT_LE(std::abs(r.period_last - gt["contact_last"].get<int>()), 1)
+        << id << " period " << r.period_first << "-" << r.period_last;
     EXPECT_TRUE(r.ref_frame < r.period_first || r.ref_frame > r.period_last) << id;
     // The chosen frame is the one the paper's rule picks (checked by a second implementation).
-    EXPECT_EQ(r.hoi_frame, rule_choice(r.candidates, r.angle_deg, r.iou, PairingSettings{}.dt_iou_thres)) << id;
+    EXPECT_EQ(r.hoi_frame,
+              rule_choice(r.candidates, r.angle_deg, r.iou, PairingSettings{}.dt_iou_thres))
+        << id;
     // M_inpaint covers the object where it is at the chosen frame, occluded parts included.
     const double iou = mask_iou(r.inpaint_mask > 0, read_mask(id, r.hoi_frame, "object_amodal"));
     RecordProperty(id + "_inpaint_iou_gt_masks", std::to_string(iou));
@@ -141,7 +151,8 @@ TEST(O2hoiPairing, GrabCutMasksGiveAPairAndTheirIouIsReported) {
   int paired = 0;
   for (const auto& id : s.ids) {
     const DecodedClip clip = decode_clip(s.dir / ("videos/" + id + ".webm"));
-    const PairingResult r = pair_frames(id, clip.frames, grabcut.all_masks(id, clip.frames, &boxes.at(id)), sift);
+    const PairingResult r =
+        pair_frames(id, clip.frames, grabcut.all_masks(id, clip.frames, &boxes.at(id)), sift);
     if (!r.ok) {
       std::printf("[ info ] %s: no pair with GrabCut masks: %s\n", id.c_str(), r.reason.c_str());
       continue;
@@ -149,7 +160,8 @@ TEST(O2hoiPairing, GrabCutMasksGiveAPairAndTheirIouIsReported) {
     ++paired;
     const double iou = mask_iou(r.inpaint_mask > 0, read_mask(id, r.hoi_frame, "object_amodal"));
     RecordProperty(id + "_inpaint_iou_grabcut", std::to_string(iou));
-    std::printf("[ info ] %s: IoU(M_inpaint, GT object) with GrabCut masks = %.3f\n", id.c_str(), iou);
+    std::printf("[ info ] %s: IoU(M_inpaint, GT object) with GrabCut masks = %.3f\n", id.c_str(),
+                iou);
     EXPECT_GT(iou, 0.3) << id;  // a stand-in: reported, loosely bounded
   }
   EXPECT_GE(paired, 2);
@@ -167,7 +179,8 @@ TEST(O2hoiPairing, MasksOnDemandGiveTheSamePairAsEveryMask) {
     const DecodedClip clip = decode_clip(s.dir / ("videos/" + id + ".webm"));
     const std::vector<FrameMasks> every = grabcut.all_masks(id, clip.frames, &boxes.at(id));
     ClipMasks lazy(grabcut, id, clip.frames, &boxes.at(id));
-    const PairingResult a = pair_frames(id, clip.frames, every, sift), b = pair_frames(id, clip.frames, lazy, sift);
+    const PairingResult a = pair_frames(id, clip.frames, every, sift),
+                        b = pair_frames(id, clip.frames, lazy, sift);
     ASSERT_EQ(a.ok, b.ok) << id;
     EXPECT_EQ(a.reason, b.reason) << id;
     EXPECT_EQ(a.period_first, b.period_first) << id;
@@ -181,14 +194,16 @@ TEST(O2hoiPairing, MasksOnDemandGiveTheSamePairAsEveryMask) {
     if (a.ok) {
       EXPECT_EQ(cv::countNonZero(a.inpaint_mask != b.inpaint_mask), 0) << id;
     }
-    EXPECT_LT(b.masks_computed, static_cast<int>(clip.frames.size())) << id << ": half the masks of the clip or fewer";
+    EXPECT_LT(b.masks_computed, static_cast<int>(clip.frames.size()))
+        << id << ": half the masks of the clip or fewer";
     EXPECT_EQ(b.masks_computed, lazy.masks_computed());
     for (int t = 0; t < static_cast<int>(clip.frames.size()); ++t) {
       if (lazy.may_touch(t, PairingSettings{}.dilate_px)) continue;
       cv::Mat h, o;
       cv::dilate(every[static_cast<std::size_t>(t)].hand, h, kernel);
       cv::dilate(every[static_cast<std::size_t>(t)].object, o, kernel);
-      EXPECT_EQ(cv::countNonZero(h & o), 0) << id << " frame " << t << " was skipped but its masks touch";
+      EXPECT_EQ(cv::countNonZero(h & o), 0)
+          << id << " frame " << t << " was skipped but its masks touch";
     }
   }
 }
@@ -238,7 +253,8 @@ TEST(O2hoiPairing, GrafPairRotationMatchesItsHomography) {
   // OpenCV's graf1/graf3 with the ground-truth homography H1to3p: the rotation of the affine
   // fitted to the SIFT inliers matches the rotation of H's own best affine fit over those
   // points within 0.5 degrees.
-  const cv::Mat a = cv::imread(kData + "images/graf1.png"), b = cv::imread(kData + "images/graf3.png");
+  const cv::Mat a = cv::imread(kData + "images/graf1.png"),
+                b = cv::imread(kData + "images/graf3.png");
   cv::FileStorage fs(kData + "images/H1to3p.xml", cv::FileStorage::READ);
   cv::Mat H;
   fs["H13"] >> H;
@@ -259,26 +275,31 @@ TEST(O2hoiPairing, GrafPairRotationMatchesItsHomography) {
 TEST(ClipFilter, CountsOnAHandBuiltFixture) {
   test::TempDir dir;
   auto box = [](double x1, double y1, double x2, double y2, const char* cat) {
-    return nlohmann::json{{"box2d", {{"x1", x1}, {"y1", y1}, {"x2", x2}, {"y2", y2}}}, {"category", cat}};
+    return nlohmann::json{{"box2d", {{"x1", x1}, {"y1", y1}, {"x2", x2}, {"y2", y2}}},
+                          {"category", cat}};
   };
   auto frames = [&](std::vector<std::vector<nlohmann::json>> per) {
     nlohmann::json f = nlohmann::json::array();
-    for (std::size_t i = 0; i < per.size(); ++i) f.push_back({{"name", "v/" + std::to_string(1000 + i + 1).substr(1) + ".jpg"}, {"nr_instances", per[i].size()}, {"labels", per[i]}});
+    for (std::size_t i = 0; i < per.size(); ++i)
+      f.push_back({{"name", "v/" + std::to_string(1000 + i + 1).substr(1) + ".jpg"},
+                   {"nr_instances", per[i].size()},
+                   {"labels", per[i]}});
     return f;
   };
-  const auto cup = box(100, 100, 160, 150, "cup"), hand_far = box(10, 10, 40, 40, "hand"), hand_on = box(150, 120, 200, 180, "hand");
+  const auto cup = box(100, 100, 160, 150, "cup"), hand_far = box(10, 10, 40, 40, "hand"),
+             hand_on = box(150, 120, 200, 180, "hand");
   nlohmann::json j;
   // Passes everything: object-only frames, then three frames with the hand on the cup.
   j["good"] = frames({{cup}, {cup, hand_far}, {cup, hand_on}, {cup, hand_on}, {cup, hand_on}});
-  j["two_hands"] = frames({{cup, hand_far, hand_on}});                                             // stops at step 2
-  j["two_objects"] = frames({{cup, hand_far, box(10, 150, 60, 200, "pen")}});                      // step 3
-  j["tiny"] = frames({{box(100, 100, 110, 108, "bead"), hand_far}});                               // step 4
-  j["huge"] = frames({{box(0.5, 0.5, 310, 230, "box"), hand_far}});                                // step 5
-  j["never_touches"] = frames({{cup, hand_far}, {cup, hand_far}, {cup, hand_far}});                // step 6
-  j["always_touching"] = frames({{cup, hand_on}, {cup, hand_on}, {cup, hand_on}});                 // step 6
-  j["bad_box"] = frames({{box(100, 100, 90, 150, "cup")}});                                        // x2 < x1: step 1
-  j["hand_outside"] = frames({{cup, box(300, 10, 340, 40, "hand")}});                               // beyond 320 px: step 1
-  j["object_outside"] = frames({{box(-30, 100, 40, 150, "cup"), hand_far}});                        // step 1
+  j["two_hands"] = frames({{cup, hand_far, hand_on}});                         // stops at step 2
+  j["two_objects"] = frames({{cup, hand_far, box(10, 150, 60, 200, "pen")}});  // step 3
+  j["tiny"] = frames({{box(100, 100, 110, 108, "bead"), hand_far}});           // step 4
+  j["huge"] = frames({{box(0.5, 0.5, 310, 230, "box"), hand_far}});            // step 5
+  j["never_touches"] = frames({{cup, hand_far}, {cup, hand_far}, {cup, hand_far}});  // step 6
+  j["always_touching"] = frames({{cup, hand_on}, {cup, hand_on}, {cup, hand_on}});   // step 6
+  j["bad_box"] = frames({{box(100, 100, 90, 150, "cup")}});            // x2 < x1: step 1
+  j["hand_outside"] = frames({{cup, box(300, 10, 340, 40, "hand")}});  // beyond 320 px: step 1
+  j["object_outside"] = frames({{box(-30, 100, 40, 150, "cup"), hand_far}});  // step 1
   std::ofstream(dir / "boxes.json") << j.dump();
   const auto clips = read_something_else(dir / "boxes.json");
   std::map<std::string, int> passed;
@@ -296,8 +317,12 @@ TEST(ClipFilter, CountsOnAHandBuiltFixture) {
   EXPECT_EQ(passed["hand_outside"], 0);
   EXPECT_EQ(passed["object_outside"], 0);
   const ClipVerdict outside = filter_clip(&clips.at("hand_outside"), 320, 240);
-  EXPECT_NE(outside.reason.find("box of hand (300.0, 10.0)-(340.0, 40.0) outside the 320x240 image in frame 0"), std::string::npos) << outside.reason;
-  EXPECT_NE(clips.at("bad_box").error.find("x2 <= x1"), std::string::npos) << clips.at("bad_box").error;
+  EXPECT_NE(outside.reason.find(
+                "box of hand (300.0, 10.0)-(340.0, 40.0) outside the 320x240 image in frame 0"),
+            std::string::npos)
+      << outside.reason;
+  EXPECT_NE(clips.at("bad_box").error.find("x2 <= x1"), std::string::npos)
+      << clips.at("bad_box").error;
 }
 
 TEST(Annotations, ActionGroupsAreCompleteAndCaptionsFillSlots) {
@@ -305,10 +330,14 @@ TEST(Annotations, ActionGroupsAreCompleteAndCaptionsFillSlots) {
   EXPECT_EQ(g.size(), 92u);  // every label of the paper's table
   EXPECT_EQ(g.group_of("Pushing [something] from right to left").value(), "Pushing");
   EXPECT_EQ(g.group_of("Stacking [number of] [something]").value(), "Stacking");
-  EXPECT_EQ(g.group_of("[Something] colliding with [something] and both are being deflected").value(), "Pushing");
+  EXPECT_EQ(
+      g.group_of("[Something] colliding with [something] and both are being deflected").value(),
+      "Pushing");
   EXPECT_FALSE(g.group_of("Dancing with [something]").has_value());
-  EXPECT_EQ(short_caption("Putting [something] into [something]", {"a pen", "a cup"}), "Putting a pen into a cup");
-  EXPECT_THROW(short_caption("Putting [something] into [something]", {"a pen"}), std::invalid_argument);
+  EXPECT_EQ(short_caption("Putting [something] into [something]", {"a pen", "a cup"}),
+            "Putting a pen into a cup");
+  EXPECT_THROW(short_caption("Putting [something] into [something]", {"a pen"}),
+               std::invalid_argument);
 }
 
 TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
@@ -324,7 +353,10 @@ TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
   // and two malformed entries.
   nlohmann::json labels = nlohmann::json::array();
   for (const char* id : {"good", "corrupt", "nobox", "badjson", "short"})
-    labels.push_back({{"id", id}, {"label", "Pushing bunny from right to left"}, {"template", "Pushing [something] from right to left"}, {"placeholders", {"bunny"}}});
+    labels.push_back({{"id", id},
+                      {"label", "Pushing bunny from right to left"},
+                      {"template", "Pushing [something] from right to left"},
+                      {"placeholders", {"bunny"}}});
   labels.push_back({{"id", 5}});
   labels.push_back("not an object");
   std::ofstream(dir / "labels.json") << labels.dump();
@@ -366,8 +398,11 @@ TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
   EXPECT_EQ(why["good"], "");
   EXPECT_NE(why["corrupt"].find("cannot open"), std::string::npos) << why["corrupt"];
   EXPECT_NE(why["nobox"].find("no Something-Else boxes"), std::string::npos) << why["nobox"];
-  EXPECT_NE(why["badjson"].find("'labels' missing or not a list"), std::string::npos) << why["badjson"];
-  EXPECT_NE(why["short"].find("boxes annotate frame 49, the video has 48 frames"), std::string::npos) << why["short"];
+  EXPECT_NE(why["badjson"].find("'labels' missing or not a list"), std::string::npos)
+      << why["badjson"];
+  EXPECT_NE(why["short"].find("boxes annotate frame 49, the video has 48 frames"),
+            std::string::npos)
+      << why["short"];
   // Resume: nothing new to do, nothing lost.
   o.resume = true;
   const ConstructResult again = construct(o);
@@ -383,8 +418,10 @@ TEST(Construct, RealVideoWithoutHandsIsFilteredWithAReason) {
   test::TempDir dir;
   fs::create_directories(dir / "videos");
   fs::create_symlink(vtest, dir / "videos/vtest.avi");
-  std::ofstream(dir / "labels.json") << R"([{"id": "vtest", "label": "Moving person", "template": "Moving [something] up", "placeholders": ["person"]}])";
-  std::ofstream(dir / "boxes.json") << R"({"vtest": [{"name": "vtest/0001.jpg", "nr_instances": 1, "labels": [{"box2d": {"x1": 300, "y1": 200, "x2": 340, "y2": 330}, "category": "person"}]}]})";
+  std::ofstream(dir / "labels.json")
+      << R"([{"id": "vtest", "label": "Moving person", "template": "Moving [something] up", "placeholders": ["person"]}])";
+  std::ofstream(dir / "boxes.json")
+      << R"({"vtest": [{"name": "vtest/0001.jpg", "nr_instances": 1, "labels": [{"box2d": {"x1": 300, "y1": 200, "x2": 340, "y2": 330}, "category": "person"}]}]})";
   ConstructOptions o;
   o.input_dir = dir.path();
   o.store_dir = dir / "store";
@@ -399,10 +436,10 @@ TEST(Construct, RealVideoWithoutHandsIsFilteredWithAReason) {
   EntityRecord e(reader.ids()[0]);
   reader.read(e.id(), e);
   ASSERT_NE(e.find<Failure>(), nullptr);
-  EXPECT_NE(e.find<Failure>()->message.find("single hand: no hand in any frame"), std::string::npos) << e.find<Failure>()->message;
+  EXPECT_NE(e.find<Failure>()->message.find("single hand: no hand in any frame"), std::string::npos)
+      << e.find<Failure>()->message;
   EXPECT_EQ(e.find<ClipMeta>()->action_group, "Moving");
 }
-
 
 TEST(Construct, SameStoreForOneAndTwoThreads) {
   const auto& s = synth();
@@ -423,7 +460,10 @@ TEST(Construct, SameStoreForOneAndTwoThreads) {
   }
   unsetenv("SOURCE_DATE_EPOCH");
   std::string compared;
-  EXPECT_EQ(test::run_python("compare_stores.py", (out / "store1") + " " + (out / "store2"), &compared), 0) << compared;
+  EXPECT_EQ(
+      test::run_python("compare_stores.py", (out / "store1") + " " + (out / "store2"), &compared),
+      0)
+      << compared;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "engine/field.hpp"
@@ -48,8 +49,25 @@ GridSpec grid_over(const Box3& box, double pitch_m);
 std::vector<std::uint8_t> inside_grid(const PointsXf& vertices, const FacesXi& faces,
                                       const GridSpec& grid);
 
-// 1 for every point inside the closed mesh (one ray along +x per point).
+// 1 for every point inside the closed mesh (one ray along +x per point; points outside the
+// mesh's bounding box are outside).
 std::vector<std::uint8_t> inside_points(const PointsXf& vertices, const FacesXi& faces,
                                         const PointsXf& points);
+
+// The same parity test for many single points against one mesh: the faces are bucketed once.
+// Parity does not depend on how the triangles are oriented, so it stays right on the sealed,
+// unevenly oriented real meshes where a pseudonormal sign (mesh_distance.hpp) can be wrong.
+class InsideTest {
+ public:
+  // Copies the mesh (metres).
+  InsideTest(const PointsXf& vertices, const FacesXi& faces);
+  ~InsideTest();
+  InsideTest(InsideTest&&) noexcept;
+  bool inside(const Eigen::Vector3d& p) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace freehoi

@@ -1,5 +1,7 @@
-// SourceFile: where a sample came from. `key` is what the entity id is hashed from and what
-// --resume compares; `category` is the object category the index records.
+// SourceFile: where a sample came from. The engine relies on `key`: the entity id is hashed
+// from it (entity_id_from_key), the store index keeps it, and --resume skips the keys a store
+// already holds. The key is the input as the user's folder spells it (a path relative to the
+// input directory, symlinks not resolved; a video id), unique within a dataset.
 #pragma once
 #include <string>
 
@@ -11,7 +13,7 @@ struct SourceFile {
 
   std::string key;       // relative path or other unique source name
   std::string path;      // path the run read (may be absolute)
-  std::string category;  // object category, e.g. the file stem "bunny"
+  std::string category;  // the source's own label (a mesh file's stem); products may index it
 
   template <class Self, class V>
   static void visit(Self& s, V& v) {

@@ -1,4 +1,6 @@
 // Provenance: which systems, at which version and with which parameters, produced a sample.
+// Each system's settings are a JSON value (System::settings); they are stored as its canonical
+// text (nlohmann's dump: keys sorted, no spaces), so equal settings give equal text and hash.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -10,11 +12,11 @@ struct Provenance {
   static constexpr const char* kName = "Provenance";
   static constexpr int kVersion = 1;
 
-  std::vector<std::string> systems;         // in the order they ran
-  std::vector<std::string> versions;        // one per system
-  std::vector<std::uint64_t> params_hash;   // FNV-1a of each system's settings JSON
-  std::vector<std::string> params;          // each system's settings JSON
-  std::int64_t time_unix_s = 0;             // run start; SOURCE_DATE_EPOCH when set
+  std::vector<std::string> systems;        // in the order they were declared
+  std::vector<std::string> versions;       // one per system
+  std::vector<std::uint64_t> params_hash;  // FNV-1a of each system's settings text
+  std::vector<std::string> params;         // each system's settings, canonical JSON text
+  std::int64_t time_unix_s = 0;            // run start; SOURCE_DATE_EPOCH when set
 
   template <class Self, class V>
   static void visit(Self& s, V& v) {

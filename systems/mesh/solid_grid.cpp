@@ -1,4 +1,4 @@
-#include "systems/eval/solid_grid.hpp"
+#include "systems/mesh/solid_grid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -78,7 +78,8 @@ Buckets bucket_faces(const PointsXf& v, const FacesXi& f, const Box3& yz, double
     const int k0 = std::max(0, static_cast<int>((zlo - b.z0) / cell));
     const int k1 = std::min(b.nz - 1, static_cast<int>((zhi - b.z0) / cell));
     for (int j = j0; j <= j1; ++j)
-      for (int k = k0; k <= k1; ++k) b.tris[static_cast<std::size_t>(j) * b.nz + k].push_back(static_cast<int>(t));
+      for (int k = k0; k <= k1; ++k)
+        b.tris[static_cast<std::size_t>(j) * b.nz + k].push_back(static_cast<int>(t));
   }
   return b;
 }
@@ -89,7 +90,8 @@ void crossings(const PointsXf& v, const FacesXi& f, const Buckets& b, double y, 
   for (int attempt = 0; attempt < 4; ++attempt) {
     const double yy = y + attempt * 1.3e-9 * b.cell, zz = z + attempt * 0.7e-9 * b.cell;
     xs.clear();
-    const int j = static_cast<int>((yy - b.y0) / b.cell), k = static_cast<int>((zz - b.z0) / b.cell);
+    const int j = static_cast<int>((yy - b.y0) / b.cell),
+              k = static_cast<int>((zz - b.z0) / b.cell);
     if (j < 0 || k < 0 || j >= b.ny || k >= b.nz) return;
     bool degenerate = false;
     for (int t : b.tris[static_cast<std::size_t>(j) * b.nz + k]) {
@@ -107,7 +109,8 @@ void crossings(const PointsXf& v, const FacesXi& f, const Buckets& b, double y, 
         const double w0 = e(bb.y(), bb.z(), c.y(), c.z(), yy, zz),
                      w1 = e(c.y(), c.z(), a.y(), a.z(), yy, zz),
                      w2 = e(a.y(), a.z(), bb.y(), bb.z(), yy, zz);
-        const bool all_nonneg = w0 >= 0 && w1 >= 0 && w2 >= 0, all_nonpos = w0 <= 0 && w1 <= 0 && w2 <= 0;
+        const bool all_nonneg = w0 >= 0 && w1 >= 0 && w2 >= 0,
+                   all_nonpos = w0 <= 0 && w1 <= 0 && w2 <= 0;
         if ((all_nonneg || all_nonpos) && (w0 + w1 + w2) != 0) degenerate = true;
       }
     }
@@ -150,11 +153,41 @@ std::vector<std::uint8_t> inside_points(const PointsXf& v, const FacesXi& f, con
   const Buckets b = bucket_faces(v, f, box, cell);
   std::vector<double> xs;
   for (Eigen::Index i = 0; i < p.rows(); ++i) {
-    crossings(v, f, b, p(i, 1), p(i, 2), xs);
-    const auto below = std::lower_bound(xs.begin(), xs.end(), static_cast<double>(p(i, 0))) - xs.begin();
+    // Outside the mesh's box is outside, whatever the parity: on a mesh that sealing could not
+    // close, a ray can cross it an odd number of times.
+    const Eigen::Vector3d q = p.row(i).transpose().cast<double>();
+    if ((q.array() < box.lo.array()).any() || (q.array() > box.hi.array()).any()) continue;
+    crossings(v, f, b, q.y(), q.z(), xs);
+    const auto below = std::lower_bound(xs.begin(), xs.end(), q.x()) - xs.begin();
     out[static_cast<std::size_t>(i)] = below % 2 == 1;
   }
   return out;
+}
+
+struct InsideTest::Impl {
+  PointsXf v;
+  FacesXi f;
+  Box3 box;
+  Buckets b;
+};
+
+InsideTest::InsideTest(const PointsXf& v, const FacesXi& f) : impl_(std::make_unique<Impl>()) {
+  impl_->v = v;
+  impl_->f = f;
+  impl_->box = bounding_box(v);
+  impl_->b = bucket_faces(v, f, impl_->box,
+                          std::max((impl_->box.hi - impl_->box.lo).maxCoeff() / 64, 1e-6));
+}
+InsideTest::~InsideTest() = default;
+InsideTest::InsideTest(InsideTest&&) noexcept = default;
+
+bool InsideTest::inside(const Eigen::Vector3d& p) const {
+  if (impl_->f.rows() == 0 || (p.array() < impl_->box.lo.array()).any() ||
+      (p.array() > impl_->box.hi.array()).any())
+    return false;
+  thread_local std::vector<double> xs;
+  crossings(impl_->v, impl_->f, impl_->b, p.y(), p.z(), xs);
+  return (std::lower_bound(xs.begin(), xs.end(), p.x()) - xs.begin()) % 2 == 1;
 }
 
 }  // namespace freehoi

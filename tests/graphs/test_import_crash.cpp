@@ -1,23 +1,22 @@
 // kill -9 at many moments of a writing run: the store must always open, hold only complete
 // entities, and --resume must finish the job without losing or duplicating any.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <fcntl.h>
-
 #include <chrono>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <set>
 #include <thread>
 
 #include "components/catalog.hpp"
 #include "engine/store/store_reader.hpp"
-#include "test_util.hpp"
+#include "product_util.hpp"
 
 extern char** environ;
 
@@ -28,8 +27,8 @@ namespace fs = std::filesystem;
 constexpr int kMeshes = 300;
 
 pid_t spawn_import(const std::string& meshes, const std::string& store) {
-  std::vector<std::string> args = {FREEHOI_BIN, "import-meshes", meshes, "--out", store,
-                                   "--resume", "--shard-entities", "8", "--threads", "2",
+  std::vector<std::string> args = {FREEHOI_BIN,    "import-meshes",    meshes, "--out",     store,
+                                   "--resume",     "--shard-entities", "8",    "--threads", "2",
                                    "--no-progress"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -109,10 +108,22 @@ TEST(StoreCrash, KillNineAtManyMomentsThenResume) {
   std::vector<std::pair<std::string, std::function<std::function<bool()>()>>> moments = {
       {"at once", [] { return [] { return true; }; }},
       {"while a shard is being written", [&] { return tmp_exists; }},
-      {"after one new shard", [&] { int s0 = shards(); return std::function<bool()>([&, s0] { return shards() >= s0 + 1; }); }},
-      {"after three new shards", [&] { int s0 = shards(); return std::function<bool()>([&, s0] { return shards() >= s0 + 3; }); }},
+      {"after one new shard",
+       [&] {
+         int s0 = shards();
+         return std::function<bool()>([&, s0] { return shards() >= s0 + 1; });
+       }},
+      {"after three new shards",
+       [&] {
+         int s0 = shards();
+         return std::function<bool()>([&, s0] { return shards() >= s0 + 3; });
+       }},
       {"while a shard is being written again", [&] { return tmp_exists; }},
-      {"after two new shards", [&] { int s0 = shards(); return std::function<bool()>([&, s0] { return shards() >= s0 + 2; }); }},
+      {"after two new shards",
+       [&] {
+         int s0 = shards();
+         return std::function<bool()>([&, s0] { return shards() >= s0 + 2; });
+       }},
   };
   std::size_t last = 0;
   int killed_mid_run = 0;

@@ -1,4 +1,4 @@
-#include "systems/physics/mesh_distance.hpp"
+#include "systems/mesh/mesh_distance.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -71,8 +71,9 @@ struct Minimizer {
   int best_face = -1;
   double minimumOnVolume(const Box& box) const { return box.squaredExteriorDistance(p); }
   double minimumOnObject(int face) {
-    const Eigen::Vector3d q = closest_point_on_triangle(p, v.row(f(face, 0)).transpose(), v.row(f(face, 1)).transpose(),
-                                                        v.row(f(face, 2)).transpose());
+    const Eigen::Vector3d q =
+        closest_point_on_triangle(p, v.row(f(face, 0)).transpose(), v.row(f(face, 1)).transpose(),
+                                  v.row(f(face, 2)).transpose());
     const double d = (q - p).squaredNorm();
     if (d < best) best = d, best_face = face;
     return d;
@@ -81,32 +82,45 @@ struct Minimizer {
 
 }  // namespace
 
-MeshDistance::MeshDistance(const PointsXd& vertices, const FacesXi& faces) : impl_(std::make_unique<Impl>()) {
-  if (vertices.rows() == 0 || faces.rows() == 0) throw std::invalid_argument("MeshDistance: empty mesh");
-  if (faces.minCoeff() < 0 || faces.maxCoeff() >= vertices.rows()) throw std::invalid_argument("MeshDistance: face index out of range");
+MeshDistance::MeshDistance(const PointsXd& vertices, const FacesXi& faces)
+    : impl_(std::make_unique<Impl>()) {
+  if (vertices.rows() == 0 || faces.rows() == 0)
+    throw std::invalid_argument("MeshDistance: empty mesh");
+  if (faces.minCoeff() < 0 || faces.maxCoeff() >= vertices.rows())
+    throw std::invalid_argument("MeshDistance: face index out of range");
   Impl& m = *impl_;
   m.vertices = vertices;
   m.faces = faces;
   std::map<std::tuple<double, double, double>, int> id;
   m.welded.resize(static_cast<std::size_t>(vertices.rows()));
   for (Eigen::Index i = 0; i < vertices.rows(); ++i)
-    m.welded[static_cast<std::size_t>(i)] = id.emplace(std::make_tuple(vertices(i, 0), vertices(i, 1), vertices(i, 2)), static_cast<int>(id.size())).first->second;
+    m.welded[static_cast<std::size_t>(i)] =
+        id.emplace(std::make_tuple(vertices(i, 0), vertices(i, 1), vertices(i, 2)),
+                   static_cast<int>(id.size()))
+            .first->second;
   m.vertex_normal.assign(id.size(), Eigen::Vector3d::Zero());
   m.face_normal.resize(static_cast<std::size_t>(faces.rows()));
   std::vector<int> objects(static_cast<std::size_t>(faces.rows()));
   std::vector<Box> boxes(static_cast<std::size_t>(faces.rows()));
   for (Eigen::Index f = 0; f < faces.rows(); ++f) {
     std::array<Eigen::Vector3d, 3> x;
-    for (int k = 0; k < 3; ++k) x[static_cast<std::size_t>(k)] = vertices.row(faces(f, k)).transpose();
+    for (int k = 0; k < 3; ++k)
+      x[static_cast<std::size_t>(k)] = vertices.row(faces(f, k)).transpose();
     const Eigen::Vector3d n = (x[1] - x[0]).cross(x[2] - x[0]);
-    const Eigen::Vector3d u = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d u =
+        n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
     m.face_normal[static_cast<std::size_t>(f)] = u;
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d e1 = x[static_cast<std::size_t>((k + 1) % 3)] - x[static_cast<std::size_t>(k)];
-      const Eigen::Vector3d e2 = x[static_cast<std::size_t>((k + 2) % 3)] - x[static_cast<std::size_t>(k)];
+      const Eigen::Vector3d e1 =
+          x[static_cast<std::size_t>((k + 1) % 3)] - x[static_cast<std::size_t>(k)];
+      const Eigen::Vector3d e2 =
+          x[static_cast<std::size_t>((k + 2) % 3)] - x[static_cast<std::size_t>(k)];
       const double angle = std::acos(std::clamp(e1.normalized().dot(e2.normalized()), -1.0, 1.0));
-      if (std::isfinite(angle)) m.vertex_normal[static_cast<std::size_t>(m.welded[static_cast<std::size_t>(faces(f, k))])] += angle * u;
-      int a = m.welded[static_cast<std::size_t>(faces(f, k))], b = m.welded[static_cast<std::size_t>(faces(f, (k + 1) % 3))];
+      if (std::isfinite(angle))
+        m.vertex_normal[static_cast<std::size_t>(
+            m.welded[static_cast<std::size_t>(faces(f, k))])] += angle * u;
+      int a = m.welded[static_cast<std::size_t>(faces(f, k))],
+          b = m.welded[static_cast<std::size_t>(faces(f, (k + 1) % 3))];
       if (a > b) std::swap(a, b);
       auto [it, fresh] = m.edge_normal.emplace(std::make_pair(a, b), Eigen::Vector3d::Zero());
       it->second += u;
@@ -132,7 +146,8 @@ ClosestPoint MeshDistance::closest(const Eigen::Vector3d& p) const {
   ClosestPoint r;
   r.face = search.best_face;
   const int f = r.face;
-  r.point = closest_point_on_triangle(p, m.vertices.row(m.faces(f, 0)).transpose(), m.vertices.row(m.faces(f, 1)).transpose(),
+  r.point = closest_point_on_triangle(p, m.vertices.row(m.faces(f, 0)).transpose(),
+                                      m.vertices.row(m.faces(f, 1)).transpose(),
                                       m.vertices.row(m.faces(f, 2)).transpose(), &r.barycentric);
   r.distance = (p - r.point).norm();
   // The closest feature: a vertex (one barycentric 1), an edge (one 0) or the face.
@@ -145,9 +160,11 @@ ClosestPoint MeshDistance::closest(const Eigen::Vector3d& p) const {
   if (zeros >= 2) {
     int k = 0;
     while (b[static_cast<std::size_t>(k)] <= tiny) ++k;
-    normal = m.vertex_normal[static_cast<std::size_t>(m.welded[static_cast<std::size_t>(m.faces(f, k))])];
+    normal = m.vertex_normal[static_cast<std::size_t>(
+        m.welded[static_cast<std::size_t>(m.faces(f, k))])];
   } else if (zeros == 1) {
-    int a = m.welded[static_cast<std::size_t>(m.faces(f, (zero_at + 1) % 3))], c = m.welded[static_cast<std::size_t>(m.faces(f, (zero_at + 2) % 3))];
+    int a = m.welded[static_cast<std::size_t>(m.faces(f, (zero_at + 1) % 3))],
+        c = m.welded[static_cast<std::size_t>(m.faces(f, (zero_at + 2) % 3))];
     if (a > c) std::swap(a, c);
     normal = m.edge_normal.at({a, c});
   } else {

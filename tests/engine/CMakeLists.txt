@@ -1,0 +1,20 @@
+# The engine's tests: they use only freehoi_core and the test catalog of test_catalog.hpp, so
+# they build and run without any product code or library (FREEHOI_CORE_ONLY=ON builds only
+# them; the ThreadSanitizer build is that configuration).
+if(NOT TARGET GTest::gtest_main)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+include(GoogleTest)
+
+add_executable(freehoi_core_tests
+  ../test_util.cpp test_catalog.cpp
+  test_registry.cpp test_query.cpp test_scheduler.cpp test_pipeline.cpp
+  store/test_store_roundtrip.cpp store/test_store_corrupt.cpp
+  store/test_store_errors.cpp)
+target_link_libraries(freehoi_core_tests PRIVATE freehoi_core GTest::gtest_main)
+target_include_directories(freehoi_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(freehoi_core_tests PRIVATE
+  FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FREEHOI_PYTHON="/usr/bin/python3")
+gtest_discover_tests(freehoi_core_tests PROPERTIES LABELS "core;tsan" DISCOVERY_TIMEOUT 120)

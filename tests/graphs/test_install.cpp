@@ -1,0 +1,42 @@
+// A user installs freehoi and runs it anywhere: `cmake --install` puts the binary in P/bin and
+// its data in P/share/freehoi; the installed binary, started from an empty directory, finds
+// them (no source tree, no data/ beside it) and runs `synth-clips`, `construct` and `demo`.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "test_util.hpp"
+
+namespace freehoi {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Install, InstalledBinaryRunsFromAnEmptyDirectory) {
+  test::TempDir dir;
+  const std::string prefix = dir / "prefix", work = dir / "work";
+  std::string out;
+  ASSERT_EQ(test::run_command(
+                "cmake --install " + std::string(FREEHOI_BUILD_DIR) + " --prefix " + prefix, &out),
+            0)
+      << out;
+  ASSERT_TRUE(fs::exists(prefix + "/bin/freehoi"));
+  ASSERT_TRUE(fs::exists(prefix + "/share/freehoi/action_groups.json"));
+  ASSERT_TRUE(fs::exists(prefix + "/share/freehoi/open/hand/right.glb"));
+  fs::create_directories(work);
+  const std::string run = "cd " + work + " && env -u FREEHOI_DATA_DIR " + prefix + "/bin/freehoi ";
+  ASSERT_EQ(test::run_command(run + "synth-clips --out clips --clips 2 --frames 24", &out), 0)
+      << out;
+  ASSERT_EQ(test::run_command(run + "construct clips --out constructed --no-progress", &out), 0)
+      << out;
+  EXPECT_NE(out.find("2 labelled clips"), std::string::npos) << out;
+  ASSERT_EQ(test::run_command(run + "demo --no-progress", &out), 0) << out;
+  EXPECT_NE(out.find("rendered 21 samples"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(work + "/out/demo-store-png/hand_parts.png"));
+  // The data came from the installed share/freehoi, not from the source tree.
+  ASSERT_EQ(test::run_command(run + "data-dir", &out), 0) << out;
+  EXPECT_EQ(out, fs::canonical(prefix).string() + "/share/freehoi\n");
+}
+
+}  // namespace
+}  // namespace freehoi

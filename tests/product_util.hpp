@@ -1,0 +1,21 @@
+// Helpers of the product's tests (they need the product's components).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "engine/entity_record.hpp"
+#include "test_util.hpp"
+
+namespace freehoi::test {
+
+// Gives `e` every catalog component, with sizes and values that depend on `seed` (so entities
+// differ) and cover every field kind: empty and non-empty ragged rows, strings with non-ASCII
+// bytes, string lists with empty strings.
+void fill_every_component(EntityRecord& e, std::uint64_t seed);
+
+// A closed triangle mesh of a sphere (icosahedron subdivided `levels` times), radius in m,
+// written as an OBJ file.
+void write_sphere_obj(const std::string& path, double radius_m, int levels);
+
+}  // namespace freehoi::test
