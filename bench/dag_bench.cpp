@@ -1,8 +1,8 @@
 // The task graph's parallelism (engine issue): a streaming graph of two independent CPU-bound
 // systems (and a light third that joins them), on 1 and 2 threads, in two shapes:
 //   entities  2000 light entities: data and task parallelism together
-//   one       4 heavy entities, one per message: only the DAG can use the second core, since
-//             the two systems of one entity must overlap
+//   one       1 heavy entity: only the DAG can use the second core (its two systems must run
+//             at the same time; there is no other entity to work on)
 // beside the same graph with the two systems chained (each also writes a shared component, so
 // the scheduler must order them): on "one" the chain cannot gain from a second thread.
 // Prints one JSON line per run: {"shape", "graph", "threads", "seconds"}.
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
     int entities, work;
     std::size_t batch;
   } shapes[] = {{"entities", 2000, static_cast<int>(20000 * scale), 8},
-                {"one", 4, static_cast<int>(20000000 * scale), 1}};
+                {"one", 1, static_cast<int>(60000000 * scale), 1}};
   for (const Shape& sh : shapes)
     for (bool chained : {false, true})
       for (int threads : {1, 2}) {

@@ -33,7 +33,8 @@ target_compile_definitions(freehoi_tests PRIVATE
   FREEHOI_BUILD_DIR="${PROJECT_BINARY_DIR}"
   FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FREEHOI_PYTHON="/usr/bin/python3"
-  FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache")
+  FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache"
+  FREEHOI_SANITIZED=$<BOOL:${FREEHOI_SANITIZE}>)
 target_include_directories(freehoi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(freehoi_tests freehoi)
 gtest_discover_tests(freehoi_tests DISCOVERY_TIMEOUT 120)

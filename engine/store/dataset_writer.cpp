@@ -29,7 +29,7 @@ struct Chunk {
 
 }  // namespace
 
-void DatasetWriter::finish() {
+void DatasetWriter::finish(const std::function<void(std::uint64_t)>& reserve) {
   using h5::check;
   using h5::Handle;
   const bool compress = options_.deflate_level > 0;
@@ -37,6 +37,25 @@ void DatasetWriter::finish() {
   std::vector<std::uint64_t> chunk_rows(pending_.size(), 0);
   std::vector<Chunk> chunks;
 
+  if (reserve) {
+    // Data: every chunk whole (edge chunks padded) plus its checksum, or the raw bytes when
+    // uncompressed (a chunk that does not deflate smaller is stored shuffled, not larger).
+    // Metadata: object headers, attributes and chunk-index nodes, generously.
+    std::uint64_t bytes = 1u << 20;
+    for (const Pending& p : pending_) {
+      std::uint64_t row = dtype_size(p.dtype);
+      for (auto d : p.inner) row *= d;
+      const std::uint64_t rows_per_chunk =
+          compress ? std::min<std::uint64_t>(
+                         std::max<std::uint64_t>(
+                             1, options_.chunk_bytes / std::max<std::uint64_t>(1, row)),
+                         std::max<std::uint64_t>(1, p.rows))
+                   : std::max<std::uint64_t>(1, p.rows);
+      const std::uint64_t chunks = (p.rows + rows_per_chunk - 1) / rows_per_chunk;
+      bytes += chunks * (rows_per_chunk * row + 4 + 96) + 8192;
+    }
+    reserve(bytes);
+  }
   for (std::size_t i = 0; i < pending_.size(); ++i) {
     const Pending& p = pending_[i];
     const std::size_t rank = 1 + p.inner.size();
@@ -51,22 +70,21 @@ void DatasetWriter::finish() {
     Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "dataset properties"));
     Handle space;
     if (compress) {
-      chunk_rows[i] = std::max<std::uint64_t>(1, options_.chunk_bytes / std::max<std::uint64_t>(
-                                                                            1, row_bytes));
+      chunk_rows[i] =
+          std::max<std::uint64_t>(1, options_.chunk_bytes / std::max<std::uint64_t>(1, row_bytes));
       chunk_rows[i] = std::min<std::uint64_t>(chunk_rows[i], std::max<std::uint64_t>(1, p.rows));
       chunk[0] = chunk_rows[i];
       h5::check_status(H5Pset_chunk(dcpl, static_cast<int>(rank), chunk.data()), p.name);
       h5::check_status(H5Pset_shuffle(dcpl), p.name);
-      h5::check_status(H5Pset_deflate(dcpl, static_cast<unsigned>(options_.deflate_level)),
-                       p.name);
+      h5::check_status(H5Pset_deflate(dcpl, static_cast<unsigned>(options_.deflate_level)), p.name);
       h5::check_status(H5Pset_fletcher32(dcpl), p.name);
-      space = Handle(check(H5Screate_simple(static_cast<int>(rank), dims.data(), maxdims.data()),
-                           p.name));
+      space = Handle(
+          check(H5Screate_simple(static_cast<int>(rank), dims.data(), maxdims.data()), p.name));
     } else {
       space = Handle(check(H5Screate_simple(static_cast<int>(rank), dims.data(), nullptr), p.name));
     }
-    Handle d(check(H5Dcreate2(p.loc, p.name.c_str(), h5::native_type(p.dtype), space,
-                              H5P_DEFAULT, dcpl, H5P_DEFAULT),
+    Handle d(check(H5Dcreate2(p.loc, p.name.c_str(), h5::native_type(p.dtype), space, H5P_DEFAULT,
+                              dcpl, H5P_DEFAULT),
                    "create dataset " + p.name));
     if (!p.unit.empty()) h5::write_attr_string(d, "units", p.unit);
     if (compress) {

@@ -5,6 +5,7 @@
 
 #include <hdf5.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,10 @@ class DatasetWriter {
   void add(hid_t loc, const std::string& name, DType dtype, std::uint64_t rows,
            std::vector<std::uint64_t> inner, const void* data, const std::string& unit = "");
 
-  // Creates, compresses and writes everything added; throws h5::StoreError.
-  void finish();
+  // Creates, compresses and writes everything added; throws h5::StoreError. Before the first
+  // byte of data is written, `reserve` (when given) is called with an upper bound of what the
+  // data and its metadata will take in the file, so the caller can claim the disk space first.
+  void finish(const std::function<void(std::uint64_t bytes)>& reserve = {});
 
  private:
   struct Pending {

@@ -2,6 +2,16 @@
 
 namespace freehoi::h5 {
 
+namespace {
+// HDF5's exit handler closes what is still open; after a write failed (a full disk) HDF5 can
+// keep a file it could not close, and closing it at exit crashed (seen with 1.10.8). freehoi
+// closes every handle it opens itself, so the handler is not needed. Runs before main().
+const bool kNoExitHandler = [] {
+  H5dont_atexit();
+  return true;
+}();
+}  // namespace
+
 void quiet() {
   // The thread-safe HDF5 keeps one error stack, and one automatic-printing setting, per thread.
   thread_local bool done = false;

@@ -1,6 +1,8 @@
 #include "engine/store/shard_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -8,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 
 #include "engine/store/dataset_writer.hpp"
 #include "engine/store/hdf5.hpp"
@@ -30,75 +33,49 @@ void fsync_path(const std::string& path, bool directory) {
   if (rc != 0) os_fail("fsync " + path, err);
 }
 
-// Writes `bytes` to `path` (created or truncated); on any error removes the file.
-void write_file(const std::string& path, const std::vector<std::byte>& bytes, bool sync) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) os_fail("create " + path, errno);
-  std::size_t done = 0;
-  int err = 0;
-  while (done < bytes.size() && !err) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0)
-      err = errno;
-    else
-      done += static_cast<std::size_t>(n);
-  }
-  if (!err && sync && ::fsync(fd) != 0) err = errno;
-  if (::close(fd) != 0 && !err) err = errno;
-  if (err) {
-    ::unlink(path.c_str());
-    os_fail("write " + path, err);
-  }
+// Claims `bytes` of disk for the file beyond its end (FALLOC_FL_KEEP_SIZE), so that a full disk
+// is found here, before HDF5 writes anything. A file system without fallocate is not checked.
+void reserve_space(const std::string& path, std::uint64_t bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) os_fail("open " + path, errno);
+  const int rc = ::fallocate(fd, FALLOC_FL_KEEP_SIZE, 0, static_cast<off_t>(bytes));
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0 && err != EOPNOTSUPP && err != ENOSYS)
+    os_fail("reserve " + std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB for " + path, err);
 }
 
-// The core driver's memory, taken over when HDF5 closes the file: only then is the superblock
-// final (H5Fget_file_image on an open file with a version-2 superblock returns a stale
-// superblock checksum in HDF5 1.10.8).
-struct ImageCapture {
-  std::vector<std::byte>* out = nullptr;
-  std::size_t size = 0;  // bytes of the image (the file's end of allocation)
-};
-
-H5FD_file_image_callbacks_t capture_callbacks(ImageCapture* capture) {
-  H5FD_file_image_callbacks_t cb{};
-  cb.image_malloc = [](std::size_t size, H5FD_file_image_op_t, void*) { return std::malloc(size); };
-  cb.image_memcpy = [](void* dst, const void* src, std::size_t size, H5FD_file_image_op_t, void*) {
-    return std::memcpy(dst, src, size);
-  };
-  cb.image_realloc = [](void* ptr, std::size_t size, H5FD_file_image_op_t, void*) {
-    return std::realloc(ptr, size);
-  };
-  cb.image_free = [](void* ptr, H5FD_file_image_op_t op, void* udata) -> herr_t {
-    auto* c = static_cast<ImageCapture*>(udata);
-    if (op == H5FD_FILE_IMAGE_OP_FILE_CLOSE && ptr && c->out) {
-      const auto* b = static_cast<const std::byte*>(ptr);
-      c->out->assign(b, b + c->size);
-    }
-    std::free(ptr);
-    return 0;
-  };
-  cb.udata_copy = [](void* udata) { return udata; };
-  cb.udata_free = [](void*) -> herr_t { return 0; };
-  cb.udata = capture;
-  return cb;
+// Gives back the reserved space past the end of the file.
+void release_reserve(const std::string& path, std::uint64_t reserved) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) os_fail("open " + path, errno);
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && static_cast<std::uint64_t>(st.st_size) < reserved)
+    ::fallocate(fd, FALLOC_FL_PUNCH_HOLE | FALLOC_FL_KEEP_SIZE, st.st_size,
+                static_cast<off_t>(reserved - static_cast<std::uint64_t>(st.st_size)));
+  ::close(fd);
 }
 
-// The shard as an HDF5 file image in memory.
-std::vector<std::byte> build_image(const ShardBuffer& s, const std::string& name, int shard_number,
-                                   const WriteOptions& options) {
+// Why HDF5 could not write into `dir`, when the reason is the file system's: the directory
+// is gone or read-only, or the disk is full. 0 when none of those holds.
+int file_system_cause(const std::string& dir) {
+  if (::access(dir.c_str(), F_OK) != 0) return ENOENT;
+  if (::access(dir.c_str(), W_OK) != 0) return errno;
+  struct statvfs fs {};
+  if (::statvfs(dir.c_str(), &fs) == 0 &&
+      static_cast<std::uint64_t>(fs.f_bavail) * fs.f_frsize < (1u << 20))
+    return ENOSPC;
+  return 0;
+}
+
+// Writes the shard as the HDF5 file `name` (HDF5's default driver); `reserve` claims the
+// disk space before any data is written.
+void write_hdf5(const ShardBuffer& s, const std::string& name, int shard_number,
+                const WriteOptions& options, const std::function<void(std::uint64_t)>& reserve) {
   using h5::check;
   using h5::Handle;
   Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "file access properties"));
   h5::check_status(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18), name);
-  // Grow the image in steps of about the shard's size; no backing store: freehoi writes it.
-  const std::size_t step =
-      std::max<std::size_t>(1u << 20, std::min<std::size_t>(s.bytes(), 64u << 20));
-  h5::check_status(H5Pset_fapl_core(fapl, step, 0), name);
-  std::vector<std::byte> image;
-  ImageCapture capture{&image, 0};
-  H5FD_file_image_callbacks_t callbacks = capture_callbacks(&capture);
-  h5::check_status(H5Pset_file_image_callbacks(fapl, &callbacks), name);
   // Chunk indexes of the 1.8 format are version-1 B-trees whose nodes have room for 2k
   // chunks (k = 32 by default: ~2.6 KB per dataset, most of a small shard). k = 4 keeps a node
   // to ~350 bytes; a dataset of a full shard (a few hundred chunks) is then 3 levels deep.
@@ -196,27 +173,9 @@ std::vector<std::byte> build_image(const ShardBuffer& s, const std::string& name
       }
     }
   }
-  w.finish();
+  w.finish(reserve);
   groups.clear();
   h5::check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush " + name);
-  const ssize_t size = H5Fget_file_image(file, nullptr, 0);  // the image's length
-  if (size < 0) check(-1, "file image of " + name);
-  capture.size = static_cast<std::size_t>(size);
-  h5::check_status(H5Fclose(file.get()), "close " + name);
-  file.release();
-  if (image.size() != capture.size) throw h5::StoreError(name + ": no file image at close");
-  // Closing may free space at the end: the file ends at the superblock's end-of-file address
-  // (HDF5 file format specification, superblock version 2: signature 8 bytes, version,
-  // offset and length sizes, flags, then base, extension and end-of-file addresses of 8
-  // bytes; the end-of-file address is at byte 28). Bytes past it would hide a truncation.
-  constexpr unsigned char kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
-  if (image.size() >= 48 && std::memcmp(image.data(), kSignature, 8) == 0 &&
-      static_cast<int>(image[8]) == 2 && static_cast<int>(image[9]) == 8) {
-    std::uint64_t eof = 0;
-    std::memcpy(&eof, image.data() + 28, 8);  // little-endian, as on every platform freehoi runs
-    if (eof >= 48 && eof < image.size()) image.resize(eof);
-  }
-  return image;
 }
 
 }  // namespace
@@ -225,14 +184,25 @@ void write_shard_file(const ShardBuffer& s, const std::string& path, int shard_n
                       const WriteOptions& options) {
   h5::quiet();
   const std::string tmp = path + store_format::kTmpSuffix;
-  const std::vector<std::byte> image = build_image(s, path, shard_number, options);
-  write_file(tmp, image, options.fsync);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  std::uint64_t reserved = 0;
+  try {
+    write_hdf5(s, tmp, shard_number, options, [&](std::uint64_t bytes) {
+      reserve_space(tmp, bytes);
+      reserved = bytes;
+    });
+    if (reserved) release_reserve(tmp, reserved);
+    if (options.fsync) fsync_path(tmp, false);
+    if (::rename(tmp.c_str(), path.c_str()) != 0) os_fail("rename " + tmp + " -> " + path, errno);
+    if (options.fsync) fsync_path(dir, true);
+  } catch (const h5::StoreError& e) {
     ::unlink(tmp.c_str());
-    os_fail("rename " + tmp + " -> " + path, err);
+    if (e.os_error()) throw;
+    // An HDF5 call failed: say so with the file system's reason when there is one.
+    const int cause = file_system_cause(dir);
+    if (!cause) throw;
+    throw h5::StoreError(std::string(std::strerror(cause)) + " (" + e.what() + ")", cause);
   }
-  if (options.fsync) fsync_path(std::filesystem::path(path).parent_path().string(), true);
 }
 
 }  // namespace freehoi

@@ -1,9 +1,11 @@
 // Writing one ShardBuffer as one self-contained HDF5 file, crash-safely.
 //
-// The file is built in memory (HDF5's core driver, no backing store), then written by freehoi
-// itself to PATH.tmp, fsynced, renamed to PATH and the directory fsynced: PATH either does not
-// exist or is complete, and every failure of the disk (full, read-only, vanished directory) is
-// a plain system-call error with its errno, never an HDF5 file left half-open. Files use the
+// The file is written as PATH.tmp, fsynced, renamed to PATH and the directory fsynced: PATH
+// either does not exist or is complete. Before HDF5 writes any data the disk space for it is
+// claimed (fallocate, an upper bound from the data's size), so a full disk is found before
+// HDF5 has half-written the file; the reserve past the file's end is given back when it is
+// closed. Any failure removes PATH.tmp and says the file system's reason (no space, read-only,
+// directory gone) with its errno when there is one. Files use the
 // HDF5 1.8 format (library-version bounds 1.8 .. 1.8: version-2 object headers, whose metadata
 // is checksummed, and version-1 B-tree chunk indexes), so HDF5 1.8 tools and the pure readers
 // (pyfive, jsfive) read them.

@@ -6,9 +6,9 @@
 // is in exactly one finished shard or in none, and a resumed run skips the source keys that
 // finished shards hold.
 //
-// Writing a full shard (compression, HDF5, the file write, fsync, rename) happens on a
-// background thread while the next shard fills, with one shard in flight at most, so memory is
-// bounded by two shard buffers and one shard's file image. An error there is rethrown by the
+// Writing a full shard (compression, HDF5 writes, fsync, rename) happens on a background
+// thread while the next shard fills, with one shard in flight at most, so memory is bounded by
+// two shard buffers. An error there is rethrown by the
 // next add(), flush() or close() as an h5::StoreError naming the store, the shard and the
 // cause (disk full, read-only, directory gone); the shards finished before it stay intact, and
 // the writer accepts nothing more.

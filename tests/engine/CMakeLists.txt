@@ -17,4 +17,4 @@ target_include_directories(freehoi_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 target_compile_definitions(freehoi_core_tests PRIVATE
   FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FREEHOI_PYTHON="/usr/bin/python3")
-gtest_discover_tests(freehoi_core_tests PROPERTIES LABELS "core;tsan" DISCOVERY_TIMEOUT 120)
+gtest_discover_tests(freehoi_core_tests PROPERTIES LABELS engine DISCOVERY_TIMEOUT 120)

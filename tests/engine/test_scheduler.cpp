@@ -351,6 +351,27 @@ TEST(SchedulerStreaming, EntitiesThatComeFailedPassThrough) {
   EXPECT_EQ(st.failed, 0u);  // none failed in this run
 }
 
+// Settings are JSON values: a path with quotes and backslashes stays valid JSON in Provenance,
+// and equal settings give equal text and hash whatever order their keys were given in.
+TEST(SchedulerProvenance, SettingsAreJsonValues) {
+  const std::string path = "C:\\hands\\\"my\" model.h5";
+  Scheduler s;
+  System sys = make_system("uses_path", [](const Z&, X& x) { x.v = 1; });
+  sys.settings = {{"model", path}, {"alpha", 0.4}};
+  s.add(sys);
+  Registry r;
+  r.emplace(r.create(), Z{1});
+  RunOptions o;
+  o.time_unix_s = 1;
+  s.run_batch(r, o);
+  const Provenance& p = r.get<Provenance>(0);
+  ASSERT_EQ(p.params.size(), 1u);
+  const auto parsed = nlohmann::json::parse(p.params[0]);
+  EXPECT_EQ(parsed["model"], path);
+  EXPECT_EQ(p.params[0], (nlohmann::json{{"alpha", 0.4}, {"model", path}}).dump());
+  EXPECT_EQ(p.params_hash[0], entity_id_from_key(p.params[0]));
+}
+
 // Source of test entities for stores: a Meta and a Cloud seed per entity.
 class SeedSource : public EntitySource {
  public:

@@ -30,9 +30,13 @@ TEST(Install, InstalledBinaryRunsFromAnEmptyDirectory) {
   ASSERT_EQ(test::run_command(run + "construct clips --out constructed --no-progress", &out), 0)
       << out;
   EXPECT_NE(out.find("2 labelled clips"), std::string::npos) << out;
-  ASSERT_EQ(test::run_command(run + "demo --no-progress", &out), 0) << out;
-  EXPECT_NE(out.find("rendered 21 samples"), std::string::npos) << out;
-  EXPECT_TRUE(fs::exists(work + "/out/demo-store-png/hand_parts.png"));
+  // The demo takes ~15 min under AddressSanitizer (the release suite runs it; its code is
+  // covered there by the import, HOI-demo and evaluate tests).
+  if (!FREEHOI_SANITIZED) {
+    ASSERT_EQ(test::run_command(run + "demo --no-progress", &out), 0) << out;
+    EXPECT_NE(out.find("rendered 21 samples"), std::string::npos) << out;
+    EXPECT_TRUE(fs::exists(work + "/out/demo-store-png/hand_parts.png"));
+  }
   // The data came from the installed share/freehoi, not from the source tree.
   ASSERT_EQ(test::run_command(run + "data-dir", &out), 0) << out;
   EXPECT_EQ(out, fs::canonical(prefix).string() + "/share/freehoi\n");

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -46,6 +47,7 @@ TEST(Cli, HandRenderAndEvaluate) {
   build_hoi_demo(h);
   h.out_store = dir / "pred";
   h.pose_noise_rad = 0.1;
+  h.refine = false;  // the scripted placement alone penetrates: PD and PV are not 0
   build_hoi_demo(h);
 
   StoreReader reader(dir / "gt", component_catalog());
@@ -62,11 +64,31 @@ TEST(Cli, HandRenderAndEvaluate) {
   EXPECT_NE(out.find("no entity 12345"), std::string::npos) << out;
 
   ASSERT_EQ(test::run_command(kBin + " evaluate --no-progress --pred " + (dir / "pred") + " --gt " +
-                                  (dir / "gt") + " --format json",
+                                  (dir / "gt") + " --format json --out " + (dir / "table.json") +
+                                  " --per-sample " + (dir / "samples.csv"),
                               &out),
             0)
       << out;
-  const auto j = nlohmann::json::parse(out);
+  std::ifstream table(dir / "table.json");
+  const auto j = nlohmann::json::parse(table);
+  // The per-sample CSV, averaged by Python's csv module, is the table's overall row.
+  ASSERT_EQ(
+      test::run_command("/usr/bin/python3 -c \"import csv, json\n"
+                        "rows = list(csv.DictReader(open('" +
+                            (dir / "samples.csv") +
+                            "')))\n"
+                            "cols = ['p_iou', 'p_f1', 'mpvpe_mm', 'pd_cm', 'pv_cm3', 'contact']\n"
+                            "print(json.dumps([len(rows)] + [sum(float(r[c]) for r in rows) / "
+                            "len(rows) for c in cols]))\"",
+                        &out),
+      0)
+      << out;
+  const auto means = nlohmann::json::parse(out);
+  EXPECT_EQ(means[0], 3);
+  int k = 1;
+  for (const char* c : {"p_iou", "p_f1", "mpvpe_mm", "pd_cm", "pv_cm3", "contact_ratio"})
+    EXPECT_NEAR(means[k++].get<double>(), j["overall"][c].get<double>(), 1e-9) << c;
+  EXPECT_GT(j["overall"]["pd_cm"].get<double>(), 0.0);
   EXPECT_EQ(j["matched"], 3);
   EXPECT_GT(j["overall"]["mpvpe_mm"].get<double>(), 0.5);
   EXPECT_EQ(j["per_verb"].size(), 3u);

@@ -182,9 +182,35 @@ TEST(Evaluate, TableValuesAreExactOnConstructedStores) {
   EXPECT_NE(r.markdown().find("| test | 5 | 0.500 | 0.667 | 1.00 |"), std::string::npos)
       << r.markdown();
   EXPECT_NE(r.csv().find("overall,test,5,0.500000,0.666667,1.000"), std::string::npos) << r.csv();
+  // --per-sample: one line per evaluated sample; the column means are the overall row
+  // (checked by Python's csv module, independently of the C++ that wrote it).
+  ASSERT_EQ(r.samples.size(), 5u);
+  std::ofstream(dir / "per_sample.csv") << r.per_sample_csv();
+  std::string out;
+  ASSERT_EQ(test::run_command(
+                "/usr/bin/python3 -c \"import csv, json, sys\n"
+                "rows = list(csv.DictReader(open('" +
+                    (dir / "per_sample.csv") +
+                    "')))\n"
+                    "cols = ['p_iou', 'p_f1', 'mpvpe_mm', 'pd_cm', 'pv_cm3', 'contact']\n"
+                    "print(json.dumps({'n': len(rows), 'keys': [r['source_key'] for r in rows],\n"
+                    "  'groups': [r['action_group'] for r in rows],\n"
+                    "  'mean': {c: sum(float(r[c]) for r in rows) / len(rows) for c in cols}}))\"",
+                &out),
+            0)
+      << out;
+  const auto ps = nlohmann::json::parse(out);
+  EXPECT_EQ(ps["n"], 5);
+  EXPECT_EQ(ps["keys"][0], "s0");
+  EXPECT_EQ(ps["groups"][2], "push");
+  EXPECT_NEAR(ps["mean"]["p_iou"].get<double>(), r.overall.p_iou, 1e-12);
+  EXPECT_NEAR(ps["mean"]["p_f1"].get<double>(), r.overall.p_f1, 1e-12);
+  EXPECT_NEAR(ps["mean"]["mpvpe_mm"].get<double>(), r.overall.mpvpe_mm, 1e-9);
+  EXPECT_NEAR(ps["mean"]["pd_cm"].get<double>(), r.overall.pd_cm, 1e-12);
+  EXPECT_NEAR(ps["mean"]["pv_cm3"].get<double>(), r.overall.pv_cm3, 1e-12);
+  EXPECT_NEAR(ps["mean"]["contact"].get<double>(), r.overall.contact_ratio, 1e-12);
 
   // The features-file adapter: P-FID from given features equals the Frechet distance of them.
-  std::string out;
   ASSERT_EQ(
       test::run_command("/usr/bin/python3 -c \"import h5py, numpy as np\n"
                         "f = h5py.File('" +

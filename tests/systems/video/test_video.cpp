@@ -20,6 +20,7 @@
 #include "systems/video/annotations.hpp"
 #include "systems/video/clip_filter.hpp"
 #include "systems/video/o2hoi_pairing.hpp"
+#include "systems/video/select_clip.hpp"
 #include "systems/video/something_else_index.hpp"
 #include "systems/video/video_reader.hpp"
 #include "test_util.hpp"
@@ -438,6 +439,22 @@ TEST(Construct, RealVideoWithoutHandsIsFilteredWithAReason) {
   ASSERT_NE(e.find<Failure>(), nullptr);
   EXPECT_NE(e.find<Failure>()->message.find("single hand: no hand in any frame"), std::string::npos)
       << e.find<Failure>()->message;
+  // The step is a field, not text to parse.
+  EXPECT_EQ(e.find<Failure>()->system, "select_clip");
+  EXPECT_EQ(e.find<Failure>()->category, "filtered");
+  const auto detail = nlohmann::json::parse(e.find<Failure>()->detail);
+  EXPECT_EQ(detail["step"], 2);
+  EXPECT_EQ(detail["passed"], 1);
+  EXPECT_EQ(detail["step_name"], kClipFilterStepNames[1]);
+  EXPECT_EQ(filter_steps_passed(e.find<Failure>()), 1);
+  // A failure of any other kind passed the whole filter; a filter failure without the field
+  // (not one select_clip wrote) counts as passing none, never as a crash.
+  EXPECT_EQ(filter_steps_passed(nullptr), kClipFilterSteps);
+  const Failure other{"pair_o2hoi", "FramePair", "no pair", "", "{}"};
+  EXPECT_EQ(filter_steps_passed(&other), kClipFilterSteps);
+  const Failure bare{"select_clip", "ClipMeta", "filtered out at step 3 with no passed word", "",
+                     "{}"};
+  EXPECT_EQ(filter_steps_passed(&bare), 0);
   EXPECT_EQ(e.find<ClipMeta>()->action_group, "Moving");
 }
 
