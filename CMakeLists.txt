@@ -85,10 +85,15 @@ add_library(freehoi_systems
   systems/video/o2hoi_pairing.cpp systems/video/something_else_index.cpp systems/video/json_entries.cpp
   systems/video/video_reader.cpp systems/video/select_clip.cpp systems/video/pair_o2hoi.cpp
   systems/video/contact_sheet.cpp
-  systems/synth/synthetic_clip.cpp
+  systems/synth/synthetic_clip.cpp systems/synth/adapter_files.cpp systems/synth/recovery.cpp
+  systems/hand/hand_transform.cpp
+  systems/recon/instantmesh_frame.cpp systems/recon/soft_silhouette.cpp
+  systems/recon/elevation_search.cpp systems/recon/camera_alignment.cpp
+  systems/recon/hand_init.cpp systems/recon/hand_refinement.cpp systems/recon/object_source.cpp
+  systems/recon/object_scale.cpp systems/recon/recon_systems.cpp
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
   graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp
-  graphs/contacts.cpp graphs/demo.cpp)
+  graphs/contacts.cpp graphs/demo.cpp graphs/reconstruct.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
   nanoflann::nanoflann Ceres::ceres)
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -18,6 +18,7 @@
 #include "graphs/demo.hpp"
 #include "graphs/evaluate.hpp"
 #include "graphs/import_meshes.hpp"
+#include "graphs/reconstruct.hpp"
 #include "systems/data/data_dir.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/export_mesh.hpp"
@@ -481,6 +482,36 @@ int main(int argc, char** argv) {
                         "background photos (default: OpenCV samples in open/images)");
   synth_cmd->add_option("--format", syn.video_extension, ".webm (VP9, default), .mp4 or .avi");
 
+  ReconstructOptions rec;
+  auto* reconstruct_cmd = app.add_subcommand(
+      "reconstruct",
+      "WildO2 3D stages on a construct store's O2HOI pairs: object mesh, elevation search, camera "
+      "alignment, hand refinement, contact maps and part contacts. Built-in stand-ins: "
+      "mesh-library "
+      "retrieval (not InstantMesh), OpenPose-keypoint fit (not HaMeR), silhouette score (not "
+      "CLIP)");
+  reconstruct_cmd
+      ->add_option("CONSTRUCT_STORE", rec.construct_store, "the store freehoi construct wrote")
+      ->required();
+  reconstruct_cmd->add_option("--out", rec.store_dir, "output store")->required();
+  reconstruct_cmd->add_flag("--resume", rec.resume, "continue the output store");
+  reconstruct_cmd->add_option("--meshes", rec.meshes_dir,
+                              "InstantMesh outputs: DIR/<video_id>.obj (canonical frame, docs)");
+  reconstruct_cmd->add_option("--mesh-library", rec.mesh_library,
+                              "stand-in: retrieve the best-matching mesh of this store");
+  reconstruct_cmd->add_option("--hands", rec.hands_dir,
+                              "HaMeR outputs: DIR/<video_id>.json (scripts/hamer-to-freehoi)");
+  reconstruct_cmd->add_option("--keypoints", rec.keypoints_dir,
+                              "OpenPose JSON: DIR/<video_id>/*_<frame>_keypoints.json");
+  reconstruct_cmd->add_option(
+      "--depth", rec.depth_dir,
+      "optional depth maps: DIR/<video_id>/<frame>.png (16-bit mm) or .npy");
+  reconstruct_cmd->add_option("--object-scores", rec.object_scores,
+                              "JSON {video_id: score} (e.g. CLIP) instead of the stand-in score");
+  reconstruct_cmd->add_option("--hand-model", rec.hand, "hand model (default builtin-right)");
+  reconstruct_cmd->add_option("--threads", rec.threads, "worker threads (default: all cores)");
+  reconstruct_cmd->add_flag("!--no-progress", rec.progress, "no progress line");
+
   auto* data_dir_cmd = app.add_subcommand(
       "data-dir",
       "print the data directory in use: $FREEHOI_DATA_DIR, else ../share/freehoi beside the "
@@ -520,6 +551,16 @@ int main(int argc, char** argv) {
       dem.threads = imp.threads;
       dem.progress = imp.progress;
       return cmd_demo(dem);
+    }
+    if (*reconstruct_cmd) {
+      const ReconstructResult r = reconstruct(rec);
+      std::printf(
+          "reconstruct: %zu samples read, %zu already in the output, %zu written, %zu "
+          "reconstructed%s\n\n%s",
+          r.read, r.skipped, r.written, r.reconstructed, r.interrupted ? ", INTERRUPTED" : "",
+          r.report_table().c_str());
+      report_duplicates(r.duplicates);
+      return r.interrupted ? kExitInterrupted : 0;
     }
     if (*data_dir_cmd) {
       std::printf("%s\n", data_dir().c_str());

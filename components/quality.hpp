@@ -1,5 +1,6 @@
 // Quality: measurements a stage made about a sample that later filters may use.
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,12 @@ struct Quality {
       }
     names.push_back(name);
     values.push_back(value);
+  }
+  // The value of `name`, or NaN when it was not measured.
+  double get(const std::string& name) const {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return values[i];
+    return std::numeric_limits<double>::quiet_NaN();
   }
 
   template <class Self, class V>

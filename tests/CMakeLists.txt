@@ -11,6 +11,7 @@ set(FREEHOI_PRODUCT_TESTS
   graphs/test_import_crash.cpp
   graphs/test_contacts.cpp
   graphs/test_install.cpp
+  graphs/test_reconstruct.cpp
   systems/mesh/test_mesh_import.cpp
   systems/mesh/test_sample_points.cpp
   systems/mesh/test_solid_grid.cpp
@@ -24,7 +25,10 @@ set(FREEHOI_PRODUCT_TESTS
   systems/physics/test_refine_hand.cpp
   systems/test_cli_hoi.cpp
   systems/video/test_video.cpp
-  systems/video/test_something_else_index.cpp)
+  systems/video/test_something_else_index.cpp
+  systems/recon/test_soft_silhouette.cpp
+  systems/recon/test_hand_init.cpp
+  systems/recon/test_camera_alignment.cpp)
 
 add_executable(freehoi_tests test_util.cpp product_util.cpp ${FREEHOI_PRODUCT_TESTS})
 target_link_libraries(freehoi_tests PRIVATE freehoi_systems GTest::gtest_main GTest::gmock)

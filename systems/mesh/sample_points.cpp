@@ -28,8 +28,9 @@ struct SplitMix64 {
 
 }  // namespace
 
-ObjectPoints sample_surface_points(const ObjectMesh& mesh, int num_points, std::uint64_t seed,
-                                   double* surface_area_m2) {
+ObjectPoints sample_surface_points(
+    const ObjectMesh& mesh, int num_points, std::uint64_t seed, double* surface_area_m2,
+    Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>* colours) {
   if (num_points <= 0) throw ComponentError("ObjectPoints", "num_points must be positive");
   const Eigen::Index nf = mesh.faces.rows();
   std::vector<double> cumulative(static_cast<std::size_t>(nf));
@@ -52,6 +53,8 @@ ObjectPoints sample_surface_points(const ObjectMesh& mesh, int num_points, std::
   std::vector<Eigen::Vector3d> pts(static_cast<std::size_t>(num_points));
   ObjectPoints out;
   out.normals.resize(num_points, 3);
+  const bool coloured = mesh.colors.rows() == mesh.vertices.rows();
+  if (colours) colours->setConstant(num_points, 3, 0.5);
   for (int k = 0; k < num_points; ++k) {
     const double u = rng.uniform() * total;
     const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), u);
@@ -63,6 +66,11 @@ ObjectPoints sample_surface_points(const ObjectMesh& mesh, int num_points, std::
     // Uniform in the triangle (Osada et al. 2002): sqrt of one uniform, linear in the other.
     const double r1 = std::sqrt(rng.uniform()), r2 = rng.uniform();
     pts[static_cast<std::size_t>(k)] = (1 - r1) * a + r1 * (1 - r2) * b + r1 * r2 * c;
+    if (colours && coloured)
+      colours->row(k) = ((1 - r1) * mesh.colors.row(mesh.faces(f, 0)).cast<double>() +
+                         r1 * (1 - r2) * mesh.colors.row(mesh.faces(f, 1)).cast<double>() +
+                         r1 * r2 * mesh.colors.row(mesh.faces(f, 2)).cast<double>()) /
+                        255.0;
     out.normals.row(k) = normals[static_cast<std::size_t>(f)].cast<float>().transpose();
   }
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();

@@ -22,9 +22,11 @@ struct SamplePointsSettings {
 };
 
 // The sampling itself. Throws ComponentError if the mesh has no area. `surface_area_m2`, when
-// given, receives the mesh's total area.
-ObjectPoints sample_surface_points(const ObjectMesh& mesh, int num_points, std::uint64_t seed,
-                                   double* surface_area_m2 = nullptr);
+// given, receives the mesh's total area; `colours_rgb`, when given, each point's colour (RGB
+// 0..1) interpolated from the mesh's vertex colours (grey 0.5 when it has none).
+ObjectPoints sample_surface_points(
+    const ObjectMesh& mesh, int num_points, std::uint64_t seed, double* surface_area_m2 = nullptr,
+    Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>* colours_rgb = nullptr);
 
 // Also writes Quality ("surface_area_m2", "num_vertices", "num_faces").
 System make_sample_points_system(const SamplePointsSettings& settings);

@@ -10,11 +10,13 @@
 #include <opencv2/videoio.hpp>
 #include <random>
 
+#include "systems/hand/hand_transform.hpp"
 #include "systems/hand/scripted_placement.hpp"
 #include "systems/mesh/mesh_distance.hpp"
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/seal.hpp"
 #include "systems/render/rasterizer.hpp"
+#include "systems/synth/adapter_files.hpp"
 #include "systems/video/annotations.hpp"
 
 namespace freehoi {
@@ -81,27 +83,6 @@ Table make_table(double half_m) {
   return t;
 }
 
-// The hand moved rigidly with the object: world = R * p + motion, applied to MANO's
-// parameters (vertices = G (v - j0) + j0 + transl, so G' = R G and transl' = R (j0 + transl)
-// + motion - j0, with j0 + transl the posed root joint).
-ManoParams move_with_object(const ManoParams& h, const Eigen::Vector3f& root,
-                            const Eigen::Matrix3d& R, const Eigen::Vector3d& motion) {
-  ManoParams out = h;
-  const Eigen::Vector3d g(h.global_rot[0], h.global_rot[1], h.global_rot[2]);
-  const Eigen::Matrix3d G = g.norm() > 0
-                                ? Eigen::AngleAxisd(g.norm(), g.normalized()).toRotationMatrix()
-                                : Eigen::Matrix3d::Identity();
-  const Eigen::AngleAxisd moved(R * G);
-  const Eigen::Vector3d rot = moved.angle() * moved.axis();
-  const Eigen::Vector3d j0 =
-      root.cast<double>() - Eigen::Vector3d(h.transl[0], h.transl[1], h.transl[2]);
-  const Eigen::Vector3d t = R * root.cast<double>() + motion - j0;
-  for (int c = 0; c < 3; ++c)
-    out.global_rot[static_cast<std::size_t>(c)] = static_cast<float>(rot[c]),
-    out.transl[static_cast<std::size_t>(c)] = static_cast<float>(t[c]);
-  return out;
-}
-
 Box2D box_of(const cv::Mat& mask, const std::string& category, bool* present) {
   const cv::Rect r = cv::boundingRect(mask);
   *present = r.area() > 0;
@@ -129,6 +110,12 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
   base.y() = lo.y();
   object.vertices = (object.vertices.rowwise() - base) * k;
   const ColorsXf texture = patchwork(object.vertices);
+  clip.object = object;
+  clip.object.colors.resize(texture.rows(), 3);
+  for (Eigen::Index i = 0; i < texture.rows(); ++i)
+    for (int c = 0; c < 3; ++c)
+      clip.object.colors(i, c) =
+          static_cast<std::uint8_t>(std::lround(255 * std::clamp(texture(i, c), 0.0f, 1.0f)));
   const ManoParams contact =
       scripted_placement(model, object, s.action == "spin" ? "push" : s.action);
   // Push and spin: the hand comes from the upper right (from the right alone, its thumb reached
@@ -179,7 +166,8 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
     ManoParams hand = contact;
     // The hand keeps its grip on the moved object, and comes and goes along `away` in the
     // world (sideways in the image, so its approach and retreat show in the masks).
-    hand = move_with_object(hand, pose_hand(model, hand).joints.row(0).transpose(), R, motion);
+    // About the object's origin: x' = R x + motion.
+    hand = transform_hand(model, hand, R, motion);
     for (int c = 0; c < 3; ++c)
       hand.transl[static_cast<std::size_t>(c)] += static_cast<float>(offset * away[c]);
     clip.hand.push_back(hand);
@@ -209,6 +197,8 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
     tm.vertex_colors = &table.colors;
     const RenderImages both = render(cam, {om, hm, tm});
     const RenderImages alone = render(cam, {om});
+    clip.cameras.push_back(cam);
+    clip.depth.push_back(both.depth);
     cv::Mat frame = bg.clone();
     both.color.copyTo(frame, both.mask);
     clip.frames.push_back(frame);
@@ -346,6 +336,10 @@ std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& 
     }
     gt["per_frame"] = per;
     gt["camera_jitter_deg"] = s.camera_jitter_deg;
+    if (o.adapter_files) {
+      AdapterNoise noise{o.hand_noise_deg, o.hand_noise_m, o.keypoint_noise_px};
+      gt["adapters"] = write_adapter_files(o.out_dir, id, clip, model, noise, s.seed);
+    }
     std::ofstream(o.out_dir + "/gt/" + id + ".json") << gt.dump(1);
     ids.push_back(id);
   }

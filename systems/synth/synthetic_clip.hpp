@@ -2,11 +2,12 @@
 // standing on a tiled table in front of a real photo (OpenCV's sample images), the built-in
 // hand entering, touching it (poke, push, lift or spin, as scripted_placement places it), the
 // object moving as the action implies (push: 4 cm to the left; lift: up 4 cm and back; spin:
-// turned 45 degrees about its vertical axis (its right side towards the camera), the hand turning with it; poke: still), the hand
-// leaving; per-frame camera jitter. The object carries a patchwork texture so feature matching
-// has something to find. Ground truth: visible hand and object masks, the amodal object mask,
-// boxes, the camera, the object pose and hand parameters per frame, and the contact frames
-// (some hand vertex within 2 mm of the object's surface, unsigned: open meshes have no inside).
+// turned 45 degrees about its vertical axis (its right side towards the camera), the hand turning
+// with it; poke: still), the hand leaving; per-frame camera jitter. The object carries a patchwork
+// texture so feature matching has something to find. Ground truth: visible hand and object masks,
+// the amodal object mask, boxes, the camera, the object pose and hand parameters per frame, and the
+// contact frames (some hand vertex within 2 mm of the object's surface, unsigned: open meshes have
+// no inside).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -32,22 +33,28 @@ struct SyntheticClipSettings {
 };
 
 struct SyntheticClip {
-  std::vector<cv::Mat> frames;              // BGR
+  std::vector<cv::Mat> frames;                                   // BGR
   std::vector<cv::Mat> hand_masks, object_masks, object_amodal;  // CV_8U 0/255
-  ClipBoxes boxes;                          // Something-Else-style boxes from the visible masks
+  ClipBoxes boxes;                            // Something-Else-style boxes from the visible masks
   int contact_first = -1, contact_last = -1;  // ground-truth contact frames
-  PinholeCamera camera;                     // nominal camera (jitter excluded)
+  PinholeCamera camera;                       // nominal camera (jitter excluded)
   // Object pose per frame: world = object_rotation * p + object_offset_m (p in the object's
   // rest frame: centred, standing on y = 0, longest side object_size_m).
   std::vector<Eigen::Vector3d> object_offset_m;
   std::vector<Eigen::Matrix3d> object_rotation;
-  std::vector<ManoParams> hand;             // hand parameters per frame
+  std::vector<ManoParams> hand;        // hand parameters per frame
+  std::vector<PinholeCamera> cameras;  // per frame, jitter included
+  std::vector<cv::Mat> depth;          // per frame, CV_32F camera z in metres, 0 = nothing
+  // The object in its rest frame (centred on its box, standing on y = 0, longest side
+  // object_size_m), with the patchwork texture as vertex colours.
+  ObjectMesh object;
   std::string template_label, noun;
 };
 
 // object: metres (it is centred and rescaled here); background: any BGR image (resized).
-SyntheticClip render_synthetic_clip(const ObjectMesh& object, const std::string& noun, const HandModel& hand,
-                                    const cv::Mat& background, const SyntheticClipSettings& settings);
+SyntheticClip render_synthetic_clip(const ObjectMesh& object, const std::string& noun,
+                                    const HandModel& hand, const cv::Mat& background,
+                                    const SyntheticClipSettings& settings);
 
 struct SyntheticDatasetOptions {
   std::string out_dir;
@@ -57,10 +64,17 @@ struct SyntheticDatasetOptions {
   int clips = 12;
   SyntheticClipSettings clip;
   std::string video_extension = ".webm";  // .webm (VP9), .mp4 (MPEG-4) or .avi (MJPG)
+  // The inputs of the reconstruction adapters (adapter_files.hpp): the object mesh in
+  // InstantMesh's canonical frame, HaMeR-format hands, OpenPose keypoints, depth maps.
+  bool adapter_files = true;
+  double hand_noise_deg = 10;    // HaMeR stand-in: rotation noise per joint (and global), deg
+  double hand_noise_m = 0.02;    // HaMeR stand-in: translation noise, metres
+  double keypoint_noise_px = 2;  // OpenPose stand-in: 2D keypoint noise (sd), pixels
 };
 
 // Writes OUT/videos/<id><ext>, OUT/labels.json (SSv2 format), OUT/boxes.json (Something-Else
-// format), OUT/masks/<id>/<frame>_{hand,object,object_amodal}.png and OUT/gt/<id>.json.
+// format), OUT/masks/<id>/<frame>_{hand,object,object_amodal}.png, OUT/gt/<id>.json and, with
+// adapter_files, the reconstruction adapters' inputs (adapter_files.hpp).
 // Returns the video ids.
 std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& options);
 

@@ -1,0 +1,84 @@
+#include "graphs/reconstruct.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "components/catalog.hpp"
+#include "engine/pipeline.hpp"
+#include "engine/store/store_source.hpp"
+#include "systems/contact/contact_map.hpp"
+#include "systems/contact/part_contacts.hpp"
+
+namespace freehoi {
+
+std::string ReconstructResult::report_table() const {
+  std::ostringstream o;
+  o << "| category | clips | share |\n|---|---:|---:|\n";
+  const double n = std::max<double>(1, static_cast<double>(written));
+  o << "| reconstructed | " << reconstructed << " | "
+    << 100.0 * static_cast<double>(reconstructed) / n << " % |\n";
+  for (const auto& [cat, count] : failure_categories)
+    o << "| " << cat << " | " << count << " | " << 100.0 * static_cast<double>(count) / n
+      << " % |\n";
+  return o.str();
+}
+
+ReconstructResult reconstruct(const ReconstructOptions& o) {
+  std::shared_ptr<const ObjectMeshProvider> meshes;
+  if (!o.meshes_dir.empty())
+    meshes = std::make_shared<InstantMeshDirectory>(o.meshes_dir);
+  else if (!o.mesh_library.empty())
+    meshes = std::make_shared<MeshLibraryRetrieval>(o.mesh_library);
+  else
+    throw std::invalid_argument(
+        "reconstruct: give --meshes DIR (InstantMesh) or --mesh-library STORE (stand-in)");
+  auto model = std::make_shared<const HandModel>(load_hand_model(o.hand));
+  Scheduler graph;
+  graph.add(make_pair_images_system(o.depth_dir));
+  graph.add(make_object_init_system(meshes));
+  graph.add(make_elevation_system(o.elevation, o.object_scores));
+  graph.add(make_hand_init_system(model, {o.hands_dir, o.keypoints_dir}));
+  graph.add(make_camera_alignment_system(o.alignment));
+  graph.add(make_hand_object_system(model, o.hand_object));
+  graph.add(make_contact_map_system());
+  graph.add(make_part_contacts_system(model));
+
+  StoreReader input(o.construct_store, component_catalog());
+  StoreSource source(input);
+  StoreWriter store(o.store_dir, component_catalog(),
+                    o.resume ? OpenMode::kAppend : OpenMode::kCreate, o.write);
+  ReconstructResult r;
+  PipelineOptions run;
+  run.name = "reconstruct";
+  run.progress = o.progress;
+  run.run.threads = o.threads;
+  run.run.batch = 1;  // a clip is seconds of work
+  run.on_entity = [&](EntityRecord& e) {
+    if (const Failure* f = e.find<Failure>())
+      ++r.failure_categories[f->category.empty()
+                                 ? (f->system == "select_clip" || f->system == "pair_o2hoi"
+                                        ? "filtered or unpaired (construct)"
+                                        : kOtherFailure)
+                                 : f->category];
+    else
+      ++r.reconstructed;
+  };
+  const PipelineSummary s = run_to_store(graph, source, store, run);
+  r.read = s.entities + s.skipped;
+  r.written = s.stored;
+  r.failed = s.failed;
+  r.skipped = s.skipped;
+  r.duplicates = s.duplicates;
+  r.interrupted = s.interrupted;
+  nlohmann::json report{{"read", r.read},
+                        {"written", r.written},
+                        {"reconstructed", r.reconstructed},
+                        {"failed", r.failed},
+                        {"failure_categories", r.failure_categories},
+                        {"failures_by_system", s.failures}};
+  std::ofstream(o.store_dir + "/reconstruct_report.json") << report.dump(2);
+  std::ofstream(o.store_dir + "/reconstruct_report.md") << r.report_table();
+  return r;
+}
+
+}  // namespace freehoi

@@ -1,0 +1,52 @@
+// The reconstruct graph (paper §3.2-3.3): the O2HOI pairs of a construct store -> 3D
+// hand-object samples, streaming, one clip per message.
+//
+//   StoreSource (construct store: ClipMeta, FramePair, Masks, ...)
+//     -> pair_images -> object_init -> elevation_search -> hand_init -> camera_alignment
+//     -> hand_object (scale, hand refinement, object-centric world)
+//     -> contact_map -> part_contacts -> captions -> store
+//
+// Clips that failed in construct pass through with their Failure. Adapters (the real tools'
+// outputs) and built-in stand-ins: see recon_systems.hpp, object_source.hpp, hand_init.hpp.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/store/write_options.hpp"
+#include "systems/recon/recon_systems.hpp"
+
+namespace freehoi {
+
+struct ReconstructOptions {
+  std::string construct_store;  // input
+  std::string store_dir;        // output
+  bool resume = false;
+  std::string meshes_dir;     // InstantMesh adapter, or:
+  std::string mesh_library;   // the retrieval stand-in's library store
+  std::string hands_dir;      // HaMeR adapter, or:
+  std::string keypoints_dir;  // OpenPose adapter
+  std::string depth_dir;      // optional depth maps
+  std::string object_scores;  // optional score file instead of the stand-in score
+  std::string dsc_dir;        // optional VLM answers (dsc.hpp); "" = the rule-based DSC
+  std::string hand = "builtin-right";
+  ElevationSearchSettings elevation;
+  CameraAlignmentSystemSettings alignment;
+  HandObjectSettings hand_object;
+  int threads = 0;
+  bool progress = true;
+  WriteOptions write;
+};
+
+struct ReconstructResult {
+  std::size_t read = 0, written = 0, reconstructed = 0, failed = 0, skipped = 0;
+  std::map<std::string, std::size_t> failure_categories;  // the appendix's table
+  std::vector<std::string> duplicates;
+  bool interrupted = false;
+  std::string report_table() const;  // markdown, failure categories with shares
+};
+
+ReconstructResult reconstruct(const ReconstructOptions& options);
+
+}  // namespace freehoi

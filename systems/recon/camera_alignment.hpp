@@ -1,0 +1,92 @@
+// Stage 2 (paper §3.2, Eq. cam_align): the canonical object placed in the interaction frame's
+// camera. Unknowns: the rotation R and translation t taking canonical coordinates to the
+// camera (canonical units: the mesh's own scale; metres come in stage 3, from the hand) and
+// the focal length f (pixels; square pixels, principal point at the image centre):
+//
+//   L_cam = L_mask + w_sinkhorn L_sinkhorn + w_edge L_edge + lambda_fine (L_depth + L_rgb)
+//
+//   L_mask      1 - soft IoU of the splatted silhouette (soft_silhouette.hpp) with M_inpaint
+//   L_sinkhorn  entropic OT between the projected points and M_inpaint's pixels, /pixels^2
+//               normalized by the mask's area (a pull when the masks do not overlap yet)
+//   L_edge      the projection kept in the image
+//   L_depth     Eigen et al.'s scale-invariant log-depth error over visible points and a
+//               depth map (optional): mean(d^2) - mean(d)^2, d = log z_render - log z_map
+//   L_rgb       mean squared colour error (0..1) between visible points and I_hoi (optional)
+// The fine terms join once the soft IoU passes `fine_iou`. Minimized by Adam on (w, t, log f)
+// with the analytic gradient, the rotation updated multiplicatively, R <- exp([w]) R, so the
+// gradient is always taken at w = 0 where it is exact. The splats' width follows the points'
+// spacing on the image (from the mask's area and the point count), and the soft IoU compares
+// with calibrated_target(M_inpaint, splat_edge_bias), so the true pose is the best fit.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <optional>
+
+#include "engine/field.hpp"
+#include "systems/recon/soft_silhouette.hpp"
+
+namespace freehoi {
+
+// Canonical coordinates -> camera: x_cam = R c + t; pixels (f x/z + cx, f y/z + cy).
+struct ObjectPose {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d(0, 0, 10);
+  double focal_px = 500;
+  double cx = 0, cy = 0;  // principal point, pixels
+};
+
+using Colours3d = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+struct CameraAlignmentSettings {
+  int iterations = 150;
+  double sinkhorn_weight = 1.0, edge_weight = 1e-3;
+  double sinkhorn_epsilon_px2 = 9;
+  int sinkhorn_points = 200, sinkhorn_iterations = 40;
+  double fine_iou = 0.85, lambda_fine = 0.5;
+  bool optimize_focal = true;
+  double step_rad = 0.02, step_t = 0.01, step_log_f = 0.01;  // Adam's steps (t: of |t|)
+  nlohmann::json to_json() const;
+};
+
+struct CameraAlignmentResult {
+  ObjectPose pose;
+  double soft_iou = 0;  // at the end
+  double loss = 0;
+  int iterations = 0;
+  bool fine = false;  // the fine terms were used
+};
+
+// The pose of the object whose bounding box of projected points fits the mask's box: R as
+// given, the depth from the boxes' sizes, x and y from their centres.
+ObjectPose initial_pose(const PointsXd& points, const Eigen::Matrix3d& R, const cv::Mat& mask,
+                        double focal_px);
+
+// points: canonical samples (N,3); colours (N,3, 0..1, optional, for L_rgb); mask: M_inpaint
+// (CV_8U, the image's size); depth: CV_32F metres (or any unit) of the image, 0 = none
+// (optional); image: I_hoi (CV_8UC3, for L_rgb, optional); occluder: pixels the fine terms
+// ignore (the hand's mask; optional).
+struct AlignmentObservations {
+  const cv::Mat* mask = nullptr;  // M_inpaint, required
+  const cv::Mat* target =
+      nullptr;  // soft-IoU target (calibrated_target of the mask); default: the mask
+  const Colours3d* colours = nullptr;  // per point, with image
+  const cv::Mat* image = nullptr;
+  const cv::Mat* depth = nullptr;
+  const cv::Mat* occluder = nullptr;
+};
+
+CameraAlignmentResult align_camera(const PointsXd& points, const AlignmentObservations& obs,
+                                   const ObjectPose& init,
+                                   const CameraAlignmentSettings& settings = {});
+
+// The loss and its gradient with respect to (w, t, log f) at `pose` (for tests against finite
+// differences); `fine` selects the fine terms too.
+// sigma_px: the splats' width (align_camera derives it from the mask); soft_iou_out: the
+// soft IoU at `pose`, when given.
+double camera_alignment_loss(const PointsXd& points, const AlignmentObservations& obs,
+                             const ObjectPose& pose, const CameraAlignmentSettings& settings,
+                             bool fine, double sigma_px, Eigen::Matrix<double, 7, 1>* gradient,
+                             double* soft_iou_out = nullptr);
+
+}  // namespace freehoi

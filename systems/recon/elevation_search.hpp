@@ -1,0 +1,45 @@
+// Stage 1, the object (paper §3.2 and appendix "Estimation of Object Elevations"): the
+// elevation at which the reference view of the canonical mesh (instantmesh_frame.hpp) looks
+// like the object-only frame I_ref. The mesh is rendered at 11 elevations over [-40, 60]
+// degrees, then at 21 over [best - 10, best + 10]; each render and I_ref are aligned (cropped
+// to the square around their object mask, resized to size x size, background grey) and the
+// elevation of the lowest pixel-wise mean squared error (RGB in 0..1) is kept.
+//
+// The paper filters reconstructions by CLIP similarity; here a named stand-in scores the best
+// render instead: the IoU of the two aligned masks and the colour agreement 1 - RMSE (inside
+// the masks' union). A reconstruction below `min_iou` is a Geometric Reconstruction Failure.
+// A score-file adapter can replace the score (ObjectScoreFile, below).
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "components/object_mesh.hpp"
+
+namespace freehoi {
+
+struct ElevationSearchSettings {
+  double lo_deg = -40, hi_deg = 60;
+  int coarse = 11, fine = 21;
+  double fine_half_deg = 10;
+  int size = 96;         // side of the aligned images, pixels
+  double min_iou = 0.6;  // stand-in quality threshold
+};
+
+struct ElevationResult {
+  double elevation_deg = 0;
+  double mse = 0;               // at the chosen elevation
+  double silhouette_iou = 0;    // stand-in score, aligned masks
+  double colour_agreement = 0;  // 1 - RMSE inside the masks' union
+  std::vector<double> coarse_deg, coarse_mse, fine_deg, fine_mse;
+};
+
+// canonical: the mesh in InstantMesh's frame with vertex colours (grey when it has none).
+// ref_bgr, ref_mask: the reference frame and its object mask (CV_8UC3, CV_8U). Throws
+// std::invalid_argument for an empty mask.
+ElevationResult search_elevation(const ObjectMesh& canonical, const cv::Mat& ref_bgr,
+                                 const cv::Mat& ref_mask, const ElevationSearchSettings& s = {});
+
+}  // namespace freehoi

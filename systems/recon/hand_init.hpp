@@ -1,0 +1,70 @@
+// Stage 1, the hand (paper §3.2): the initial hand of the interaction frame I_hoi, in that
+// frame's camera coordinates (OpenCV convention, metres), from one of two adapters:
+//
+//   HaMeR (`--hands DIR`): DIR/<video_id>.json, HaMeR's outputs converted from its torch.save
+//     files by scripts/hamer-to-freehoi: {"frames": [{"frame", "global_orient" (1,3,3),
+//     "hand_pose" (15,3,3) rotation matrices, "betas" (10), "pred_cam_t_full" (3, metres),
+//     "scaled_focal_length" (pixels; HaMeR uses 5000/256 * max(W, H)), "is_right",
+//     "pred_keypoints_2d" (21,2), "box", "img_size" [W, H]}]}. HaMeR's MANO has a flat hand
+//     mean, so its hand_pose, as axis-angle, is freehoi's ManoParams.hand_pose; the vertices
+//     in the camera are MANO(global_orient, hand_pose, betas) + pred_cam_t_full, which is
+//     ManoParams.transl. Only right hands (is_right = 1) are read; HaMeR mirrors left ones.
+//   OpenPose (`--keypoints DIR`): DIR/<video_id>/*_<frame:012d>_keypoints.json, OpenPose's
+//     JSON (people[].hand_right_keypoints_2d, 21 x (x, y, confidence), pixels); the hand
+//     model is fitted to the keypoints with Ceres (fit_hand_to_keypoints).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "components/mano_params.hpp"
+#include "systems/hand/hand_model.hpp"
+#include "systems/render/camera.hpp"
+
+namespace freehoi {
+
+using Keypoints2d = Eigen::Matrix<double, 21, 2, Eigen::RowMajor>;
+
+struct HandObservation {
+  ManoParams hand;      // camera frame
+  double focal_px = 0;  // the focal length the observation assumes (0: unknown)
+  Keypoints2d keypoints = Keypoints2d::Zero();  // pixels, the common 21-keypoint order
+  std::array<double, 21> confidence{};          // 0..1
+};
+
+// The HaMeR entry for `frame` of the file. Throws std::runtime_error naming the file, the frame
+// and the field: a missing or malformed field, a left hand, no entry for that frame.
+HandObservation read_hamer_file(const std::string& path, int frame);
+
+// The right hand of the most confident person in an OpenPose JSON file (keypoints and
+// confidence; `hand` untouched), or nullopt when nobody has one. Throws on malformed JSON.
+std::optional<HandObservation> read_openpose_file(const std::string& path);
+// The OpenPose file of `frame` in DIR/<video_id>/ ("*_<frame:012d>_keypoints.json"), or "".
+std::string find_openpose_file(const std::string& dir, const std::string& video_id, int frame);
+
+struct KeypointFitOptions {
+  int max_iterations = 100;
+  // Weight of |hand_pose - prior|^2 (rad^2) against pixel^2 residuals; the prior is the
+  // starting pose (a HaMeR initialization), or the flat hand when initializing.
+  double pose_prior = 1e-2;
+  double min_confidence = 0.1;
+};
+
+struct KeypointFitReport {
+  double initial_rms_px = 0, final_rms_px = 0;
+  int iterations = 0;
+};
+
+// Fits global rotation, translation and hand pose (shape kept) so that the model's 21
+// keypoints project onto `obs.keypoints` through `camera` (intrinsics used). When
+// `initialize`, obs.hand is first set from the keypoints: the flat hand turned so its
+// wrist-to-middle direction matches the image's, at the depth at which its
+// wrist-to-middle-knuckle length has the image's length; it is fitted twice, palm towards
+// and palm away from the camera (keypoints cannot tell the two apart), and the fit with the
+// smaller reprojection error is kept.
+KeypointFitReport fit_hand_to_keypoints(const HandModel& model, const PinholeCamera& camera,
+                                        HandObservation& obs, bool initialize,
+                                        const KeypointFitOptions& options = {});
+
+}  // namespace freehoi

@@ -1,0 +1,80 @@
+// Stage 3 (paper §3.2, Eq. hand_refine): the hand refined against the image and the aligned
+// object, in the interaction frame's camera (metres):
+//
+//   L_align = w_mask L_mask^H + w_j2d L_j2d + w_icp L_icp + L_phy
+//
+//   L_mask^H  the hand mask's coverage by the hand's splatted surface (soft_coverage_loss),
+//             the object occluding the hand: a point behind the object's visible surface at its
+//             pixel (object_depth) is left out. Coverage, not IoU: the hand may be hidden by
+//             things the renderer does not know (a table, the arm's sleeve), so hand outside the
+//             mask is not punished; the keypoints keep it from growing
+//   L_j2d     mean over keypoints of confidence * |projected - observed|^2 / scale^2, scale =
+//             the keypoints' box diagonal (a unitless, resolution-free error)
+//   L_icp     the contact zone: rays from the camera through the pixels where the hand covers
+//             M_inpaint hit the object at the zone's points; mean over them of the squared
+//             distance (m^2) to the nearest hand vertex
+//   L_phy     the physical losses at the refiner's weights (refinement_loss.hpp): penetration
+//             (object inside test by ray parity), self-penetration, anatomy
+// Adam on the hand pose, global rotation and translation (shape fixed), the gradient chained to
+// the 61 parameters through the hand Jacobian, as refine_hand.hpp does.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "components/mano_params.hpp"
+#include "components/object_mesh.hpp"
+#include "systems/physics/refinement_loss.hpp"
+#include "systems/recon/hand_init.hpp"
+#include "systems/render/camera.hpp"
+
+namespace freehoi {
+
+struct HandRefinementSettings {
+  int iterations = 80;
+  double mask_weight = 0.05, j2d_weight = 1.0, icp_weight = 1e3;
+  PhysicsWeights physics = [] {
+    PhysicsWeights w;
+    w.cycle = 0;
+    w.contact = 0;
+    return w;
+  }();
+  double step_rad = 0.01, step_m = 1e-3;
+  nlohmann::json to_json() const;
+};
+
+struct HandRefinementInputs {
+  const HandModel* model = nullptr;
+  const HandPhysics* physics = nullptr;
+  PinholeCamera camera;                // intrinsics; the camera frame is the world here
+  const cv::Mat* hand_mask = nullptr;  // CV_8U, the frame's size
+  const cv::Mat* object_depth =
+      nullptr;  // CV_32F camera z of the object's visible surface, 0 = none
+  // Without object_depth: pixels where the hand may be hidden (the object's visible mask);
+  // left out of L_mask^H.
+  const cv::Mat* unknown = nullptr;
+  const HandObservation* keypoints = nullptr;  // optional 2D evidence
+  const ObjectMesh* object = nullptr;          // closed mesh in the camera frame, metres (optional)
+  PointsXd object_points;  // (N, 3) camera frame, metres (penetration both ways)
+  PointsXd contact_zone;   // (Z, 3) camera frame, metres (optional)
+};
+
+struct HandRefinementReport {
+  double initial_loss = 0, final_loss = 0;
+  double initial_mask_iou = 0, final_mask_iou = 0;
+  double final_penetration = 0;  // L_pen, m^2
+  int iterations = 0;
+};
+
+// Updates `hand` in place; throws std::invalid_argument for missing model, physics or mask.
+HandRefinementReport refine_hand_in_image(const HandRefinementInputs& in, ManoParams& hand,
+                                          const HandRefinementSettings& settings = {});
+
+// The contact zone: for every pixel of hand_mask & inpaint_mask, the first hit of its ray with
+// the object (camera frame, metres), from the object's depth render. Points every `stride`
+// pixels.
+PointsXd contact_zone(const PinholeCamera& camera, const cv::Mat& hand_mask,
+                      const cv::Mat& inpaint_mask, const cv::Mat& object_depth_amodal,
+                      int stride = 1);
+
+}  // namespace freehoi

@@ -1,0 +1,367 @@
+#include "systems/recon/recon_systems.hpp"
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <optional>
+
+#include "components/camera.hpp"
+#include "components/clip_meta.hpp"
+#include "components/frame_pair.hpp"
+#include "components/hand_vertices.hpp"
+#include "components/joints21.hpp"
+#include "components/mano_params.hpp"
+#include "components/masks.hpp"
+#include "components/object_points.hpp"
+#include "components/quality.hpp"
+#include "systems/hand/hand_transform.hpp"
+#include "systems/mesh/mesh_distance.hpp"
+#include "systems/mesh/sample_points.hpp"
+#include "systems/mesh/seal.hpp"
+#include "systems/physics/hand_physics.hpp"
+#include "systems/physics/refine_hand.hpp"
+#include "systems/recon/instantmesh_frame.hpp"
+#include "systems/recon/object_scale.hpp"
+#include "systems/recon/recon_state.hpp"
+#include "systems/render/rasterizer.hpp"
+
+namespace freehoi {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+cv::Mat decode(const std::vector<std::uint8_t>& png, int flags, const char* component,
+               const char* what) {
+  const cv::Mat m = png.empty() ? cv::Mat() : cv::imdecode(png, flags);
+  if (m.empty())
+    throw ComponentError(component, std::string(what) + " does not decode as PNG", {},
+                         kOtherFailure);
+  return m;
+}
+
+// A float32 2-D array from a .npy file (NumPy's format: magic, header dict, data). Written
+// by hand: no packaged C++ library reads .npy, and the format is a 10-line header.
+cv::Mat read_npy(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[6];
+  if (!in.read(magic, 6) || std::string(magic + 1, 5) != "NUMPY")
+    throw std::runtime_error(path + ": not a .npy file");
+  unsigned char ver[2];
+  in.read(reinterpret_cast<char*>(ver), 2);
+  std::uint32_t len = 0;
+  if (ver[0] == 1) {
+    std::uint16_t l16 = 0;
+    in.read(reinterpret_cast<char*>(&l16), 2);
+    len = l16;
+  } else {
+    in.read(reinterpret_cast<char*>(&len), 4);
+  }
+  std::string header(len, ' ');
+  in.read(header.data(), len);
+  if (header.find("'<f4'") == std::string::npos ||
+      header.find("'fortran_order': False") == std::string::npos)
+    throw std::runtime_error(path + ": needs little-endian float32 in C order");
+  const auto open = header.find('('), close = header.find(')');
+  int h = 0, w = 0;
+  if (open == std::string::npos || std::sscanf(header.c_str() + open, "(%d, %d)", &h, &w) != 2 ||
+      close == std::string::npos)
+    throw std::runtime_error(path + ": needs a 2-D array");
+  cv::Mat m(h, w, CV_32F);
+  if (!in.read(reinterpret_cast<char*>(m.data), static_cast<std::streamsize>(m.total() * 4)))
+    throw std::runtime_error(path + ": truncated");
+  return m;
+}
+
+Eigen::Matrix3d rotation_about_z(double phi) {
+  Eigen::Matrix3d R;
+  R << std::cos(phi), -std::sin(phi), 0, std::sin(phi), std::cos(phi), 0, 0, 0, 1;
+  return R;
+}
+
+}  // namespace
+
+System make_pair_images_system(std::string depth_dir) {
+  System s = make_system("pair_images", [depth_dir](const ClipMeta& meta, const FramePair& fp,
+                                                    const Masks& m, PairImages& out) {
+    out.ref = decode(fp.ref_png, cv::IMREAD_COLOR, "FramePair", "ref_png");
+    out.hoi = decode(fp.hoi_png, cv::IMREAD_COLOR, "FramePair", "hoi_png");
+    out.ref_mask = decode(m.ref_object_png, cv::IMREAD_GRAYSCALE, "Masks", "ref_object_png");
+    out.hoi_object_mask = decode(m.hoi_object_png, cv::IMREAD_GRAYSCALE, "Masks", "hoi_object_png");
+    out.hoi_hand_mask = decode(m.hoi_hand_png, cv::IMREAD_GRAYSCALE, "Masks", "hoi_hand_png");
+    out.inpaint_mask = decode(m.inpaint_png, cv::IMREAD_GRAYSCALE, "Masks", "inpaint_png");
+    if (depth_dir.empty()) return;
+    char name[32];
+    std::snprintf(name, sizeof name, "%05d", fp.hoi_frame);
+    const fs::path base = fs::path(depth_dir) / meta.video_id / name;
+    try {
+      if (fs::exists(base.string() + ".png")) {
+        const cv::Mat d = cv::imread(base.string() + ".png", cv::IMREAD_ANYDEPTH);
+        if (d.type() != CV_16U)
+          throw std::runtime_error(base.string() + ".png: not a 16-bit image");
+        d.convertTo(out.depth, CV_32F, 1e-3);  // millimetres
+      } else if (fs::exists(base.string() + ".npy")) {
+        out.depth = read_npy(base.string() + ".npy");
+      }
+    } catch (const std::exception& e) {
+      throw ComponentError("FramePair", std::string("depth: ") + e.what(), {}, kOtherFailure);
+    }
+    if (!out.depth.empty() && out.depth.size() != out.hoi.size())
+      throw ComponentError("FramePair", "depth map size differs from the frame", {}, kOtherFailure);
+  });
+  s.settings = {{"depth_dir", depth_dir}};
+  return s;
+}
+
+System make_object_init_system(std::shared_ptr<const ObjectMeshProvider> provider,
+                               const ObjectInitSettings& set) {
+  System s = make_system("object_init", [provider, set](EntityId id, const ClipMeta& meta,
+                                                        const PairImages& pair,
+                                                        CanonicalObject& out) {
+    ObjectMesh mesh;
+    try {
+      mesh = provider->mesh(meta.video_id, pair);
+    } catch (const std::exception& e) {
+      throw ComponentError("ObjectMesh", e.what(), {{"provider", provider->name()}},
+                           kGeometricFailure);
+    }
+    if (mesh.faces.rows() == 0)
+      throw ComponentError("ObjectMesh", "the mesh has no faces", {}, kGeometricFailure);
+    out = make_canonical_object(std::move(mesh), provider->name(), set.num_points, set.seed ^ id);
+  });
+  s.settings = {{"provider", provider->name()}, {"num_points", set.num_points}, {"seed", set.seed}};
+  return s;
+}
+
+System make_elevation_system(const ElevationSearchSettings& set, std::string score_file,
+                             double min_score) {
+  auto scores = std::make_shared<nlohmann::json>(nlohmann::json::object());
+  if (!score_file.empty()) {
+    std::ifstream in(score_file);
+    if (!in) throw std::runtime_error("object scores " + score_file + ": cannot open");
+    *scores = nlohmann::json::parse(in);
+    if (!scores->is_object())
+      throw std::runtime_error("object scores " + score_file + ": not a JSON object");
+  }
+  System s = make_system("elevation_search", [set, scores, min_score, score_file](
+                                                 const ClipMeta& meta, const CanonicalObject& obj,
+                                                 const PairImages& pair, ObjectElevation& out) {
+    out.result = search_elevation(obj.mesh, pair.ref, pair.ref_mask, set);
+    double score = out.result.silhouette_iou;
+    if (!score_file.empty()) {
+      if (!scores->contains(meta.video_id) || !(*scores)[meta.video_id].is_number())
+        throw ComponentError("ObjectMesh", "no score for " + meta.video_id + " in " + score_file,
+                             {}, kOtherFailure);
+      score = (*scores)[meta.video_id].get<double>();
+    }
+    const double threshold = score_file.empty() ? set.min_iou : min_score;
+    if (score < threshold)
+      throw ComponentError("ObjectMesh",
+                           "the mesh's render does not match I_ref (score " +
+                               std::to_string(score) + " < " + std::to_string(threshold) + ")",
+                           {{"score", score},
+                            {"threshold", threshold},
+                            {"elevation_deg", out.result.elevation_deg},
+                            {"silhouette_iou", out.result.silhouette_iou}},
+                           kGeometricFailure);
+  });
+  s.settings = {{"coarse", set.coarse},   {"fine", set.fine},         {"size", set.size},
+                {"min_iou", set.min_iou}, {"score_file", score_file}, {"min_score", min_score}};
+  return s;
+}
+
+System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandInitSettings& set) {
+  if (set.hamer_dir.empty() && set.keypoints_dir.empty())
+    throw std::invalid_argument(
+        "hand init: give --hands (HaMeR files) or --keypoints (OpenPose files), or both");
+  System s = make_system("hand_init", [model, set](const ClipMeta& meta, const FramePair& fp,
+                                                   const PairImages& pair, HandInCamera& out) {
+    const int W = pair.hoi.cols, H = pair.hoi.rows;
+    out.camera.width = W, out.camera.height = H;
+    out.camera.cx = 0.5 * (W - 1), out.camera.cy = 0.5 * (H - 1);
+    std::optional<HandObservation> keypoints;
+    try {
+      if (!set.keypoints_dir.empty()) {
+        const std::string file = find_openpose_file(set.keypoints_dir, meta.video_id, fp.hoi_frame);
+        if (file.empty())
+          throw std::runtime_error("no OpenPose file for frame " + std::to_string(fp.hoi_frame));
+        keypoints = read_openpose_file(file);
+        if (!keypoints) throw std::runtime_error(file + ": nobody has a right hand");
+      }
+      if (!set.hamer_dir.empty()) {
+        out.observation = read_hamer_file(
+            (fs::path(set.hamer_dir) / (meta.video_id + ".json")).string(), fp.hoi_frame);
+        out.camera.fx = out.camera.fy = out.observation.focal_px;
+        if (keypoints) {
+          out.observation.keypoints = keypoints->keypoints;
+          out.observation.confidence = keypoints->confidence;
+          out.keypoints_independent = true;
+        }
+        return;
+      }
+      out.observation = *keypoints;
+    } catch (const std::exception& e) {
+      throw ComponentError("ManoParams", e.what(), {{"frame", fp.hoi_frame}}, kPoseFailure);
+    }
+    out.camera.fx = out.camera.fy = set.default_focal_factor * std::max(W, H);
+    fit_hand_to_keypoints(*model, out.camera, out.observation, true);
+  });
+  s.settings = {{"hamer_dir", set.hamer_dir},
+                {"keypoints_dir", set.keypoints_dir},
+                {"default_focal_factor", set.default_focal_factor},
+                {"model", model->name}};
+  return s;
+}
+
+System make_camera_alignment_system(const CameraAlignmentSystemSettings& set) {
+  System s = make_system("camera_alignment", [set](const CanonicalObject& obj,
+                                                   const ObjectElevation& elev, const FramePair& fp,
+                                                   const PairImages& pair, const HandInCamera& hand,
+                                                   ObjectInCamera& out) {
+    // The reference view at the found elevation, turned in the image plane as A_hoi turns.
+    const Eigen::Matrix2d A = fp.affine_hoi.leftCols<2>().cast<double>();
+    const Eigen::JacobiSVD<Eigen::Matrix2d> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix2d Rot = svd.matrixU() * svd.matrixV().transpose();
+    const double phi = A.isZero() ? 0.0 : std::atan2(Rot(1, 0), Rot(0, 0));
+    const Eigen::Matrix3d R0 =
+        rotation_about_z(phi) * instantmesh_camera(elev.result.elevation_deg, 64, 64).R;
+    ObjectPose init = initial_pose(obj.points, R0, pair.inpaint_mask, hand.camera.fx);
+    AlignmentObservations o;
+    o.mask = &pair.inpaint_mask;
+    o.colours = &obj.point_colours;
+    o.image = &pair.hoi;
+    o.depth = pair.depth.empty() ? nullptr : &pair.depth;
+    o.occluder = &pair.hoi_hand_mask;
+    const CameraAlignmentResult r = align_camera(obj.points, o, init, set.alignment);
+    out.pose = r.pose;
+    out.soft_iou = r.soft_iou;
+    if (r.soft_iou < set.min_iou)
+      throw ComponentError(
+          "Camera",
+          "the aligned object does not fit M_inpaint (soft IoU " + std::to_string(r.soft_iou) + ")",
+          {{"soft_iou", r.soft_iou}, {"threshold", set.min_iou}}, kPoseFailure);
+  });
+  s.settings = {{"alignment", set.alignment.to_json()}, {"min_iou", set.min_iou}};
+  return s;
+}
+
+System make_hand_object_system(std::shared_ptr<const HandModel> model,
+                               const HandObjectSettings& set) {
+  auto physics = std::make_shared<const HandPhysics>(make_hand_physics(*model));
+  System s;
+  s.name = "hand_object";
+  s.settings = {{"refinement", set.refinement.to_json()},
+                {"contact_m", set.contact_m},
+                {"hand_thickness_m", set.scale.hand_thickness_m},
+                {"object_points", set.object_points},
+                {"model", model->name}};
+  s.reads = {&component_info<CanonicalObject>(), &component_info<ObjectInCamera>(),
+             &component_info<PairImages>(), &component_info<HandInCamera>(),
+             &component_info<ObjectElevation>()};
+  s.writes = {&component_info<Camera>(),       &component_info<ObjectMesh>(),
+              &component_info<ObjectPoints>(), &component_info<ManoParams>(),
+              &component_info<HandVertices>(), &component_info<Joints21>(),
+              &component_info<Quality>()};
+  s.run = [model, physics, set](ComponentAccess& e) {
+    const auto& obj = *e.find<CanonicalObject>();
+    const auto& placed = *e.find<ObjectInCamera>();
+    const auto& pair = *e.find<PairImages>();
+    const auto& hic = *e.find<HandInCamera>();
+    const ObjectPose& pose = placed.pose;
+    PinholeCamera cam = hic.camera;
+    cam.fx = cam.fy = pose.focal_px;  // the camera alignment's focal length
+    // 3a: the hand fitted to independent 2D keypoints (OpenPose's), from its initialization
+    // and near its pose; the mask then joins in the refinement.
+    ManoParams hand = hic.observation.hand;
+    if (hic.keypoints_independent) {
+      HandObservation fit = hic.observation;
+      fit_hand_to_keypoints(*model, cam, fit, false);
+      hand = fit.hand;
+    }
+    HandRefinementInputs in;
+    in.model = model.get();
+    in.physics = physics.get();
+    in.camera = cam;
+    in.hand_mask = &pair.hoi_hand_mask;
+    in.keypoints = &hic.observation;
+    in.unknown = &pair.hoi_object_mask;  // the object may hide the hand there
+    HandRefinementSettings first = set.refinement;
+    first.physics.penetration = 0;
+    first.icp_weight = 0;
+    const HandRefinementReport r1 = refine_hand_in_image(in, hand, first);
+    // The object's scale: just behind the hand where the hand covers it.
+    const ObjectMesh closed = seal_mesh(obj.mesh);
+    const HandPose posed = pose_hand(*model, hand);
+    ObjectScaleResult scale;
+    try {
+      scale = object_scale(closed, pose, ObjectMesh{posed.vertices, model->faces, {}}, cam,
+                           pair.hoi_hand_mask, pair.inpaint_mask, set.scale);
+    } catch (const std::exception& ex) {
+      throw ComponentError("ManoParams", std::string("no contact with the object: ") + ex.what(),
+                           {}, kNonInteractive);
+    }
+    const double lambda = scale.lambda;
+    // The object in the camera frame, metres, and its depth render (for occlusion, contact zone).
+    ObjectMesh in_camera = closed;
+    in_camera.vertices =
+        ((closed.vertices.cast<double>() * pose.R.transpose()).rowwise() + pose.t.transpose())
+            .cast<float>() *
+        static_cast<float>(lambda);
+    RenderMesh rm;
+    rm.vertices = &in_camera.vertices;
+    rm.faces = &in_camera.faces;
+    const RenderImages depth = render(cam, {rm});
+    in.object_depth = &depth.depth;
+    in.object = &in_camera;
+    in.object_points = ((obj.points * pose.R.transpose()).rowwise() + pose.t.transpose()) * lambda;
+    in.contact_zone = contact_zone(cam, pair.hoi_hand_mask, pair.inpaint_mask, depth.depth, 2);
+    // 3b: everything; then, as in the demo, the hand pushed out of whatever it still penetrates.
+    const HandRefinementReport r2 = refine_hand_in_image(in, hand, set.refinement);
+    refine_hand(*model, *physics, in_camera, in.object_points, hand);
+    const HandPose final_pose = pose_hand(*model, hand);
+    const MeshDistance surface(in_camera.vertices.cast<double>(), in_camera.faces);
+    double nearest = 1e9;
+    for (Eigen::Index v = 0; v < final_pose.vertices.rows(); ++v)
+      nearest = std::min(
+          nearest, surface.closest(final_pose.vertices.row(v).cast<double>().transpose()).distance);
+    if (nearest > set.contact_m)
+      throw ComponentError("ManoParams",
+                           "the refined hand does not touch the object (" +
+                               std::to_string(nearest * 1e3) + " mm away)",
+                           {{"nearest_mm", nearest * 1e3}}, kNonInteractive);
+    // Object-centric world: w = lambda c; the camera x = R w + lambda t.
+    Camera& camera = e.emplace<Camera>();
+    camera.K << static_cast<float>(cam.fx), 0, static_cast<float>(cam.cx), 0,
+        static_cast<float>(cam.fy), static_cast<float>(cam.cy), 0, 0, 1;
+    camera.R = pose.R.cast<float>();
+    camera.t = (lambda * pose.t).cast<float>();
+    camera.image_size = {pair.hoi.cols, pair.hoi.rows};
+    ObjectMesh& mesh = e.emplace<ObjectMesh>();
+    mesh = obj.mesh;
+    mesh.vertices *= static_cast<float>(lambda);
+    e.emplace<ObjectPoints>() = sample_surface_points(mesh, set.object_points, e.id());
+    ManoParams& world = e.emplace<ManoParams>();
+    world =
+        transform_hand(*model, hand, pose.R.transpose(), -pose.R.transpose() * (lambda * pose.t));
+    const HandPose wp = pose_hand(*model, world);
+    e.emplace<HandVertices>() = HandVertices{wp.vertices, model->name};
+    e.emplace<Joints21>() = Joints21{wp.joints};
+    Quality& q = e.emplace<Quality>();
+    const auto& elev = e.find<ObjectElevation>()->result;
+    q.set("elevation_deg", elev.elevation_deg);
+    q.set("object_silhouette_iou", elev.silhouette_iou);
+    q.set("object_colour_agreement", elev.colour_agreement);
+    q.set("camera_soft_iou", placed.soft_iou);
+    q.set("focal_px", pose.focal_px);
+    q.set("metres_per_canonical_unit", lambda);
+    q.set("scale_from_covered_pixels", scale.covered ? 1.0 : 0.0);
+    q.set("hand_mask_iou_init", r1.initial_mask_iou);
+    q.set("hand_mask_iou", r2.final_mask_iou);
+    q.set("hand_object_gap_mm", nearest * 1e3);
+  };
+  return s;
+}
+
+}  // namespace freehoi

@@ -1,0 +1,75 @@
+// The reconstruction stages as systems (paper §3.2; graphs/reconstruct.hpp wires them):
+//
+//   pair_images        FramePair + Masks (+ depth adapter)       -> PairImages
+//   object_init        ClipMeta + PairImages (+ mesh provider)   -> CanonicalObject
+//   elevation_search   CanonicalObject + PairImages              -> ObjectElevation
+//   hand_init          ClipMeta + FramePair + PairImages (+ HaMeR or OpenPose files) ->
+//   HandInCamera camera_alignment   CanonicalObject + ObjectElevation + PairImages + HandInCamera
+//   -> ObjectInCamera hand_object        everything above -> Camera, ObjectMesh, ObjectPoints,
+//   ManoParams,
+//                      HandVertices, Joints21 (object-centric world, metres), Quality
+//
+// Failures carry the paper's categories (appendix, "Reconstruction Analysis") in
+// Failure::category: "Geometric Reconstruction Failure" (no mesh, or its render does not match
+// I_ref), "Pose Estimation Failure" (no hand, or the camera alignment does not fit M_inpaint),
+// "Non-Interactive" (the refined hand does not touch the object), "Other" (anything else:
+// unreadable inputs).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "engine/system.hpp"
+#include "systems/hand/hand_model.hpp"
+#include "systems/recon/camera_alignment.hpp"
+#include "systems/recon/elevation_search.hpp"
+#include "systems/recon/hand_refinement.hpp"
+#include "systems/recon/object_scale.hpp"
+#include "systems/recon/object_source.hpp"
+
+namespace freehoi {
+
+inline constexpr const char* kGeometricFailure = "Geometric Reconstruction Failure";
+inline constexpr const char* kPoseFailure = "Pose Estimation Failure";
+inline constexpr const char* kNonInteractive = "Non-Interactive";
+inline constexpr const char* kOtherFailure = "Other";
+
+// depth_dir: "" or DIR with <video_id>/<frame:05d>.png (16-bit, millimetres) or .npy (float).
+System make_pair_images_system(std::string depth_dir);
+
+// scores: "" or a JSON file {video_id: score in 0..1} (e.g. CLIP similarity computed outside),
+// used instead of the built-in stand-in score; below min_score the clip fails as a Geometric
+// Reconstruction Failure.
+struct ObjectInitSettings {
+  int num_points = 3000;
+  std::uint64_t seed = 0;
+};
+System make_object_init_system(std::shared_ptr<const ObjectMeshProvider> provider,
+                               const ObjectInitSettings& s = {});
+System make_elevation_system(const ElevationSearchSettings& s = {}, std::string score_file = "",
+                             double min_score = 0.5);
+
+struct HandInitSettings {
+  // HaMeR initializes; OpenPose's keypoints are the 2D evidence of L_j2d (with HaMeR) or are
+  // fitted to initialize (alone). At least one.
+  std::string hamer_dir, keypoints_dir;
+  double default_focal_factor = 1.0;  // without HaMeR: focal = factor * max(W, H)
+};
+System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandInitSettings& s);
+
+struct CameraAlignmentSystemSettings {
+  CameraAlignmentSettings alignment;
+  double min_iou = 0.6;  // below: Pose Estimation Failure
+};
+System make_camera_alignment_system(const CameraAlignmentSystemSettings& s = {});
+
+struct HandObjectSettings {
+  HandRefinementSettings refinement;
+  ObjectScaleSettings scale;
+  double contact_m = 0.01;  // a hand farther than this from the object: Non-Interactive
+  int object_points = 3000;
+};
+System make_hand_object_system(std::shared_ptr<const HandModel> model,
+                               const HandObjectSettings& s = {});
+
+}  // namespace freehoi

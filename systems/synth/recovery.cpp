@@ -1,0 +1,125 @@
+#include "systems/synth/recovery.hpp"
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <stdexcept>
+
+#include "components/camera.hpp"
+#include "components/clip_meta.hpp"
+#include "components/contact_maps.hpp"
+#include "components/frame_pair.hpp"
+#include "components/hand_vertices.hpp"
+#include "components/mano_params.hpp"
+#include "components/object_mesh.hpp"
+#include "components/quality.hpp"
+#include "systems/contact/contact_map.hpp"
+#include "systems/eval/metrics.hpp"
+#include "systems/hand/hand_transform.hpp"
+#include "systems/mesh/mesh_file.hpp"
+#include "systems/mesh/sample_points.hpp"
+#include "systems/mesh/seal.hpp"
+#include "systems/recon/hand_init.hpp"
+#include "systems/recon/instantmesh_frame.hpp"
+
+namespace freehoi {
+
+namespace {
+
+Eigen::Matrix3d mat(const nlohmann::json& j) {
+  Eigen::Matrix3d R;
+  if (j.size() == 9)
+    for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = j[static_cast<std::size_t>(i)].get<double>();
+  else
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k)
+        R(i, k) = j[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)].get<double>();
+  return R;
+}
+Eigen::Vector3d vec(const nlohmann::json& j) {
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+ManoParams hand_of(const nlohmann::json& f) {
+  ManoParams h;
+  for (int i = 0; i < 45; ++i)
+    h.hand_pose[static_cast<std::size_t>(i)] =
+        f["hand_pose"][static_cast<std::size_t>(i)].get<float>();
+  for (int i = 0; i < 3; ++i)
+    h.global_rot[static_cast<std::size_t>(i)] =
+        f["global_rot"][static_cast<std::size_t>(i)].get<float>(),
+    h.transl[static_cast<std::size_t>(i)] = f["transl"][static_cast<std::size_t>(i)].get<float>();
+  for (int i = 0; i < 10; ++i)
+    h.beta[static_cast<std::size_t>(i)] = f["beta"][static_cast<std::size_t>(i)].get<float>();
+  return h;
+}
+
+}  // namespace
+
+Recovery recovery_of(const EntityRecord& e, const std::string& dir, const HandModel& model) {
+  const auto* meta = e.find<ClipMeta>();
+  const auto* fp = e.find<FramePair>();
+  const auto* cam = e.find<Camera>();
+  const auto* mano = e.find<ManoParams>();
+  const auto* mesh = e.find<ObjectMesh>();
+  const auto* q = e.find<Quality>();
+  if (!meta || !fp || !cam || !mano || !mesh || !q)
+    throw std::runtime_error("the sample has no reconstruction");
+  std::ifstream in(dir + "/gt/" + meta->video_id + ".json");
+  if (!in) throw std::runtime_error("no ground truth for " + meta->video_id);
+  const nlohmann::json gt = nlohmann::json::parse(in);
+  const auto t = static_cast<std::size_t>(fp->hoi_frame);
+  const auto& canon = gt["adapters"]["canonical"];
+  const double s = canon["scale"].get<double>();
+  const Eigen::Vector3d centre = vec(canon["centre_rest_m"]);
+  const Eigen::Matrix3d Rc = mat(gt["adapters"]["cameras"][t]["R"]);
+  const Eigen::Vector3d tc = vec(gt["adapters"]["cameras"][t]["t"]);
+  const Eigen::Matrix3d Ro = mat(gt["per_frame"][t]["object_R"]);
+  const Eigen::Vector3d off = vec(gt["per_frame"][t]["object_offset_m"]);
+  const Eigen::Matrix3d Q = canonical_from_y_up();
+  const Eigen::Matrix3d R_true = Rc * Ro * Q.transpose();
+  const Eigen::Vector3d t_true = Rc * (Ro * centre + off) + tc;
+  const double lambda_true = 1 / s;
+  Recovery r;
+  r.elevation_err_deg = std::abs(q->get("elevation_deg") - canon["elevation_deg"].get<double>());
+  const Eigen::Matrix3d R = cam->R.cast<double>();
+  r.rotation_err_deg = Eigen::AngleAxisd(R.transpose() * R_true).angle() * 180 / M_PI;
+  r.translation_err = (cam->t.cast<double>() - t_true).norm() / t_true.norm();
+  r.scale_err = std::abs(q->get("metres_per_canonical_unit") / lambda_true - 1);
+  // Hands in the camera frame.
+  const HandPose truth =
+      pose_hand(model, transform_hand(model, hand_of(gt["per_frame"][t]), Rc, tc));
+  const HandPose est = pose_hand(model, transform_hand(model, *mano, R, cam->t.cast<double>()));
+  r.mpvpe_mm = mpvpe_mm(est.vertices, truth.vertices);
+  const HandObservation init =
+      read_hamer_file(dir + "/hamer/" + meta->video_id + ".json", fp->hoi_frame);
+  r.mpvpe_init_mm = mpvpe_mm(pose_hand(model, init.hand).vertices, truth.vertices);
+  // Contact: the true object (rest mesh from the canonical file) placed by the true pose.
+  MeshLoadSettings load;
+  load.drop_degenerate_faces = true;
+  const ObjectMesh canonical = load_mesh_file(dir + "/meshes/" + meta->video_id + ".obj", load);
+  ObjectMesh true_obj = canonical;
+  true_obj.vertices =
+      (((canonical.vertices.cast<double>() * R_true.transpose()) * lambda_true).rowwise() +
+       t_true.transpose())
+          .cast<float>();
+  const ObjectPoints pts = sample_surface_points(true_obj, 3000, 1);
+  const PointsXd o = (pts.points.cast<double>() * static_cast<double>(pts.scale_m)).rowwise() +
+                     pts.centre_m.cast<double>().transpose();
+  const ContactMapResult want = compute_contact_maps(o, truth.vertices.cast<double>());
+  if (const auto* cm = e.find<ContactMaps>(); cm && cm->hand.size() == want.hand.size()) {
+    double inter = 0, uni = 0;
+    for (std::size_t i = 0; i < want.hand.size(); ++i)
+      inter += cm->hand[i] && want.hand[i], uni += cm->hand[i] || want.hand[i];
+    r.contact_iou = uni > 0 ? inter / uni : 0;
+  }
+  const ObjectMesh sealed = seal_mesh(*mesh);
+  const auto* hv = e.find<HandVertices>();
+  if (hv) {
+    r.pd_cm = penetration_depth_cm(hv->vertices, sealed);
+    ObjectMesh hand{hv->vertices, model.faces, {}};
+    r.pv_cm3 = penetration_volume_cm3(seal_mesh(hand), sealed);
+  }
+  return r;
+}
+
+}  // namespace freehoi

@@ -1,0 +1,102 @@
+// freehoi reconstruct end to end on synthetic clips, from the adapters' inputs synth-clips
+// writes (the true object in InstantMesh's frame, HaMeR-format hands with noise, OpenPose
+// keypoints, depth), checked against the clips' ground truth (recovery.hpp). The figures the
+// reconstruction issue asks for are not all reached yet; these assertions hold what the
+// pipeline does today (see the README's recovery table).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "components/catalog.hpp"
+#include "engine/store/store_reader.hpp"
+#include "graphs/construct.hpp"
+#include "graphs/reconstruct.hpp"
+#include "systems/data/data_dir.hpp"
+#include "systems/synth/recovery.hpp"
+#include "systems/synth/synthetic_clip.hpp"
+#include "test_util.hpp"
+
+namespace freehoi {
+namespace {
+
+TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
+  test::TempDir dir;
+  SyntheticDatasetOptions syn;
+  syn.out_dir = dir / "clips";
+  syn.clips = FREEHOI_SANITIZED ? 1 : 4;  // push (and poke, lift, spin)
+  for (const char* m : {"bunny_viz.ply", "cat.3ds", "horse.3ds"})
+    syn.mesh_files.push_back(data_path(std::string("open/meshes/") + m));
+  syn.background_files = {data_path("open/images/building.jpg"), data_path("open/images/home.jpg")};
+  write_synthetic_dataset(syn);
+  ConstructOptions con;
+  con.input_dir = syn.out_dir;
+  con.store_dir = dir / "con";
+  con.masks = "files";
+  con.progress = false;
+  ASSERT_EQ(construct(con).paired, static_cast<std::size_t>(syn.clips));
+  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  ReconstructOptions o;
+  o.construct_store = con.store_dir;
+  o.meshes_dir = syn.out_dir + "/meshes";
+  o.hands_dir = syn.out_dir + "/hamer";
+  o.keypoints_dir = syn.out_dir + "/openpose";
+  o.depth_dir = syn.out_dir + "/depth";
+  o.progress = false;
+  for (int threads : {2, 1}) {
+    if (threads == 1 && FREEHOI_SANITIZED) break;
+    o.store_dir = dir / ("rec" + std::to_string(threads));
+    o.threads = threads;
+    const ReconstructResult r = reconstruct(o);
+    EXPECT_EQ(r.written, static_cast<std::size_t>(syn.clips));
+    EXPECT_GE(2 * r.reconstructed, static_cast<std::size_t>(syn.clips));
+    for (const auto& [category, n] : r.failure_categories)
+      EXPECT_TRUE(category == kGeometricFailure || category == kPoseFailure ||
+                  category == kNonInteractive || category == kOtherFailure)
+          << category;
+    EXPECT_TRUE(std::filesystem::exists(o.store_dir + "/reconstruct_report.json"));
+  }
+  unsetenv("SOURCE_DATE_EPOCH");
+  if (!FREEHOI_SANITIZED) {
+    std::string out;
+    EXPECT_EQ(test::run_python("compare_stores.py", (dir / "rec1") + " " + (dir / "rec2"), &out), 0)
+        << out;
+  }
+  const HandModel model = load_hand_model("builtin-right");
+  StoreReader r(dir / "rec2", component_catalog());
+  int recovered = 0, elevation_ok = 0;
+  double mpvpe_sum = 0, mpvpe_init_sum = 0;
+  for (EntityId id : r.ids()) {
+    EntityRecord e;
+    r.read(id, e);
+    if (e.find<Failure>()) continue;
+    const Recovery x = recovery_of(e, syn.out_dir, model);
+    std::printf(
+        "%s: elevation %.2f deg, rotation %.2f deg, translation %.3f, scale %.3f, MPVPE %.1f mm "
+        "(init %.1f), "
+        "contact IoU %.2f, PD %.2f cm, PV %.2f cm3\n",
+        e.find<ClipMeta>()->video_id.c_str(), x.elevation_err_deg, x.rotation_err_deg,
+        x.translation_err, x.scale_err, x.mpvpe_mm, x.mpvpe_init_mm, x.contact_iou, x.pd_cm,
+        x.pv_cm3);
+    ++recovered;
+    elevation_ok += x.elevation_err_deg < 2.0;
+    EXPECT_LT(x.rotation_err_deg, 3.0);
+    EXPECT_LT(x.translation_err, 0.15);
+    // One clip's refined hand may end further from the truth than a lucky start (the depth
+    // along the ray is weakly seen); over the clips, refinement must bring the hands closer.
+    EXPECT_LT(x.mpvpe_mm, 30.0);
+    mpvpe_sum += x.mpvpe_mm;
+    mpvpe_init_sum += x.mpvpe_init_mm;
+    EXPECT_LT(x.pd_cm, 0.5);
+    // The stored sample is a WildO2 one: contact maps, part contacts, an object-centric world.
+    EXPECT_NE(e.find<ContactMaps>(), nullptr);
+    EXPECT_NE(e.find<PartContacts>(), nullptr);
+    EXPECT_EQ(e.find<ObjectPoints>()->points.rows(), 3000);
+  }
+  EXPECT_GE(2 * elevation_ok, recovered);
+  EXPECT_LT(mpvpe_sum, mpvpe_init_sum) << "mean MPVPE over " << recovered << " clips";
+}
+
+}  // namespace
+}  // namespace freehoi

@@ -1,0 +1,165 @@
+// Stage 1's elevation search and stage 2's camera alignment on scenes with a known answer: the
+// bunny's canonical mesh rendered at a known elevation (I_ref) and at a known pose (M_inpaint).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "systems/mesh/mesh_file.hpp"
+#include "systems/recon/camera_alignment.hpp"
+#include "systems/recon/elevation_search.hpp"
+#include "systems/recon/instantmesh_frame.hpp"
+#include "systems/recon/object_source.hpp"
+#include "systems/render/rasterizer.hpp"
+
+namespace freehoi {
+namespace {
+
+const std::string kData = std::string(FREEHOI_SOURCE_DIR) + "/data/open/";
+
+// The cat (a mesh that is not symmetric), z up, unit radius, with a colour per height band.
+ObjectMesh canonical_cat() {
+  ObjectMesh m = load_mesh_file(kData + "meshes/cat.3ds", {1.0f, true});
+  const Eigen::RowVector3f lo = m.vertices.colwise().minCoeff(),
+                           hi = m.vertices.colwise().maxCoeff();
+  m.vertices = (m.vertices.rowwise() - 0.5f * (lo + hi)) / (0.5f * (hi - lo).norm());
+  m.vertices = (m.vertices.cast<double>() * canonical_from_y_up().transpose()).cast<float>();
+  m.colors.resize(m.vertices.rows(), 3);
+  for (Eigen::Index i = 0; i < m.vertices.rows(); ++i) {
+    const int band = static_cast<int>(std::floor((m.vertices(i, 2) + 1) * 6));
+    m.colors.row(i) << static_cast<std::uint8_t>(60 + 30 * (band % 6)),
+        static_cast<std::uint8_t>(200 - 25 * (band % 5)),
+        static_cast<std::uint8_t>(90 + 40 * (band % 3));
+  }
+  return m;
+}
+
+TEST(ElevationSearch, FindsTheElevationOfTheReferenceView) {
+  const ObjectMesh cat = canonical_cat();
+  ColorsXf colours = cat.colors.cast<float>() / 255.0f;
+  for (double truth : {-12.0, 17.0, 38.0}) {
+    // I_ref: the reference view at `truth`, smaller and off-centre in a 320 x 240 frame.
+    PinholeCamera cam = instantmesh_camera(truth, 320, 240);
+    cam.cx += 40, cam.cy -= 20, cam.fx *= 0.6, cam.fy *= 0.6;
+    RenderMesh rm;
+    rm.vertices = &cat.vertices;
+    rm.faces = &cat.faces;
+    rm.vertex_colors = &colours;
+    RenderSettings rs;
+    rs.shade = false;
+    const RenderImages ref = render(cam, {rm}, rs);
+    const ElevationResult r = search_elevation(cat, ref.color, ref.mask);
+    EXPECT_NEAR(r.elevation_deg, truth, 2.0) << "true " << truth;
+    EXPECT_EQ(r.coarse_deg.size(), 11u);
+    EXPECT_EQ(r.fine_deg.size(), 21u);
+    EXPECT_GT(r.silhouette_iou, 0.85);
+  }
+  EXPECT_THROW(
+      search_elevation(cat, cv::Mat::zeros(10, 10, CV_8UC3), cv::Mat::zeros(10, 10, CV_8U)),
+      std::invalid_argument);
+}
+
+struct AlignmentScene {
+  ObjectMesh cat = canonical_cat();
+  CanonicalObject obj = make_canonical_object(cat, "test", 3000, 5);
+  ObjectPose truth;
+  cv::Mat mask, image;
+  cv::Mat depth;
+  AlignmentScene() {
+    truth.R = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()) * instantmesh_camera(20, 64, 64).R)
+                  .eval();
+    truth.t = Eigen::Vector3d(0.4, -0.2, 9.0);
+    truth.focal_px = 300;
+    truth.cx = 159.5, truth.cy = 119.5;
+    PinholeCamera cam;
+    cam.fx = cam.fy = truth.focal_px, cam.cx = truth.cx, cam.cy = truth.cy, cam.width = 320,
+    cam.height = 240;
+    ObjectMesh placed = cat;
+    placed.vertices =
+        ((cat.vertices.cast<double>() * truth.R.transpose()).rowwise() + truth.t.transpose())
+            .cast<float>();
+    ColorsXf colours = cat.colors.cast<float>() / 255.0f;
+    RenderMesh rm;
+    rm.vertices = &placed.vertices;
+    rm.faces = &placed.faces;
+    rm.vertex_colors = &colours;
+    RenderSettings rs;
+    rs.shade = false;
+    const RenderImages img = render(cam, {rm}, rs);
+    mask = img.mask;
+    image = img.color;
+    depth = img.depth;
+  }
+};
+
+TEST(CameraAlignment, GradientMatchesFiniteDifferences) {
+  const AlignmentScene sc;
+  ObjectPose p = sc.truth;
+  p.R = Eigen::AngleAxisd(0.05, Eigen::Vector3d(1, 2, 0).normalized()).toRotationMatrix() * p.R;
+  p.t += Eigen::Vector3d(0.2, 0.1, 0.5);
+  p.focal_px *= 1.03;
+  AlignmentObservations o;
+  o.mask = &sc.mask;
+  o.colours = &sc.obj.point_colours;
+  o.image = &sc.image;
+  o.depth = &sc.depth;
+  CameraAlignmentSettings s;
+  // The Sinkhorn gradient is exact at convergence only: converge it, on fewer points.
+  s.sinkhorn_iterations = 1500;
+  s.sinkhorn_points = 80;
+  for (bool fine : {false, true}) {
+    Eigen::Matrix<double, 7, 1> g;
+    camera_alignment_loss(sc.obj.points, o, p, s, fine, 1.2, &g);
+    auto at = [&](int k, double h) {
+      ObjectPose q = p;
+      Eigen::Matrix<double, 7, 1> d = Eigen::Matrix<double, 7, 1>::Zero();
+      d(k) = h;
+      const Eigen::Vector3d w = d.segment<3>(0);
+      if (w.norm() > 0) q.R = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * q.R;
+      q.t += d.segment<3>(3);
+      q.focal_px *= std::exp(d(6));
+      return camera_alignment_loss(sc.obj.points, o, q, s, fine, 1.2, nullptr);
+    };
+    for (int k = 0; k < 7; ++k) {
+      // Small steps: which points are visible (a hard z-buffer) changes as they move, and a
+      // step of 1e-4 m already crosses enough of those changes to bend the difference.
+      const double h = 1e-5;
+      const double fd = (at(k, h) - at(k, -h)) / (2 * h);
+      EXPECT_NEAR(g(k), fd, 1e-3 * std::abs(fd) + 1e-4)
+          << "parameter " << k << (fine ? " (fine)" : "");
+    }
+  }
+}
+
+TEST(CameraAlignment, RecoversAKnownPoseFromAPerturbedOne) {
+  const AlignmentScene sc;
+  const Eigen::Matrix3d R0 =
+      Eigen::AngleAxisd(0.12, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix() *
+      sc.truth.R;
+  ObjectPose init = initial_pose(sc.obj.points, R0, sc.mask, 300);
+  AlignmentObservations o;
+  o.mask = &sc.mask;
+  o.colours = &sc.obj.point_colours;
+  o.image = &sc.image;
+  o.depth = &sc.depth;
+  CameraAlignmentSettings s;
+  s.optimize_focal = false;
+  const CameraAlignmentResult r = align_camera(sc.obj.points, o, init, s);
+  const double before = Eigen::AngleAxisd(R0.transpose() * sc.truth.R).angle() * 180 / M_PI;
+  const double after = Eigen::AngleAxisd(r.pose.R.transpose() * sc.truth.R).angle() * 180 / M_PI;
+  // Up to scale along the rays: compare directions of t.
+  const double t_angle =
+      std::acos(std::clamp(r.pose.t.normalized().dot(sc.truth.t.normalized()), -1.0, 1.0)) * 180 /
+      M_PI;
+  std::printf(
+      "alignment: rotation error %.2f -> %.2f deg, translation direction %.3f deg, soft IoU %.3f, "
+      "fine %d\n",
+      before, after, t_angle, r.soft_iou, r.fine);
+  EXPECT_LT(after, 3.0);
+  EXPECT_LT(after, before / 2);
+  EXPECT_LT(t_angle, 0.5);
+  EXPECT_GT(r.soft_iou, 0.85);
+}
+
+}  // namespace
+}  // namespace freehoi

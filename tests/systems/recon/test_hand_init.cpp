@@ -1,0 +1,132 @@
+// The hand adapters: HaMeR's torch.save files through scripts/hamer-to-freehoi (a fixture made
+// with Debian's python3-torch), OpenPose's JSON, and the keypoint fit.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "systems/recon/hand_init.hpp"
+#include "test_util.hpp"
+
+namespace freehoi {
+namespace {
+
+const std::string kHand = std::string(FREEHOI_SOURCE_DIR) + "/data/open/hand/right.glb";
+
+TEST(HandInit, HamerTorchFilesConvertAndRead) {
+  test::TempDir dir;
+  // HaMeR's layout: pred_mano_params with rotation matrices, batch dimension 1.
+  const std::string make =
+      "import math, torch\n"
+      "def rz(a):\n"
+      "    c, s = math.cos(a), math.sin(a)\n"
+      "    return [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]\n"
+      "pose = torch.tensor([[rz(0.1 * (k + 1)) for k in range(15)]], dtype=torch.float32)\n"
+      "out = {'pred_mano_params': {'global_orient': torch.tensor([[rz(0.5)]]), 'hand_pose': pose,\n"
+      "       'betas': torch.arange(10, dtype=torch.float32).reshape(1, 10) * 0.1},\n"
+      "       'pred_cam_t_full': torch.tensor([[0.01, -0.02, 0.45]]), 'scaled_focal_length': "
+      "6250.0,\n"
+      "       'is_right': torch.tensor([1.0]), 'pred_keypoints_2d': torch.ones(1, 21, 2) * 7,\n"
+      "       'img_size': torch.tensor([[320, 240]])}\n"
+      "torch.save(out, '" +
+      (dir / "frame_0017.pt") +
+      "')\n"
+      "left = dict(out); left['is_right'] = torch.tensor([0.0])\n"
+      "torch.save(left, '" +
+      (dir / "left_0003.pt") + "')\n";
+  std::ofstream(dir / "make.py") << make;
+  std::string out;
+  ASSERT_EQ(test::run_command("/usr/bin/python3 " + (dir / "make.py"), &out), 0) << out;
+  const std::string script = std::string(FREEHOI_SOURCE_DIR) + "/scripts/hamer-to-freehoi";
+  ASSERT_EQ(test::run_command(script + " clip7 " + (dir / "frame_0017.pt") + " " +
+                                  (dir / "left_0003.pt") + " --out " + (dir / "hands"),
+                              &out),
+            0)
+      << out;
+  const HandObservation obs = read_hamer_file(dir / "hands/clip7.json", 17);
+  EXPECT_NEAR(obs.hand.global_rot[2], 0.5, 1e-6);
+  EXPECT_NEAR(obs.hand.global_rot[0], 0.0, 1e-6);
+  for (int k = 0; k < 15; ++k)
+    EXPECT_NEAR(obs.hand.hand_pose[static_cast<std::size_t>(3 * k + 2)], 0.1 * (k + 1), 1e-6) << k;
+  EXPECT_NEAR(obs.hand.beta[9], 0.9, 1e-6);
+  EXPECT_NEAR(obs.hand.transl[2], 0.45, 1e-6);
+  EXPECT_EQ(obs.focal_px, 6250.0);
+  EXPECT_EQ(obs.keypoints(20, 1), 7.0);
+  // Errors name the file, the frame and the field.
+  try {
+    read_hamer_file(dir / "hands/clip7.json", 3);
+    ADD_FAILURE() << "read a left hand";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 3: a left hand"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_hamer_file(dir / "hands/clip7.json", 99), std::runtime_error);
+  nlohmann::json bad = nlohmann::json::parse(std::ifstream(dir / "hands/clip7.json"));
+  bad["frames"][1].erase("betas");
+  std::ofstream(dir / "bad.json") << bad.dump();
+  try {
+    read_hamer_file(dir / "bad.json", 17);
+    ADD_FAILURE() << "read an entry without betas";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing \"betas\""), std::string::npos) << e.what();
+  }
+  // A file the script cannot convert is refused with the file and the key.
+  std::ofstream(dir / "broken.py")
+      << "import torch\ntorch.save({'pred_cam_t_full': torch.zeros(3)}, '" + (dir / "broken_1.pt") +
+             "')\n";
+  ASSERT_EQ(test::run_command("/usr/bin/python3 " + (dir / "broken.py"), &out), 0) << out;
+  EXPECT_NE(
+      test::run_command(script + " c " + (dir / "broken_1.pt") + " --out " + (dir / "x"), &out), 0);
+  EXPECT_NE(out.find("missing key"), std::string::npos) << out;
+}
+
+TEST(HandInit, OpenPoseFileAndKeypointFit) {
+  const HandModel model = load_webxr_hand(kHand);
+  // A known hand in front of a camera, its keypoints projected: the fit from the keypoints
+  // alone finds a hand that projects onto them, at about the right depth.
+  PinholeCamera cam = PinholeCamera::look_at({0, 0, 0}, {0, 0, 1}, {0, -1, 0}, 45, 320, 240);
+  ManoParams truth;
+  for (int j = 0; j < 15; ++j) truth.hand_pose[static_cast<std::size_t>(3 * j + 2)] = 0.25f;
+  truth.global_rot = {0.2f, 2.9f, 0.1f};
+  truth.transl = {0.0f, 0.0f, 0.40f};
+  const HandPose tp = pose_hand(model, truth);
+  test::TempDir dir;
+  std::filesystem::create_directories(dir / "op/clip");
+  nlohmann::json k = nlohmann::json::array();
+  std::mt19937 rng(2);
+  std::normal_distribution<double> noise(0, 1.0);
+  for (int i = 0; i < 21; ++i) {
+    const Eigen::Vector2d p = cam.project(tp.joints.row(i).cast<double>().transpose());
+    k.push_back(p.x() + noise(rng));
+    k.push_back(p.y() + noise(rng));
+    k.push_back(0.8);
+  }
+  nlohmann::json weak = k;
+  for (std::size_t i = 2; i < weak.size(); i += 3) weak[i] = 0.1;
+  std::ofstream(dir / "op/clip/clip_000000000012_keypoints.json") << nlohmann::json{
+      {"people",
+       {{{"hand_right_keypoints_2d", weak}},
+        {{"hand_right_keypoints_2d", k}}}}}.dump();
+  const std::string file = find_openpose_file(dir / "op", "clip", 12);
+  ASSERT_FALSE(file.empty());
+  EXPECT_EQ(find_openpose_file(dir / "op", "clip", 13), "");
+  auto obs = read_openpose_file(file);
+  ASSERT_TRUE(obs.has_value());
+  EXPECT_EQ(obs->confidence[0], 0.8);  // the more confident person
+  const KeypointFitReport r = fit_hand_to_keypoints(model, cam, *obs, true);
+  const HandPose fit = pose_hand(model, obs->hand);
+  std::printf("keypoint fit: rms %.2f -> %.2f px, root depth %.3f m (true 0.400)\n",
+              r.initial_rms_px, r.final_rms_px, fit.joints(0, 2));
+  EXPECT_LT(r.final_rms_px, 2.0);
+  EXPECT_LT(r.final_rms_px, r.initial_rms_px);
+  EXPECT_NEAR(fit.joints(0, 2), tp.joints(0, 2), 0.04);  // depth from the hand's known size
+  // Malformed files are errors naming the file.
+  std::ofstream(dir / "bad.json") << R"({"people": [{"hand_right_keypoints_2d": [1, 2, 3]}]})";
+  EXPECT_THROW(read_openpose_file(dir / "bad.json"), std::runtime_error);
+  std::ofstream(dir / "none.json") << R"({"people": [{"hand_right_keypoints_2d": []}]})";
+  EXPECT_FALSE(read_openpose_file(dir / "none.json").has_value());
+}
+
+}  // namespace
+}  // namespace freehoi
