@@ -16,9 +16,11 @@
 #include "graphs/construct.hpp"
 #include "graphs/contacts.hpp"
 #include "graphs/demo.hpp"
+#include "graphs/dsc_prompts.hpp"
 #include "graphs/evaluate.hpp"
 #include "graphs/import_meshes.hpp"
 #include "graphs/reconstruct.hpp"
+#include "graphs/split_store.hpp"
 #include "systems/data/data_dir.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/export_mesh.hpp"
@@ -508,9 +510,35 @@ int main(int argc, char** argv) {
       "optional depth maps: DIR/<video_id>/<frame>.png (16-bit mm) or .npy");
   reconstruct_cmd->add_option("--object-scores", rec.object_scores,
                               "JSON {video_id: score} (e.g. CLIP) instead of the stand-in score");
+  reconstruct_cmd->add_option(
+      "--dsc", rec.dsc_dir,
+      "VLM answers to dsc-prompts: DIR/<video_id>.json, validated; without one (or refused) the "
+      "DSC is the rule-based default from the part contacts, not a VLM");
   reconstruct_cmd->add_option("--hand-model", rec.hand, "hand model (default builtin-right)");
   reconstruct_cmd->add_option("--threads", rec.threads, "worker threads (default: all cores)");
   reconstruct_cmd->add_flag("!--no-progress", rec.progress, "no progress line");
+
+  std::string prompts_out;
+  auto* prompts_cmd = app.add_subcommand(
+      "dsc-prompts",
+      "write the appendix's DSC prompt and images per sample for your VLM; put its raw replies "
+      "in OUT/answers/<video_id>.json and pass --dsc OUT/answers to reconstruct");
+  prompts_cmd->add_option("STORE", store, "a reconstructed store")->required();
+  prompts_cmd->add_option("--out", prompts_out, "output folder")->required();
+
+  SplitStoreOptions spl;
+  auto* split_cmd = app.add_subcommand(
+      "split",
+      "copy a store with the 4:1 train/test split per 7-bit part-contact label (rare labels "
+      "pooled) and weights for resampling by unique label");
+  split_cmd->add_option("STORE", spl.input_store, "input store (reconstructed)")->required();
+  split_cmd->add_option("--out", spl.output_store, "output store")->required();
+  split_cmd->add_option("--seed", spl.split.seed, "seed (default 0)");
+  split_cmd->add_option("--test-fraction", spl.split.test_fraction, "default 0.2 (4:1)");
+  split_cmd->add_option("--min-category", spl.split.min_category,
+                        "labels with fewer samples are pooled (default 5)");
+  split_cmd->add_option("--threads", spl.threads, "worker threads (default: all cores)");
+  split_cmd->add_flag("!--no-progress", spl.progress, "no progress line");
 
   auto* data_dir_cmd = app.add_subcommand(
       "data-dir",
@@ -560,6 +588,25 @@ int main(int argc, char** argv) {
           r.read, r.skipped, r.written, r.reconstructed, r.interrupted ? ", INTERRUPTED" : "",
           r.report_table().c_str());
       report_duplicates(r.duplicates);
+      return r.interrupted ? kExitInterrupted : 0;
+    }
+    if (*prompts_cmd) {
+      const DscPromptsResult r = write_dsc_prompts(store, prompts_out);
+      std::printf(
+          "dsc-prompts: %zu prompts in %s (prompts.jsonl), %zu samples without part contacts left "
+          "out\n",
+          r.written, prompts_out.c_str(), r.skipped);
+      return 0;
+    }
+    if (*split_cmd) {
+      const SplitStoreResult r = split_store(spl);
+      std::printf(
+          "split: %zu train, %zu test, %zu failed samples copied without a split; %zu rare labels "
+          "pooled\n\n",
+          r.train, r.test, r.failed, r.pooled_labels);
+      std::printf("| label7 | train | test |\n|---:|---:|---:|\n");
+      for (const auto& [label, n] : r.by_label)
+        std::printf("| %d | %zu | %zu |\n", label, n.first, n.second);
       return r.interrupted ? kExitInterrupted : 0;
     }
     if (*data_dir_cmd) {

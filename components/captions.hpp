@@ -8,7 +8,7 @@ namespace freehoi {
 
 struct Captions {
   static constexpr const char* kName = "Captions";
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;  // 2: dsc_source, dsc_rejection
 
   std::string ssc;
   std::string dsc_obj_category;
@@ -16,6 +16,10 @@ struct Captions {
   std::string dsc_physical;
   std::vector<std::string> dsc_hand_contact;  // hand parts in contact, in words
   std::string dsc_obj_contact;
+  // Where the DSC came from: "vlm answer" or "rule-based default" (systems/caption/dsc.hpp).
+  std::string dsc_source;
+  // Why a VLM answer was refused (validate_dsc), "" when none was given or it was kept.
+  std::string dsc_rejection;
 
   template <class Self, class V>
   static void visit(Self& s, V& v) {
@@ -25,6 +29,8 @@ struct Captions {
     v("dsc_physical", s.dsc_physical, "");
     v("dsc_hand_contact", s.dsc_hand_contact, "");
     v("dsc_obj_contact", s.dsc_obj_contact, "");
+    v("dsc_source", s.dsc_source, "");
+    v("dsc_rejection", s.dsc_rejection, "");
   }
 };
 

@@ -6,6 +6,7 @@
 #include "components/catalog.hpp"
 #include "engine/pipeline.hpp"
 #include "engine/store/store_source.hpp"
+#include "systems/caption/captions_system.hpp"
 #include "systems/contact/contact_map.hpp"
 #include "systems/contact/part_contacts.hpp"
 
@@ -42,6 +43,7 @@ ReconstructResult reconstruct(const ReconstructOptions& o) {
   graph.add(make_hand_object_system(model, o.hand_object));
   graph.add(make_contact_map_system());
   graph.add(make_part_contacts_system(model));
+  graph.add(make_captions_system(o.dsc_dir));
 
   StoreReader input(o.construct_store, component_catalog());
   StoreSource source(input);

@@ -28,7 +28,9 @@ set(FREEHOI_PRODUCT_TESTS
   systems/video/test_something_else_index.cpp
   systems/recon/test_soft_silhouette.cpp
   systems/recon/test_hand_init.cpp
-  systems/recon/test_camera_alignment.cpp)
+  systems/recon/test_camera_alignment.cpp
+  systems/caption/test_dsc.cpp
+  systems/split/test_split.cpp)
 
 add_executable(freehoi_tests test_util.cpp product_util.cpp ${FREEHOI_PRODUCT_TESTS})
 target_link_libraries(freehoi_tests PRIVATE freehoi_systems GTest::gtest_main GTest::gmock)

@@ -12,7 +12,10 @@
 #include "components/catalog.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/construct.hpp"
+#include "graphs/dsc_prompts.hpp"
 #include "graphs/reconstruct.hpp"
+#include "graphs/split_store.hpp"
+#include "systems/caption/dsc.hpp"
 #include "systems/data/data_dir.hpp"
 #include "systems/synth/recovery.hpp"
 #include "systems/synth/synthetic_clip.hpp"
@@ -93,9 +96,30 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
     EXPECT_NE(e.find<ContactMaps>(), nullptr);
     EXPECT_NE(e.find<PartContacts>(), nullptr);
     EXPECT_EQ(e.find<ObjectPoints>()->points.rows(), 3000);
+    ASSERT_NE(e.find<Captions>(), nullptr);
+    EXPECT_EQ(e.find<Captions>()->ssc, e.find<ClipMeta>()->label);
+    EXPECT_EQ(e.find<Captions>()->dsc_source, kDscRuleBased);
   }
   EXPECT_GE(2 * elevation_ok, recovered);
   EXPECT_LT(mpvpe_sum, mpvpe_init_sum) << "mean MPVPE over " << recovered << " clips";
+  // The DSC prompts for a VLM, one per reconstructed sample, and the split.
+  const DscPromptsResult p = write_dsc_prompts(dir / "rec2", dir / "prompts");
+  EXPECT_EQ(p.written, static_cast<std::size_t>(recovered));
+  std::ifstream lines(dir / "prompts/prompts.jsonl");
+  int n_lines = 0;
+  for (std::string line; std::getline(lines, line); ++n_lines) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["images"].size(), 2u) << line;
+    for (const auto& image : j["images"])
+      EXPECT_TRUE(std::filesystem::exists(image.get<std::string>()));
+  }
+  EXPECT_EQ(n_lines, recovered);
+  SplitStoreOptions so;
+  so.input_store = dir / "rec2";
+  so.output_store = dir / "split";
+  so.progress = false;
+  const SplitStoreResult sr = split_store(so);
+  EXPECT_EQ(sr.train + sr.test, static_cast<std::size_t>(recovered));
 }
 
 }  // namespace

@@ -1,0 +1,61 @@
+#include "graphs/split_store.hpp"
+
+#include <unordered_map>
+
+#include "components/catalog.hpp"
+#include "engine/pipeline.hpp"
+#include "engine/store/store_source.hpp"
+#include "engine/store/store_writer.hpp"
+
+namespace freehoi {
+
+SplitStoreResult split_store(const SplitStoreOptions& o) {
+  StoreReader input(o.input_store, component_catalog());
+  std::vector<SplitSample> samples;
+  std::vector<std::string> keys_only = {"ClipMeta", "PartContacts", "Failure"};
+  SplitStoreResult r;
+  for (EntityId id : input.ids()) {
+    EntityRecord e(id);
+    input.read(id, e, &keys_only);
+    const ClipMeta* meta = e.find<ClipMeta>();
+    const PartContacts* contacts = e.find<PartContacts>();
+    if (e.find<Failure>() || !meta || !contacts) continue;
+    samples.push_back({meta->video_id, contacts->label7});
+  }
+  const std::vector<Split> splits = assign_splits(samples, o.split);
+  auto by_key = std::make_shared<std::unordered_map<std::string, Split>>();
+  std::map<int, std::size_t> label_count;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    (*by_key)[samples[i].key] = splits[i];
+    ++label_count[samples[i].label7];
+    auto& [train, test] = r.by_label[samples[i].label7];
+    (splits[i].split == static_cast<std::uint8_t>(SplitKind::kTest) ? test : train) += 1;
+    (splits[i].split == static_cast<std::uint8_t>(SplitKind::kTest) ? r.test : r.train) += 1;
+  }
+  for (const auto& [label, n] : label_count)
+    r.pooled_labels += n < static_cast<std::size_t>(o.split.min_category);
+
+  Scheduler graph;
+  System s = make_system("split", [by_key](const ClipMeta& meta, const PartContacts&, Split& out) {
+    const auto it = by_key->find(meta.video_id);
+    if (it == by_key->end())
+      throw ComponentError("ClipMeta", "video id " + meta.video_id + " was not in the first pass");
+    out = it->second;
+  });
+  s.settings = {{"test_fraction", o.split.test_fraction},
+                {"min_category", o.split.min_category},
+                {"seed", o.split.seed}};
+  graph.add(std::move(s));
+  StoreSource source(input);
+  StoreWriter store(o.output_store, component_catalog(), OpenMode::kCreate);
+  PipelineOptions run;
+  run.name = "split";
+  run.progress = o.progress;
+  run.run.threads = o.threads;
+  const PipelineSummary summary = run_to_store(graph, source, store, run);
+  r.failed = summary.failed;
+  r.interrupted = summary.interrupted;
+  return r;
+}
+
+}  // namespace freehoi
