@@ -90,12 +90,12 @@ add_library(freehoi_systems
   systems/recon/instantmesh_frame.cpp systems/recon/soft_silhouette.cpp
   systems/recon/elevation_search.cpp systems/recon/camera_alignment.cpp
   systems/recon/hand_init.cpp systems/recon/hand_refinement.cpp systems/recon/object_source.cpp
-  systems/recon/object_scale.cpp systems/recon/recon_systems.cpp
+  systems/recon/object_scale.cpp systems/recon/recon_systems.cpp systems/recon/recon_sheet.cpp
   systems/caption/dsc.cpp systems/caption/captions_system.cpp systems/split/dataset_split.cpp
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
   graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp
   graphs/contacts.cpp graphs/demo.cpp graphs/reconstruct.cpp graphs/dsc_prompts.cpp
-  graphs/split_store.cpp)
+  graphs/split_store.cpp graphs/build_dataset.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
   nanoflann::nanoflann Ceres::ceres)
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})

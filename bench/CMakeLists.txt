@@ -25,3 +25,7 @@ target_link_libraries(freehoi_dag_bench PRIVATE freehoi_core)
 # Evaluation scaling (engine issue): time per sample of `evaluate` at 200 and 2000 samples.
 add_executable(freehoi_eval_bench eval_bench.cpp)
 target_link_libraries(freehoi_eval_bench PRIVATE freehoi_systems)
+
+# Reconstruction (reconstruction issue): seconds per sample, 1 -> 2 threads, recovery table.
+add_executable(freehoi_recon_bench recon_bench.cpp)
+target_link_libraries(freehoi_recon_bench PRIVATE freehoi_systems nlohmann_json::nlohmann_json)

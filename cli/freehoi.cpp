@@ -13,6 +13,7 @@
 #include "engine/query.hpp"
 #include "engine/store/hdf5.hpp"
 #include "engine/store/store_reader.hpp"
+#include "graphs/build_dataset.hpp"
 #include "graphs/construct.hpp"
 #include "graphs/contacts.hpp"
 #include "graphs/demo.hpp"
@@ -298,6 +299,43 @@ int cmd_demo(const DemoOptions& o) {
   return r.evaluation.matched ? 0 : 1;
 }
 
+void add_construct_inputs(CLI::App* cmd, ConstructOptions& con) {
+  cmd->add_option("--masks", con.masks,
+                  "grabcut (default, stand-in for SAM2), files (DIR/masks) or a mask directory");
+  cmd->add_option("--matches", con.matches,
+                  "sift (default, stand-in for RoMa) or a directory of correspondence files");
+  cmd->add_option("--contact-sheets", con.contact_sheets_dir, "write one PNG per paired clip here");
+  cmd->add_option("--action-groups", con.action_groups,
+                  "action-group table (default: the data directory's action_groups.json)");
+  cmd->add_option("--min-object-px", con.filter.min_object_side_px,
+                  "filter step 4: shorter box side, px (default 24)");
+  cmd->add_option("--max-object-frac", con.filter.max_object_area_frac,
+                  "filter step 5: box area / image area (default 0.5)");
+  cmd->add_option("--dt-iou", con.pairing.dt_iou_thres, "DT_IOU_THRES (default 0.02)");
+}
+
+void add_reconstruct_inputs(CLI::App* cmd, ReconstructOptions& rec) {
+  cmd->add_option("--recon-sheets", rec.contact_sheets_dir,
+                  "write one PNG per clip here: I_ref, I_hoi, each stage's overlay, contacts");
+  cmd->add_option("--meshes", rec.meshes_dir,
+                  "InstantMesh outputs: DIR/<video_id>.obj (canonical frame, docs)");
+  cmd->add_option("--mesh-library", rec.mesh_library,
+                  "stand-in: retrieve the best-matching mesh of this store");
+  cmd->add_option("--hands", rec.hands_dir,
+                  "HaMeR outputs: DIR/<video_id>.json (scripts/hamer-to-freehoi)");
+  cmd->add_option("--keypoints", rec.keypoints_dir,
+                  "OpenPose JSON: DIR/<video_id>/*_<frame>_keypoints.json");
+  cmd->add_option("--depth", rec.depth_dir,
+                  "optional depth maps: DIR/<video_id>/<frame>.png (16-bit mm) or .npy");
+  cmd->add_option("--object-scores", rec.object_scores,
+                  "JSON {video_id: score} (e.g. CLIP) instead of the stand-in score");
+  cmd->add_option(
+      "--dsc", rec.dsc_dir,
+      "VLM answers to dsc-prompts: DIR/<video_id>.json, validated; without one (or refused) the "
+      "DSC is the rule-based default from the part contacts, not a VLM");
+  cmd->add_option("--hand-model", rec.hand, "hand model (default builtin-right)");
+}
+
 int main(int argc, char** argv) {
   CLI::App app{
       "freehoi: build, store and use 3D hand-object interaction datasets.\n"
@@ -446,22 +484,7 @@ int main(int argc, char** argv) {
       ->required();
   construct_cmd->add_option("--out", con.store_dir, "store directory")->required();
   construct_cmd->add_flag("--resume", con.resume, "continue a store: skip clips it already holds");
-  construct_cmd->add_option(
-      "--masks", con.masks,
-      "grabcut (default, stand-in for SAM2), files (DIR/masks) or a mask directory");
-  construct_cmd->add_option(
-      "--matches", con.matches,
-      "sift (default, stand-in for RoMa) or a directory of correspondence files");
-  construct_cmd->add_option("--contact-sheets", con.contact_sheets_dir,
-                            "write one PNG per paired clip here");
-  construct_cmd->add_option(
-      "--action-groups", con.action_groups,
-      "action-group table (default: the data directory's action_groups.json)");
-  construct_cmd->add_option("--min-object-px", con.filter.min_object_side_px,
-                            "filter step 4: shorter box side, px (default 24)");
-  construct_cmd->add_option("--max-object-frac", con.filter.max_object_area_frac,
-                            "filter step 5: box area / image area (default 0.5)");
-  construct_cmd->add_option("--dt-iou", con.pairing.dt_iou_thres, "DT_IOU_THRES (default 0.02)");
+  add_construct_inputs(construct_cmd, con);
   construct_cmd->add_option("--threads", con.threads, "worker threads (default: all cores)");
   construct_cmd->add_option("--max-in-flight", con.max_in_flight,
                             "clips in memory at once (default 4 x threads)");
@@ -497,26 +520,26 @@ int main(int argc, char** argv) {
       ->required();
   reconstruct_cmd->add_option("--out", rec.store_dir, "output store")->required();
   reconstruct_cmd->add_flag("--resume", rec.resume, "continue the output store");
-  reconstruct_cmd->add_option("--meshes", rec.meshes_dir,
-                              "InstantMesh outputs: DIR/<video_id>.obj (canonical frame, docs)");
-  reconstruct_cmd->add_option("--mesh-library", rec.mesh_library,
-                              "stand-in: retrieve the best-matching mesh of this store");
-  reconstruct_cmd->add_option("--hands", rec.hands_dir,
-                              "HaMeR outputs: DIR/<video_id>.json (scripts/hamer-to-freehoi)");
-  reconstruct_cmd->add_option("--keypoints", rec.keypoints_dir,
-                              "OpenPose JSON: DIR/<video_id>/*_<frame>_keypoints.json");
-  reconstruct_cmd->add_option(
-      "--depth", rec.depth_dir,
-      "optional depth maps: DIR/<video_id>/<frame>.png (16-bit mm) or .npy");
-  reconstruct_cmd->add_option("--object-scores", rec.object_scores,
-                              "JSON {video_id: score} (e.g. CLIP) instead of the stand-in score");
-  reconstruct_cmd->add_option(
-      "--dsc", rec.dsc_dir,
-      "VLM answers to dsc-prompts: DIR/<video_id>.json, validated; without one (or refused) the "
-      "DSC is the rule-based default from the part contacts, not a VLM");
-  reconstruct_cmd->add_option("--hand-model", rec.hand, "hand model (default builtin-right)");
+  add_reconstruct_inputs(reconstruct_cmd, rec);
+  reconstruct_cmd->add_option("--shard-entities", rec.write.shard_entities,
+                              "samples per shard (default 65536; a shard also closes at 32 MiB)");
   reconstruct_cmd->add_option("--threads", rec.threads, "worker threads (default: all cores)");
   reconstruct_cmd->add_flag("!--no-progress", rec.progress, "no progress line");
+
+  BuildDatasetOptions bld;
+  auto* build_cmd = app.add_subcommand(
+      "build-dataset",
+      "clips -> WildO2-style dataset in one streaming graph (construct + reconstruct), then the "
+      "split; the same stand-ins as construct and reconstruct");
+  build_cmd->add_option("DIR", bld.construct.input_dir, "as construct's DIR")->required();
+  build_cmd->add_option("--out", bld.store_dir, "the dataset store (STORE.unsplit kept beside)")
+      ->required();
+  build_cmd->add_flag("--resume", bld.resume, "continue STORE.unsplit, then split again");
+  add_construct_inputs(build_cmd, bld.construct);
+  add_reconstruct_inputs(build_cmd, bld.reconstruct);
+  build_cmd->add_option("--seed", bld.split.seed, "split seed (default 0)");
+  build_cmd->add_option("--threads", bld.threads, "worker threads (default: all cores)");
+  build_cmd->add_flag("!--no-progress", bld.progress, "no progress line");
 
   std::string prompts_out;
   auto* prompts_cmd = app.add_subcommand(
@@ -590,6 +613,18 @@ int main(int argc, char** argv) {
       report_duplicates(r.duplicates);
       return r.interrupted ? kExitInterrupted : 0;
     }
+    if (*build_cmd) {
+      const BuildDatasetResult r = build_dataset(bld);
+      std::printf("build-dataset: %zu labelled clips, %zu paired, %zu reconstructed%s\n\n%s\n%s",
+                  r.construct.labelled, r.construct.paired, r.reconstruct.reconstructed,
+                  r.construct.interrupted ? ", INTERRUPTED" : "",
+                  r.construct.filter_table().c_str(), r.reconstruct.report_table().c_str());
+      if (r.construct.interrupted) return kExitInterrupted;
+      std::printf("\nsplit into %s: %zu train, %zu test\n", bld.store_dir.c_str(), r.split.train,
+                  r.split.test);
+      report_duplicates(r.construct.duplicates);
+      return 0;
+    }
     if (*prompts_cmd) {
       const DscPromptsResult r = write_dsc_prompts(store, prompts_out);
       std::printf(
@@ -653,8 +688,10 @@ int main(int argc, char** argv) {
         for (const char* b : {"building.jpg", "home.jpg", "board.jpg", "fruits.jpg"})
           syn.background_files.push_back(data_path(std::string("open/images/") + b));
       const auto ids = write_synthetic_dataset(syn);
-      std::printf("synth-clips: %zu clips in %s (videos/, labels.json, boxes.json, masks/, gt/)\n",
-                  ids.size(), syn.out_dir.c_str());
+      std::printf(
+          "synth-clips: %zu clips in %s (videos/, labels.json, boxes.json, masks/, gt/; adapter "
+          "inputs: meshes/, hamer/, openpose/, depth/)\n",
+          ids.size(), syn.out_dir.c_str());
       return 0;
     }
     if (*schema) {

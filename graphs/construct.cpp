@@ -103,7 +103,7 @@ std::string ConstructResult::filter_table() const {
   return o.str();
 }
 
-ConstructResult construct(const ConstructOptions& o) {
+ConstructResult construct(const ConstructOptions& o, const ConstructDownstream* downstream) {
   ConstructResult result;
   const ActionGroups groups(o.action_groups.empty() ? data_path("action_groups.json")
                                                     : o.action_groups);
@@ -124,12 +124,13 @@ ConstructResult construct(const ConstructOptions& o) {
   Scheduler graph;
   graph.add(make_select_clip_system(boxes, o.filter));
   graph.add(make_pair_o2hoi_system(boxes, masks, matcher, o.pairing));
+  if (downstream) downstream->add_systems(graph);
 
   StoreWriter store(o.store_dir, component_catalog(),
                     o.resume ? OpenMode::kAppend : OpenMode::kCreate, o.write);
   ClipSource source(o, groups, result);
   PipelineOptions run;
-  run.name = "construct";
+  run.name = downstream ? downstream->name : "construct";
   run.progress = o.progress;
   run.run.threads = o.threads;
   run.run.max_in_flight = o.max_in_flight;
@@ -140,12 +141,14 @@ ConstructResult construct(const ConstructOptions& o) {
     for (int k = 0; k < passed; ++k) ++result.remaining[static_cast<std::size_t>(k)];
     const auto* fp = e.find<FramePair>();
     const auto* m = e.find<Masks>();
-    if (fp && m && !f) {
+    // Paired: construct's own systems did not fail it (a later stage may have).
+    if (fp && m && (!f || (f->system != "select_clip" && f->system != "pair_o2hoi"))) {
       ++result.paired;
       if (!o.contact_sheets_dir.empty())
         write_contact_sheet(o.contact_sheets_dir + "/" + e.find<ClipMeta>()->video_id + ".png", *fp,
                             *m);
     }
+    if (downstream && downstream->on_entity) downstream->on_entity(e);
   };
   const PipelineSummary s = run_to_store(graph, source, store, run);
   result.skipped = s.skipped;
@@ -154,6 +157,7 @@ ConstructResult construct(const ConstructOptions& o) {
   result.duplicates = s.duplicates;
   result.interrupted = s.interrupted;
   result.unknown_templates = source.unknown_templates();
+  if (downstream && downstream->on_summary) downstream->on_summary(s);
   // The run's filter counts beside the shards (the store keeps the per-clip verdicts).
   nlohmann::json report{{"labelled", result.labelled},
                         {"skipped", result.skipped},

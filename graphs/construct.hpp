@@ -11,9 +11,11 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "engine/pipeline.hpp"
 #include "engine/store/write_options.hpp"
 #include "systems/video/clip_filter.hpp"
 #include "systems/video/o2hoi_pairing.hpp"
@@ -47,6 +49,15 @@ struct ConstructResult {
   std::string filter_table() const;
 };
 
-ConstructResult construct(const ConstructOptions& options);
+// Further stages on construct's entities in the same streaming graph (build_dataset.hpp).
+struct ConstructDownstream {
+  std::string name;                                        // the progress label
+  std::function<void(Scheduler&)> add_systems;             // after construct's systems
+  std::function<void(EntityRecord&)> on_entity;            // each finished entity
+  std::function<void(const PipelineSummary&)> on_summary;  // once, after the run
+};
+
+ConstructResult construct(const ConstructOptions& options,
+                          const ConstructDownstream* downstream = nullptr);
 
 }  // namespace freehoi

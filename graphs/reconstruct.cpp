@@ -1,5 +1,6 @@
 #include "graphs/reconstruct.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -9,6 +10,9 @@
 #include "systems/caption/captions_system.hpp"
 #include "systems/contact/contact_map.hpp"
 #include "systems/contact/part_contacts.hpp"
+#include "systems/recon/recon_sheet.hpp"
+#include "systems/recon/recon_state.hpp"
+#include "systems/render/previews.hpp"
 
 namespace freehoi {
 
@@ -24,7 +28,7 @@ std::string ReconstructResult::report_table() const {
   return o.str();
 }
 
-ReconstructResult reconstruct(const ReconstructOptions& o) {
+void add_reconstruct_systems(Scheduler& graph, const ReconstructOptions& o) {
   std::shared_ptr<const ObjectMeshProvider> meshes;
   if (!o.meshes_dir.empty())
     meshes = std::make_shared<InstantMeshDirectory>(o.meshes_dir);
@@ -34,7 +38,6 @@ ReconstructResult reconstruct(const ReconstructOptions& o) {
     throw std::invalid_argument(
         "reconstruct: give --meshes DIR (InstantMesh) or --mesh-library STORE (stand-in)");
   auto model = std::make_shared<const HandModel>(load_hand_model(o.hand));
-  Scheduler graph;
   graph.add(make_pair_images_system(o.depth_dir));
   graph.add(make_object_init_system(meshes));
   graph.add(make_elevation_system(o.elevation, o.object_scores));
@@ -44,7 +47,46 @@ ReconstructResult reconstruct(const ReconstructOptions& o) {
   graph.add(make_contact_map_system());
   graph.add(make_part_contacts_system(model));
   graph.add(make_captions_system(o.dsc_dir));
+}
 
+void ReconstructResult::count(const EntityRecord& e, const ReconstructOptions& o) {
+  if (!o.contact_sheets_dir.empty())
+    if (const ClipMeta* meta = e.find<ClipMeta>(); meta && e.find<PairImages>()) {
+      if (!sheet_model || sheet_model->name != o.hand)
+        sheet_model = std::make_shared<const HandModel>(load_hand_model(o.hand));
+      std::filesystem::create_directories(o.contact_sheets_dir);
+      write_png(o.contact_sheets_dir + "/" + meta->video_id + ".png",
+                reconstruction_sheet(e, *sheet_model));
+    }
+  if (const Failure* f = e.find<Failure>())
+    ++failure_categories[!f->category.empty() ? f->category
+                         : f->system == "select_clip" || f->system == "pair_o2hoi"
+                             ? "filtered or unpaired (construct)"
+                             : kOtherFailure];
+  else
+    ++reconstructed;
+}
+
+void ReconstructResult::finish(const PipelineSummary& s, const std::string& store_dir) {
+  read = s.entities + s.skipped;
+  written = s.stored;
+  failed = s.failed;
+  skipped = s.skipped;
+  duplicates = s.duplicates;
+  interrupted = s.interrupted;
+  nlohmann::json report{{"read", read},
+                        {"written", written},
+                        {"reconstructed", reconstructed},
+                        {"failed", failed},
+                        {"failure_categories", failure_categories},
+                        {"failures_by_system", s.failures}};
+  std::ofstream(store_dir + "/reconstruct_report.json") << report.dump(2);
+  std::ofstream(store_dir + "/reconstruct_report.md") << report_table();
+}
+
+ReconstructResult reconstruct(const ReconstructOptions& o) {
+  Scheduler graph;
+  add_reconstruct_systems(graph, o);
   StoreReader input(o.construct_store, component_catalog());
   StoreSource source(input);
   StoreWriter store(o.store_dir, component_catalog(),
@@ -55,31 +97,8 @@ ReconstructResult reconstruct(const ReconstructOptions& o) {
   run.progress = o.progress;
   run.run.threads = o.threads;
   run.run.batch = 1;  // a clip is seconds of work
-  run.on_entity = [&](EntityRecord& e) {
-    if (const Failure* f = e.find<Failure>())
-      ++r.failure_categories[f->category.empty()
-                                 ? (f->system == "select_clip" || f->system == "pair_o2hoi"
-                                        ? "filtered or unpaired (construct)"
-                                        : kOtherFailure)
-                                 : f->category];
-    else
-      ++r.reconstructed;
-  };
-  const PipelineSummary s = run_to_store(graph, source, store, run);
-  r.read = s.entities + s.skipped;
-  r.written = s.stored;
-  r.failed = s.failed;
-  r.skipped = s.skipped;
-  r.duplicates = s.duplicates;
-  r.interrupted = s.interrupted;
-  nlohmann::json report{{"read", r.read},
-                        {"written", r.written},
-                        {"reconstructed", r.reconstructed},
-                        {"failed", r.failed},
-                        {"failure_categories", r.failure_categories},
-                        {"failures_by_system", s.failures}};
-  std::ofstream(o.store_dir + "/reconstruct_report.json") << report.dump(2);
-  std::ofstream(o.store_dir + "/reconstruct_report.md") << r.report_table();
+  run.on_entity = [&](EntityRecord& e) { r.count(e, o); };
+  r.finish(run_to_store(graph, source, store, run), o.store_dir);
   return r;
 }
 

@@ -11,9 +11,11 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "engine/pipeline.hpp"
 #include "engine/store/write_options.hpp"
 #include "systems/recon/recon_systems.hpp"
 
@@ -31,6 +33,7 @@ struct ReconstructOptions {
   std::string object_scores;  // optional score file instead of the stand-in score
   std::string dsc_dir;        // optional VLM answers (dsc.hpp); "" = the rule-based DSC
   std::string hand = "builtin-right";
+  std::string contact_sheets_dir;  // "" = none; else one PNG per clip (recon_sheet.hpp)
   ElevationSearchSettings elevation;
   CameraAlignmentSystemSettings alignment;
   HandObjectSettings hand_object;
@@ -45,8 +48,19 @@ struct ReconstructResult {
   std::vector<std::string> duplicates;
   bool interrupted = false;
   std::string report_table() const;  // markdown, failure categories with shares
+  // One finished entity into the counts (and its contact sheet, when options ask for one).
+  void count(const EntityRecord& finished, const ReconstructOptions& options);
+  // The run's summary into the counts; writes STORE/reconstruct_report.{json,md}.
+  void finish(const PipelineSummary& summary, const std::string& store_dir);
+
+ private:
+  std::shared_ptr<const HandModel> sheet_model;  // loaded on the first contact sheet
 };
 
 ReconstructResult reconstruct(const ReconstructOptions& options);
+
+// The reconstruct systems added to `graph` (build_dataset runs them after construct's).
+// Throws std::invalid_argument when no object mesh source is given.
+void add_reconstruct_systems(Scheduler& graph, const ReconstructOptions& options);
 
 }  // namespace freehoi

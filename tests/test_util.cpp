@@ -1,14 +1,21 @@
 #include "test_util.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <thread>
 #include <vector>
+
+extern char** environ;
 
 namespace freehoi::test {
 
@@ -57,6 +64,48 @@ int run_python(const std::string& script, const std::string& args, std::string* 
   return run_command(std::string(FREEHOI_PYTHON) + " " + FREEHOI_SOURCE_DIR + "/tests/python/" +
                          script + " " + args,
                      output);
+}
+
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error("cannot start " + args[0]);
+  return pid;
+}
+
+int run_and_wait(const std::vector<std::string>& args) {
+  const pid_t pid = spawn(args);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+bool wait_until(pid_t pid, const std::function<bool()>& ready) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < until) {
+    if (ready()) return true;
+    int status;
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return true;
+}
+
+int count_files(const std::string& dir, const std::string& suffix) {
+  int n = 0;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return 0;
+  for (auto& e : std::filesystem::directory_iterator(dir, ec))
+    n += e.path().filename().string().ends_with(suffix);
+  return n;
 }
 
 }  // namespace freehoi::test

@@ -1,8 +1,12 @@
 // Helpers shared by every test (the engine's and the product's).
 #pragma once
 
+#include <sys/types.h>
+
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace freehoi::test {
 
@@ -40,5 +44,14 @@ int run_command(const std::string& command, std::string* output = nullptr);
 // Runs tests/python/SCRIPT with Debian's /usr/bin/python3 (which sees numpy, scipy, h5py)
 // and the given arguments; returns its exit status, its output in `output`.
 int run_python(const std::string& script, const std::string& args, std::string* output = nullptr);
+
+// Starts args[0] with args (no shell), stdout to /dev/null; returns its pid.
+pid_t spawn(const std::vector<std::string>& args);
+// Runs args to the end (as spawn); returns its exit status, -1 if it did not exit normally.
+int run_and_wait(const std::vector<std::string>& args);
+// Polls `ready` until it holds (true) or the child exits or 60 s pass (false when it exited).
+bool wait_until(pid_t pid, const std::function<bool()>& ready);
+// Files in `dir` whose names end with `suffix` (0 when dir does not exist).
+int count_files(const std::string& dir, const std::string& suffix);
 
 }  // namespace freehoi::test

@@ -18,8 +18,6 @@
 #include "engine/store/store_reader.hpp"
 #include "product_util.hpp"
 
-extern char** environ;
-
 namespace freehoi {
 namespace {
 
@@ -27,40 +25,8 @@ namespace fs = std::filesystem;
 constexpr int kMeshes = 300;
 
 pid_t spawn_import(const std::string& meshes, const std::string& store) {
-  std::vector<std::string> args = {FREEHOI_BIN,    "import-meshes",    meshes, "--out",     store,
-                                   "--resume",     "--shard-entities", "8",    "--threads", "2",
-                                   "--no-progress"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  EXPECT_EQ(posix_spawn(&pid, FREEHOI_BIN, &fa, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&fa);
-  return pid;
-}
-
-int count_files(const std::string& dir, const std::string& suffix) {
-  int n = 0;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return 0;
-  for (auto& e : fs::directory_iterator(dir, ec))
-    n += e.path().filename().string().ends_with(suffix);
-  return n;
-}
-
-// Waits until `ready()` or the child exits; returns false when the child exited first.
-bool wait_for(pid_t pid, const std::function<bool()>& ready) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < until) {
-    if (ready()) return true;
-    int status;
-    if (waitpid(pid, &status, WNOHANG) == pid) return false;
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
-  return true;
+  return test::spawn({FREEHOI_BIN, "import-meshes", meshes, "--out", store, "--resume",
+                      "--shard-entities", "8", "--threads", "2", "--no-progress"});
 }
 
 // Opens the store and checks every entity is whole; returns the set of keys.
@@ -102,8 +68,8 @@ TEST(StoreCrash, KillNineAtManyMomentsThenResume) {
     test::write_sphere_obj(meshes + "/m" + std::to_string(1000 + i) + ".obj", 0.05, 3);
   std::ofstream(meshes + "/broken.obj") << "v 0 0 0\nv 1 0 0\nf 1 2 5\n";
 
-  auto shards = [&] { return count_files(store, ".h5"); };
-  auto tmp_exists = [&] { return count_files(store, ".tmp") > 0; };
+  auto shards = [&] { return test::count_files(store, ".h5"); };
+  auto tmp_exists = [&] { return test::count_files(store, ".tmp") > 0; };
   // Each moment: when to kill, relative to the state when the run started.
   std::vector<std::pair<std::string, std::function<std::function<bool()>()>>> moments = {
       {"at once", [] { return [] { return true; }; }},
@@ -130,7 +96,7 @@ TEST(StoreCrash, KillNineAtManyMomentsThenResume) {
   for (auto& [what, make_condition] : moments) {
     auto condition = make_condition();
     const pid_t pid = spawn_import(meshes, store);
-    const bool running = wait_for(pid, condition);
+    const bool running = test::wait_until(pid, condition);
     if (running) {
       kill(pid, SIGKILL);
       ++killed_mid_run;
@@ -153,7 +119,7 @@ TEST(StoreCrash, KillNineAtManyMomentsThenResume) {
   const auto keys = check_store(store);
   EXPECT_EQ(keys.size(), static_cast<std::size_t>(kMeshes));
   for (auto& k : keys) EXPECT_EQ(keys.count(k), 1u);
-  EXPECT_EQ(count_files(store, ".tmp"), 0);
+  EXPECT_EQ(test::count_files(store, ".tmp"), 0);
 }
 
 TEST(StoreCrash, InterruptFlushesAndExits130) {
@@ -163,7 +129,7 @@ TEST(StoreCrash, InterruptFlushesAndExits130) {
   for (int i = 0; i < 200; ++i)
     test::write_sphere_obj(meshes + "/m" + std::to_string(i) + ".obj", 0.05, 3);
   const pid_t pid = spawn_import(meshes, store);
-  wait_for(pid, [&] { return count_files(store, ".h5") >= 2; });
+  test::wait_until(pid, [&] { return test::count_files(store, ".h5") >= 2; });
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -175,7 +141,7 @@ TEST(StoreCrash, InterruptFlushesAndExits130) {
   // Entities in flight were finished and flushed, not dropped: the count is not a multiple
   // of the shard size unless by chance, and nothing is half-written (check_store).
   EXPECT_GE(keys.size(), 16u);
-  EXPECT_EQ(count_files(store, ".tmp"), 0);
+  EXPECT_EQ(test::count_files(store, ".tmp"), 0);
 }
 
 }  // namespace

@@ -4,12 +4,16 @@
 // reconstruction issue asks for are not all reached yet; these assertions hold what the
 // pipeline does today (see the README's recovery table).
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "components/catalog.hpp"
+#include "engine/entity_json.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/construct.hpp"
 #include "graphs/dsc_prompts.hpp"
@@ -51,6 +55,7 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
     if (threads == 1 && FREEHOI_SANITIZED) break;
     o.store_dir = dir / ("rec" + std::to_string(threads));
     o.threads = threads;
+    o.contact_sheets_dir = threads == 2 ? dir / "sheets" : "";
     const ReconstructResult r = reconstruct(o);
     EXPECT_EQ(r.written, static_cast<std::size_t>(syn.clips));
     EXPECT_GE(2 * r.reconstructed, static_cast<std::size_t>(syn.clips));
@@ -60,7 +65,45 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
           << category;
     EXPECT_TRUE(std::filesystem::exists(o.store_dir + "/reconstruct_report.json"));
   }
+  if (!FREEHOI_SANITIZED) {
+    // kill -9 once the first sample is committed, then --resume: the same samples as the
+    // uninterrupted 2-thread run, none lost or doubled.
+    const std::string killed = dir / "killed";
+    std::vector<std::string> args = {
+        FREEHOI_BIN,        "reconstruct", con.store_dir,  "--out",     killed,
+        "--meshes",         o.meshes_dir,  "--hands",      o.hands_dir, "--keypoints",
+        o.keypoints_dir,    "--depth",     o.depth_dir,    "--threads", "2",
+        "--shard-entities", "1",           "--no-progress"};
+    const pid_t pid = test::spawn(args);
+    const bool running =
+        test::wait_until(pid, [&] { return test::count_files(killed, ".h5") >= 1; });
+    if (running) kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    EXPECT_TRUE(running) << "the run ended before the kill";
+    StoreReader partial(killed, component_catalog());
+    EXPECT_LT(partial.entities(), static_cast<std::size_t>(syn.clips));
+    args.push_back("--resume");
+    ASSERT_EQ(test::run_and_wait(args), 0);
+    StoreReader resumed(killed, component_catalog()), clean(dir / "rec2", component_catalog());
+    ASSERT_EQ(resumed.ids().size(), clean.ids().size());
+    for (EntityId id : clean.ids()) {
+      ASSERT_TRUE(resumed.contains(id)) << id;
+      EntityRecord a, b;
+      resumed.read(id, a);
+      clean.read(id, b);
+      EXPECT_EQ(entity_to_json(a, component_catalog()), entity_to_json(b, component_catalog()))
+          << id;
+    }
+  }
   unsetenv("SOURCE_DATE_EPOCH");
+  // One contact sheet per clip (failed ones too): two rows of panels, the views below them.
+  for (int k = 0; k < syn.clips; ++k) {
+    const cv::Mat sheet = cv::imread(dir / ("sheets/synth-0000" + std::to_string(k) + ".png"));
+    ASSERT_FALSE(sheet.empty()) << k;
+    EXPECT_EQ(sheet.cols, 3 * syn.clip.width);
+    EXPECT_GE(sheet.rows, 2 * syn.clip.height);
+  }
   if (!FREEHOI_SANITIZED) {
     std::string out;
     EXPECT_EQ(test::run_python("compare_stores.py", (dir / "rec1") + " " + (dir / "rec2"), &out), 0)

@@ -1,0 +1,107 @@
+// Reconstruction figures (reconstruction issue): N synthetic clips (synth-clips with its
+// adapter files) through construct, then reconstruct on 1 and on 2 threads, timed; the
+// recovery table (mean and median of each figure of recovery.hpp) of the reconstructed clips;
+// the process's peak resident memory. Usage:
+//   freehoi_recon_bench DIR N     prints one JSON object (and the table on stderr)
+// The timings exclude synth-clips and construct; "per_sample_s" is reconstruct's wall time on
+// one thread over the clips that reached it (construct's pairs).
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "components/catalog.hpp"
+#include "engine/store/store_reader.hpp"
+#include "graphs/construct.hpp"
+#include "graphs/reconstruct.hpp"
+#include "systems/data/data_dir.hpp"
+#include "systems/synth/recovery.hpp"
+#include "systems/synth/synthetic_clip.hpp"
+
+using namespace freehoi;
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: freehoi_recon_bench DIR N\n");
+    return 2;
+  }
+  namespace fs = std::filesystem;
+  const std::string dir = argv[1];
+  const int n = std::stoi(argv[2]);
+  fs::remove_all(dir);
+  SyntheticDatasetOptions syn;
+  syn.out_dir = dir + "/clips";
+  syn.clips = n;
+  for (const char* m : {"bunny_viz.ply", "cat.3ds", "horse.3ds"})
+    syn.mesh_files.push_back(data_path(std::string("open/meshes/") + m));
+  syn.background_files = {data_path("open/images/building.jpg"), data_path("open/images/home.jpg")};
+  write_synthetic_dataset(syn);
+  ConstructOptions con;
+  con.input_dir = syn.out_dir;
+  con.store_dir = dir + "/con";
+  con.masks = "files";
+  con.progress = false;
+  const std::size_t paired = construct(con).paired;
+  ReconstructOptions o;
+  o.construct_store = con.store_dir;
+  o.meshes_dir = syn.out_dir + "/meshes";
+  o.hands_dir = syn.out_dir + "/hamer";
+  o.keypoints_dir = syn.out_dir + "/openpose";
+  o.depth_dir = syn.out_dir + "/depth";
+  o.progress = false;
+  std::map<int, double> seconds;
+  std::size_t reconstructed = 0;
+  for (int threads : {1, 2}) {
+    o.threads = threads;
+    o.store_dir = dir + "/rec" + std::to_string(threads);
+    const auto t0 = std::chrono::steady_clock::now();
+    reconstructed = reconstruct(o).reconstructed;
+    seconds[threads] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const HandModel model = load_hand_model("builtin-right");
+  StoreReader r(dir + "/rec1", component_catalog());
+  std::map<std::string, std::vector<double>> figures;
+  for (EntityId id : r.ids()) {
+    EntityRecord e;
+    r.read(id, e);
+    if (e.find<Failure>()) continue;
+    const Recovery x = recovery_of(e, syn.out_dir, model);
+    figures["elevation_err_deg"].push_back(x.elevation_err_deg);
+    figures["rotation_err_deg"].push_back(x.rotation_err_deg);
+    figures["translation_err_pct"].push_back(100 * x.translation_err);
+    figures["mpvpe_mm"].push_back(x.mpvpe_mm);
+    figures["mpvpe_init_mm"].push_back(x.mpvpe_init_mm);
+    figures["contact_iou"].push_back(x.contact_iou);
+    figures["pd_cm"].push_back(x.pd_cm);
+    figures["pv_cm3"].push_back(x.pv_cm3);
+  }
+  nlohmann::json table = nlohmann::json::object();
+  std::fprintf(stderr, "| figure | mean | median |\n|---|---:|---:|\n");
+  for (auto& [name, v] : figures) {
+    std::sort(v.begin(), v.end());
+    double mean = 0;
+    for (double x : v) mean += x / static_cast<double>(v.size());
+    const double median =
+        v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    table[name] = {{"mean", mean}, {"median", median}};
+    std::fprintf(stderr, "| %s | %.3f | %.3f |\n", name.c_str(), mean, median);
+  }
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const nlohmann::json out{
+      {"clips", n},
+      {"paired", paired},
+      {"reconstructed", reconstructed},
+      {"seconds_1_thread", seconds[1]},
+      {"seconds_2_threads", seconds[2]},
+      {"per_sample_s", seconds[1] / static_cast<double>(std::max<std::size_t>(1, paired))},
+      {"speedup_1_to_2", seconds[1] / seconds[2]},
+      {"peak_rss_mb", static_cast<double>(ru.ru_maxrss) / 1024.0},
+      {"recovery", table}};
+  std::printf("%s\n", out.dump().c_str());
+  return 0;
+}

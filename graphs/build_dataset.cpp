@@ -1,0 +1,38 @@
+#include "graphs/build_dataset.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace freehoi {
+
+BuildDatasetResult build_dataset(const BuildDatasetOptions& o) {
+  BuildDatasetResult r;
+  ConstructOptions con = o.construct;
+  con.store_dir = o.store_dir + ".unsplit";
+  con.resume = o.resume;
+  con.threads = o.threads;
+  con.progress = o.progress;
+  ConstructDownstream more;
+  more.name = "build-dataset";
+  more.add_systems = [&](Scheduler& graph) { add_reconstruct_systems(graph, o.reconstruct); };
+  more.on_entity = [&](EntityRecord& e) { r.reconstruct.count(e, o.reconstruct); };
+  more.on_summary = [&](const PipelineSummary& s) { r.reconstruct.finish(s, con.store_dir); };
+  r.construct = construct(con, &more);
+  if (r.construct.interrupted) return r;
+  if (o.resume && std::filesystem::exists(o.store_dir)) {
+    if (!std::filesystem::exists(std::filesystem::path(o.store_dir) / "freehoi-store.json"))
+      throw std::runtime_error("build-dataset --resume: " + o.store_dir +
+                               " exists and is not a freehoi store; not replacing it");
+    std::filesystem::remove_all(o.store_dir);  // the split is made again from every sample
+  }
+  SplitStoreOptions split;
+  split.input_store = con.store_dir;
+  split.output_store = o.store_dir;
+  split.split = o.split;
+  split.threads = o.threads;
+  split.progress = o.progress;
+  r.split = split_store(split);
+  return r;
+}
+
+}  // namespace freehoi

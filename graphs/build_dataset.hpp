@@ -1,0 +1,34 @@
+// freehoi build-dataset: clips in, a WildO2-style dataset out (paper §3).
+//
+//   1. one streaming graph: construct's systems (clip filter, O2HOI pairing) and reconstruct's
+//      (object, elevation, camera, hand, contact maps, part contacts, captions) on each clip,
+//      into STORE.unsplit (construct_report.* and reconstruct_report.* beside its shards);
+//   2. the split (split_store.hpp) of STORE.unsplit into STORE.
+// --resume continues STORE.unsplit and makes STORE again (the split needs every sample).
+#pragma once
+
+#include "graphs/construct.hpp"
+#include "graphs/reconstruct.hpp"
+#include "graphs/split_store.hpp"
+
+namespace freehoi {
+
+struct BuildDatasetOptions {
+  ConstructOptions construct;      // input_dir, masks, matches, filter, pairing
+  ReconstructOptions reconstruct;  // adapters and stage settings (its stores are unused)
+  SplitSettings split;
+  std::string store_dir;  // the dataset; STORE.unsplit is kept beside it
+  bool resume = false;
+  int threads = 0;
+  bool progress = true;
+};
+
+struct BuildDatasetResult {
+  ConstructResult construct;
+  ReconstructResult reconstruct;
+  SplitStoreResult split;
+};
+
+BuildDatasetResult build_dataset(const BuildDatasetOptions& options);
+
+}  // namespace freehoi
