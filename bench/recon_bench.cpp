@@ -62,34 +62,9 @@ int main(int argc, char** argv) {
     reconstructed = reconstruct(o).reconstructed;
     seconds[threads] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  const HandModel model = load_hand_model("builtin-right");
-  StoreReader r(dir + "/rec1", component_catalog());
-  std::map<std::string, std::vector<double>> figures;
-  for (EntityId id : r.ids()) {
-    EntityRecord e;
-    r.read(id, e);
-    if (e.find<Failure>()) continue;
-    const Recovery x = recovery_of(e, syn.out_dir, model);
-    figures["elevation_err_deg"].push_back(x.elevation_err_deg);
-    figures["rotation_err_deg"].push_back(x.rotation_err_deg);
-    figures["translation_err_pct"].push_back(100 * x.translation_err);
-    figures["mpvpe_mm"].push_back(x.mpvpe_mm);
-    figures["mpvpe_init_mm"].push_back(x.mpvpe_init_mm);
-    figures["contact_iou"].push_back(x.contact_iou);
-    figures["pd_cm"].push_back(x.pd_cm);
-    figures["pv_cm3"].push_back(x.pv_cm3);
-  }
-  nlohmann::json table = nlohmann::json::object();
-  std::fprintf(stderr, "| figure | mean | median |\n|---|---:|---:|\n");
-  for (auto& [name, v] : figures) {
-    std::sort(v.begin(), v.end());
-    double mean = 0;
-    for (double x : v) mean += x / static_cast<double>(v.size());
-    const double median =
-        v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-    table[name] = {{"mean", mean}, {"median", median}};
-    std::fprintf(stderr, "| %s | %.3f | %.3f |\n", name.c_str(), mean, median);
-  }
+  const RecoveryTable table =
+      recovery_table(dir + "/rec1", syn.out_dir, load_hand_model("builtin-right"));
+  std::fprintf(stderr, "%s", table.markdown().c_str());
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   const nlohmann::json out{
@@ -101,7 +76,7 @@ int main(int argc, char** argv) {
       {"per_sample_s", seconds[1] / static_cast<double>(std::max<std::size_t>(1, paired))},
       {"speedup_1_to_2", seconds[1] / seconds[2]},
       {"peak_rss_mb", static_cast<double>(ru.ru_maxrss) / 1024.0},
-      {"recovery", table}};
+      {"recovery", table.json()}};
   std::printf("%s\n", out.dump().c_str());
   return 0;
 }

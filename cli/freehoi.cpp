@@ -26,6 +26,7 @@
 #include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/export_mesh.hpp"
 #include "systems/render/previews.hpp"
+#include "systems/synth/recovery.hpp"
 #include "systems/synth/synthetic_clip.hpp"
 
 using namespace freehoi;
@@ -541,6 +542,16 @@ int main(int argc, char** argv) {
   build_cmd->add_option("--threads", bld.threads, "worker threads (default: all cores)");
   build_cmd->add_flag("!--no-progress", bld.progress, "no progress line");
 
+  std::string recovery_clips, recovery_format = "markdown";
+  auto* recovery_cmd = app.add_subcommand(
+      "recovery",
+      "how well a reconstructed store recovers the ground truth of the synth-clips it was made "
+      "from: elevation, camera rotation and translation, MPVPE, contact IoU, PD, PV");
+  recovery_cmd->add_option("STORE", store, "a store reconstruct or build-dataset wrote")
+      ->required();
+  recovery_cmd->add_option("--clips", recovery_clips, "the synth-clips directory")->required();
+  recovery_cmd->add_option("--format", recovery_format, "markdown (default) or json");
+
   std::string prompts_out;
   auto* prompts_cmd = app.add_subcommand(
       "dsc-prompts",
@@ -624,6 +635,13 @@ int main(int argc, char** argv) {
                   r.split.test);
       report_duplicates(r.construct.duplicates);
       return 0;
+    }
+    if (*recovery_cmd) {
+      const RecoveryTable t =
+          recovery_table(store, recovery_clips, load_hand_model("builtin-right"));
+      std::printf("%s\n",
+                  recovery_format == "json" ? t.json().dump(2).c_str() : t.markdown().c_str());
+      return t.samples.empty() ? 1 : 0;
     }
     if (*prompts_cmd) {
       const DscPromptsResult r = write_dsc_prompts(store, prompts_out);

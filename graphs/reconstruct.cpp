@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include "components/catalog.hpp"
@@ -18,6 +19,7 @@ namespace freehoi {
 
 std::string ReconstructResult::report_table() const {
   std::ostringstream o;
+  o << std::fixed << std::setprecision(1);
   o << "| category | clips | share |\n|---|---:|---:|\n";
   const double n = std::max<double>(1, static_cast<double>(written));
   o << "| reconstructed | " << reconstructed << " | "

@@ -1,10 +1,13 @@
 #include "systems/synth/recovery.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
 #include "components/camera.hpp"
+#include "components/catalog.hpp"
 #include "components/clip_meta.hpp"
 #include "components/contact_maps.hpp"
 #include "components/frame_pair.hpp"
@@ -12,6 +15,7 @@
 #include "components/mano_params.hpp"
 #include "components/object_mesh.hpp"
 #include "components/quality.hpp"
+#include "engine/store/store_reader.hpp"
 #include "systems/contact/contact_map.hpp"
 #include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_transform.hpp"
@@ -120,6 +124,63 @@ Recovery recovery_of(const EntityRecord& e, const std::string& dir, const HandMo
     r.pv_cm3 = penetration_volume_cm3(seal_mesh(hand), sealed);
   }
   return r;
+}
+
+RecoveryTable recovery_table(const std::string& store_dir, const std::string& clips_dir,
+                             const HandModel& model) {
+  StoreReader reader(store_dir, component_catalog());
+  RecoveryTable t;
+  for (EntityId id : reader.ids()) {
+    EntityRecord e;
+    reader.read(id, e);
+    if (e.find<Failure>()) {
+      ++t.failed;
+      continue;
+    }
+    t.samples.push_back(recovery_of(e, clips_dir, model));
+    t.video_ids.push_back(e.find<ClipMeta>() ? e.find<ClipMeta>()->video_id : std::to_string(id));
+  }
+  const std::vector<std::pair<std::string, double Recovery::*>> fields = {
+      {"elevation_err_deg", &Recovery::elevation_err_deg},
+      {"rotation_err_deg", &Recovery::rotation_err_deg},
+      {"translation_err_pct", &Recovery::translation_err},
+      {"scale_err", &Recovery::scale_err},
+      {"mpvpe_mm", &Recovery::mpvpe_mm},
+      {"mpvpe_init_mm", &Recovery::mpvpe_init_mm},
+      {"contact_iou", &Recovery::contact_iou},
+      {"pd_cm", &Recovery::pd_cm},
+      {"pv_cm3", &Recovery::pv_cm3}};
+  for (const auto& [name, field] : fields) {
+    std::vector<double> v;
+    for (const Recovery& r : t.samples)
+      v.push_back(r.*field * (name == "translation_err_pct" ? 100.0 : 1.0));
+    if (v.empty()) continue;
+    std::sort(v.begin(), v.end());
+    double mean = 0;
+    for (double x : v) mean += x / static_cast<double>(v.size());
+    const std::size_t n = v.size();
+    const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    t.summary.push_back({name, {mean, median}});
+  }
+  return t;
+}
+
+std::string RecoveryTable::markdown() const {
+  std::string s = "| figure (" + std::to_string(samples.size()) + " reconstructed, " +
+                  std::to_string(failed) + " failed) | mean | median |\n|---|---:|---:|\n";
+  char line[160];
+  for (const auto& [name, mm] : summary) {
+    std::snprintf(line, sizeof line, "| %s | %.3f | %.3f |\n", name.c_str(), mm.first, mm.second);
+    s += line;
+  }
+  return s;
+}
+
+nlohmann::json RecoveryTable::json() const {
+  nlohmann::json j{{"reconstructed", samples.size()}, {"failed", failed}};
+  for (const auto& [name, mm] : summary)
+    j["summary"][name] = {{"mean", mm.first}, {"median", mm.second}};
+  return j;
 }
 
 }  // namespace freehoi

@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/entity_record.hpp"
 #include "systems/hand/hand_model.hpp"
@@ -29,5 +31,19 @@ struct Recovery {
 // model: the clips' hand model. Throws std::runtime_error when the sample lacks a result.
 Recovery recovery_of(const EntityRecord& sample, const std::string& clips_dir,
                      const HandModel& model);
+
+// The recovery table of a reconstructed store: every sample without a Failure measured
+// against clips_dir's ground truth; per figure the mean and median.
+struct RecoveryTable {
+  std::vector<std::string> video_ids;  // the samples measured
+  std::vector<Recovery> samples;
+  std::size_t failed = 0;  // samples with a Failure (not measured)
+  // name -> (mean, median), names as Recovery's fields (translation in per cent)
+  std::vector<std::pair<std::string, std::pair<double, double>>> summary;
+  std::string markdown() const;
+  nlohmann::json json() const;
+};
+RecoveryTable recovery_table(const std::string& store_dir, const std::string& clips_dir,
+                             const HandModel& model);
 
 }  // namespace freehoi
