@@ -327,7 +327,11 @@ void add_reconstruct_inputs(CLI::App* cmd, ReconstructOptions& rec) {
   cmd->add_option("--keypoints", rec.keypoints_dir,
                   "OpenPose JSON: DIR/<video_id>/*_<frame>_keypoints.json");
   cmd->add_option("--depth", rec.depth_dir,
-                  "optional depth maps: DIR/<video_id>/<frame>.png (16-bit mm) or .npy");
+                  "optional metric depth maps: DIR/<video_id>/<frame>.png (16-bit mm) or .npy "
+                  "(metres); they fix the object's metric scale");
+  cmd->add_flag("!--depth-relative", rec.hand_object.depth_metric,
+                "the depth maps are relative (a monocular estimator): use them only in the "
+                "scale-invariant L_depth of camera alignment");
   cmd->add_option("--object-scores", rec.object_scores,
                   "JSON {video_id: score} (e.g. CLIP) instead of the stand-in score");
   cmd->add_option(

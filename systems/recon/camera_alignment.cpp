@@ -14,6 +14,7 @@ nlohmann::json CameraAlignmentSettings::to_json() const {
           {"sinkhorn_epsilon_px2", sinkhorn_epsilon_px2},
           {"sinkhorn_points", sinkhorn_points},
           {"sinkhorn_iterations", sinkhorn_iterations},
+          {"sinkhorn_warm_iterations", sinkhorn_warm_iterations},
           {"fine_iou", fine_iou},
           {"lambda_fine", lambda_fine},
           {"optimize_focal", optimize_focal}};
@@ -121,8 +122,11 @@ double camera_alignment_loss(const PointsXd& c, const AlignmentObservations& obs
       b.row(static_cast<Eigen::Index>(k)) << pix[k * pix.size() / m].x, pix[k * pix.size() / m].y;
     const double area = std::max<double>(1, static_cast<double>(pix.size()));
     Points2d gs;
-    const double ls = sinkhorn_loss(a, b, s.sinkhorn_epsilon_px2, s.sinkhorn_iterations,
-                                    gradient ? &gs : nullptr) /
+    SinkhornPotentials* warm = obs.sinkhorn_warm;
+    const bool warm_start = warm && warm->f.size() == a.rows() && warm->g.size() == b.rows();
+    const double ls = sinkhorn_loss(a, b, s.sinkhorn_epsilon_px2,
+                                    warm_start ? s.sinkhorn_warm_iterations : s.sinkhorn_iterations,
+                                    gradient ? &gs : nullptr, warm) /
                       area;
     L += s.sinkhorn_weight * ls;
     if (gradient)
@@ -232,6 +236,8 @@ CameraAlignmentResult align_camera(const PointsXd& points, const AlignmentObserv
   const cv::Mat target = calibrated_target(*obs.mask, splat_edge_bias({sigma, 0.9}, spacing));
   AlignmentObservations calibrated = obs;
   calibrated.target = &target;
+  SinkhornPotentials potentials;
+  calibrated.sinkhorn_warm = &potentials;
   CameraAlignmentResult r;
   ObjectPose pose = init;
   Eigen::Matrix<double, 7, 1> m = Eigen::Matrix<double, 7, 1>::Zero(), v = m, g;

@@ -42,7 +42,9 @@ struct CameraAlignmentSettings {
   int iterations = 150;
   double sinkhorn_weight = 1.0, edge_weight = 1e-3;
   double sinkhorn_epsilon_px2 = 9;
-  int sinkhorn_points = 200, sinkhorn_iterations = 40;
+  // Sinkhorn iterations: the first evaluation starts from zero potentials; later ones of an
+  // align_camera run start from the previous step's (warm start), so fewer are needed.
+  int sinkhorn_points = 200, sinkhorn_iterations = 40, sinkhorn_warm_iterations = 10;
   double fine_iou = 0.85, lambda_fine = 0.5;
   bool optimize_focal = true;
   double step_rad = 0.02, step_t = 0.01, step_log_f = 0.01;  // Adam's steps (t: of |t|)
@@ -74,6 +76,9 @@ struct AlignmentObservations {
   const cv::Mat* image = nullptr;
   const cv::Mat* depth = nullptr;
   const cv::Mat* occluder = nullptr;
+  // Sinkhorn's potentials kept between evaluations (align_camera sets it); nullptr: every
+  // evaluation starts from zero (as finite-difference checks need).
+  SinkhornPotentials* sinkhorn_warm = nullptr;
 };
 
 CameraAlignmentResult align_camera(const PointsXd& points, const AlignmentObservations& obs,

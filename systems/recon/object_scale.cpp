@@ -62,4 +62,32 @@ ObjectScaleResult object_scale(const ObjectMesh& canonical, const ObjectPose& po
   return r;
 }
 
+ObjectScaleResult object_scale_from_depth(const ObjectMesh& canonical, const ObjectPose& pose,
+                                          const PinholeCamera& camera, const cv::Mat& depth_m,
+                                          const cv::Mat& hand_mask, const cv::Mat& inpaint,
+                                          int min_pixels) {
+  ObjectMesh unit = canonical;
+  unit.vertices =
+      ((canonical.vertices.cast<double>() * pose.R.transpose()).rowwise() + pose.t.transpose())
+          .cast<float>();
+  RenderMesh om;
+  om.vertices = &unit.vertices;
+  om.faces = &unit.faces;
+  const cv::Mat zo = render(camera, {om}).depth;
+  std::vector<double> ratios;
+  for (int y = 0; y < zo.rows; ++y)
+    for (int x = 0; x < zo.cols; ++x)
+      if (inpaint.at<std::uint8_t>(y, x) && !hand_mask.at<std::uint8_t>(y, x) &&
+          zo.at<float>(y, x) > 0 && depth_m.at<float>(y, x) > 0)
+        ratios.push_back(depth_m.at<float>(y, x) / zo.at<float>(y, x));
+  ObjectScaleResult r;
+  r.pixels = static_cast<int>(ratios.size());
+  if (r.pixels < min_pixels) return r;
+  std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2),
+                   ratios.end());
+  r.lambda = ratios[ratios.size() / 2];
+  r.covered = true;
+  return r;
+}
+
 }  // namespace freehoi

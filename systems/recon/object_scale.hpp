@@ -39,4 +39,14 @@ ObjectScaleResult object_scale(const ObjectMesh& canonical, const ObjectPose& po
                                const cv::Mat& hand_mask, const cv::Mat& inpaint,
                                const ObjectScaleSettings& settings = {});
 
+// With a metric depth map D of I_hoi (metres, 0 = none: an RGB-D frame or a metric depth
+// estimator; the depth adapter's 16-bit PNGs are millimetres) the scale needs no hand:
+//   lambda = median over the object's visible pixels (M_inpaint minus the hand mask) of
+//            D(p) / z_object,1(p)
+// Returns lambda = 0 (and pixels < min_pixels) when too few pixels have both depths.
+ObjectScaleResult object_scale_from_depth(const ObjectMesh& canonical, const ObjectPose& pose,
+                                          const PinholeCamera& camera, const cv::Mat& depth_m,
+                                          const cv::Mat& hand_mask, const cv::Mat& inpaint,
+                                          int min_pixels = 20);
+
 }  // namespace freehoi

@@ -252,11 +252,10 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
   auto physics = std::make_shared<const HandPhysics>(make_hand_physics(*model));
   System s;
   s.name = "hand_object";
-  s.settings = {{"refinement", set.refinement.to_json()},
-                {"contact_m", set.contact_m},
-                {"hand_thickness_m", set.scale.hand_thickness_m},
-                {"object_points", set.object_points},
-                {"model", model->name}};
+  s.settings = {
+      {"refinement", set.refinement.to_json()}, {"contact_m", set.contact_m},
+      {"depth_metric", set.depth_metric},       {"hand_thickness_m", set.scale.hand_thickness_m},
+      {"object_points", set.object_points},     {"model", model->name}};
   s.reads = {&component_info<CanonicalObject>(), &component_info<ObjectInCamera>(),
              &component_info<PairImages>(), &component_info<HandInCamera>(),
              &component_info<ObjectElevation>()};
@@ -287,6 +286,7 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     in.hand_mask = &pair.hoi_hand_mask;
     in.keypoints = &hic.observation;
     in.unknown = &pair.hoi_object_mask;  // the object may hide the hand there
+    const bool metric_depth = set.depth_metric && !pair.depth.empty();
     HandRefinementSettings first = set.refinement;
     first.physics.penetration = 0;
     first.icp_weight = 0;
@@ -294,14 +294,18 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     // The object's scale: just behind the hand where the hand covers it.
     const ObjectMesh closed = seal_mesh(obj.mesh);
     const HandPose posed = pose_hand(*model, hand);
+    // With metric depth, from the object's own depth instead.
     ObjectScaleResult scale;
-    try {
-      scale = object_scale(closed, pose, ObjectMesh{posed.vertices, model->faces, {}}, cam,
-                           pair.hoi_hand_mask, pair.inpaint_mask, set.scale);
-    } catch (const std::exception& ex) {
-      throw ComponentError("ManoParams", std::string("no contact with the object: ") + ex.what(),
-                           {}, kNonInteractive);
-    }
+    if (metric_depth)
+      scale = object_scale_from_depth(closed, pose, cam, pair.depth, pair.hoi_hand_mask,
+                                      pair.inpaint_mask);
+    if (scale.lambda <= 0) try {
+        scale = object_scale(closed, pose, ObjectMesh{posed.vertices, model->faces, {}}, cam,
+                             pair.hoi_hand_mask, pair.inpaint_mask, set.scale);
+      } catch (const std::exception& ex) {
+        throw ComponentError("ManoParams", std::string("no contact with the object: ") + ex.what(),
+                             {}, kNonInteractive);
+      }
     const double lambda = scale.lambda;
     // The object in the camera frame, metres, and its depth render (for occlusion, contact zone).
     ObjectMesh in_camera = closed;

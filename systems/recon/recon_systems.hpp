@@ -67,6 +67,12 @@ struct HandObjectSettings {
   HandRefinementSettings refinement;
   ObjectScaleSettings scale;
   double contact_m = 0.01;  // a hand farther than this from the object: Non-Interactive
+  // The depth adapter's maps are metric (16-bit PNG in millimetres, .npy in metres): they then
+  // give the object's scale (object_scale_from_depth). False for relative depth (a monocular
+  // estimator): only camera alignment's scale-invariant L_depth uses it. (A hand depth term
+  // against metric depth was tried: on the synthetic clips it made MPVPE worse, so it is not
+  // here.)
+  bool depth_metric = true;
   int object_points = 3000;
 };
 System make_hand_object_system(std::shared_ptr<const HandModel> model,

@@ -220,46 +220,43 @@ cv::Mat calibrated_target(const cv::Mat& mask, double bias) {
 }
 
 double sinkhorn_loss(const Points2d& a, const Points2d& b, double eps, int iterations,
-                     Points2d* grad) {
+                     Points2d* grad, SinkhornPotentials* warm) {
   const Eigen::Index n = a.rows(), m = b.rows();
   if (n == 0 || m == 0) {
     if (grad) grad->setZero(n, 2);
     return 0;
   }
-  Eigen::MatrixXd C(n, m);
+  // -C / eps, once, in both layouts: each half-iteration then reads contiguous memory.
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMajor Kr(n, m);
   for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = 0; j < m; ++j) C(i, j) = (a.row(i) - b.row(j)).squaredNorm();
+    for (Eigen::Index j = 0; j < m; ++j) Kr(i, j) = -(a.row(i) - b.row(j)).squaredNorm() / eps;
+  const Eigen::MatrixXd Kc = Kr;  // column-major copy
   // Log-domain: f, g dual potentials; P_ij = exp((f_i + g_j - C_ij) / eps) mu_i nu_j.
   const double log_mu = -std::log(static_cast<double>(n)),
                log_nu = -std::log(static_cast<double>(m));
   Eigen::VectorXd f = Eigen::VectorXd::Zero(n), g = Eigen::VectorXd::Zero(m);
-  auto lse = [](const double* v, Eigen::Index len, Eigen::Index stride) {
+  if (warm && warm->f.size() == n && warm->g.size() == m) f = warm->f, g = warm->g;
+  // -eps log sum_k exp(x_k + y_k / eps + log_w), x = a row or column of -C/eps.
+  Eigen::VectorXd buf(std::max(n, m));
+  auto soft_min = [&](const double* x, const double* y, Eigen::Index len, double log_w) {
     double mx = -1e300;
-    for (Eigen::Index k = 0; k < len; ++k) mx = std::max(mx, v[k * stride]);
-    double s = 0;
-    for (Eigen::Index k = 0; k < len; ++k) s += std::exp(v[k * stride] - mx);
-    return mx + std::log(s);
+    for (Eigen::Index k = 0; k < len; ++k) mx = std::max(mx, buf[k] = x[k] + y[k] / eps);
+    double sum = 0;
+    for (Eigen::Index k = 0; k < len; ++k) sum += std::exp(buf[k] - mx);
+    return -eps * (mx + std::log(sum) + log_w);
   };
-  Eigen::MatrixXd Z(n, m);
   for (int it = 0; it < iterations; ++it) {
-    // f_i = -eps log sum_j exp((g_j - C_ij)/eps + log nu_j)
-    for (Eigen::Index i = 0; i < n; ++i) {
-      Eigen::VectorXd row(m);
-      for (Eigen::Index j = 0; j < m; ++j) row[j] = (g[j] - C(i, j)) / eps + log_nu;
-      f[i] = -eps * lse(row.data(), m, 1);
-    }
-    for (Eigen::Index j = 0; j < m; ++j) {
-      Eigen::VectorXd col(n);
-      for (Eigen::Index i = 0; i < n; ++i) col[i] = (f[i] - C(i, j)) / eps + log_mu;
-      g[j] = -eps * lse(col.data(), n, 1);
-    }
+    for (Eigen::Index i = 0; i < n; ++i) f[i] = soft_min(&Kr(i, 0), g.data(), m, log_nu);
+    for (Eigen::Index j = 0; j < m; ++j) g[j] = soft_min(&Kc(0, j), f.data(), n, log_mu);
   }
+  if (warm) warm->f = f, warm->g = g;
   const double cost = f.mean() + g.mean();
   if (!grad) return cost;
   grad->setZero(n, 2);
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < m; ++j) {
-      const double P = std::exp((f[i] + g[j] - C(i, j)) / eps + log_mu + log_nu);
+      const double P = std::exp((f[i] + g[j]) / eps + Kr(i, j) + log_mu + log_nu);
       grad->row(i) += 2 * P * (a.row(i) - b.row(j));
     }
   return cost;

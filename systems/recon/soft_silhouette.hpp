@@ -41,8 +41,15 @@ double soft_iou_loss(const Points2d& u, const cv::Mat& mask, const cv::Rect& win
 // (pixels^2; = <P, C> + eps KL(P | mu nu) at convergence). grad (n x 2) = dOT_eps/da =
 // 2 sum_j P_ij (a_i - b_j): the envelope theorem, exact at convergence (the plan need not be
 // differentiated, which is why the dual value is returned rather than <P, C>).
+//
+// warm (optional): dual potentials to start from and to leave the result in. When its f and g
+// have n and m entries (the same points, moved a little, as in an optimizer's next step) the
+// iterations start there, so few are needed; otherwise from zero. Owned by the caller.
+struct SinkhornPotentials {
+  Eigen::VectorXd f, g;
+};
 double sinkhorn_loss(const Points2d& a, const Points2d& b, double epsilon, int iterations,
-                     Points2d* grad);
+                     Points2d* grad, SinkhornPotentials* warm = nullptr);
 
 // L_cover = 1 - sum S M / sum M: how much of the mask the splats leave uncovered. Unlike the
 // IoU it does not punish splats outside the mask, which is right where something the renderer

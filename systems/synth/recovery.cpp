@@ -180,6 +180,20 @@ nlohmann::json RecoveryTable::json() const {
   nlohmann::json j{{"reconstructed", samples.size()}, {"failed", failed}};
   for (const auto& [name, mm] : summary)
     j["summary"][name] = {{"mean", mm.first}, {"median", mm.second}};
+  j["samples"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Recovery& r = samples[i];
+    j["samples"].push_back({{"video_id", video_ids[i]},
+                            {"elevation_err_deg", r.elevation_err_deg},
+                            {"rotation_err_deg", r.rotation_err_deg},
+                            {"translation_err_pct", 100 * r.translation_err},
+                            {"scale_err", r.scale_err},
+                            {"mpvpe_mm", r.mpvpe_mm},
+                            {"mpvpe_init_mm", r.mpvpe_init_mm},
+                            {"contact_iou", r.contact_iou},
+                            {"pd_cm", r.pd_cm},
+                            {"pv_cm3", r.pv_cm3}});
+  }
   return j;
 }
 

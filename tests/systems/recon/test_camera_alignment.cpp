@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/recon/camera_alignment.hpp"
 #include "systems/recon/elevation_search.hpp"
 #include "systems/recon/instantmesh_frame.hpp"
+#include "systems/recon/object_scale.hpp"
 #include "systems/recon/object_source.hpp"
 #include "systems/render/rasterizer.hpp"
 
@@ -159,6 +161,42 @@ TEST(CameraAlignment, RecoversAKnownPoseFromAPerturbedOne) {
   EXPECT_LT(after, before / 2);
   EXPECT_LT(t_angle, 0.5);
   EXPECT_GT(r.soft_iou, 0.85);
+}
+
+}  // namespace
+}  // namespace freehoi
+
+namespace freehoi {
+namespace {
+
+// Metric depth fixes the scale: the cat posed in canonical units, rendered at lambda = 0.07
+// m/unit for the depth map, with a "hand" mask over part of it; the median ratio is 0.07.
+TEST(ObjectScale, FromMetricDepthIsTheTrueScale) {
+  const ObjectMesh cat = canonical_cat();
+  ObjectPose pose;
+  pose.R = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  pose.t = Eigen::Vector3d(0.1, -0.2, 6.0);
+  PinholeCamera cam;
+  cam.fx = cam.fy = 400, cam.cx = 160, cam.cy = 120, cam.width = 320, cam.height = 240;
+  const double lambda = 0.07;
+  ObjectMesh metric = cat;
+  metric.vertices =
+      (((cat.vertices.cast<double>() * pose.R.transpose()).rowwise() + pose.t.transpose()) * lambda)
+          .cast<float>();
+  RenderMesh rm;
+  rm.vertices = &metric.vertices;
+  rm.faces = &metric.faces;
+  const RenderImages truth = render(cam, {rm});
+  cv::Mat hand = cv::Mat::zeros(truth.mask.size(), CV_8U);
+  cv::rectangle(hand, cv::Rect(150, 100, 30, 30), cv::Scalar(255), cv::FILLED);
+  const ObjectScaleResult r =
+      object_scale_from_depth(cat, pose, cam, truth.depth, hand, truth.mask);
+  ASSERT_GE(r.pixels, 100);
+  EXPECT_NEAR(r.lambda, lambda, 1e-4);
+  // No depth where the object is: no scale (the caller falls back to the hand's depth).
+  const ObjectScaleResult none = object_scale_from_depth(
+      cat, pose, cam, cv::Mat::zeros(truth.depth.size(), CV_32F), hand, truth.mask);
+  EXPECT_EQ(none.lambda, 0);
 }
 
 }  // namespace
