@@ -48,10 +48,7 @@ int main(int argc, char** argv) {
   const std::size_t paired = construct(con).paired;
   ReconstructOptions o;
   o.construct_store = con.store_dir;
-  o.meshes_dir = syn.out_dir + "/meshes";
-  o.hands_dir = syn.out_dir + "/hamer";
-  o.keypoints_dir = syn.out_dir + "/openpose";
-  o.depth_dir = syn.out_dir + "/depth";
+  use_synthetic_clip_adapters(o, syn.out_dir);
   o.progress = false;
   std::map<int, double> seconds;
   std::size_t reconstructed = 0;

@@ -14,8 +14,14 @@ BuildDatasetResult build_dataset(const BuildDatasetOptions& o) {
   con.progress = o.progress;
   ConstructDownstream more;
   more.name = "build-dataset";
-  more.add_systems = [&](Scheduler& graph) { add_reconstruct_systems(graph, o.reconstruct); };
-  more.on_entity = [&](EntityRecord& e) { r.reconstruct.count(e, o.reconstruct); };
+  std::shared_ptr<const HandModel> model;
+  more.add_systems = [&](Scheduler& graph) {
+    model = add_reconstruct_systems(graph, o.reconstruct);
+  };
+  more.on_entity = [&](EntityRecord& e) {
+    write_reconstruction_sheet(e, o.reconstruct, *model);
+    r.reconstruct.count(e);
+  };
   more.on_summary = [&](const PipelineSummary& s) { r.reconstruct.finish(s, con.store_dir); };
   r.construct = construct(con, &more);
   if (r.construct.interrupted) return r;

@@ -30,7 +30,8 @@ std::string ReconstructResult::report_table() const {
   return o.str();
 }
 
-void add_reconstruct_systems(Scheduler& graph, const ReconstructOptions& o) {
+std::shared_ptr<const HandModel> add_reconstruct_systems(Scheduler& graph,
+                                                         const ReconstructOptions& o) {
   std::shared_ptr<const ObjectMeshProvider> meshes;
   if (!o.meshes_dir.empty())
     meshes = std::make_shared<InstantMeshDirectory>(o.meshes_dir);
@@ -49,17 +50,25 @@ void add_reconstruct_systems(Scheduler& graph, const ReconstructOptions& o) {
   graph.add(make_contact_map_system());
   graph.add(make_part_contacts_system(model));
   graph.add(make_captions_system(o.dsc_dir));
+  if (!o.contact_sheets_dir.empty()) std::filesystem::create_directories(o.contact_sheets_dir);
+  return model;
 }
 
-void ReconstructResult::count(const EntityRecord& e, const ReconstructOptions& o) {
-  if (!o.contact_sheets_dir.empty())
-    if (const ClipMeta* meta = e.find<ClipMeta>(); meta && e.find<PairImages>()) {
-      if (!sheet_model || sheet_model->name != o.hand)
-        sheet_model = std::make_shared<const HandModel>(load_hand_model(o.hand));
-      std::filesystem::create_directories(o.contact_sheets_dir);
-      write_png(o.contact_sheets_dir + "/" + meta->video_id + ".png",
-                reconstruction_sheet(e, *sheet_model));
-    }
+void use_synthetic_clip_adapters(ReconstructOptions& o, const std::string& dir) {
+  o.meshes_dir = dir + "/meshes";
+  o.hands_dir = dir + "/hamer";
+  o.keypoints_dir = dir + "/openpose";
+  o.depth_dir = dir + "/depth";
+}
+
+void write_reconstruction_sheet(const EntityRecord& e, const ReconstructOptions& o,
+                                const HandModel& model) {
+  if (o.contact_sheets_dir.empty()) return;
+  if (const ClipMeta* meta = e.find<ClipMeta>(); meta && e.find<PairImages>())
+    write_png(o.contact_sheets_dir + "/" + meta->video_id + ".png", reconstruction_sheet(e, model));
+}
+
+void ReconstructResult::count(const EntityRecord& e) {
   if (const Failure* f = e.find<Failure>())
     ++failure_categories[!f->category.empty() ? f->category
                          : f->system == "select_clip" || f->system == "pair_o2hoi"
@@ -88,7 +97,7 @@ void ReconstructResult::finish(const PipelineSummary& s, const std::string& stor
 
 ReconstructResult reconstruct(const ReconstructOptions& o) {
   Scheduler graph;
-  add_reconstruct_systems(graph, o);
+  const auto model = add_reconstruct_systems(graph, o);
   StoreReader input(o.construct_store, component_catalog());
   StoreSource source(input);
   StoreWriter store(o.store_dir, component_catalog(),
@@ -99,7 +108,10 @@ ReconstructResult reconstruct(const ReconstructOptions& o) {
   run.progress = o.progress;
   run.run.threads = o.threads;
   run.run.batch = 1;  // a clip is seconds of work
-  run.on_entity = [&](EntityRecord& e) { r.count(e, o); };
+  run.on_entity = [&](EntityRecord& e) {
+    write_reconstruction_sheet(e, o, *model);
+    r.count(e);
+  };
   r.finish(run_to_store(graph, source, store, run), o.store_dir);
   return r;
 }

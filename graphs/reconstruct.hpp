@@ -47,20 +47,26 @@ struct ReconstructResult {
   std::map<std::string, std::size_t> failure_categories;  // the appendix's table
   std::vector<std::string> duplicates;
   bool interrupted = false;
-  std::string report_table() const;  // markdown, failure categories with shares
-  // One finished entity into the counts (and its contact sheet, when options ask for one).
-  void count(const EntityRecord& finished, const ReconstructOptions& options);
+  std::string report_table() const;          // markdown, failure categories with shares
+  void count(const EntityRecord& finished);  // one finished entity into the counts
   // The run's summary into the counts; writes STORE/reconstruct_report.{json,md}.
   void finish(const PipelineSummary& summary, const std::string& store_dir);
-
- private:
-  std::shared_ptr<const HandModel> sheet_model;  // loaded on the first contact sheet
 };
 
 ReconstructResult reconstruct(const ReconstructOptions& options);
 
-// The reconstruct systems added to `graph` (build_dataset runs them after construct's).
-// Throws std::invalid_argument when no object mesh source is given.
-void add_reconstruct_systems(Scheduler& graph, const ReconstructOptions& options);
+// The reconstruct systems added to `graph` (build_dataset runs them after construct's); returns
+// the hand model they use. Throws std::invalid_argument when no object mesh source is given.
+std::shared_ptr<const HandModel> add_reconstruct_systems(Scheduler& graph,
+                                                         const ReconstructOptions& options);
+
+// A finished entity's sheet (recon_sheet.hpp) into options.contact_sheets_dir, if that is set;
+// on the writer's thread, while the entity still holds the stages' transient components.
+void write_reconstruction_sheet(const EntityRecord& finished, const ReconstructOptions& options,
+                                const HandModel& model);
+
+// The adapter inputs `freehoi synth-clips` writes under clips_dir (meshes/, hamer/, openpose/,
+// depth/) as reconstruct's adapters.
+void use_synthetic_clip_adapters(ReconstructOptions& options, const std::string& clips_dir);
 
 }  // namespace freehoi

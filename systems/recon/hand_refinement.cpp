@@ -50,7 +50,7 @@ struct MaskTarget {
 
 Terms evaluate(const HandRefinementInputs& in, const HandRefinementSettings& s,
                const HandParameterVector& x, const MeshDistance* surface, const InsideTest* inside,
-               const MaskTarget& mt, bool with_gradient) {
+               const MaskTarget& mt, bool with_gradient, bool report_iou) {
   const HandModel& model = *in.model;
   const Eigen::Index nv = model.num_vertices();
   PointsXd V(nv, 3);
@@ -101,8 +101,8 @@ Terms evaluate(const HandRefinementInputs& in, const HandRefinementSettings& s,
     const cv::Mat* ignore = in.object_depth ? nullptr : in.unknown;
     const double lm = soft_coverage_loss(u, mt.target, whole, {mt.sigma, 0.9},
                                          with_gradient ? &gu : nullptr, ignore);
-    t.mask_iou =
-        1 - soft_iou_loss(u, mt.target, whole, {mt.sigma, 0.9}, nullptr, ignore);  // reported
+    if (report_iou)  // reported only: the loss is the coverage
+      t.mask_iou = 1 - soft_iou_loss(u, mt.target, whole, {mt.sigma, 0.9}, nullptr, ignore);
     t.total += s.mask_weight * lm;
     if (with_gradient)
       for (std::size_t k = 0; k < seen.size(); ++k) {
@@ -208,11 +208,11 @@ HandRefinementReport refine_hand_in_image(const HandRefinementInputs& in, ManoPa
   double best_loss = 1e300;
   for (int it = 0; it <= s.iterations; ++it) {
     const bool last = it == s.iterations;
-    const Terms T = evaluate(in, s, x, surface.get(), inside.get(), mt, !last);
+    const Terms T = evaluate(in, s, x, surface.get(), inside.get(), mt, !last, it == 0);
     if (it == 0) r.initial_loss = T.total, r.initial_mask_iou = T.mask_iou;
     if (T.total < best_loss) {
       best_loss = T.total, best = x;
-      r.final_mask_iou = T.mask_iou, r.final_penetration = T.penetration;
+      r.final_penetration = T.penetration;
     }
     if (last) break;
     m = b1 * m + (1 - b1) * T.gradient;
@@ -225,6 +225,7 @@ HandRefinementReport refine_hand_in_image(const HandRefinementInputs& in, ManoPa
     r.iterations = it + 1;
   }
   r.final_loss = best_loss;
+  r.final_mask_iou = evaluate(in, s, best, surface.get(), inside.get(), mt, false, true).mask_iou;
   hand = unpack_hand_parameters(best, static_cast<HandSide>(hand.side));
   return r;
 }

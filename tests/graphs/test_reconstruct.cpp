@@ -46,10 +46,7 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
   ReconstructOptions o;
   o.construct_store = con.store_dir;
-  o.meshes_dir = syn.out_dir + "/meshes";
-  o.hands_dir = syn.out_dir + "/hamer";
-  o.keypoints_dir = syn.out_dir + "/openpose";
-  o.depth_dir = syn.out_dir + "/depth";
+  use_synthetic_clip_adapters(o, syn.out_dir);
   o.progress = false;
   for (int threads : {2, 1}) {
     if (threads == 1 && FREEHOI_SANITIZED) break;
