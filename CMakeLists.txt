@@ -45,10 +45,11 @@ find_package(nlohmann_json REQUIRED)
 add_library(freehoi_core
   engine/field.cpp engine/schema.cpp engine/registry.cpp engine/scheduler.cpp
   engine/cancellation.cpp engine/progress.cpp engine/query.cpp engine/catalog.cpp
-  engine/entity_json.cpp engine/failure.cpp engine/pipeline.cpp
+  engine/entity_json.cpp engine/failure.cpp engine/pipeline.cpp engine/part.cpp
   engine/store/hdf5.cpp engine/store/chunk_codec.cpp engine/store/dataset_writer.cpp
   engine/store/shard_buffer.cpp engine/store/shard_file.cpp engine/store/store_writer.cpp
-  engine/store/store_reader.cpp engine/store/chunk_reader.cpp engine/store/index_table.cpp)
+  engine/store/store_reader.cpp engine/store/chunk_reader.cpp engine/store/index_table.cpp
+  engine/store/merge_stores.cpp)
 target_include_directories(freehoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(freehoi_core PUBLIC Eigen3::Eigen TBB::tbb ${HDF5_C_LIBRARIES}
   nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
@@ -66,6 +67,19 @@ find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
+
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features registration io)
+
+# The point-cloud work on PCL, in a library of its own so PCL's headers and definitions stay
+# out of the rest.
+add_library(freehoi_pointcloud systems/recon/contact_zone_icp.cpp systems/mesh/point_normals.cpp
+  systems/mesh/pcd_file.cpp)
+target_include_directories(freehoi_pointcloud PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(freehoi_pointcloud PRIVATE ${PCL_DEFINITIONS})
+# Only the PCL libraries used (PCL_LIBRARIES would add VTK's rendering and Qt).
+target_link_libraries(freehoi_pointcloud PUBLIC Eigen3::Eigen
+  PRIVATE pcl_common pcl_kdtree pcl_search pcl_features pcl_registration pcl_io)
 
 # Systems and graphs of the pipeline stages.
 add_library(freehoi_systems
@@ -92,12 +106,13 @@ add_library(freehoi_systems
   systems/recon/hand_init.cpp systems/recon/hand_refinement.cpp systems/recon/object_source.cpp
   systems/recon/object_scale.cpp systems/recon/recon_systems.cpp systems/recon/recon_sheet.cpp
   systems/caption/dsc.cpp systems/caption/captions_system.cpp systems/split/dataset_split.cpp
+  systems/scale/slurm_script.cpp
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
   graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp
   graphs/contacts.cpp graphs/demo.cpp graphs/reconstruct.cpp graphs/dsc_prompts.cpp
   graphs/split_store.cpp graphs/build_dataset.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
-  nanoflann::nanoflann Ceres::ceres)
+  nanoflann::nanoflann Ceres::ceres freehoi_pointcloud)
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(freehoi_systems PRIVATE FREEHOI_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 

@@ -12,6 +12,7 @@
 #include "engine/entity_json.hpp"
 #include "engine/query.hpp"
 #include "engine/store/hdf5.hpp"
+#include "engine/store/merge_stores.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/build_dataset.hpp"
 #include "graphs/construct.hpp"
@@ -25,7 +26,9 @@
 #include "systems/data/data_dir.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/export_mesh.hpp"
+#include "systems/mesh/pcd_file.hpp"
 #include "systems/render/previews.hpp"
+#include "systems/scale/slurm_script.hpp"
 #include "systems/synth/recovery.hpp"
 #include "systems/synth/synthetic_clip.hpp"
 
@@ -48,10 +51,17 @@ std::string human_bytes(std::uint64_t b) {
   return buf;
 }
 
-int cmd_info(const std::string& store, bool json, bool verify) {
+int cmd_info(const std::string& store, bool json, bool verify, nlohmann::json* json_out = nullptr,
+             StoreInfo* totals = nullptr) {
   StoreReader reader(store, component_catalog());
   if (verify) reader.verify();
   const StoreInfo info = reader.info();
+  if (totals) {
+    totals->entities += info.entities;
+    totals->failed += info.failed;
+    totals->shards += info.shards;
+    totals->file_bytes += info.file_bytes;
+  }
   if (json) {
     nlohmann::json j;
     j["store"] = store;
@@ -67,7 +77,10 @@ int cmd_info(const std::string& store, bool json, bool verify) {
                                  {"raw_bytes", c.raw_bytes},
                                  {"schema", nlohmann::json::parse(c.schema->to_json())}};
     }
-    std::cout << j.dump(2) << "\n";
+    if (json_out)
+      *json_out = std::move(j);
+    else
+      std::cout << j.dump(2) << "\n";
     return 0;
   }
   std::printf("store      %s\n", store.c_str());
@@ -116,7 +129,30 @@ int cmd_info(const std::string& store, bool json, bool verify) {
   return 0;
 }
 
-int cmd_query(const std::string& store, const std::string& where, bool json) {
+// Several stores (the parts of a scaled-out run): each in turn, then the totals; with --json
+// a JSON array of the stores' objects.
+int cmd_info_stores(const std::vector<std::string>& stores, bool json, bool verify) {
+  if (stores.size() == 1) return cmd_info(stores[0], json, verify);
+  nlohmann::json all = nlohmann::json::array();
+  StoreInfo totals;
+  for (std::size_t i = 0; i < stores.size(); ++i) {
+    if (!json && i) std::printf("\n");
+    nlohmann::json j;
+    if (int rc = cmd_info(stores[i], json, verify, json ? &j : nullptr, &totals)) return rc;
+    if (json) all.push_back(std::move(j));
+  }
+  if (json) {
+    std::cout << all.dump(2) << "\n";
+  } else {
+    std::printf("\ntotal      %zu stores: %zu entities (%zu failed), %zu shards, %s on disk\n",
+                stores.size(), totals.entities, totals.failed, totals.shards,
+                human_bytes(totals.file_bytes).c_str());
+  }
+  return 0;
+}
+
+int cmd_query(const std::string& store, const std::string& where, bool json,
+              bool name_store = false) {
   const Query q(where, component_catalog());
   StoreReader reader(store, component_catalog());
   const IndexTable index = reader.load_index(json ? kIndexAll : q.columns());
@@ -129,6 +165,7 @@ int cmd_query(const std::string& store, const std::string& where, bool json) {
     }
     nlohmann::json j;
     j["id"] = std::to_string(index.entity_id[i]);  // string: ids exceed JSON's safe integers
+    if (name_store) j["store"] = store;
     for (const auto& c : index.columns) {
       if (c.def->kind == IndexColumn::Kind::kBits)
         j[c.def->name] = c.values[i];
@@ -145,11 +182,43 @@ int cmd_query(const std::string& store, const std::string& where, bool json) {
   return 0;
 }
 
-int cmd_export(const std::string& store, std::uint64_t id, const std::string& format,
+// An entity's point cloud as PCD (metres, world frame): ObjectPoints (with the faces' normals)
+// or ContactZone (with its estimated normals).
+int export_pcd(const EntityRecord& rec, std::uint64_t id, const std::string& cloud,
                std::string out) {
+  PointCloudData data;
+  if (cloud == "object") {
+    const auto* p = rec.find<ObjectPoints>();
+    if (!p) {
+      std::fprintf(stderr, "freehoi: entity %llu has no ObjectPoints\n",
+                   static_cast<unsigned long long>(id));
+      return 1;
+    }
+    data.points = (p->points * p->scale_m).rowwise() + p->centre_m.transpose();
+    data.normals = p->normals;
+  } else {
+    const auto* z = rec.find<ContactZone>();
+    if (!z) {
+      std::fprintf(stderr, "freehoi: entity %llu has no ContactZone (reconstruct writes it)\n",
+                   static_cast<unsigned long long>(id));
+      return 1;
+    }
+    data.points = z->points_m;
+    data.normals = z->normals;
+  }
+  if (out.empty()) out = std::to_string(id) + "." + cloud + ".pcd";
+  write_pcd(out, data);
+  std::printf("wrote %s (%lld points, metres)\n", out.c_str(),
+              static_cast<long long>(data.points.rows()));
+  return 0;
+}
+
+int cmd_export(const std::string& store, std::uint64_t id, const std::string& format,
+               const std::string& cloud, std::string out) {
   StoreReader reader(store, component_catalog());
   EntityRecord rec;
   reader.read(id, rec);
+  if (format == "pcd") return export_pcd(rec, id, cloud, out);
   const auto* mesh = rec.find<ObjectMesh>();
   if (!mesh) {
     std::fprintf(stderr, "freehoi: entity %llu has no ObjectMesh%s\n",
@@ -348,18 +417,21 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "freehoi 0.1.0");
 
-  std::string store, where, format = "obj", out, input;
+  std::string store, where, format = "obj", cloud = "object", out, input;
+  std::vector<std::string> stores;  // info, query and merge take several
   bool json = false, verify = false;
   std::uint64_t id = 0;
   ImportMeshesOptions imp;
 
   auto* info = app.add_subcommand("info", "entities, components, sizes and schemas of a store");
-  info->add_option("STORE", store, "store directory")->required();
+  info->add_option("STORE", stores, "store directories (several: each, then the totals)")
+      ->required();
   info->add_flag("--json", json, "print JSON");
   info->add_flag("--verify", verify, "read and check every row of every component");
 
   auto* query = app.add_subcommand("query", "ids of the entities matching an expression");
-  query->add_option("STORE", store, "store directory")->required();
+  query->add_option("STORE", stores, "store directories (several: the matches of each in turn)")
+      ->required();
   query
       ->add_option("--where", where,
                    "e.g. 'group=push and label:0', 'object=bunny', 'status=failed', "
@@ -367,13 +439,63 @@ int main(int argc, char** argv) {
       ->required();
   query->add_flag("--json", json, "one JSON object per line instead of bare ids");
 
-  auto* exp = app.add_subcommand("export", "write an entity's object mesh with assimp");
+  SlurmScriptOptions slm;
+  auto* slurm_cmd = app.add_subcommand(
+      "slurm-script",
+      "write sbatch scripts for a run in N parts: a job array (one task a part, --resume on "
+      "requeue), a merge job after it, and submit.sh; then edit them and run submit.sh");
+  slurm_cmd->add_option("--parts", slm.parts, "N: array tasks (parts)")->required();
+  slurm_cmd->add_option("--store", slm.out, "the merged store the merge job writes")->required();
+  slurm_cmd->add_option("--dir", slm.dir, "where the scripts go (default .)");
+  slurm_cmd->add_option("--cpus", slm.cpus_per_task, "CPUs (and --threads) per task, default 2");
+  slurm_cmd->add_option("--time", slm.time_limit, "time limit per task, default 24:00:00");
+  slurm_cmd->add_option("--job-name", slm.job_name, "default freehoi");
+  slurm_cmd->add_option("--partition", slm.partition, "Slurm partition (default: the cluster's)");
+  slurm_cmd->add_option("--freehoi", slm.freehoi,
+                        "the freehoi binary the tasks run (default: this one)");
+  slurm_cmd
+      ->add_option("COMMAND", slm.command,
+                   "after --: the freehoi command and its arguments, without --out and "
+                   "--part (e.g. -- reconstruct CON --meshes M --hands H)")
+      ->required();
+  MergeOptions mrg;
+  auto* merge_cmd =
+      app.add_subcommand("merge",
+                         "one store from several (the parts of --part I/N runs): shards copied and "
+                         "renumbered, not rewritten; duplicate entity ids refused");
+  merge_cmd->add_option("STORE", mrg.inputs, "input store directories")->required();
+  merge_cmd->add_option("--out", mrg.output, "output store (must not exist, or be empty)")
+      ->required();
+  merge_cmd->add_flag("!--no-verify", mrg.verify,
+                      "skip reading every row of the inputs (checksums) before merging");
+
+  auto* exp = app.add_subcommand(
+      "export", "write an entity's object mesh (assimp) or a point cloud as PCD (PCL)");
   exp->add_option("STORE", store, "store directory")->required();
   exp->add_option("--id", id, "entity id (from query)")->required();
-  exp->add_option("--format", format, "obj, ply or glb")
-      ->check(CLI::IsMember({"obj", "ply", "glb"}));
+  exp->add_option("--format", format, "obj, ply, glb (the mesh) or pcd (a point cloud)")
+      ->check(CLI::IsMember({"obj", "ply", "glb", "pcd"}));
+  exp->add_option("--cloud", cloud,
+                  "with --format pcd: object (ObjectPoints) or zone "
+                  "(ContactZone), metres; default object")
+      ->check(CLI::IsMember({"object", "zone"}));
   exp->add_option("--out", out, "output file (default ID.FORMAT)");
 
+  // --part I/N on every construction command (engine/part.hpp).
+  auto add_part_option = [&](CLI::App* c, Part& part) {
+    c->add_option_function<std::string>(
+         "--part",
+         [&part](const std::string& text) {
+           try {
+             part = parse_part(text);
+           } catch (const std::invalid_argument& e) {
+             throw CLI::ValidationError(e.what());
+           }
+         },
+         "I/N: only the entities of part I of N (0 <= I < N, by a hash of the source key), for "
+         "N array tasks that each write their own store; join them with merge")
+        ->type_name("I/N");
+  };
   auto add_import_options = [&](CLI::App* c) {
     c->add_option("--threads", imp.threads, "worker threads (default: all cores)");
     c->add_option("--points", imp.sample.num_points,
@@ -395,6 +517,7 @@ int main(int argc, char** argv) {
                                     "into a store: validate, sample N_O points, normalize");
   import->add_option("DIR", imp.input_dir, "directory searched recursively")->required();
   import->add_option("--out", imp.store_dir, "store directory")->required();
+  add_part_option(import, imp.part);
   import->add_flag("--resume", imp.resume, "continue a store: skip files it already holds");
   add_import_options(import);
 
@@ -488,6 +611,7 @@ int main(int argc, char** argv) {
                    "labels.json (SSv2), boxes.json (Something-Else), videos/, optional masks/")
       ->required();
   construct_cmd->add_option("--out", con.store_dir, "store directory")->required();
+  add_part_option(construct_cmd, con.part);
   construct_cmd->add_flag("--resume", con.resume, "continue a store: skip clips it already holds");
   add_construct_inputs(construct_cmd, con);
   construct_cmd->add_option("--threads", con.threads, "worker threads (default: all cores)");
@@ -524,11 +648,14 @@ int main(int argc, char** argv) {
       ->add_option("CONSTRUCT_STORE", rec.construct_store, "the store freehoi construct wrote")
       ->required();
   reconstruct_cmd->add_option("--out", rec.store_dir, "output store")->required();
+  add_part_option(reconstruct_cmd, rec.part);
   reconstruct_cmd->add_flag("--resume", rec.resume, "continue the output store");
   add_reconstruct_inputs(reconstruct_cmd, rec);
   reconstruct_cmd->add_option("--shard-entities", rec.write.shard_entities,
                               "samples per shard (default 65536; a shard also closes at 32 MiB)");
   reconstruct_cmd->add_option("--threads", rec.threads, "worker threads (default: all cores)");
+  reconstruct_cmd->add_option("--max-in-flight", rec.max_in_flight,
+                              "clips in memory at once (default 4 x threads)");
   reconstruct_cmd->add_flag("!--no-progress", rec.progress, "no progress line");
 
   BuildDatasetOptions bld;
@@ -539,6 +666,7 @@ int main(int argc, char** argv) {
   build_cmd->add_option("DIR", bld.construct.input_dir, "as construct's DIR")->required();
   build_cmd->add_option("--out", bld.store_dir, "the dataset store (STORE.unsplit kept beside)")
       ->required();
+  add_part_option(build_cmd, bld.part);
   build_cmd->add_flag("--resume", bld.resume, "continue STORE.unsplit, then split again");
   add_construct_inputs(build_cmd, bld.construct);
   add_reconstruct_inputs(build_cmd, bld.reconstruct);
@@ -605,9 +733,30 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keep stdout and stderr lines in order
   install_interrupt_handlers();
   try {
-    if (*info) return cmd_info(store, json, verify);
-    if (*query) return cmd_query(store, where, json);
-    if (*exp) return cmd_export(store, id, format, out);
+    if (*info) return cmd_info_stores(stores, json, verify);
+    if (*query) {
+      for (const auto& st : stores)
+        if (int rc = cmd_query(st, where, json, stores.size() > 1)) return rc;
+      return 0;
+    }
+    if (*slurm_cmd) {
+      if (slm.freehoi.empty() || slm.freehoi == "freehoi") {
+        std::error_code ec;
+        const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+        slm.freehoi = ec ? argv[0] : self.string();
+      }
+      const SlurmScripts w = write_slurm_scripts(slm);
+      std::printf("wrote %s, %s and %s\nsubmit with: bash %s\n", w.array_script.c_str(),
+                  w.merge_script.c_str(), w.submit_script.c_str(), w.submit_script.c_str());
+      return 0;
+    }
+    if (*merge_cmd) {
+      const MergeResult r = merge_stores(mrg, component_catalog());
+      std::printf("merge: %zu stores, %zu shards, %zu entities -> %s%s\n", r.stores, r.shards,
+                  r.entities, mrg.output.c_str(), mrg.verify ? " (inputs verified)" : "");
+      return 0;
+    }
+    if (*exp) return cmd_export(store, id, format, cloud, out);
     if (*show) return cmd_show(store, id, full);
     if (*import) return report_import(import_meshes(imp), imp.store_dir);
     if (*demo) {

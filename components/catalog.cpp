@@ -53,8 +53,8 @@ std::vector<IndexColumn> index_columns() {
 const ComponentCatalog& component_catalog() {
   static const ComponentCatalog catalog(
       catalog_entries<SourceFile, ClipMeta, FramePair, Masks, ObjectMesh, ObjectPoints, Camera,
-                      ManoParams, HandVertices, Joints21, ContactMaps, PartContacts, Captions,
-                      TextFeatures, Split, Quality, Failure, Provenance>(),
+                      ManoParams, HandVertices, Joints21, ContactZone, ContactMaps, PartContacts,
+                      Captions, TextFeatures, Split, Quality, Failure, Provenance>(),
       index_columns());
   return catalog;
 }

@@ -15,6 +15,7 @@
 #include "components/captions.hpp"
 #include "components/clip_meta.hpp"
 #include "components/contact_maps.hpp"
+#include "components/contact_zone.hpp"
 #include "components/frame_pair.hpp"
 #include "components/hand_vertices.hpp"
 #include "components/joints21.hpp"

@@ -9,14 +9,19 @@ namespace freehoi {
 
 namespace {
 
-// Skips the entities whose source key is in `done`.
+// Skips the entities of other parts and those whose source key is in `done`.
 class ResumeSource final : public EntitySource {
  public:
-  ResumeSource(EntitySource& inner, const std::unordered_set<std::string>* done,
+  ResumeSource(EntitySource& inner, const std::unordered_set<std::string>* done, Part part,
                PipelineSummary& summary)
-      : inner_(inner), done_(done), summary_(summary) {}
+      : inner_(inner), done_(done), part_(part), summary_(summary) {}
   bool next(EntityRecord& out) override {
     while (inner_.next(out)) {
+      if (!part_.contains(out.id())) {
+        ++summary_.other_parts;
+        out.clear();
+        continue;
+      }
       const auto* src = out.find<SourceFile>();
       if (done_ && src && done_->count(src->key)) {
         ++summary_.skipped;
@@ -30,12 +35,14 @@ class ResumeSource final : public EntitySource {
   std::int64_t size_hint() const override {
     const std::int64_t n = inner_.size_hint();
     const auto done = static_cast<std::int64_t>(done_ ? done_->size() : 0);
-    return n < 0 ? n : std::max<std::int64_t>(0, n - done);
+    // With parts, about 1/N of the source (the exact count is known only at the end).
+    return n < 0 ? n : std::max<std::int64_t>(0, (n + part_.count - 1) / part_.count - done);
   }
 
  private:
   EntitySource& inner_;
   const std::unordered_set<std::string>* done_;
+  Part part_;
   PipelineSummary& summary_;
 };
 
@@ -75,7 +82,7 @@ PipelineSummary run(Scheduler& graph, EntitySource& source,
                     const std::unordered_set<std::string>* done, const PipelineOptions& o,
                     std::function<bool(EntityRecord&)> store) {
   PipelineSummary summary;
-  ResumeSource resumed(source, done, summary);
+  ResumeSource resumed(source, done, o.part, summary);
   Progress progress(o.name, resumed.size_hint(), 1.0, o.progress);
   CountingSink sink(o, summary, progress, std::move(store));
   RunOptions run = o.run;

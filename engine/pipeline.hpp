@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/part.hpp"
 #include "engine/registry.hpp"
 #include "engine/scheduler.hpp"
 #include "engine/store/store_writer.hpp"
@@ -34,6 +35,9 @@ struct PipelineOptions {
   std::string name = "run";  // progress label
   RunOptions run;            // should_stop defaults to interrupted() (engine/cancellation.hpp)
   bool progress = true;
+  // Only the source's entities in this part go through the graph (part.hpp); the others are
+  // counted in PipelineSummary::other_parts.
+  Part part;
   // Called in source order, on the writer's thread, with each finished entity before it is
   // stored (counting results, writing a picture). It may throw only for fatal errors.
   std::function<void(EntityRecord&)> on_entity;
@@ -44,6 +48,7 @@ struct PipelineSummary {
   std::size_t stored = 0;
   std::size_t failed = 0;               // stored with a Failure (including those that came failed)
   std::size_t skipped = 0;              // already in the store (resume)
+  std::size_t other_parts = 0;          // in another part (PipelineOptions::part)
   std::vector<std::string> duplicates;  // "entity ID (KEY): id already in the store"
   // Failures by "system" and by "system/category" (category only when set).
   std::map<std::string, std::size_t> failures;

@@ -8,7 +8,8 @@ namespace freehoi {
 BuildDatasetResult build_dataset(const BuildDatasetOptions& o) {
   BuildDatasetResult r;
   ConstructOptions con = o.construct;
-  con.store_dir = o.store_dir + ".unsplit";
+  con.store_dir = o.part.whole() ? o.store_dir + ".unsplit" : o.store_dir;
+  con.part = o.part;
   con.resume = o.resume;
   con.threads = o.threads;
   con.progress = o.progress;
@@ -24,7 +25,7 @@ BuildDatasetResult build_dataset(const BuildDatasetOptions& o) {
   };
   more.on_summary = [&](const PipelineSummary& s) { r.reconstruct.finish(s, con.store_dir); };
   r.construct = construct(con, &more);
-  if (r.construct.interrupted) return r;
+  if (r.construct.interrupted || !o.part.whole()) return r;  // a part: merge, then split
   if (o.resume && std::filesystem::exists(o.store_dir)) {
     if (!std::filesystem::exists(std::filesystem::path(o.store_dir) / "freehoi-store.json"))
       throw std::runtime_error("build-dataset --resume: " + o.store_dir +

@@ -7,6 +7,7 @@
 // --resume continues STORE.unsplit and makes STORE again (the split needs every sample).
 #pragma once
 
+#include "engine/part.hpp"
 #include "graphs/construct.hpp"
 #include "graphs/reconstruct.hpp"
 #include "graphs/split_store.hpp"
@@ -19,6 +20,9 @@ struct BuildDatasetOptions {
   SplitSettings split;
   std::string store_dir;  // the dataset; STORE.unsplit is kept beside it
   bool resume = false;
+  // Only this part (engine/part.hpp): the part's unsplit samples go to store_dir itself and
+  // the split waits for `merge` of all parts (then `split`).
+  Part part;
   int threads = 0;
   bool progress = true;
 };

@@ -132,6 +132,7 @@ ConstructResult construct(const ConstructOptions& o, const ConstructDownstream* 
   PipelineOptions run;
   run.name = downstream ? downstream->name : "construct";
   run.progress = o.progress;
+  run.part = o.part;
   run.run.threads = o.threads;
   run.run.max_in_flight = o.max_in_flight;
   run.run.batch = 1;  // clips are heavy: one per message keeps all cores busy

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/part.hpp"
 #include "engine/pipeline.hpp"
 #include "engine/store/write_options.hpp"
 #include "systems/video/clip_filter.hpp"
@@ -26,6 +27,7 @@ struct ConstructOptions {
   std::string input_dir;
   std::string store_dir;
   bool resume = false;
+  Part part;                       // only the entities of this part (engine/part.hpp)
   std::string action_groups;       // "" = the data directory's action_groups.json
   std::string masks = "grabcut";   // "grabcut", "files" (input_dir/masks) or a directory
   std::string matches = "sift";    // "sift" or a directory of correspondence files

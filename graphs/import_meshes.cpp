@@ -71,6 +71,7 @@ ImportMeshesResult import_meshes(const ImportMeshesOptions& o) {
   PipelineOptions run;
   run.name = "import-meshes";
   run.progress = o.progress;
+  run.part = o.part;
   run.run.threads = o.threads;
   run.run.max_in_flight = o.max_in_flight;
   const PipelineSummary s = run_to_store(graph, source, store, run);

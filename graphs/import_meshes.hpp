@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/part.hpp"
 #include "engine/store/write_options.hpp"
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/sample_points.hpp"
@@ -25,6 +26,7 @@ struct ImportMeshesOptions {
   // false: the store must be new. true: skip the files whose key the store already holds
   // (--resume), and add the rest as new shards.
   bool resume = false;
+  Part part;                      // only the entities of this part (engine/part.hpp)
   int threads = 0;                // 0 = all cores
   std::size_t max_in_flight = 0;  // 0 = 4 x threads
   MeshLoadSettings load;

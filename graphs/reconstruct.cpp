@@ -106,8 +106,10 @@ ReconstructResult reconstruct(const ReconstructOptions& o) {
   PipelineOptions run;
   run.name = "reconstruct";
   run.progress = o.progress;
+  run.part = o.part;
   run.run.threads = o.threads;
   run.run.batch = 1;  // a clip is seconds of work
+  run.run.max_in_flight = o.max_in_flight;
   run.on_entity = [&](EntityRecord& e) {
     write_reconstruction_sheet(e, o, *model);
     r.count(e);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/part.hpp"
 #include "engine/pipeline.hpp"
 #include "engine/store/write_options.hpp"
 #include "systems/recon/recon_systems.hpp"
@@ -25,6 +26,7 @@ struct ReconstructOptions {
   std::string construct_store;  // input
   std::string store_dir;        // output
   bool resume = false;
+  Part part;                  // only the entities of this part (engine/part.hpp)
   std::string meshes_dir;     // InstantMesh adapter, or:
   std::string mesh_library;   // the retrieval stand-in's library store
   std::string hands_dir;      // HaMeR adapter, or:
@@ -38,6 +40,9 @@ struct ReconstructOptions {
   CameraAlignmentSystemSettings alignment;
   HandObjectSettings hand_object;
   int threads = 0;
+  // Clips in the graph at once (0 = 4 x threads); a small bound makes finished clips reach
+  // the store before new ones start.
+  std::size_t max_in_flight = 0;
   bool progress = true;
   WriteOptions write;
 };

@@ -12,9 +12,12 @@ set(FREEHOI_PRODUCT_TESTS
   graphs/test_contacts.cpp
   graphs/test_install.cpp
   graphs/test_reconstruct.cpp
+  graphs/test_parts_merge.cpp
+  graphs/test_slurm.cpp
   systems/mesh/test_mesh_import.cpp
   systems/mesh/test_sample_points.cpp
   systems/mesh/test_solid_grid.cpp
+  systems/mesh/test_point_cloud_files.cpp
   systems/contact/test_contact_map.cpp
   systems/eval/test_metrics.cpp
   systems/eval/test_evaluate.cpp
@@ -29,6 +32,7 @@ set(FREEHOI_PRODUCT_TESTS
   systems/recon/test_soft_silhouette.cpp
   systems/recon/test_hand_init.cpp
   systems/recon/test_camera_alignment.cpp
+  systems/recon/test_contact_zone_icp.cpp
   systems/caption/test_dsc.cpp
   systems/split/test_split.cpp)
 

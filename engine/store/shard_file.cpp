@@ -24,6 +24,8 @@ namespace {
   throw h5::StoreError(what + ": " + std::strerror(err), err);
 }
 
+}  // namespace
+
 void fsync_path(const std::string& path, bool directory) {
   const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
   if (fd < 0) os_fail("open " + path + " to fsync", errno);
@@ -32,6 +34,8 @@ void fsync_path(const std::string& path, bool directory) {
   ::close(fd);
   if (rc != 0) os_fail("fsync " + path, err);
 }
+
+namespace {
 
 // Claims `bytes` of disk for the file beyond its end (FALLOC_FL_KEEP_SIZE), so that a full disk
 // is found here, before HDF5 writes anything. A file system without fallocate is not checked.

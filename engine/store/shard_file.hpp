@@ -18,6 +18,9 @@
 
 namespace freehoi {
 
+// fsync of a file or (directory = true) a directory; throws h5::StoreError with the errno.
+void fsync_path(const std::string& path, bool directory);
+
 // Throws h5::StoreError; a failed write leaves no PATH and no PATH.tmp.
 void write_shard_file(const ShardBuffer& shard, const std::string& path, int shard_number,
                       const WriteOptions& options);

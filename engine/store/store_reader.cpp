@@ -229,6 +229,12 @@ const std::unordered_map<EntityId, StoreReader::Location>& StoreReader::where() 
   return *where_;
 }
 
+std::vector<std::string> StoreReader::shard_paths() const {
+  std::vector<std::string> out;
+  for (const auto& s : shards_) out.push_back(s->path);
+  return out;
+}
+
 bool StoreReader::contains(EntityId id) const { return where().count(id) != 0; }
 
 std::vector<EntityId> StoreReader::ids() const {

@@ -45,6 +45,7 @@ class StoreReader {
 
   std::size_t entities() const;
   std::size_t shards() const;
+  std::vector<std::string> shard_paths() const;  // the finished shards' files, in name order
   int next_shard_number() const;
   // O(1) after the first call (which loads every shard's ids).
   bool contains(EntityId id) const;

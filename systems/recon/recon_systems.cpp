@@ -9,6 +9,7 @@
 
 #include "components/camera.hpp"
 #include "components/clip_meta.hpp"
+#include "components/contact_zone.hpp"
 #include "components/frame_pair.hpp"
 #include "components/hand_vertices.hpp"
 #include "components/joints21.hpp"
@@ -18,6 +19,7 @@
 #include "components/quality.hpp"
 #include "systems/hand/hand_transform.hpp"
 #include "systems/mesh/mesh_distance.hpp"
+#include "systems/mesh/point_normals.hpp"
 #include "systems/mesh/sample_points.hpp"
 #include "systems/mesh/seal.hpp"
 #include "systems/physics/hand_physics.hpp"
@@ -252,17 +254,25 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
   auto physics = std::make_shared<const HandPhysics>(make_hand_physics(*model));
   System s;
   s.name = "hand_object";
-  s.settings = {
-      {"refinement", set.refinement.to_json()}, {"contact_m", set.contact_m},
-      {"depth_metric", set.depth_metric},       {"hand_thickness_m", set.scale.hand_thickness_m},
-      {"object_points", set.object_points},     {"model", model->name}};
+  s.settings = {{"refinement", set.refinement.to_json()},
+                {"contact_m", set.contact_m},
+                {"depth_metric", set.depth_metric},
+                {"hand_thickness_m", set.scale.hand_thickness_m},
+                {"object_points", set.object_points},
+                {"model", model->name},
+                {"icp_init", set.icp_init},
+                {"zone_dilate_px", set.zone_dilate_px},
+                {"icp",
+                 {{"max_correspondence_m", set.icp.max_correspondence_m},
+                  {"iterations", set.icp.iterations},
+                  {"max_shift_m", set.icp.max_shift_m}}}};
   s.reads = {&component_info<CanonicalObject>(), &component_info<ObjectInCamera>(),
              &component_info<PairImages>(), &component_info<HandInCamera>(),
              &component_info<ObjectElevation>()};
   s.writes = {&component_info<Camera>(),       &component_info<ObjectMesh>(),
               &component_info<ObjectPoints>(), &component_info<ManoParams>(),
               &component_info<HandVertices>(), &component_info<Joints21>(),
-              &component_info<Quality>()};
+              &component_info<ContactZone>(),  &component_info<Quality>()};
   s.run = [model, physics, set](ComponentAccess& e) {
     const auto& obj = *e.find<CanonicalObject>();
     const auto& placed = *e.find<ObjectInCamera>();
@@ -320,7 +330,23 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     in.object_depth = &depth.depth;
     in.object = &in_camera;
     in.object_points = ((obj.points * pose.R.transpose()).rowwise() + pose.t.transpose()) * lambda;
-    in.contact_zone = contact_zone(cam, pair.hoi_hand_mask, pair.inpaint_mask, depth.depth, 2);
+    // The zone's pixels: the hand mask grown by zone_dilate_px, so that a hand touching the
+    // object from the side (its silhouette beside the object's, not over it) has a zone too.
+    cv::Mat zone_hand = pair.hoi_hand_mask;
+    if (set.zone_dilate_px > 0)
+      cv::dilate(
+          pair.hoi_hand_mask, zone_hand,
+          cv::getStructuringElement(
+              cv::MORPH_ELLIPSE, cv::Size(2 * set.zone_dilate_px + 1, 2 * set.zone_dilate_px + 1)));
+    in.contact_zone = contact_zone(cam, zone_hand, pair.inpaint_mask, depth.depth, 2);
+    // The contact zone's ICP initialisation: the hand moved along its ray to meet the zone.
+    ContactZoneIcpResult icp;
+    if (set.icp_init) {
+      icp = icp_contact_zone(pose_hand(*model, hand).vertices.cast<double>(), in.contact_zone,
+                             set.icp);
+      if (icp.applied)
+        for (int k = 0; k < 3; ++k) hand.transl[k] -= static_cast<float>(icp.shift_m * icp.ray[k]);
+    }
     // 3b: everything; then, as in the demo, the hand pushed out of whatever it still penetrates.
     const HandRefinementReport r2 = refine_hand_in_image(in, hand, set.refinement);
     refine_hand(*model, *physics, in_camera, in.object_points, hand);
@@ -352,6 +378,13 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     const HandPose wp = pose_hand(*model, world);
     e.emplace<HandVertices>() = HandVertices{wp.vertices, model->name};
     e.emplace<Joints21>() = Joints21{wp.joints};
+    // The contact zone in the world frame (w = R^T (x - lambda t)), its normals from the points.
+    ContactZone& zone = e.emplace<ContactZone>();
+    const PointsXd zone_normals = estimate_normals(in.contact_zone, Eigen::Vector3d::Zero());
+    zone.points_m =
+        ((in.contact_zone.rowwise() - (lambda * pose.t).transpose()) * pose.R).cast<float>();
+    zone.normals = (zone_normals * pose.R).cast<float>();
+    zone.icp_shift_m = icp.applied ? static_cast<float>(-icp.shift_m) : 0.f;
     Quality& q = e.emplace<Quality>();
     const auto& elev = e.find<ObjectElevation>()->result;
     q.set("elevation_deg", elev.elevation_deg);
@@ -364,6 +397,11 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     q.set("hand_mask_iou_init", r1.initial_mask_iou);
     q.set("hand_mask_iou", r2.final_mask_iou);
     q.set("hand_object_gap_mm", nearest * 1e3);
+    q.set("contact_zone_points", icp.zone_points);
+    q.set("contact_zone_icp_applied", icp.applied ? 1.0 : 0.0);
+    q.set("contact_zone_icp_shift_mm", icp.applied ? icp.shift_m * 1e3 : 0.0);
+    q.set("contact_zone_rms_before_mm", icp.rms_before_m * 1e3);
+    q.set("contact_zone_rms_after_mm", icp.rms_after_m * 1e3);
   };
   return s;
 }

@@ -22,6 +22,7 @@
 #include "engine/system.hpp"
 #include "systems/hand/hand_model.hpp"
 #include "systems/recon/camera_alignment.hpp"
+#include "systems/recon/contact_zone_icp.hpp"
 #include "systems/recon/elevation_search.hpp"
 #include "systems/recon/hand_refinement.hpp"
 #include "systems/recon/object_scale.hpp"
@@ -74,6 +75,14 @@ struct HandObjectSettings {
   // here.)
   bool depth_metric = true;
   int object_points = 3000;
+  // Before the full refinement, PCL's ICP moves the hand along its ray to the contact zone
+  // (contact_zone_icp.hpp).
+  bool icp_init = true;
+  ContactZoneIcpSettings icp;
+  // The contact zone's pixels: the hand mask grown by this many pixels, within M_inpaint. 0 is
+  // the paper's zone. Growing it gives side contacts a zone: on 24 synthetic clips 4 px raised
+  // the yield from 13 to 22 but pulled good hands off (MPVPE of the 13: 16 -> 25 mm), so 0.
+  int zone_dilate_px = 0;
 };
 System make_hand_object_system(std::shared_ptr<const HandModel> model,
                                const HandObjectSettings& s = {});

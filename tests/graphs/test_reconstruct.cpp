@@ -21,6 +21,8 @@
 #include "graphs/split_store.hpp"
 #include "systems/caption/dsc.hpp"
 #include "systems/data/data_dir.hpp"
+#include "systems/mesh/mesh_distance.hpp"
+#include "systems/mesh/pcd_file.hpp"
 #include "systems/synth/recovery.hpp"
 #include "systems/synth/synthetic_clip.hpp"
 #include "test_util.hpp"
@@ -48,6 +50,12 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   o.construct_store = con.store_dir;
   use_synthetic_clip_adapters(o, syn.out_dir);
   o.progress = false;
+  if (FREEHOI_SANITIZED) {
+    // Under ASan the optimisers run ~10x slower: fewer iterations keep this test to minutes;
+    // it checks the wiring and the failure categories here, the figures are bench/'s.
+    o.alignment.alignment.iterations = 60;
+    o.hand_object.refinement.iterations = 30;
+  }
   for (int threads : {2, 1}) {
     if (threads == 1 && FREEHOI_SANITIZED) break;
     o.store_dir = dir / ("rec" + std::to_string(threads));
@@ -64,13 +72,14 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   }
   if (!FREEHOI_SANITIZED) {
     // kill -9 once the first sample is committed, then --resume: the same samples as the
-    // uninterrupted 2-thread run, none lost or doubled.
+    // uninterrupted 2-thread run, none lost or doubled. (Two clips in flight: on a loaded
+    // machine the writer could otherwise get its turn only after the last clip.)
     const std::string killed = dir / "killed";
     std::vector<std::string> args = {
-        FREEHOI_BIN,        "reconstruct", con.store_dir,  "--out",     killed,
-        "--meshes",         o.meshes_dir,  "--hands",      o.hands_dir, "--keypoints",
-        o.keypoints_dir,    "--depth",     o.depth_dir,    "--threads", "2",
-        "--shard-entities", "1",           "--no-progress"};
+        FREEHOI_BIN,        "reconstruct", con.store_dir,   "--out",           killed,
+        "--meshes",         o.meshes_dir,  "--hands",       o.hands_dir,       "--keypoints",
+        o.keypoints_dir,    "--depth",     o.depth_dir,     "--threads",       "2",
+        "--shard-entities", "1",           "--no-progress", "--max-in-flight", "2"};
     const pid_t pid = test::spawn(args);
     const bool running =
         test::wait_until(pid, [&] { return test::count_files(killed, ".h5") >= 1; });
@@ -139,6 +148,25 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
     ASSERT_NE(e.find<Captions>(), nullptr);
     EXPECT_EQ(e.find<Captions>()->ssc, e.find<ClipMeta>()->label);
     EXPECT_EQ(e.find<Captions>()->dsc_source, kDscRuleBased);
+    // The contact zone: ray hits on the object, so on its surface in the world frame; PCL's
+    // normals of unit length; `export --format pcd --cloud zone` writes the same points.
+    const auto* zone = e.find<ContactZone>();
+    ASSERT_NE(zone, nullptr);
+    EXPECT_EQ(zone->normals.rows(), zone->points_m.rows());
+    const ObjectMesh& mesh = *e.find<ObjectMesh>();
+    const MeshDistance surface(mesh.vertices.cast<double>(), mesh.faces);
+    for (Eigen::Index z = 0; z < zone->points_m.rows(); ++z) {
+      EXPECT_LT(surface.closest(zone->points_m.row(z).cast<double>().transpose()).distance, 1e-3)
+          << z;
+      EXPECT_NEAR(zone->normals.row(z).norm(), 1.0, 1e-4) << z;
+    }
+    if (zone->points_m.rows() > 0) {
+      const std::string pcd = dir / ("zone" + std::to_string(id) + ".pcd");
+      ASSERT_EQ(test::run_and_wait({FREEHOI_BIN, "export", dir / "rec2", "--id", std::to_string(id),
+                                    "--format", "pcd", "--cloud", "zone", "--out", pcd}),
+                0);
+      EXPECT_EQ(read_pcd(pcd).points, zone->points_m);
+    }
   }
   EXPECT_GE(2 * elevation_ok, recovered);
   EXPECT_LT(mpvpe_sum, mpvpe_init_sum) << "mean MPVPE over " << recovered << " clips";
