@@ -48,3 +48,15 @@ target_compile_definitions(freehoi_tests PRIVATE
 target_include_directories(freehoi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(freehoi_tests freehoi)
 gtest_discover_tests(freehoi_tests DISCOVERY_TIMEOUT 120)
+
+# The Python package (python/freehoi) and its plots against freehoi's reader and index,
+# through Debian's Python; the stores come from the release binary (the sanitizer builds check
+# the C++ side).
+if(NOT FREEHOI_SANITIZE)
+  add_test(NAME PythonPackage.MatchesFreehoiShowAndQuery
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_freehoi_package.py
+            $<TARGET_FILE:freehoi> ${PROJECT_SOURCE_DIR})
+  add_test(NAME PythonPackage.PlotsMatchFreehoiQuery
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plots.py
+            $<TARGET_FILE:freehoi> ${PROJECT_SOURCE_DIR})
+endif()
