@@ -852,9 +852,7 @@ int main(int argc, char** argv) {
       return r.interrupted ? kExitInterrupted : 0;
     }
     if (*synth_cmd) {
-      if (syn.mesh_files.empty())
-        for (const char* m : {"bunny_viz.ply", "cat.3ds", "horse.3ds"})
-          syn.mesh_files.push_back(data_path(std::string("open/meshes/") + m));
+      if (syn.mesh_files.empty()) syn.mesh_files = open_clip_meshes();
       if (syn.background_files.empty())
         for (const char* b : {"building.jpg", "home.jpg", "board.jpg", "fruits.jpg"})
           syn.background_files.push_back(data_path(std::string("open/images/") + b));

@@ -10,6 +10,7 @@
 #include <opencv2/videoio.hpp>
 #include <random>
 
+#include "systems/data/data_dir.hpp"
 #include "systems/hand/hand_transform.hpp"
 #include "systems/hand/scripted_placement.hpp"
 #include "systems/mesh/mesh_distance.hpp"
@@ -346,6 +347,13 @@ std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& 
   std::ofstream(o.out_dir + "/labels.json") << labels.dump(1);
   std::ofstream(o.out_dir + "/boxes.json") << boxes.dump();
   return ids;
+}
+
+std::vector<std::string> open_clip_meshes() {
+  std::vector<std::string> out;
+  for (const char* m : {"bunny_viz.ply", "cat.3ds", "horse.3ds"})
+    out.push_back(data_path(std::string("open/meshes/") + m));
+  return out;
 }
 
 }  // namespace freehoi

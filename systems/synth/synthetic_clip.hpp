@@ -78,4 +78,8 @@ struct SyntheticDatasetOptions {
 // Returns the video ids.
 std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& options);
 
+// The bundled open meshes synthetic clips use by default (data/open/meshes: bunny_viz.ply,
+// cat.3ds, horse.3ds), as paths.
+std::vector<std::string> open_clip_meshes();
+
 }  // namespace freehoi

@@ -35,8 +35,7 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   SyntheticDatasetOptions syn;
   syn.out_dir = dir / "clips";
   syn.clips = FREEHOI_SANITIZED ? 1 : 4;  // push (and poke, lift, spin)
-  for (const char* m : {"bunny_viz.ply", "cat.3ds", "horse.3ds"})
-    syn.mesh_files.push_back(data_path(std::string("open/meshes/") + m));
+  syn.mesh_files = open_clip_meshes();
   syn.background_files = {data_path("open/images/building.jpg"), data_path("open/images/home.jpg")};
   write_synthetic_dataset(syn);
   ConstructOptions con;

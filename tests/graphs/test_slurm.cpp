@@ -1,6 +1,6 @@
 // Scale-out on a real Slurm (Debian's slurm-wlm and munge, started on localhost by the test):
-// slurm-script's 3-task array over 6 synthetic clips, one task requeued mid-run, the merge job after
-// the array, and the merged store compared with one machine's (same entities, same bytes).
+// slurm-script's 3-task array over 6 synthetic clips, one task requeued mid-run, the merge job
+// after the array, and the merged store compared with one machine's (same entities, same bytes).
 // Skips, saying why, where Slurm cannot start (not installed, not root, daemons failing).
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -100,7 +100,8 @@ class LocalSlurm {
     const auto at = all.find(task + " ");
     if (at == std::string::npos) return "";
     const auto end = all.find('\n', at);
-    return all.substr(at + task.size() + 1, end == std::string::npos ? end : end - at - task.size() - 1);
+    return all.substr(at + task.size() + 1,
+                      end == std::string::npos ? end : end - at - task.size() - 1);
   }
 
  private:
@@ -118,8 +119,7 @@ TEST(Slurm, ArrayWithARequeuedTaskMergesToTheOneMachineStore) {
   SyntheticDatasetOptions syn;
   syn.out_dir = dir / "clips";
   syn.clips = 6;
-  for (const char* m : {"bunny_viz.ply", "cat.3ds", "horse.3ds"})
-    syn.mesh_files.push_back(data_path(std::string("open/meshes/") + m));
+  syn.mesh_files = open_clip_meshes();
   syn.background_files = {data_path("open/images/building.jpg")};
   write_synthetic_dataset(syn);
   ConstructOptions con;
