@@ -15,6 +15,9 @@ option(FREEHOI_BUILD_TESTS "build the tests" ON)
 # The engine alone (freehoi_core and its tests): oneTBB, HDF5, Eigen and GoogleTest, plus the
 # header-only nlohmann-json; no OpenCV, Ceres, assimp or any product code.
 option(FREEHOI_CORE_ONLY "build only the engine and its tests" OFF)
+# The libFuzzer targets (tests/fuzz), built with clang: the engine and the few readers they
+# fuzz, instrumented for coverage with ASan + UBSan; nothing else. scripts/fuzz uses it.
+option(FREEHOI_FUZZ "build the libFuzzer targets (needs clang)" OFF)
 
 find_program(CCACHE ccache)
 if(CCACHE)
@@ -32,6 +35,15 @@ if(FREEHOI_SANITIZE STREQUAL "address")
 elseif(FREEHOI_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+endif()
+
+if(FREEHOI_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FREEHOI_FUZZ needs clang (CXX=clang++): libFuzzer is clang's")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr
+                      -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -53,6 +65,11 @@ add_library(freehoi_core
 target_include_directories(freehoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(freehoi_core PUBLIC Eigen3::Eigen TBB::tbb ${HDF5_C_LIBRARIES}
   nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+
+if(FREEHOI_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 if(FREEHOI_CORE_ONLY)
   if(FREEHOI_BUILD_TESTS)
@@ -103,7 +120,7 @@ add_library(freehoi_systems
   systems/hand/hand_transform.cpp
   systems/recon/instantmesh_frame.cpp systems/recon/soft_silhouette.cpp
   systems/recon/elevation_search.cpp systems/recon/camera_alignment.cpp
-  systems/recon/hand_init.cpp systems/recon/hand_refinement.cpp systems/recon/object_source.cpp
+  systems/recon/hand_files.cpp systems/recon/hand_init.cpp systems/recon/hand_refinement.cpp systems/recon/object_source.cpp
   systems/recon/object_scale.cpp systems/recon/recon_systems.cpp systems/recon/recon_sheet.cpp
   systems/caption/dsc.cpp systems/caption/captions_system.cpp systems/split/dataset_split.cpp
   systems/scale/slurm_script.cpp

@@ -60,3 +60,30 @@ if(NOT FREEHOI_SANITIZE)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plots.py
             $<TARGET_FILE:freehoi> ${PROJECT_SOURCE_DIR})
 endif()
+
+# The fuzz targets (tests/fuzz) replayed without libFuzzer over their seed corpus and the
+# inputs of the crashes fuzzing found (tests/fuzz/regressions/<target>), in every build: a
+# fixed bug that comes back fails here, under the sanitizers too. Fuzzing itself is
+# scripts/fuzz (clang).
+set(FREEHOI_FUZZ_TARGETS query annotations hand_files dsc mesh_import shard_reader)
+set(fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+set(fuzz_work ${CMAKE_CURRENT_BINARY_DIR}/fuzz-work)
+# The shard reader's target edits a copy of a real shard: this fixture writes it.
+file(WRITE ${fuzz_work}/meshes/tetra.obj
+  "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+add_test(NAME Fuzz.ShardTemplate
+  COMMAND sh -c "rm -rf '${fuzz_work}/template' && '$<TARGET_FILE:freehoi>' import-meshes '${fuzz_work}/meshes' --out '${fuzz_work}/template' --points 64 --no-progress")
+set_tests_properties(Fuzz.ShardTemplate PROPERTIES FIXTURES_SETUP fuzz_shard_template)
+foreach(name ${FREEHOI_FUZZ_TARGETS})
+  add_executable(replay_${name} fuzz/replay_main.cpp fuzz/fuzz_${name}.cpp fuzz/fuzz_input_file.cpp)
+  target_link_libraries(replay_${name} PRIVATE freehoi_systems)
+  target_include_directories(replay_${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  set(inputs ${fuzz_dir}/corpus/${name})
+  if(EXISTS ${fuzz_dir}/regressions/${name})
+    list(APPEND inputs ${fuzz_dir}/regressions/${name})
+  endif()
+  add_test(NAME Fuzz.${name}.Replay COMMAND replay_${name} ${inputs})
+  set_tests_properties(Fuzz.${name}.Replay PROPERTIES
+    ENVIRONMENT "FREEHOI_FUZZ_SHARD_TEMPLATE=${fuzz_work}/template/shard-000000.h5"
+    FIXTURES_REQUIRED fuzz_shard_template)
+endforeach()

@@ -91,14 +91,20 @@ DscCheck validate_dsc(const std::string& answer, Captions* out) {
   } catch (const nlohmann::json::parse_error& e) {
     return fail("",
                 std::string("not raw JSON (preamble, footnotes or a syntax error): ") + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // Valid syntax the parser still refuses, e.g. a number too large for a double (found by
+    // tests/fuzz/fuzz_dsc: tests/fuzz/regressions/dsc).
+    return fail("", std::string("not usable JSON: ") + e.what());
   }
   if (!j.is_object()) return fail("", "not a JSON object");
   for (const char* k : kKeys)
     if (!j.contains(k)) return fail(k, std::string("missing key '") + k + "'");
-  for (const auto& [k, v] : j.items())
+  for (const auto& item : j.items()) {
+    const std::string& k = item.key();
     if (std::find_if(std::begin(kKeys), std::end(kKeys), [&](const char* x) { return k == x; }) ==
         std::end(kKeys))
       return fail(k, "unexpected key '" + k + "'");
+  }
   for (const char* k : {"obj_category", "general", "physical", "obj_contact"}) {
     if (!j[k].is_string()) return fail(k, "not a string");
     if (j[k].get<std::string>().empty()) return fail(k, "empty");

@@ -1,11 +1,15 @@
 #include "systems/mesh/mesh_file.hpp"
 
-#include <Eigen/Geometry>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "engine/system.hpp"
@@ -35,18 +39,59 @@ bool degenerate(const ObjectMesh& m, Eigen::Index f) {
   return i == j || j == k || i == k || double_area(m, f) <= 0.0;
 }
 
+// assimp 5.2.5's PLY reader loops forever on a header that never reaches end_header (found by
+// tests/fuzz/fuzz_mesh_import: tests/fuzz/regressions/mesh_import), so the header is checked
+// here first: "ply", then end_header within 64 KiB (other header lines are not checked: real
+// files hold free text there, e.g. wuson.ply's "Created by ..."). Hand-written because the fix
+// belongs in assimp and no kept library validates PLY headers alone.
+void check_ply_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) bad("cannot open " + path);
+  std::string line;
+  std::size_t bytes = 0;
+  for (int n = 0; std::getline(in, line) && bytes < 65536; ++n) {
+    bytes += line.size() + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (n == 0) {
+      if (line != "ply") bad(path + ": not a PLY file (its first line is not \"ply\")");
+      continue;
+    }
+    if (line == "end_header") return;
+  }
+  bad(path + ": PLY header without end_header in its first 64 KiB");
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
 }  // namespace
 
 ObjectMesh load_mesh_file(const std::string& path, const MeshLoadSettings& settings,
                           std::size_t* dropped_faces) {
+  if (lower_extension(path) == ".ply") check_ply_header(path);
   Assimp::Importer importer;
   // Points and lines are removed so that only triangles remain; PreTransformVertices bakes the
   // node hierarchy's transforms into the vertices. No step that would hide problems
   // (FindInvalidData, FindDegenerates) is enabled: validate_mesh reports them.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // Read and validated first, post-processed second: assimp 5.2.5's triangulation aborts the
+  // process (ai_assert) on a face with no indices, which a truncated PLY face list yields
+  // (found by tests/fuzz/fuzz_mesh_import: tests/fuzz/regressions/mesh_import), so such files
+  // are refused before it runs.
+  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  if (!scene) bad(std::string("cannot read ") + path + ": " + importer.GetErrorString());
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    for (unsigned f = 0; f < scene->mMeshes[m]->mNumFaces; ++f)
+      if (scene->mMeshes[m]->mFaces[f].mNumIndices == 0)
+        bad(path + ": face " + std::to_string(f) + " of mesh " + std::to_string(m) +
+            " has no vertices (a truncated face list?)");
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_SortByPType | aiProcess_PreTransformVertices);
   if (!scene) bad(std::string("cannot read ") + path + ": " + importer.GetErrorString());
   std::size_t nv = 0, nf = 0;
   bool colors = false;
@@ -80,7 +125,8 @@ ObjectMesh load_mesh_file(const std::string& path, const MeshLoadSettings& setti
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) bad(path + ": face " + std::to_string(f0 + f) + " is not a triangle");
+      if (face.mNumIndices != 3)
+        bad(path + ": face " + std::to_string(f0 + f) + " is not a triangle");
       for (int k = 0; k < 3; ++k)
         out.faces(f0 + f, k) = static_cast<std::int32_t>(v0 + face.mIndices[k]);
     }

@@ -14,34 +14,11 @@
 //     model is fitted to the keypoints with Ceres (fit_hand_to_keypoints).
 #pragma once
 
-#include <array>
-#include <optional>
-#include <string>
-
-#include "components/mano_params.hpp"
 #include "systems/hand/hand_model.hpp"
+#include "systems/recon/hand_files.hpp"
 #include "systems/render/camera.hpp"
 
 namespace freehoi {
-
-using Keypoints2d = Eigen::Matrix<double, 21, 2, Eigen::RowMajor>;
-
-struct HandObservation {
-  ManoParams hand;      // camera frame
-  double focal_px = 0;  // the focal length the observation assumes (0: unknown)
-  Keypoints2d keypoints = Keypoints2d::Zero();  // pixels, the common 21-keypoint order
-  std::array<double, 21> confidence{};          // 0..1
-};
-
-// The HaMeR entry for `frame` of the file. Throws std::runtime_error naming the file, the frame
-// and the field: a missing or malformed field, a left hand, no entry for that frame.
-HandObservation read_hamer_file(const std::string& path, int frame);
-
-// The right hand of the most confident person in an OpenPose JSON file (keypoints and
-// confidence; `hand` untouched), or nullopt when nobody has one. Throws on malformed JSON.
-std::optional<HandObservation> read_openpose_file(const std::string& path);
-// The OpenPose file of `frame` in DIR/<video_id>/ ("*_<frame:012d>_keypoints.json"), or "".
-std::string find_openpose_file(const std::string& dir, const std::string& video_id, int frame);
 
 struct KeypointFitOptions {
   int max_iterations = 100;

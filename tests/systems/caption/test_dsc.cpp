@@ -79,6 +79,15 @@ TEST(Dsc, RefusedAnswersSayWhy) {
                   .ok);
 }
 
+// Found by tests/fuzz/fuzz_dsc: a number too large for a double used to escape validate_dsc as
+// an exception instead of a rejection.
+TEST(Dsc, AnOverflowingNumberIsARejectionNotAnException) {
+  Captions c;
+  const DscCheck check = validate_dsc(R"({"obj_category": 1e999999})", &c);
+  EXPECT_FALSE(check.ok);
+  EXPECT_NE(check.reason.find("not usable JSON"), std::string::npos) << check.reason;
+}
+
 TEST(Dsc, TheRuleBasedDefaultFollowsThePartContactsAndPassesValidation) {
   ClipMeta meta;
   meta.action_group = "Pushing";

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 
 #include "components/catalog.hpp"
@@ -52,6 +53,32 @@ TEST(MeshImport, PlyMatchesItsHeader) {
     validate_mesh(m);
     EXPECT_EQ(static_cast<std::size_t>(m.faces.rows()), ply_count(path, "face")) << name;
     EXPECT_LE(static_cast<std::size_t>(m.vertices.rows()), ply_count(path, "vertex")) << name;
+  }
+}
+
+// Files the fuzzer found (tests/fuzz/regressions/mesh_import; their first byte picks the
+// extension): assimp 5.2.5 loops forever on the first and aborts on the second; freehoi refuses
+// both with an error that says why.
+TEST(MeshImport, MalformedPlyIsAClearErrorNotAHangOrAbort) {
+  test::TempDir dir;
+  const std::string regressions =
+      std::string(FREEHOI_SOURCE_DIR) + "/tests/fuzz/regressions/mesh_import/";
+  const std::pair<const char*, const char*> cases[] = {
+      {"ply-no-end-header-hang", "without end_header"},
+      {"ply-truncated-faces-assert", "has no vertices"}};
+  for (const auto& [name, why] : cases) {
+    std::ifstream in(regressions + name, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    ASSERT_GT(bytes.size(), 1u) << name;
+    const std::string path = dir / (std::string(name) + ".ply");
+    std::ofstream(path, std::ios::binary) << bytes.substr(1);
+    try {
+      load_mesh_file(path, {});
+      ADD_FAILURE() << name << " loaded";
+    } catch (const ComponentError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
   }
 }
 
