@@ -61,7 +61,7 @@ add_library(freehoi_core
   engine/store/hdf5.cpp engine/store/chunk_codec.cpp engine/store/dataset_writer.cpp
   engine/store/shard_buffer.cpp engine/store/shard_file.cpp engine/store/store_writer.cpp
   engine/store/store_reader.cpp engine/store/chunk_reader.cpp engine/store/index_table.cpp
-  engine/store/merge_stores.cpp)
+  engine/store/merge_stores.cpp engine/store/review_shards.cpp)
 target_include_directories(freehoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(freehoi_core PUBLIC Eigen3::Eigen TBB::tbb ${HDF5_C_LIBRARIES}
   nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
@@ -84,6 +84,9 @@ find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # the review page's server
 
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features registration io)
 
@@ -124,12 +127,13 @@ add_library(freehoi_systems
   systems/recon/object_scale.cpp systems/recon/recon_systems.cpp systems/recon/recon_sheet.cpp
   systems/caption/dsc.cpp systems/caption/captions_system.cpp systems/split/dataset_split.cpp
   systems/scale/slurm_script.cpp
+  systems/review/review_server.cpp systems/review/review_page.cpp
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
   graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp
   graphs/contacts.cpp graphs/demo.cpp graphs/reconstruct.cpp graphs/dsc_prompts.cpp
   graphs/split_store.cpp graphs/build_dataset.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
-  nanoflann::nanoflann Ceres::ceres freehoi_pointcloud)
+  nanoflann::nanoflann Ceres::ceres freehoi_pointcloud PkgConfig::HTTPLIB)
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(freehoi_systems PRIVATE FREEHOI_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 

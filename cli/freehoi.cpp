@@ -1,11 +1,13 @@
 // freehoi: the command-line front end. Each subcommand is a thin layer over a graph or the
 // store; see README.md for the tour.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "components/catalog.hpp"
 #include "engine/cancellation.hpp"
@@ -13,6 +15,7 @@
 #include "engine/query.hpp"
 #include "engine/store/hdf5.hpp"
 #include "engine/store/merge_stores.hpp"
+#include "engine/store/review_shards.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/build_dataset.hpp"
 #include "graphs/construct.hpp"
@@ -28,6 +31,7 @@
 #include "systems/mesh/export_mesh.hpp"
 #include "systems/mesh/pcd_file.hpp"
 #include "systems/render/previews.hpp"
+#include "systems/review/review_server.hpp"
 #include "systems/scale/slurm_script.hpp"
 #include "systems/synth/recovery.hpp"
 #include "systems/synth/synthetic_clip.hpp"
@@ -173,6 +177,7 @@ int cmd_query(const std::string& store, const std::string& where, bool json,
         j[c.def->name] = c.text(i);
     }
     j["status"] = index.status[i] ? "failed" : "ok";
+    j["review"] = review_verdict_name(static_cast<ReviewVerdict>(index.review[i]));
     std::vector<std::string> has;
     for (std::size_t c = 0; c < index.component_names.size(); ++c)
       if (index.presence[i] >> c & 1) has.push_back(index.component_names[c]);
@@ -438,6 +443,20 @@ int main(int argc, char** argv) {
                    "'has:ObjectPoints', 'split=train', 'label=0b0000011'")
       ->required();
   query->add_flag("--json", json, "one JSON object per line instead of bare ids");
+
+  ReviewServerOptions rvw;
+  std::string review_store;
+  auto* review_cmd = app.add_subcommand(
+      "review",
+      "serve a local review page of a store: grid of renders, captions, metrics and failure "
+      "reasons, filters (the query language), accept / reject / note by keyboard; decisions go "
+      "to append-only review shards that query sees (review=accepted)");
+  review_cmd->add_option("STORE", review_store, "the store")->required();
+  review_cmd->add_option("--port", rvw.port, "port (default: any free port)");
+  review_cmd->add_option("--host", rvw.host,
+                         "address to listen on (default 127.0.0.1, this machine only)");
+  review_cmd->add_option("--token", rvw.token,
+                         "the access token (default: 32 random hex digits, printed in the URL)");
 
   SlurmScriptOptions slm;
   auto* slurm_cmd = app.add_subcommand(
@@ -737,6 +756,22 @@ int main(int argc, char** argv) {
     if (*query) {
       for (const auto& st : stores)
         if (int rc = cmd_query(st, where, json, stores.size() > 1)) return rc;
+      return 0;
+    }
+    if (*review_cmd) {
+      ReviewServer server(review_store, rvw);
+      std::printf(
+          "freehoi review: serving %s\n  %s\n(Ctrl-C stops; decisions are saved as "
+          "they are made)\n",
+          review_store.c_str(), server.url().c_str());
+      std::fflush(stdout);
+      std::thread watch([&] {
+        while (!interrupted()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        server.stop();
+      });
+      server.run();
+      request_interrupt();
+      watch.join();
       return 0;
     }
     if (*slurm_cmd) {

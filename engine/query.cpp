@@ -1,11 +1,14 @@
 #include "engine/query.hpp"
 
 #include <cctype>
+#include <stdexcept>
+
+#include "engine/store/review_shards.hpp"
 
 namespace freehoi {
 
 struct Query::Node {
-  enum Kind { kAnd, kOr, kNot, kHas, kBit, kStatus, kCompare } kind;
+  enum Kind { kAnd, kOr, kNot, kHas, kBit, kStatus, kReview, kCompare } kind;
   std::unique_ptr<Node> a, b;
   int column = -1;        // kBit, kCompare: the catalog's index column
   int component = -1;     // kHas: presence bit
@@ -106,7 +109,7 @@ class Parser {
     return n;
   }
   std::string keys() const {
-    std::string k = "status";
+    std::string k = "status, review";
     for (const auto& c : cat_.index_columns()) k += ", " + c.key;
     return k + ", has:COMPONENT";
   }
@@ -164,6 +167,8 @@ class Parser {
     const IndexColumn* def = nullptr;
     if (tok.text == "status") {
       n->kind = Query::Node::kStatus;
+    } else if (tok.text == "review") {
+      n->kind = Query::Node::kReview;
     } else {
       n->column = cat_.find_column(tok.text);
       if (n->column < 0) fail("unknown key '" + tok.text + "' (keys: " + keys() + ")", tok.pos);
@@ -173,7 +178,13 @@ class Parser {
     n->negate = take().type == Token::kNe;
     if (peek().type != Token::kWord && peek().type != Token::kString) fail("expected a value");
     n->value = take().text;
-    if (!def) {
+    if (n->kind == Query::Node::kReview) {
+      try {
+        n->code = static_cast<std::uint8_t>(parse_review_verdict(n->value));
+      } catch (const std::invalid_argument&) {
+        fail("review must be none, accepted or rejected");
+      }
+    } else if (!def) {
       if (n->value != "ok" && n->value != "failed") fail("status must be ok or failed");
       n->code = n->value == "failed" ? 1 : 0;
     } else if (def->kind == Kind::kEnum) {
@@ -208,6 +219,8 @@ IndexSelection columns_of(const Query::Node& n) {
       return kIndexPresence;
     case Query::Node::kStatus:
       return kIndexStatus;
+    case Query::Node::kReview:
+      return kIndexReview;
     case Query::Node::kBit:
     case Query::Node::kCompare:
       return index_column_bit(static_cast<std::size_t>(n.column));
@@ -256,6 +269,12 @@ void eval(const Query::Node& n, const IndexTable& t, std::vector<std::uint8_t>& 
       need(t.status.size(), "status");
       const std::uint8_t v = n.code;
       fill_mask(out, t.status, [v, neg](std::uint8_t s) { return (s == v) != neg; });
+      return;
+    }
+    case Query::Node::kReview: {
+      need(t.review.size(), "review");
+      const std::uint8_t v = n.code;
+      fill_mask(out, t.review, [v, neg](std::uint8_t s) { return (s == v) != neg; });
       return;
     }
     case Query::Node::kBit:

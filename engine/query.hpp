@@ -7,7 +7,8 @@
 //   test   := "has:" COMPONENT                  entity has that component
 //           | KEY ":" BIT                       bit BIT of a bit-field column is set
 //           | KEY ("=" | "==" | "!=") VALUE
-//   KEY    := status (ok|failed, the engine's) or the key of one of the catalog's index
+//   KEY    := status (ok|failed, the engine's), review (none|accepted|rejected, the engine's:
+//             the verdicts of `freehoi review`, engine/store/review_shards.hpp) or the key of one of the catalog's index
 //             columns (engine/index_column.hpp): a name column compares strings, an enum
 //             column its value names, a bit field its whole value (decimal or 0b binary)
 //   VALUE  := a word, or a "double-quoted string"

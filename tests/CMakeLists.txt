@@ -87,3 +87,12 @@ foreach(name ${FREEHOI_FUZZ_TARGETS})
     ENVIRONMENT "FREEHOI_FUZZ_SHARD_TEMPLATE=${fuzz_work}/template/shard-000000.h5"
     FIXTURES_REQUIRED fuzz_shard_template)
 endforeach()
+
+# The review page in real headless Chromium (tests/review/test_review_page.py; Debian's chromium
+# and python3-websocket). Not under the sanitizers: the browser is the slow part, and the review
+# shards' C++ is covered by the engine's tests (ReviewShards.*) in every build.
+if(NOT FREEHOI_SANITIZE)
+  add_test(NAME ReviewPage.RendersInChromiumAndKeepsDecisionsAcrossARestart
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/review/test_review_page.py
+            $<TARGET_FILE:freehoi> ${CMAKE_CURRENT_BINARY_DIR}/review-work)
+endif()

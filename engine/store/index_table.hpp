@@ -15,6 +15,8 @@ namespace freehoi {
 using IndexSelection = std::uint64_t;
 inline constexpr IndexSelection kIndexPresence = 1u << 0;
 inline constexpr IndexSelection kIndexStatus = 1u << 1;
+// The review verdicts (engine/store/review_shards.hpp), kept apart from the shards.
+inline constexpr IndexSelection kIndexReview = IndexSelection{1} << 63;
 // Product column i of the catalog.
 constexpr IndexSelection index_column_bit(std::size_t i) { return IndexSelection{1} << (2 + i); }
 inline constexpr IndexSelection kIndexAll = ~IndexSelection{0};
@@ -36,6 +38,7 @@ struct IndexTable {
   std::vector<EntityId> entity_id;           // always loaded
   std::vector<std::uint64_t> presence;       // bit i = catalog component i
   std::vector<std::uint8_t> status;          // EntityStatus
+  std::vector<std::uint8_t> review;          // ReviewVerdict (0 none), with kIndexReview
   std::vector<std::string> component_names;  // catalog order
   std::vector<Column> columns;               // catalog's index columns, in order
   std::size_t size() const { return entity_id.size(); }

@@ -7,6 +7,7 @@
 
 #include "engine/store/chunk_reader.hpp"
 #include "engine/store/hdf5.hpp"
+#include "engine/store/review_shards.hpp"
 #include "engine/store/store_format.hpp"
 
 namespace freehoi {
@@ -467,6 +468,14 @@ IndexTable StoreReader::load_index(IndexSelection selection) const {
         if (!identity && c >= 0) col.codes[r] = map[static_cast<std::size_t>(c)];
       }
     }
+  }
+  if (selection & kIndexReview) {
+    const auto reviews = read_reviews(dir_);
+    t.review.assign(t.entity_id.size(), 0);
+    if (!reviews.empty())
+      for (std::size_t i = 0; i < t.entity_id.size(); ++i)
+        if (auto it = reviews.find(t.entity_id[i]); it != reviews.end())
+          t.review[i] = static_cast<std::uint8_t>(it->second.verdict);
   }
   return t;
 }

@@ -6,7 +6,9 @@
     test   := "has:" COMPONENT | KEY ":" BIT | KEY ("=" | "==" | "!=") VALUE
     VALUE  := a word or a "double-quoted string"
 
-Keys: status (ok | failed) and the index columns, by the product catalog's short keys
+Keys: status (ok | failed), review (none | accepted | rejected: the verdicts of `freehoi
+review`, read from STORE/reviews/review-*.h5, a later decision overriding an earlier one) and
+the index columns, by the product catalog's short keys
 (group, object, label, split: components/catalog.cpp) or by their column names.
 """
 import h5py
@@ -23,6 +25,25 @@ class QueryError(ValueError):
 
 def _text(v):
     return v.decode() if isinstance(v, bytes) else str(v)
+
+
+REVIEW_VERDICTS = ("none", "accepted", "rejected")
+
+
+def load_reviews(store_dirs):
+    """{entity id: (verdict name, note)} from the stores' review shards (engine/store/
+    review_shards.hpp): files in number order, rows in order, the last decision wins."""
+    import glob
+    import os
+    out = {}
+    for d in store_dirs:
+        for path in sorted(glob.glob(os.path.join(d, "reviews", "review-[0-9]*.h5"))):
+            with h5py.File(path, "r") as f:
+                if _text(f.attrs.get("freehoi_format", "")) != "freehoi-review-shard":
+                    raise QueryError(f"{path}: not a freehoi review shard")
+                for i, v, n in zip(f["entity_id"][()], f["verdict"][()], f["note"][()]):
+                    out[int(i)] = (REVIEW_VERDICTS[int(v)], _text(n))
+    return out
 
 
 def load_index(shard_paths):
@@ -165,7 +186,7 @@ class Query:
     def _column(self, key, pos):
         col = KEYS.get(key, key)
         if col not in self.kinds:
-            keys = ", ".join(["status"] + list(KEYS)) + ", has:COMPONENT"
+            keys = ", ".join(["status", "review"] + list(KEYS)) + ", has:COMPONENT"
             self._fail(f"unknown key '{key}' (keys: {keys})", pos)
         return col
 
@@ -196,13 +217,17 @@ class Query:
             if len(arg) != 1 or not arg.isdigit() or int(arg) >= bits:
                 self._fail(f"{key}: needs a bit number 0-{bits - 1}", pos)
             return ("bit", col, int(arg))
-        col = None if text == "status" else self._column(text, pos)
+        col = None if text in ("status", "review") else self._column(text, pos)
         if self._peek()[0] not in ("=", "!="):
             self._fail("expected = or !=")
         neg = self._take()[0] == "!="
         if self._peek()[0] not in ("word", "str"):
             self._fail("expected a value")
         value = self._take()[1]
+        if text == "review":
+            if value not in REVIEW_VERDICTS:
+                self._fail("review must be none, accepted or rejected")
+            return ("eq", "review", value, neg)
         if col is None:
             if value not in ("ok", "failed"):
                 self._fail("status must be ok or failed")

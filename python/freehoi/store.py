@@ -77,11 +77,16 @@ class Store:
     # --- the index ------------------------------------------------------------------------
     def index(self):
         """The index as numpy columns, one row per entity in store order: entity_id (uint64),
-        status ("ok"/"failed"), presence (uint64 bits, see component_names), source_key (str),
+        status ("ok"/"failed"), review ("none"/"accepted"/"rejected") and review_note, presence (uint64 bits, see component_names), source_key (str),
         and the declared columns decoded: name and enum columns as str (None where absent),
         bit fields as uint8; and "has": {component: bool per row}."""
         if self._index is None:
             self._index, self._kinds = _query.load_index([s.path for s in self._shards])
+            reviews = _query.load_reviews(self.paths)
+            self._index["review"] = np.array(
+                [reviews.get(int(i), ("none", ""))[0] for i in self._index["entity_id"]], dtype=object)
+            self._index["review_note"] = np.array(
+                [reviews.get(int(i), ("none", ""))[1] for i in self._index["entity_id"]], dtype=object)
         return self._index
 
     def query(self, expression):

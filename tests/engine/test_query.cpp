@@ -94,7 +94,7 @@ TEST(Query, ErrorsSayWhere) {
     ADD_FAILURE() << "parsed an unknown key";
   } catch (const QueryError& e) {
     EXPECT_NE(std::string(e.what()).find("position 14"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("keys: status, group, object, label, split"),
+    EXPECT_NE(std::string(e.what()).find("keys: status, review, group, object, label, split"),
               std::string::npos)
         << e.what();
   }

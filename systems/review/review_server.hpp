@@ -1,0 +1,54 @@
+// `freehoi review STORE`: the paper's manual inspection as a local web page.
+//
+// Serves, on `host:port` (localhost by default), a grid of the store's samples (three-view PNG
+// renders with the contacts in red, captions, quality metrics, failure reasons, the current
+// verdict), filtered by the query language, and a sample view with accept / reject / note,
+// driven by the keyboard. Every decision is committed at once as a new review shard
+// (engine/store/review_shards.hpp): nothing is lost when the server is killed, and
+// `freehoi query STORE --where review=accepted` sees it.
+//
+// Security, as Jupyter does it: every request must carry the per-run token (URL parameter
+// `token`, which the page passes on), decisions must also carry it in the X-Freehoi-Token
+// header (which a page of another origin cannot set without a CORS preflight this server never
+// grants), and nothing but the routes below is served: no file of the store or elsewhere is
+// reachable by path.
+//   GET  /?token=T                      the page
+//   GET  /api/samples?token=T&where=E   [{id, key, status, review, note}] of the matching rows
+//   GET  /api/sample/ID?token=T         the sample's small components as JSON, and its review
+//   GET  /api/render/ID.png?token=T     its three views (PNG)
+//   POST /api/decide?token=T            {"id": "ID", "verdict": "accepted", "note": "..."}
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace freehoi {
+
+struct ReviewServerOptions {
+  std::string host = "127.0.0.1";  // "0.0.0.0" exposes it to the network: think twice
+  int port = 0;                    // 0: any free port (port() tells which)
+  std::string token;               // "": 32 random hex digits
+  int view_size_px = 260;          // each of the three views of a render
+};
+
+class ReviewServer {
+ public:
+  // Opens the store (throws h5::StoreError) and binds the socket (throws std::runtime_error).
+  ReviewServer(const std::string& store_dir, const ReviewServerOptions& options);
+  ~ReviewServer();
+
+  int port() const;
+  const std::string& token() const;
+  std::string url() const;  // http://host:port/?token=T
+
+  // Serves until stop() (from another thread or a signal handler's thread).
+  void run();
+  void stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace freehoi
