@@ -342,7 +342,10 @@ int cmd_render(const std::string& store, std::uint64_t id, const std::string& ou
   reader.read(id, e);
   const std::string path = out.empty() ? std::to_string(id) + ".png" : out;
   write_png(path, render_entity(e, size));
-  std::printf("wrote %s (front, side, top; hand contacts in red)\n", path.c_str());
+  std::printf(
+      "wrote %s (front, side, top; hand contacts in red, contact heat within 10 mm shaded to "
+      "red)\n",
+      path.c_str());
   return 0;
 }
 
@@ -612,8 +615,10 @@ int main(int argc, char** argv) {
   evaluate->add_flag("!--no-progress", ev.progress, "no progress line");
 
   int render_size = 400;
-  auto* render_cmd = app.add_subcommand(
-      "render", "PNG of one entity: object and hand from three views, hand contacts in red");
+  auto* render_cmd =
+      app.add_subcommand("render",
+                         "PNG of one entity: object and hand from three views, hand contacts in "
+                         "red, contact heat (within 10 mm) shaded to red");
   render_cmd->add_option("STORE", store, "store directory")->required();
   render_cmd->add_option("--id", id, "entity id")->required();
   render_cmd->add_option("--out", out, "PNG file (default ID.png)");

@@ -18,7 +18,8 @@ Eigen::Vector2d PinholeCamera::project(const Eigen::Vector3d& world) const {
 }
 
 PinholeCamera PinholeCamera::look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
-                                     const Eigen::Vector3d& up, double fov_y_deg, int width, int height) {
+                                     const Eigen::Vector3d& up, double fov_y_deg, int width,
+                                     int height) {
   const Eigen::Vector3d z = (target - eye).normalized();
   Eigen::Vector3d x = z.cross(up);  // image +y is down: y = z x x = -up
   if (x.norm() < 1e-9) throw std::invalid_argument("look_at: up is parallel to the view direction");
@@ -39,7 +40,8 @@ PinholeCamera PinholeCamera::look_at(const Eigen::Vector3d& eye, const Eigen::Ve
 }
 
 PinholeCamera PinholeCamera::framing(const PointsXf& points, const Eigen::Vector3d& view_dir,
-                                     const Eigen::Vector3d& up, int width, int height, double fov_y_deg) {
+                                     const Eigen::Vector3d& up, int width, int height,
+                                     double fov_y_deg) {
   if (points.rows() == 0) throw std::invalid_argument("framing: no points");
   const Eigen::Vector3d lo = points.colwise().minCoeff().cast<double>().transpose();
   const Eigen::Vector3d hi = points.colwise().maxCoeff().cast<double>().transpose();

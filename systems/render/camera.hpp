@@ -9,9 +9,9 @@
 namespace freehoi {
 
 struct PinholeCamera {
-  double fx = 500, fy = 500;  // focal lengths, pixels
-  double cx = 0, cy = 0;      // principal point, pixels
-  int width = 0, height = 0;  // image size, pixels
+  double fx = 500, fy = 500;                        // focal lengths, pixels
+  double cx = 0, cy = 0;                            // principal point, pixels
+  int width = 0, height = 0;                        // image size, pixels
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // world -> camera rotation
   Eigen::Vector3d t = Eigen::Vector3d::Zero();      // world -> camera translation, metres
 
@@ -23,9 +23,11 @@ struct PinholeCamera {
   // of view in degrees.
   static PinholeCamera look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                                const Eigen::Vector3d& up, double fov_y_deg, int width, int height);
-  // A camera looking along `view_dir` that frames all `points` (their bounding sphere) with a margin.
+  // A camera looking along `view_dir` that frames all `points` (their bounding sphere) with a
+  // margin.
   static PinholeCamera framing(const PointsXf& points, const Eigen::Vector3d& view_dir,
-                               const Eigen::Vector3d& up, int width, int height, double fov_y_deg = 30);
+                               const Eigen::Vector3d& up, int width, int height,
+                               double fov_y_deg = 30);
 };
 
 }  // namespace freehoi

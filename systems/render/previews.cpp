@@ -8,6 +8,8 @@
 #include "components/hand_vertices.hpp"
 #include "engine/system.hpp"
 #include "systems/hand/hand_parts.hpp"
+#include "systems/mesh/mesh_distance.hpp"
+#include "systems/render/contact_heat.hpp"
 
 namespace freehoi {
 
@@ -75,12 +77,17 @@ cv::Mat render_sample(const SampleView& s, int view_size) {
     m.vertices = &s.object->vertices;
     m.faces = &s.object->faces;
     m.color = {0.75f, 0.75f, 0.72f};
-    if (s.object_contact &&
-        s.object_contact->size() == static_cast<std::size_t>(s.object->vertices.rows())) {
+    const auto nv = static_cast<std::size_t>(s.object->vertices.rows());
+    const bool contact = s.object_contact && s.object_contact->size() == nv;
+    const bool heat = s.object_heat && s.object_heat->size() == nv;
+    if (contact || heat) {
       object_colors.resize(s.object->vertices.rows(), 3);
-      for (Eigen::Index v = 0; v < object_colors.rows(); ++v)
-        object_colors.row(v) =
-            ((*s.object_contact)[static_cast<std::size_t>(v)] ? red : m.color).transpose();
+      for (std::size_t v = 0; v < nv; ++v) {
+        Eigen::Vector3f c = m.color;
+        if (heat) c += (*s.object_heat)[v] * (red - c);
+        if (contact && (*s.object_contact)[v]) c = red;
+        object_colors.row(static_cast<Eigen::Index>(v)) = c.transpose();
+      }
       m.vertex_colors = &object_colors;
     }
     meshes.push_back(m);
@@ -92,11 +99,13 @@ cv::Mat render_sample(const SampleView& s, int view_size) {
     m.faces = s.hand_faces;
     m.color = {0.85f, 0.70f, 0.60f};
     const Eigen::Index nv = s.hand_vertices->rows();
-    if (s.hand_labels || s.hand_contact) {
+    const bool heat = s.hand_heat && s.hand_heat->size() == static_cast<std::size_t>(nv);
+    if (s.hand_labels || s.hand_contact || heat) {
       hand_colors.resize(nv, 3);
       for (Eigen::Index v = 0; v < nv; ++v) {
         Eigen::Vector3f c = m.color;
         if (s.hand_labels) c = hand_part_color((*s.hand_labels)[static_cast<std::size_t>(v)]);
+        if (heat) c += (*s.hand_heat)[static_cast<std::size_t>(v)] * (red - c);
         if (s.hand_contact && (*s.hand_contact)[static_cast<std::size_t>(v)]) c = red;
         hand_colors.row(v) = c.transpose();
       }
@@ -156,6 +165,15 @@ cv::Mat render_entity(const ComponentAccess& e, int size) {
   if (!view.object && !view.hand_vertices)
     throw ComponentError("ObjectMesh",
                          "the entity has neither ObjectMesh nor HandVertices to render");
+  std::vector<float> object_heat, hand_heat;
+  if (view.object && view.hand_vertices && view.object->faces.rows() > 0) {
+    const MeshDistance hand_surface(hand->vertices.cast<double>(), model->model.faces);
+    const MeshDistance object_surface(view.object->vertices.cast<double>(), view.object->faces);
+    object_heat = contact_heat(view.object->vertices, hand_surface);
+    hand_heat = contact_heat(hand->vertices, object_surface);
+    view.object_heat = &object_heat;
+    view.hand_heat = &hand_heat;
+  }
   return render_sample(view, size);
 }
 

@@ -26,13 +26,18 @@ struct SampleView {
   const FacesXi* hand_faces = nullptr;
   const std::vector<std::uint8_t>* hand_contact = nullptr;  // per hand vertex, optional
   const std::vector<int>* hand_labels = nullptr;            // colour the hand by part instead
+  // Contact heat per vertex in [0, 1] (contact_heat.hpp), optional: shades towards red.
+  const std::vector<float>* object_heat = nullptr;
+  const std::vector<float>* hand_heat = nullptr;
 };
 
-// Three views (front, side, top) of a sample side by side; contacts in red. BGR image.
+// Three views (front, side, top) of a sample side by side; contacts in red, contact heat as a
+// ramp from the mesh's colour to red. BGR image.
 cv::Mat render_sample(const SampleView& sample, int view_size = 400);
 
 // The three views of one entity: its ObjectMesh and its HandVertices (posed with the faces of
-// the hand model they name), hand contacts from ContactMaps. Throws ComponentError when the
+// the hand model they name), hand contacts from ContactMaps, and, when it has both meshes, the
+// contact heat of each against the other (range 10 mm). Throws ComponentError when the
 // entity has neither, or its vertices do not fit their model.
 cv::Mat render_entity(const ComponentAccess& entity, int view_size = 400);
 

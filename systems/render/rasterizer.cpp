@@ -13,30 +13,35 @@ namespace {
 
 struct ScreenTriangle {
   int mesh;
-  int corner[3];           // vertex indices
+  int corner[3];            // vertex indices
   double u[3], v[3], z[3];  // pixel coordinates and camera depth
-  int u0, u1, v0, v1;      // pixel bounding box, inclusive
+  int u0, u1, v0, v1;       // pixel bounding box, inclusive
 };
 
 }  // namespace
 
 RenderImages render(const PinholeCamera& cam, const std::vector<RenderMesh>& meshes,
                     const RenderSettings& settings) {
-  if (cam.width <= 0 || cam.height <= 0) throw std::invalid_argument("render: camera has no image size");
+  if (cam.width <= 0 || cam.height <= 0)
+    throw std::invalid_argument("render: camera has no image size");
   const int W = cam.width, H = cam.height;
   // Camera-space vertices and smooth normals per mesh.
   std::vector<PointsXd> camv(meshes.size()), camn(meshes.size());
   std::vector<ScreenTriangle> tris;
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const RenderMesh& mesh = meshes[m];
-    if (!mesh.vertices || !mesh.faces) throw std::invalid_argument("render: mesh " + std::to_string(m) + " lacks vertices or faces");
+    if (!mesh.vertices || !mesh.faces)
+      throw std::invalid_argument("render: mesh " + std::to_string(m) + " lacks vertices or faces");
     const PointsXf& V = *mesh.vertices;
     const FacesXi& F = *mesh.faces;
-    if (F.size() && F.maxCoeff() >= V.rows()) throw std::invalid_argument("render: mesh " + std::to_string(m) + " has a face index out of range");
+    if (F.size() && F.maxCoeff() >= V.rows())
+      throw std::invalid_argument("render: mesh " + std::to_string(m) +
+                                  " has a face index out of range");
     camv[m] = (V.cast<double>() * cam.R.transpose()).rowwise() + cam.t.transpose();
     camn[m].setZero(V.rows(), 3);
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      const Eigen::Vector3d a = camv[m].row(F(f, 0)), b = camv[m].row(F(f, 1)), c = camv[m].row(F(f, 2));
+      const Eigen::Vector3d a = camv[m].row(F(f, 0)), b = camv[m].row(F(f, 1)),
+                            c = camv[m].row(F(f, 2));
       const Eigen::Vector3d n = (b - a).cross(c - a);  // area-weighted
       for (int k = 0; k < 3; ++k) camn[m].row(F(f, k)) += n.transpose();
     }
@@ -70,7 +75,8 @@ RenderImages render(const PinholeCamera& cam, const std::vector<RenderMesh>& mes
   const int bands = (H + band - 1) / band;
   std::vector<std::vector<int>> binned(static_cast<std::size_t>(bands));
   for (std::size_t i = 0; i < tris.size(); ++i)
-    for (int b = tris[i].v0 / band; b <= tris[i].v1 / band; ++b) binned[static_cast<std::size_t>(b)].push_back(static_cast<int>(i));
+    for (int b = tris[i].v0 / band; b <= tris[i].v1 / band; ++b)
+      binned[static_cast<std::size_t>(b)].push_back(static_cast<int>(i));
 
   RenderImages out;
   const cv::Vec3b bg(static_cast<uchar>(std::lround(255 * settings.background[2])),
@@ -85,7 +91,8 @@ RenderImages render(const PinholeCamera& cam, const std::vector<RenderMesh>& mes
     const int r0 = b * band, r1 = std::min(H, r0 + band) - 1;
     for (int ti : binned[static_cast<std::size_t>(b)]) {
       const ScreenTriangle& t = tris[static_cast<std::size_t>(ti)];
-      const double area = (t.u[1] - t.u[0]) * (t.v[2] - t.v[0]) - (t.u[2] - t.u[0]) * (t.v[1] - t.v[0]);
+      const double area =
+          (t.u[1] - t.u[0]) * (t.v[2] - t.v[0]) - (t.u[2] - t.u[0]) * (t.v[1] - t.v[0]);
       if (std::abs(area) < 1e-12) continue;
       const RenderMesh& mesh = meshes[static_cast<std::size_t>(t.mesh)];
       for (int y = std::max(r0, t.v0); y <= std::min(r1, t.v1); ++y) {
@@ -109,15 +116,18 @@ RenderImages render(const PinholeCamera& cam, const std::vector<RenderMesh>& mes
           if (mesh.vertex_colors) base.setZero();
           for (int k = 0; k < 3; ++k) {
             n += pc[k] * camn[static_cast<std::size_t>(t.mesh)].row(t.corner[k]).transpose();
-            if (mesh.vertex_colors) base += static_cast<float>(pc[k]) * mesh.vertex_colors->row(t.corner[k]).transpose();
+            if (mesh.vertex_colors)
+              base += static_cast<float>(pc[k]) * mesh.vertex_colors->row(t.corner[k]).transpose();
           }
           float shade = 1.0f;
           if (settings.shade) {
-            const Eigen::Vector3d ray = Eigen::Vector3d((x - cam.cx) / cam.fx, (y - cam.cy) / cam.fy, 1.0).normalized();
+            const Eigen::Vector3d ray =
+                Eigen::Vector3d((x - cam.cx) / cam.fx, (y - cam.cy) / cam.fy, 1.0).normalized();
             shade = static_cast<float>(0.3 + 0.7 * std::abs(n.normalized().dot(ray)));
           }
           const Eigen::Vector3f c = (base * shade).cwiseMax(0.0f).cwiseMin(1.0f) * 255.0f;
-          out.color.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<uchar>(c[2]), static_cast<uchar>(c[1]), static_cast<uchar>(c[0]));
+          out.color.at<cv::Vec3b>(y, x) = cv::Vec3b(
+              static_cast<uchar>(c[2]), static_cast<uchar>(c[1]), static_cast<uchar>(c[0]));
           out.mask.at<uchar>(y, x) = 255;
           out.mesh_index.at<short>(y, x) = static_cast<short>(t.mesh);
           if (mesh.vertex_labels) {

@@ -16,18 +16,18 @@ namespace freehoi {
 using ColorsXf = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
 struct RenderMesh {
-  const PointsXf* vertices = nullptr;        // (V, 3) world, metres; not owned
-  const FacesXi* faces = nullptr;            // (F, 3); not owned
-  Eigen::Vector3f color{0.7f, 0.7f, 0.7f};   // RGB 0-1, used when vertex_colors is null
-  const ColorsXf* vertex_colors = nullptr;   // (V, 3) RGB 0-1, optional; not owned
+  const PointsXf* vertices = nullptr;               // (V, 3) world, metres; not owned
+  const FacesXi* faces = nullptr;                   // (F, 3); not owned
+  Eigen::Vector3f color{0.7f, 0.7f, 0.7f};          // RGB 0-1, used when vertex_colors is null
+  const ColorsXf* vertex_colors = nullptr;          // (V, 3) RGB 0-1, optional; not owned
   const std::vector<int>* vertex_labels = nullptr;  // (V,), optional; not owned
 };
 
 struct RenderSettings {
   Eigen::Vector3f background{1.0f, 1.0f, 1.0f};  // RGB 0-1
-  bool shade = true;      // Lambert shading with the light at the camera
-  double near_m = 1e-3;   // triangles with a vertex nearer than this are dropped
-  int band_rows = 16;     // rows per parallel task
+  bool shade = true;                             // Lambert shading with the light at the camera
+  double near_m = 1e-3;  // triangles with a vertex nearer than this are dropped
+  int band_rows = 16;    // rows per parallel task
 };
 
 struct RenderImages {

@@ -1,10 +1,10 @@
 // `freehoi review STORE`: the paper's manual inspection as a local web page.
 //
 // Serves, on `host:port` (localhost by default), a grid of the store's samples (three-view PNG
-// renders with the contacts in red, captions, quality metrics, failure reasons, the current
-// verdict), filtered by the query language, and a sample view with accept / reject / note,
-// driven by the keyboard. Every decision is committed at once as a new review shard
-// (engine/store/review_shards.hpp): nothing is lost when the server is killed, and
+// renders with contact heat maps (systems/render/contact_heat.hpp), captions, quality metrics,
+// failure reasons, the current verdict), filtered by the query language, and a sample view with
+// accept / reject / note, driven by the keyboard. Every decision is committed at once as a new
+// review shard (engine/store/review_shards.hpp): nothing is lost when the server is killed, and
 // `freehoi query STORE --where review=accepted` sees it.
 //
 // Security, as Jupyter does it: every request must carry the per-run token (URL parameter

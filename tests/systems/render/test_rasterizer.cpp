@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
+#include "systems/mesh/mesh_distance.hpp"
+#include "systems/render/contact_heat.hpp"
 #include "systems/render/rasterizer.hpp"
 
 namespace freehoi {
@@ -12,11 +14,13 @@ namespace {
 void cube(double s, const Eigen::Vector3d& c, const Eigen::Matrix3d& R, PointsXf& V, FacesXi& F) {
   V.resize(8, 3);
   for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d p(((i & 1) ? 0.5 : -0.5) * s, ((i & 2) ? 0.5 : -0.5) * s, ((i & 4) ? 0.5 : -0.5) * s);
+    const Eigen::Vector3d p(((i & 1) ? 0.5 : -0.5) * s, ((i & 2) ? 0.5 : -0.5) * s,
+                            ((i & 4) ? 0.5 : -0.5) * s);
     V.row(i) = (R * p + c).cast<float>().transpose();
   }
   F.resize(12, 3);
-  F << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5;
+  F << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1,
+      3, 5, 3, 7, 5;
 }
 
 PinholeCamera camera() {
@@ -25,6 +29,29 @@ PinholeCamera camera() {
   cam.cx = cam.cy = 199.5;
   cam.width = cam.height = 400;
   return cam;
+}
+
+// Closed form: a 10 cm cube centred at the origin; points on its surface, inside, 5 mm out
+// (heat 0.5 with a 10 mm range), 2.5 mm out along an edge diagonal, and 20 mm out.
+TEST(ContactHeat, FollowsTheDistanceToTheOtherSurface) {
+  PointsXd v(8, 3);
+  for (int i = 0; i < 8; ++i)
+    v.row(i) << (i & 1 ? 0.05 : -0.05), (i & 2 ? 0.05 : -0.05), (i & 4 ? 0.05 : -0.05);
+  FacesXi f(12, 3);
+  f << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1,
+      3, 5, 3, 7, 5;
+  const MeshDistance cube(v, f);
+  PointsXf p(6, 3);
+  const float e = 0.05f + 0.0025f / std::sqrt(2.0f);
+  p << 0.05f, 0, 0, 0.01f, 0.02f, 0, 0.055f, 0, 0, e, e, 0, 0, 0, -0.07f, 0, 0.0575f, 0.01f;
+  const std::vector<float> h = contact_heat(p, cube, 0.01);
+  ASSERT_EQ(h.size(), 6u);
+  EXPECT_NEAR(h[0], 1.0f, 1e-5f);   // on the surface
+  EXPECT_NEAR(h[1], 1.0f, 1e-6f);   // inside
+  EXPECT_NEAR(h[2], 0.5f, 1e-5f);   // 5 mm out
+  EXPECT_NEAR(h[3], 0.75f, 1e-4f);  // 2.5 mm from the edge
+  EXPECT_NEAR(h[4], 0.0f, 1e-6f);   // 20 mm out
+  EXPECT_NEAR(h[5], 0.25f, 1e-4f);  // 7.5 mm out
 }
 
 TEST(Rasterizer, AxisAlignedCubeSilhouetteAndDepthAreClosedForm) {
@@ -45,7 +72,9 @@ TEST(Rasterizer, AxisAlignedCubeSilhouetteAndDepthAreClosedForm) {
 TEST(Rasterizer, RotatedCubeMatchesTheHullOfItsProjectedCorners) {
   PointsXf V;
   FacesXi F;
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
   cube(0.2, {0.05, -0.03, 1.2}, R, V, F);
   const PinholeCamera cam = camera();
   const RenderImages img = render(cam, {RenderMesh{&V, &F}});
@@ -60,15 +89,20 @@ TEST(Rasterizer, RotatedCubeMatchesTheHullOfItsProjectedCorners) {
   EXPECT_NEAR(cv::countNonZero(img.mask), hull_area, perimeter);
   // Depth at the pixel of the nearest corner's projection equals that corner's depth.
   int nearest = 0;
-  for (int i = 1; i < 8; ++i) if (cam.to_camera(V.row(i).cast<double>().transpose()).z() < cam.to_camera(V.row(nearest).cast<double>().transpose()).z()) nearest = i;
+  for (int i = 1; i < 8; ++i)
+    if (cam.to_camera(V.row(i).cast<double>().transpose()).z() <
+        cam.to_camera(V.row(nearest).cast<double>().transpose()).z())
+      nearest = i;
   const Eigen::Vector3d nc = cam.to_camera(V.row(nearest).cast<double>().transpose());
   // The ray through the image centre hits the face plane; check depth along it by ray casting.
   const Eigen::Vector2d centre = cam.project(Eigen::Vector3d(0.05, -0.03, 1.2));
-  const int u = static_cast<int>(std::lround(centre.x())), v = static_cast<int>(std::lround(centre.y()));
+  const int u = static_cast<int>(std::lround(centre.x())),
+            v = static_cast<int>(std::lround(centre.y()));
   const Eigen::Vector3d ray((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0);
   double best = 1e9;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {  // Moller-Trumbore, in camera coordinates
-    const Eigen::Vector3d a = cam.to_camera(V.row(F(f, 0)).cast<double>().transpose()), b = cam.to_camera(V.row(F(f, 1)).cast<double>().transpose()),
+    const Eigen::Vector3d a = cam.to_camera(V.row(F(f, 0)).cast<double>().transpose()),
+                          b = cam.to_camera(V.row(F(f, 1)).cast<double>().transpose()),
                           c = cam.to_camera(V.row(F(f, 2)).cast<double>().transpose());
     const Eigen::Vector3d e1 = b - a, e2 = c - a, p = ray.cross(e2);
     const double det = e1.dot(p);
@@ -109,10 +143,12 @@ TEST(Rasterizer, NearerMeshWinsAndLabelsFollowVertices) {
 TEST(Rasterizer, ThreadCountDoesNotChangeTheImage) {
   PointsXf V;
   FacesXi F;
-  cube(0.3, {0.02, 0.01, 1.1}, Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix(), V, F);
+  cube(0.3, {0.02, 0.01, 1.1},
+       Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix(), V, F);
   RenderSettings one_band;
   one_band.band_rows = 400;
-  const RenderImages a = render(camera(), {RenderMesh{&V, &F}}), b = render(camera(), {RenderMesh{&V, &F}}, one_band);
+  const RenderImages a = render(camera(), {RenderMesh{&V, &F}}),
+                     b = render(camera(), {RenderMesh{&V, &F}}, one_band);
   EXPECT_EQ(cv::norm(a.color, b.color, cv::NORM_INF), 0);
   EXPECT_EQ(cv::norm(a.depth, b.depth, cv::NORM_INF), 0);
 }
