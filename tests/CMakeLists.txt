@@ -86,6 +86,7 @@ foreach(name ${FREEHOI_FUZZ_TARGETS})
   set_tests_properties(Fuzz.${name}.Replay PROPERTIES
     ENVIRONMENT "FREEHOI_FUZZ_SHARD_TEMPLATE=${fuzz_work}/template/shard-000000.h5"
     FIXTURES_REQUIRED fuzz_shard_template)
+  add_dependencies(freehoi_tests replay_${name})  # built wherever the tests are (scripts/test)
 endforeach()
 
 # The review page in real headless Chromium (tests/review/test_review_page.py; Debian's chromium
