@@ -68,11 +68,10 @@ endif()
 set(FREEHOI_FUZZ_TARGETS query annotations hand_files dsc mesh_import shard_reader)
 set(fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
 set(fuzz_work ${CMAKE_CURRENT_BINARY_DIR}/fuzz-work)
-# The shard reader's target edits a copy of a real shard: this fixture writes it.
-file(WRITE ${fuzz_work}/meshes/tetra.obj
-  "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+# The shard reader's target edits a copy of a real shard: this fixture writes it from
+# tests/fuzz/template/ (scripts/fuzz does the same).
 add_test(NAME Fuzz.ShardTemplate
-  COMMAND sh -c "rm -rf '${fuzz_work}/template' && '$<TARGET_FILE:freehoi>' import-meshes '${fuzz_work}/meshes' --out '${fuzz_work}/template' --points 64 --no-progress")
+  COMMAND sh -c "rm -rf '${fuzz_work}/template' && '$<TARGET_FILE:freehoi>' import-meshes '${fuzz_dir}/template' --out '${fuzz_work}/template' --points 64 --no-progress")
 set_tests_properties(Fuzz.ShardTemplate PROPERTIES FIXTURES_SETUP fuzz_shard_template)
 foreach(name ${FREEHOI_FUZZ_TARGETS})
   add_executable(replay_${name} fuzz/replay_main.cpp fuzz/fuzz_${name}.cpp fuzz/fuzz_input_file.cpp)

@@ -23,6 +23,7 @@ constexpr const char* kFormat = "freehoi-review-shard";
 constexpr int kVersion = 1;
 constexpr const char* kDir = "reviews";
 constexpr const char* kPrefix = "review-";
+constexpr const char* kSuffix = ".h5";
 
 [[noreturn]] void os_fail(const std::string& what, int err) {
   throw h5::StoreError(what + ": " + std::strerror(err), err);
@@ -30,9 +31,12 @@ constexpr const char* kPrefix = "review-";
 
 // The number of a review shard's file name, or -1.
 int shard_number(const std::string& name) {
-  if (!name.starts_with(kPrefix) || !name.ends_with(".h5")) return -1;
-  const std::string digits = name.substr(7, name.size() - 10);
-  if (digits.size() != 6 || !std::all_of(digits.begin(), digits.end(), ::isdigit)) return -1;
+  const std::size_t prefix = std::strlen(kPrefix), suffix = std::strlen(kSuffix);
+  if (name.size() != prefix + 6 + suffix || !name.starts_with(kPrefix) || !name.ends_with(kSuffix))
+    return -1;
+  const std::string digits = name.substr(prefix, 6);
+  if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return -1;
   return std::stoi(digits);
 }
 
@@ -100,7 +104,7 @@ std::string append_review_shard(const std::string& store_dir,
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) os_fail("create " + dir.string(), ec.value());
-  const std::string tmp = (dir / ("review-" + std::to_string(::getpid()) + ".tmp")).string();
+  const std::string tmp = (dir / (kPrefix + std::to_string(::getpid()) + ".tmp")).string();
   {
     h5::Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
     if (!file.valid()) {
@@ -145,7 +149,7 @@ std::string append_review_shard(const std::string& store_dir,
   int next = existing.empty() ? 0 : shard_number(fs::path(existing.back()).filename()) + 1;
   for (;; ++next) {
     char name[32];
-    std::snprintf(name, sizeof name, "review-%06d.h5", next);
+    std::snprintf(name, sizeof name, "%s%06d%s", kPrefix, next, kSuffix);
     const std::string path = (dir / name).string();
     if (::link(tmp.c_str(), path.c_str()) == 0) {
       ::unlink(tmp.c_str());

@@ -79,13 +79,15 @@ struct ReviewServer::Impl {
 
   std::mutex mutex;  // guards everything below (httplib serves on a thread pool)
   StoreReader reader;
-  std::unordered_map<EntityId, ReviewDecision> reviews;
-  std::map<EntityId, std::string> render_cache;  // PNG bytes
+  std::unordered_map<EntityId, ReviewDecision> reviews;  // the store's, and this run's
+  std::unordered_map<EntityId, std::string> keys;        // source keys, read once
+  std::map<EntityId, std::string> render_cache;          // PNG bytes
 
   Impl(const std::string& d, const ReviewServerOptions& o)
       : dir(d), options(o), reader(d, component_catalog()) {
     token = options.token.empty() ? random_token() : options.token;
     reviews = read_reviews(dir);
+    reader.for_each_index_row([&](EntityId id, const std::string& key) { keys[id] = key; });
   }
 
   bool authorised(const httplib::Request& req, bool post) const {
@@ -95,17 +97,21 @@ struct ReviewServer::Impl {
 
   nlohmann::json samples(const std::string& where) {
     std::lock_guard lock(mutex);
-    const IndexTable index = reader.load_index(kIndexAll);
+    // The verdicts come from memory (they are this server's to write), not from re-reading
+    // every review shard per request.
+    IndexTable index = reader.load_index(kIndexAll & ~kIndexReview);
+    index.review.assign(index.size(), 0);
+    for (std::size_t i = 0; i < index.size(); ++i)
+      if (auto it = reviews.find(index.entity_id[i]); it != reviews.end())
+        index.review[i] = static_cast<std::uint8_t>(it->second.verdict);
     std::vector<std::uint8_t> mask(index.size(), 1);
     if (!where.empty()) mask = Query(where, component_catalog()).evaluate(index);
-    std::unordered_map<EntityId, std::string> keys;
-    reader.for_each_index_row([&](EntityId id, const std::string& key) { keys[id] = key; });
     nlohmann::json out = nlohmann::json::array();
     for (std::size_t i = 0; i < index.size(); ++i) {
       if (!mask[i]) continue;
       const EntityId id = index.entity_id[i];
       nlohmann::json s{{"id", std::to_string(id)},
-                       {"key", keys[id]},
+                       {"key", keys.at(id)},
                        {"status", index.status[i] ? "failed" : "ok"},
                        {"review", "none"},
                        {"note", ""}};
