@@ -138,8 +138,20 @@ target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(freehoi_systems PRIVATE FREEHOI_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
+# TOUCH (paper §4) on libtorch, in a library of its own: torch's headers (about 15 s and 1 GB
+# a file to compile) stay in systems/touch/*.cpp; the CLI sees only torch-free headers.
+find_package(Torch REQUIRED)
+add_library(freehoi_touch
+  systems/touch/text_hash.cpp systems/touch/touch_model.cpp systems/touch/hand_autograd.cpp
+  systems/touch/touch_losses.cpp systems/touch/touch_data.cpp systems/touch/touch_batch.cpp
+  systems/touch/loss_curve.cpp systems/touch/touch_train.cpp systems/touch/touch_generator.cpp
+  systems/touch/generate_system.cpp graphs/generate.cpp)
+target_link_libraries(freehoi_touch PUBLIC freehoi_systems PRIVATE ${TORCH_LIBRARIES})
+target_compile_options(freehoi_touch PRIVATE ${TORCH_CXX_FLAGS})
+target_include_directories(freehoi_touch SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+
 add_executable(freehoi cli/freehoi.cpp)
-target_link_libraries(freehoi PRIVATE freehoi_systems CLI11::CLI11)
+target_link_libraries(freehoi PRIVATE freehoi_systems freehoi_touch CLI11::CLI11)
 
 # `cmake --install build --prefix P`: P/bin/freehoi and its data in P/share/freehoi (the
 # action-group table, and the open data scripts/fetch-data gathered: the hand model, meshes and

@@ -23,6 +23,7 @@
 #include "graphs/demo.hpp"
 #include "graphs/dsc_prompts.hpp"
 #include "graphs/evaluate.hpp"
+#include "graphs/generate.hpp"
 #include "graphs/import_meshes.hpp"
 #include "graphs/reconstruct.hpp"
 #include "graphs/split_store.hpp"
@@ -35,6 +36,7 @@
 #include "systems/scale/slurm_script.hpp"
 #include "systems/synth/recovery.hpp"
 #include "systems/synth/synthetic_clip.hpp"
+#include "systems/touch/touch_train.hpp"
 
 using namespace freehoi;
 
@@ -730,6 +732,55 @@ int main(int argc, char** argv) {
   split_cmd->add_option("--threads", spl.threads, "worker threads (default: all cores)");
   split_cmd->add_flag("!--no-progress", spl.progress, "no progress line");
 
+  TouchTrainOptions tr;
+  auto* train_cmd = app.add_subcommand(
+      "train",
+      "train TOUCH (paper §4) on a sample store with libtorch on the CPU: the contact CVAEs "
+      "(stage cvae), then the multi-level diffusion transformer (stage diffusion); checkpoints "
+      "every K steps, --resume continues the run. Text features come from the built-in "
+      "hashed-n-gram encoder (not Qwen-7B). The refiner stage is not built yet");
+  train_cmd->add_option("--data", tr.data_store, "store of samples (ObjectPoints, ManoParams, "
+                        "ContactMaps, Captions; the train split when it has Split)")->required();
+  train_cmd->add_option("--out", tr.run_dir, "run directory (checkpoints, loss.csv, loss.png)")
+      ->required();
+  train_cmd->add_option("--stage", tr.stage, "cvae, diffusion or all (default all)")
+      ->check(CLI::IsMember({"cvae", "diffusion", "all"}));
+  train_cmd->add_option("--epochs", tr.epochs, "epochs per stage (default 10)");
+  train_cmd->add_option("--batch", tr.batch, "samples per step (default 32)");
+  train_cmd->add_option("--lr", tr.lr, "Adam learning rate (default 1e-4)");
+  train_cmd->add_option("--seed", tr.seed, "seed of weights, batches, noise (default 0)");
+  train_cmd->add_option("--threads", tr.threads, "libtorch and oneTBB threads (default 1)");
+  train_cmd->add_option("--checkpoint-every", tr.checkpoint_every, "steps (default 100)");
+  train_cmd->add_option("--hand", tr.hand, "hand model (default builtin-right)");
+  train_cmd->add_option("--latent", tr.config.latent, "transformer width (default 512)");
+  train_cmd->add_option("--layers", tr.config.layers, "transformer blocks (default 8)");
+  train_cmd->add_option("--first-local-block", tr.config.first_local_block,
+                        "first block with the local condition (default 4)");
+  train_cmd->add_option("--points", tr.config.object_points, "N_O object points (default 3000)");
+  train_cmd->add_flag("--resume", tr.resume, "continue the run in --out from its last checkpoint");
+  train_cmd->add_flag("!--no-progress", tr.progress, "no progress line");
+
+  GenerateOptions gen;
+  auto* generate_cmd = app.add_subcommand(
+      "generate",
+      "hands for objects and captions with a trained TOUCH run: contact maps from the CVAEs, "
+      "then DDPM sampling of the diffusion transformer (no refiner or test-time adaptation "
+      "yet); the hands get contact maps and part contacts, ready for `freehoi evaluate`");
+  generate_cmd->add_option("--model", gen.model_run, "run directory of `freehoi train`")->required();
+  generate_cmd->add_option("--checkpoint", gen.checkpoint, "a folder of RUN/checkpoints (default: RUN/latest)");
+  generate_cmd->add_option("--captions", gen.captions_store,
+                           "store of samples (ObjectPoints, Captions): their objects and captions");
+  generate_cmd->add_option("--split", gen.split, "with --captions: train, test or all (default test)")
+      ->check(CLI::IsMember({"train", "test", "all"}));
+  generate_cmd->add_option("--objects", gen.objects_store, "or: a store of objects (ObjectPoints) ...");
+  generate_cmd->add_option("--text", gen.text, "... and one caption for all of them");
+  generate_cmd->add_option("--samples", gen.samples, "generations per input (default 1)");
+  generate_cmd->add_option("--out", gen.out_store, "store to write")->required();
+  generate_cmd->add_option("--seed", gen.seed, "seed (default 0)");
+  generate_cmd->add_option("--hand", gen.hand, "hand model (default builtin-right)");
+  generate_cmd->add_option("--threads", gen.threads, "worker threads (default: all cores)");
+  generate_cmd->add_flag("!--no-progress", gen.progress, "no progress line");
+
   auto* data_dir_cmd = app.add_subcommand(
       "data-dir",
       "print the data directory in use: $FREEHOI_DATA_DIR, else ../share/freehoi beside the "
@@ -842,6 +893,23 @@ int main(int argc, char** argv) {
           "dsc-prompts: %zu prompts in %s (prompts.jsonl), %zu samples without part contacts left "
           "out\n",
           r.written, prompts_out.c_str(), r.skipped);
+      return 0;
+    }
+    if (*generate_cmd) {
+      const GenerateResult r = generate_store(gen);
+      std::printf("generate: %zu samples written (%zu failed) to %s\n", r.written, r.failed,
+                  gen.out_store.c_str());
+      return r.interrupted ? kExitInterrupted : 0;
+    }
+    if (*train_cmd) {
+      const TouchTrainResult r = train_touch(tr);
+      std::printf("train: %lld/%lld steps on %zu samples (%zu skipped)%s\n",
+                  static_cast<long long>(r.steps_done), static_cast<long long>(r.total_steps),
+                  r.samples, r.skipped, r.finished ? "" : ", not finished");
+      if (!r.curve.empty())
+        std::printf("train: first loss %.6g, last loss %.6g (%s); curve in %s/loss.png\n",
+                    r.curve.front().loss, r.curve.back().loss, r.curve.back().stage.c_str(),
+                    tr.run_dir.c_str());
       return 0;
     }
     if (*split_cmd) {

@@ -5,6 +5,7 @@
 #include "engine/store/store_reader.hpp"
 #include "engine/store/store_source.hpp"
 #include "systems/contact/contact_map.hpp"
+#include "systems/caption/captions_system.hpp"
 #include "systems/contact/part_contacts.hpp"
 #include "systems/hand/perturb_pose.hpp"
 #include "systems/hand/pose_hand_system.hpp"
@@ -84,6 +85,7 @@ HoiDemoResult build_hoi_demo(const HoiDemoOptions& o) {
   graph.add(make_pose_hand_system(model));
   graph.add(make_contact_map_system());
   graph.add(make_part_contacts_system(model));
+  graph.add(make_captions_system());  // SSC and the rule-based DSC: what TOUCH trains on
 
   StoreReader reader(place ? o.objects_store : o.samples_store, component_catalog());
   ObjectsSource objects(reader, o.object_size_m);

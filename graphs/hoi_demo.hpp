@@ -6,7 +6,7 @@
 // on real meshes.
 //
 //   ObjectsSource (object x action) -> scripted_placement -> [refine_hand] -> [perturb_pose]
-//     -> pose_hand -> contact_map -> part_contacts -> store
+//     -> pose_hand -> contact_map -> part_contacts -> captions (SSC, rule-based DSC) -> store
 // or, to perturb samples made before (`samples_store`):
 //   StoreSource -> perturb_pose -> pose_hand -> contact_map -> part_contacts -> store
 #pragma once

@@ -96,3 +96,22 @@ if(NOT FREEHOI_SANITIZE)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/review/test_review_page.py
             $<TARGET_FILE:freehoi> ${CMAKE_CURRENT_BINARY_DIR}/review-work)
 endif()
+
+# TOUCH on libtorch (systems/touch): an executable of its own, so torch's headers and
+# libraries stay out of freehoi_tests.
+add_executable(freehoi_touch_tests test_util.cpp product_util.cpp
+  touch/test_touch_model.cpp touch/test_touch_losses.cpp touch/test_touch_train.cpp)
+target_link_libraries(freehoi_touch_tests PRIVATE freehoi_touch freehoi_systems ${TORCH_LIBRARIES}
+  GTest::gtest_main)
+target_compile_options(freehoi_touch_tests PRIVATE ${TORCH_CXX_FLAGS})
+target_include_directories(freehoi_touch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(freehoi_touch_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+target_compile_definitions(freehoi_touch_tests PRIVATE
+  FREEHOI_BIN="$<TARGET_FILE:freehoi>"
+  FREEHOI_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FREEHOI_PYTHON="/usr/bin/python3"
+  FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache"
+  FREEHOI_SANITIZED=$<BOOL:${FREEHOI_SANITIZE}>)
+add_dependencies(freehoi_tests freehoi_touch_tests)  # built wherever the tests are
+gtest_discover_tests(freehoi_touch_tests DISCOVERY_TIMEOUT 120)

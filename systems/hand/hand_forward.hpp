@@ -128,4 +128,37 @@ void hand_forward(const HandModel& m, const T* beta, const T* pose45, const T* g
   if (keypoints) keypoints_from(m, k, vertices, keypoints);
 }
 
+// The 21 keypoints alone (63 outputs): the kinematics and the 5 fingertip vertices, without
+// skinning the rest of the mesh. The same values as hand_forward's keypoints.
+template <class T>
+void hand_keypoints(const HandModel& m, const T* beta, const T* pose45, const T* global_rot,
+                    const T* transl, T* keypoints) {
+  Kinematics<T> k;
+  kinematics(m, beta, pose45, global_rot, transl, k);
+  const bool pose_blend = m.pose_dirs.rows() > 0;
+  std::array<T, 15> tips;
+  for (int f = 0; f < 5; ++f) {
+    const Eigen::Index v = m.tip_vertices[static_cast<std::size_t>(f)];
+    Eigen::Matrix<T, 3, 1> x;
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Index row = 3 * v + c;
+      T s = T(m.v_template(v, c));
+      const double* sd = m.shape_dirs.data() + row * 10;
+      for (int i = 0; i < 10; ++i) s += sd[i] * beta[i];
+      if (pose_blend) {
+        const double* pd = m.pose_dirs.data() + row * 135;
+        for (int i = 0; i < 135; ++i) s += pd[i] * k.features[static_cast<std::size_t>(i)];
+      }
+      x[c] = s;
+    }
+    skin_vertex(m, k, v, x, &tips[static_cast<std::size_t>(3 * f)]);
+  }
+  for (int i = 0; i < 21; ++i) {
+    const int j = HandModel::kKeypointOrder[static_cast<std::size_t>(i)];
+    for (int c = 0; c < 3; ++c)
+      keypoints[3 * i + c] = j < 16 ? k.joints[static_cast<std::size_t>(j)][c]
+                                    : tips[static_cast<std::size_t>(3 * (j - 16) + c)];
+  }
+}
+
 }  // namespace freehoi::hand_detail

@@ -105,6 +105,21 @@ Eigen::MatrixXd hand_jacobian(const HandModel& model, const HandParameterVector&
   return J;
 }
 
+Eigen::Matrix<double, 63, kHandParameters> keypoint_jacobian(const HandModel& m,
+                                                              const HandParameterVector& x,
+                                                              double* keypoints) {
+  std::array<Jet, kHandParameters> in;
+  for (int i = 0; i < kHandParameters; ++i) in[static_cast<std::size_t>(i)] = Jet(x[i], i);
+  std::array<Jet, 63> out;
+  hand_detail::hand_keypoints<Jet>(m, &in[0], &in[10], &in[55], &in[58], out.data());
+  Eigen::Matrix<double, 63, kHandParameters> J;
+  for (int r = 0; r < 63; ++r) {
+    J.row(r) = out[static_cast<std::size_t>(r)].v.transpose();
+    if (keypoints) keypoints[r] = out[static_cast<std::size_t>(r)].a;
+  }
+  return J;
+}
+
 HandFitReport fit_hand_to_vertices(const HandModel& model, const PointsXd& target, ManoParams& params,
                                    const HandFitOptions& options) {
   if (target.rows() != model.num_vertices())

@@ -23,6 +23,12 @@ ManoParams unpack_hand_parameters(const HandParameterVector& x, HandSide side = 
 Eigen::MatrixXd hand_jacobian(const HandModel& model, const ManoParams& params);
 Eigen::MatrixXd hand_jacobian(const HandModel& model, const HandParameterVector& params);
 
+// The 21 keypoints alone: values (63, metres) into `keypoints` and their Jacobian (63 x 61),
+// without skinning the mesh (the rows 3V .. 3V+62 of hand_jacobian, much faster).
+Eigen::Matrix<double, 63, kHandParameters> keypoint_jacobian(const HandModel& model,
+                                                              const HandParameterVector& params,
+                                                              double* keypoints = nullptr);
+
 struct HandFitOptions {
   int max_iterations = 100;
   bool fit_shape = false;          // keep beta fixed unless set

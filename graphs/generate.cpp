@@ -1,0 +1,113 @@
+#include "graphs/generate.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <stdexcept>
+
+#include "components/captions.hpp"
+#include "components/catalog.hpp"
+#include "components/split.hpp"
+#include "engine/pipeline.hpp"
+#include "engine/store/store_reader.hpp"
+#include "systems/contact/contact_map.hpp"
+#include "systems/contact/part_contacts.hpp"
+#include "systems/hand/hand_parts.hpp"
+#include "systems/hand/pose_hand_system.hpp"
+#include "systems/touch/generate_system.hpp"
+
+namespace freehoi {
+namespace {
+
+// The inputs, K times each. Keeps a reference to the reader, which must outlive it.
+class GenerationSource final : public EntitySource {
+ public:
+  GenerationSource(StoreReader& reader, const GenerateOptions& o) : reader_(reader), o_(o) {
+    const std::uint8_t want = o.split == "train"  ? static_cast<std::uint8_t>(SplitKind::kTrain)
+                              : o.split == "test" ? static_cast<std::uint8_t>(SplitKind::kTest)
+                                                  : 0;
+    const std::vector<std::string> only{"Split"};
+    for (EntityId id : reader.ids()) {
+      if (want != 0 && o.text.empty()) {
+        EntityRecord r(id);
+        reader.read(id, r, &only);
+        const auto* s = r.find<Split>();
+        if (!s || s->split != want) continue;
+      }
+      ids_.push_back(id);
+    }
+  }
+  bool next(EntityRecord& out) override {
+    if (next_ == ids_.size()) return false;
+    const EntityId id = ids_[next_];
+    const int k = k_;
+    if (++k_ == o_.samples) k_ = 0, ++next_;
+    static const std::vector<std::string> kept{"SourceFile",   "ClipMeta", "ObjectMesh",
+                                               "ObjectPoints", "Captions", "Split"};
+    reader_.read(id, out, &kept);
+    auto* src = out.find<SourceFile>();
+    std::string key = src ? src->key : std::to_string(id);
+    if (!o_.text.empty()) {
+      key += "#text:" + o_.text;
+      Captions c;
+      c.ssc = c.dsc_general = o_.text;
+      c.dsc_source = "user text";
+      std::string lower = o_.text;
+      std::transform(lower.begin(), lower.end(), lower.begin(),
+                     [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+      for (const char* part : kHandPartNames)
+        if (lower.find(part) != std::string::npos) c.dsc_hand_contact.push_back(part);
+      out.emplace(c);
+    }
+    if (k > 0 || !o_.text.empty()) {
+      if (k > 0) key += "#sample" + std::to_string(k);
+      out.set_id(entity_id_from_key(key));
+      SourceFile s = src ? *src : SourceFile{};
+      s.key = key;
+      out.emplace(s);
+    }
+    return true;
+  }
+  std::int64_t size_hint() const override {
+    return static_cast<std::int64_t>(ids_.size()) * o_.samples;
+  }
+
+ private:
+  StoreReader& reader_;
+  const GenerateOptions& o_;
+  std::vector<EntityId> ids_;
+  std::size_t next_ = 0;
+  int k_ = 0;
+};
+
+}  // namespace
+
+GenerateResult generate_store(const GenerateOptions& o) {
+  if (o.captions_store.empty() == o.objects_store.empty())
+    throw std::runtime_error("generate: give --captions STORE, or --objects STORE with --text");
+  if (!o.objects_store.empty() && o.text.empty())
+    throw std::runtime_error("generate: --objects needs --text");
+  if (o.samples < 1) throw std::runtime_error("generate: --samples must be at least 1");
+  if (o.split != "train" && o.split != "test" && o.split != "all")
+    throw std::runtime_error("generate: --split must be train, test or all");
+  auto generator = std::make_shared<const TouchGenerator>(o.model_run, o.hand, o.checkpoint);
+  auto model = std::make_shared<const HandModel>(load_hand_model(o.hand));
+  Scheduler graph;
+  graph.add(make_touch_generate_system(generator, o.seed));
+  graph.add(make_pose_hand_system(model));
+  graph.add(make_contact_map_system());
+  graph.add(make_part_contacts_system(model));
+
+  StoreReader reader(o.captions_store.empty() ? o.objects_store : o.captions_store,
+                     component_catalog());
+  GenerationSource source(reader, o);
+  StoreWriter store(o.out_store, component_catalog(), OpenMode::kCreate, o.write);
+  PipelineOptions run;
+  run.name = "generate";
+  run.progress = o.progress;
+  run.run.threads = o.threads;
+  run.run.batch = 1;
+  const PipelineSummary s = run_to_store(graph, source, store, run);
+  return {s.stored, s.failed, s.interrupted};
+}
+
+}  // namespace freehoi

@@ -1,0 +1,44 @@
+// The generate graph (`freehoi generate`): TOUCH's samples for the objects and captions of a
+// store, into a new store that `freehoi evaluate` compares with the ground truth.
+//
+//   GenerationSource (sample x K) -> touch_generate -> pose_hand -> contact_map
+//     -> part_contacts -> store
+//
+// From a dataset store (`captions_store`): each sample of the chosen split with its own
+// ObjectPoints and Captions; the first of its K generations keeps the sample's entity id (so
+// evaluate matches it with its ground truth), the others get ids from "<key>#sample<k>".
+// From an objects store with one text (`objects_store` + `text`): the text is the SSC and the
+// DSC, and the hand parts it names are the hand CVAE's part mask.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "engine/store/write_options.hpp"
+
+namespace freehoi {
+
+struct GenerateOptions {
+  std::string model_run;       // a `freehoi train` run directory
+  std::string checkpoint;      // a folder under RUN/checkpoints (default: RUN/latest)
+  std::string captions_store;  // samples with ObjectPoints and Captions ...
+  std::string split = "test";  // ... of this split: train, test or all
+  std::string objects_store;   // or: objects (ObjectPoints) ...
+  std::string text;            // ... and one caption
+  int samples = 1;             // K generations per input
+  std::string out_store;
+  std::string hand = "builtin-right";
+  std::uint64_t seed = 0;
+  int threads = 0;
+  bool progress = true;
+  WriteOptions write;
+};
+
+struct GenerateResult {
+  std::size_t written = 0, failed = 0;
+  bool interrupted = false;
+};
+
+GenerateResult generate_store(const GenerateOptions& options);
+
+}  // namespace freehoi

@@ -1,0 +1,34 @@
+#include "systems/touch/generate_system.hpp"
+
+#include "components/captions.hpp"
+#include "systems/hand/hand_parts.hpp"
+#include "systems/touch/touch_data.hpp"
+
+namespace freehoi {
+
+System make_touch_generate_system(std::shared_ptr<const TouchGenerator> generator,
+                                  std::uint64_t seed) {
+  System s =
+      make_system("touch_generate", [generator, seed](EntityId id, const ObjectPoints& pts,
+                                                      const Captions& caps, ManoParams& hand) {
+        std::array<bool, kHandParts> parts{};
+        for (const auto& name : caps.dsc_hand_contact)
+          for (int p = 0; p < kHandParts; ++p)
+            if (name == kHandPartNames[static_cast<std::size_t>(p)])
+              parts[static_cast<std::size_t>(p)] = true;
+        try {
+          hand = generator
+                     ->generate(pts, caps.ssc, dsc_text(caps), parts,
+                                seed ^ (id * 0x9E3779B97F4A7C15ull))
+                     .hand;
+        } catch (const std::invalid_argument& e) {
+          throw ComponentError("ObjectPoints", e.what());
+        }
+      });
+  s.settings = {{"seed", seed},
+                {"diffusion_steps", generator->config().diffusion_steps},
+                {"sampler", "ddpm-ancestral-x0"}};
+  return s;
+}
+
+}  // namespace freehoi

@@ -1,0 +1,156 @@
+#include "systems/touch/touch_batch.hpp"
+
+#include <stdexcept>
+
+#include "systems/touch/hand_autograd.hpp"
+#include "systems/touch/text_hash.hpp"
+
+namespace freehoi::touch {
+namespace {
+
+using torch::indexing::Slice;
+
+void text_tokens(const std::vector<std::string>& texts, int buckets, torch::Tensor& tokens,
+                 torch::Tensor& offsets) {
+  std::vector<std::int64_t> all, starts;
+  for (const auto& t : texts) {
+    starts.push_back(static_cast<std::int64_t>(all.size()));
+    const auto ids = text_hash_tokens(t, buckets);
+    all.insert(all.end(), ids.begin(), ids.end());
+  }
+  tokens = torch::tensor(all, torch::kInt64);
+  offsets = torch::tensor(starts, torch::kInt64);
+}
+
+}  // namespace
+
+TouchBatch collate(const std::vector<const TouchSample*>& samples, const HandModel& hand,
+                   const TouchConfig& config) {
+  const auto b = static_cast<std::int64_t>(samples.size());
+  const std::int64_t n = config.object_points, v = hand.num_vertices();
+  if (b == 0) throw std::invalid_argument("collate: an empty batch");
+  TouchBatch out;
+  out.object = torch::empty({b, n, 6});
+  out.object_contact = torch::empty({b, n});
+  out.scale = torch::empty({b, 1});
+  out.hand_part_mask = torch::empty({b, v});
+  out.hand_contact = torch::empty({b, v});
+  auto params = torch::empty({b, 61});
+  std::vector<std::string> ssc, dsc;
+  for (std::int64_t i = 0; i < b; ++i) {
+    const TouchSample& s = *samples[static_cast<std::size_t>(i)];
+    if (static_cast<std::int64_t>(s.points.size()) != 3 * n ||
+        static_cast<std::int64_t>(s.hand_contact.size()) != v)
+      throw std::invalid_argument("collate: sample " + std::to_string(s.id) +
+                                  " does not match the model's point or vertex count");
+    auto obj = out.object[i];
+    obj.index_put_({Slice(), Slice(0, 3)},
+                   torch::from_blob(const_cast<float*>(s.points.data()), {n, 3}).clone());
+    obj.index_put_({Slice(), Slice(3, 6)},
+                   torch::from_blob(const_cast<float*>(s.normals.data()), {n, 3}).clone());
+    out.object_contact[i] =
+        torch::from_blob(const_cast<std::uint8_t*>(s.object_contact.data()), {n}, torch::kUInt8)
+            .to(torch::kFloat32);
+    out.hand_contact[i] =
+        torch::from_blob(const_cast<std::uint8_t*>(s.hand_contact.data()), {v}, torch::kUInt8)
+            .to(torch::kFloat32);
+    out.hand_part_mask[i] =
+        torch::from_blob(const_cast<std::uint8_t*>(s.hand_part_mask.data()), {v}, torch::kUInt8)
+            .to(torch::kFloat32);
+    out.scale[i][0] = s.scale_m;
+    auto p = torch::from_blob(const_cast<float*>(s.hand.data()), {61}).clone();
+    for (int k = 0; k < 3; ++k) p[58 + k] -= s.centre_m[static_cast<std::size_t>(k)];
+    params[i] = p;
+    ssc.push_back(s.ssc);
+    dsc.push_back(s.dsc);
+  }
+  // Rest vertices, centred, in units of 10 cm.
+  auto rest = torch::from_blob(const_cast<double*>(hand.v_template.data()), {v, 3}, torch::kFloat64)
+                  .to(torch::kFloat32);
+  rest = (rest - rest.mean(0, true)) / 0.1;
+  out.hand_rest = rest.unsqueeze(0).expand({b, v, 3}).contiguous();
+  out.beta = params.index({Slice(), Slice(0, 10)}).contiguous();
+  auto pose = params.index({Slice(), Slice(10, 55)}).reshape({b, 15, 3});
+  auto rot = params.index({Slice(), Slice(55, 58)}).unsqueeze(1);
+  auto transl = (params.index({Slice(), Slice(58, 61)}) / out.scale).unsqueeze(1);
+  out.x0 = torch::cat({pose, rot, transl}, 1).contiguous();
+  text_tokens(ssc, config.hash_buckets, out.ssc_tokens, out.ssc_offsets);
+  text_tokens(dsc, config.hash_buckets, out.dsc_tokens, out.dsc_offsets);
+  return out;
+}
+
+torch::Tensor tokens_to_hand_parameters(const torch::Tensor& x0, const torch::Tensor& beta,
+                                        const torch::Tensor& scale) {
+  const auto b = x0.size(0);
+  return torch::cat(
+      {beta, x0.index({Slice(), Slice(0, 15)}).reshape({b, 45}),
+       x0.index({Slice(), kGlobalRotToken}), x0.index({Slice(), kTranslToken}) * scale},
+      1);
+}
+
+CvaeLoss cvae_loss(TouchNetImpl& net, const TouchBatch& batch) {
+  auto f_dsc = net.text(batch.dsc_tokens, batch.dsc_offsets);
+  auto [obj_logits, obj_mu, obj_logvar] =
+      net.object_cvae(batch.object, batch.scale, f_dsc, batch.object_contact);
+  auto hand_in = torch::cat({batch.hand_rest, batch.hand_part_mask.unsqueeze(-1)}, -1);
+  auto [hand_logits, hand_mu, hand_logvar] =
+      net.hand_cvae(hand_in, torch::Tensor(), f_dsc, batch.hand_contact);
+  CvaeLoss l;
+  l.focal =
+      focal_loss(obj_logits, batch.object_contact) + focal_loss(hand_logits, batch.hand_contact);
+  l.dice = dice_loss(obj_logits, batch.object_contact) + dice_loss(hand_logits, batch.hand_contact);
+  l.kl = kl_loss(obj_mu, obj_logvar) + kl_loss(hand_mu, hand_logvar);
+  l.total = l.focal + l.dice + net.config.kl_weight * l.kl;
+  return l;
+}
+
+DenoiserInputs denoiser_inputs(TouchNetImpl& net, const TouchBatch& batch,
+                               const torch::Tensor& object_contact,
+                               const torch::Tensor& hand_contact) {
+  DenoiserInputs in;
+  in.object = torch::cat({batch.object, object_contact.unsqueeze(-1)}, -1);
+  in.hand = torch::cat({batch.hand_rest, hand_contact.unsqueeze(-1)}, -1);
+  in.scale = batch.scale;
+  {
+    torch::NoGradGuard no_grad;
+    in.ssc = net.text(batch.ssc_tokens, batch.ssc_offsets);
+    in.dsc = net.text(batch.dsc_tokens, batch.dsc_offsets);
+  }
+  in.keep = torch::ones({batch.x0.size(0), 5});
+  return in;
+}
+
+DiffusionLoss diffusion_loss(TouchNetImpl& net, const TouchBatch& batch,
+                             const NoiseSchedule& schedule, const HandModel& hand) {
+  const auto b = batch.x0.size(0);
+  const auto& c = net.config;
+  DenoiserInputs in = denoiser_inputs(net, batch, batch.object_contact, batch.hand_contact);
+  in.keep = (torch::rand({b, 5}) >= c.condition_drop).to(torch::kFloat32);
+  in.step = torch::randint(0, schedule.steps, {b}, torch::kInt64);
+  in.x_t = schedule.add_noise(batch.x0, in.step, torch::randn_like(batch.x0));
+  auto x0_hat = net.diffusion(in);
+
+  DiffusionLoss l;
+  l.diff = (x0_hat - batch.x0).pow(2).mean();
+  l.global = (x0_hat.index({Slice(), kGlobalRotToken}) - batch.x0.index({Slice(), kGlobalRotToken}))
+                 .abs()
+                 .mean() +
+             (x0_hat.index({Slice(), kTranslToken}) - batch.x0.index({Slice(), kTranslToken}))
+                 .abs()
+                 .mean();
+  auto points = batch.object.index({Slice(), Slice(), Slice(0, 3)});
+  auto scale3 = batch.scale.unsqueeze(-1);
+  auto keys_hat =
+      hand_forward(hand, tokens_to_hand_parameters(x0_hat, batch.beta, batch.scale)) / scale3;
+  torch::Tensor keys;
+  {
+    torch::NoGradGuard no_grad;
+    keys =
+        hand_forward(hand, tokens_to_hand_parameters(batch.x0, batch.beta, batch.scale)) / scale3;
+  }
+  l.dmap = (torch::cdist(keys_hat, points) - torch::cdist(keys, points)).abs().mean();
+  l.total = c.lambda_simple * l.diff + c.lambda_global * l.global + c.lambda_dmap * l.dmap;
+  return l;
+}
+
+}  // namespace freehoi::touch

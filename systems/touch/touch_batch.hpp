@@ -1,0 +1,57 @@
+// A mini-batch of TouchSamples as tensors, and the per-stage losses computed on it.
+// Includes torch/torch.h.
+//
+// Shapes (B samples, N_O object points, N_H hand vertices):
+//   object (B, N_O, 6)  normalized xyz and normal; object_contact (B, N_O) 0/1 float
+//   scale (B, 1) s_O in metres
+//   hand_rest (B, N_H, 3) the hand model's rest vertices, centred, in units of 10 cm
+//   hand_part_mask, hand_contact (B, N_H) 0/1 float
+//   x0 (B, 17, 3) the hand tokens (touch_config.hpp); beta (B, 10)
+//   ssc_tokens / dsc_tokens (sum of lengths,) int64 with their offsets (B,) int64
+#pragma once
+
+#include <torch/torch.h>
+
+#include <vector>
+
+#include "systems/hand/hand_model.hpp"
+#include "systems/touch/touch_data.hpp"
+#include "systems/touch/touch_losses.hpp"
+#include "systems/touch/touch_model.hpp"
+
+namespace freehoi::touch {
+
+struct TouchBatch {
+  torch::Tensor object, object_contact, scale, hand_rest, hand_part_mask, hand_contact, x0, beta;
+  torch::Tensor ssc_tokens, ssc_offsets, dsc_tokens, dsc_offsets;
+};
+
+TouchBatch collate(const std::vector<const TouchSample*>& samples, const HandModel& hand,
+                   const TouchConfig& config);
+
+// x0 tokens -> the 61 hand parameters (metres, relative to the object centre) and back.
+torch::Tensor tokens_to_hand_parameters(const torch::Tensor& x0, const torch::Tensor& beta,
+                                        const torch::Tensor& scale);
+
+struct CvaeLoss {
+  torch::Tensor total, focal, dice, kl;  // object + hand terms summed
+};
+// Both contact CVAEs and the text encoder (F_DSC), training mode.
+CvaeLoss cvae_loss(TouchNetImpl& net, const TouchBatch& batch);
+
+struct DiffusionLoss {
+  torch::Tensor total, diff, global, dmap;
+};
+// The diffusion transformer: a random step per sample, noise, classifier-free condition
+// dropout, x^0 prediction; L_total of touch_config.hpp with d_map in units of s_O through the
+// hand model (hand_autograd.hpp). The text encoder is not trained here (no gradient).
+DiffusionLoss diffusion_loss(TouchNetImpl& net, const TouchBatch& batch,
+                             const NoiseSchedule& schedule, const HandModel& hand);
+
+// The inputs of the denoiser for a batch (object contact from `object_contact`, hand contact
+// from `hand_contact`: ground truth in training, the CVAEs' maps in generation).
+DenoiserInputs denoiser_inputs(TouchNetImpl& net, const TouchBatch& batch,
+                               const torch::Tensor& object_contact,
+                               const torch::Tensor& hand_contact);
+
+}  // namespace freehoi::touch

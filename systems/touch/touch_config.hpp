@@ -1,0 +1,54 @@
+// The sizes of TOUCH (paper §4 and its appendix), in one place. Torch-free: the CLI, the store
+// code and the tests read it without libtorch's headers.
+//
+// Defaults are the paper's: latent 512, 8 transformer blocks of 4 heads with a 1024-wide GELU
+// feed-forward and dropout 0.1, N_O = 3000 object points, N_loc^O = 128 and N_loc^H = 64 local
+// contact features kept by the Adaptive Feature Selector, blocks 0-3 without and 4-7 with the
+// local condition, each global condition dropped with probability 0.1 in training. The open
+// choices the paper leaves (PointNet widths, CVAE latent size, the hashed text vocabulary, the
+// number of diffusion steps and the noise schedule) are documented in docs/touch.md.
+#pragma once
+
+#include <cstdint>
+
+namespace freehoi {
+
+struct TouchConfig {
+  // Inputs.
+  int object_points = 3000;  // N_O
+  int hand_vertices = 0;     // N_H, from the hand model (never assumed to be MANO's 778)
+
+  // Text features (built-in encoder: hashed words and word bigrams into a learned table).
+  int text_dim = 512;
+  int hash_buckets = 8192;
+
+  // PointNet (shared per-point MLP 64-128-width, max pooling) and the contact CVAEs.
+  int point_width = 256;
+  int cvae_latent = 64;     // z
+  double kl_weight = 0.01;  // beta of L_contact = L_focal + L_dice + beta L_KL
+
+  // The multi-level diffusion transformer.
+  int latent = 512;
+  int layers = 8;
+  int heads = 4;
+  int feed_forward = 1024;
+  double dropout = 0.1;
+  int local_object = 128;     // N_loc^O
+  int local_hand = 64;        // N_loc^H
+  int first_local_block = 4;  // blocks [0, 4) global only; [4, layers) global + local
+  double condition_drop = 0.1;
+  int diffusion_steps = 100;  // T of the cosine schedule (documented choice)
+
+  // Loss weights of the diffusion stage (L_total = lambda_simple L_diff + lambda_global
+  // (|r^ - r| + |T^ - T|) + lambda_dmap |d^_map - d_map|).
+  double lambda_simple = 1.0, lambda_global = 0.1, lambda_dmap = 0.1;
+};
+
+// The hand tokens the transformer denoises: the 15 joint rotations (axis-angle, radians),
+// the global rotation (axis-angle, radians) and the translation of the hand relative to the
+// object centre divided by the object scale s_O (unitless): 17 tokens of 3 values.
+constexpr int kHandTokens = 17;
+constexpr int kGlobalRotToken = 15;
+constexpr int kTranslToken = 16;
+
+}  // namespace freehoi

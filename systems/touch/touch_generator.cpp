@@ -1,0 +1,157 @@
+#include "systems/touch/touch_generator.hpp"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "systems/hand/hand_parts.hpp"
+#include "systems/touch/text_hash.hpp"
+#include "systems/touch/touch_config_json.hpp"
+#include "systems/touch/touch_losses.hpp"
+#include "systems/touch/touch_model.hpp"
+
+namespace freehoi {
+namespace fs = std::filesystem;
+
+struct TouchGenerator::Impl {
+  TouchConfig config;
+  std::shared_ptr<const LabelledHand> hand;
+  touch::TouchNet net{nullptr};
+  std::unique_ptr<touch::NoiseSchedule> schedule;
+  torch::Tensor hand_rest;  // (1, N_H, 3) centred, units of 10 cm
+};
+
+TouchGenerator::TouchGenerator(const std::string& run_dir, const std::string& hand,
+                               const std::string& checkpoint)
+    : impl_(std::make_unique<Impl>()) {
+  const fs::path run(run_dir);
+  std::ifstream cfg(run / "config.json");
+  if (!cfg)
+    throw std::runtime_error("generate: " + (run / "config.json").string() +
+                             " is missing: not a training run");
+  try {
+    impl_->config = nlohmann::json::parse(cfg).at("model").get<TouchConfig>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("generate: " + (run / "config.json").string() +
+                             " is not a run config: " + e.what());
+  }
+  std::string name = checkpoint;
+  if (name.empty()) {
+    std::ifstream latest(run / "latest");
+    if (!(latest >> name))
+      throw std::runtime_error("generate: " + (run / "latest").string() +
+                               " is missing: the run has no checkpoint");
+  }
+  const fs::path model = run / "checkpoints" / name / "model.pt";
+  impl_->hand = labelled_hand(hand);
+  if (impl_->config.hand_vertices != impl_->hand->model.num_vertices())
+    throw std::runtime_error("generate: the run was trained for a hand of " +
+                             std::to_string(impl_->config.hand_vertices) + " vertices, " +
+                             impl_->hand->model.name + " has " +
+                             std::to_string(impl_->hand->model.num_vertices()));
+  impl_->net = touch::TouchNet(impl_->config);
+  try {
+    torch::load(impl_->net, model.string());
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(
+        "generate: checkpoint " + model.string() +
+        " cannot be read (missing, corrupt, or another model's): " + e.what_without_backtrace());
+  }
+  impl_->net->eval();
+  impl_->schedule = std::make_unique<touch::NoiseSchedule>(impl_->config.diffusion_steps);
+  const auto& m = impl_->hand->model;
+  auto rest = torch::from_blob(const_cast<double*>(m.v_template.data()), {m.num_vertices(), 3},
+                               torch::kFloat64)
+                  .to(torch::kFloat32);
+  impl_->hand_rest = ((rest - rest.mean(0, true)) / 0.1).unsqueeze(0);
+}
+
+TouchGenerator::~TouchGenerator() = default;
+
+const TouchConfig& TouchGenerator::config() const { return impl_->config; }
+
+TouchGenerated TouchGenerator::generate(const ObjectPoints& pts, const std::string& ssc,
+                                        const std::string& dsc,
+                                        const std::array<bool, 17>& hand_parts,
+                                        std::uint64_t seed) const {
+  using torch::indexing::Slice;
+  const auto& c = impl_->config;
+  auto& net = *impl_->net;
+  const std::int64_t n = c.object_points, v = c.hand_vertices;
+  if (pts.points.rows() != n || pts.normals.rows() != n)
+    throw std::invalid_argument("ObjectPoints has " + std::to_string(pts.points.rows()) +
+                                " points, the model was trained on " + std::to_string(n));
+  torch::NoGradGuard no_grad;
+  auto gen = at::make_generator<at::CPUGeneratorImpl>(seed);
+  auto text = [&](const std::string& s) {
+    const auto ids = text_hash_tokens(s, c.hash_buckets);
+    return net.text(torch::tensor(ids, torch::kInt64), torch::zeros({1}, torch::kInt64));
+  };
+  const auto f_ssc = text(ssc), f_dsc = text(dsc);
+  auto object = torch::empty({1, n, 6});
+  object.index_put_({0, Slice(), Slice(0, 3)},
+                    torch::from_blob(const_cast<float*>(pts.points.data()), {n, 3}));
+  object.index_put_({0, Slice(), Slice(3, 6)},
+                    torch::from_blob(const_cast<float*>(pts.normals.data()), {n, 3}));
+  auto scale = torch::full({1, 1}, pts.scale_m);
+
+  // Contact maps from the CVAEs' priors.
+  auto [o_local, o_cond] = net.object_cvae->condition(object, scale, f_dsc);
+  auto obj_map = (torch::sigmoid(net.object_cvae->decode(
+                      o_local, o_cond, torch::randn({1, c.cvae_latent}, gen))) > 0.5)
+                     .to(torch::kFloat32);
+  auto mask = torch::zeros({1, v});
+  const auto& labels = impl_->hand->labels;
+  for (std::int64_t i = 0; i < v; ++i)
+    if (hand_parts[static_cast<std::size_t>(labels[static_cast<std::size_t>(i)])]) mask[0][i] = 1;
+  auto hand_in = torch::cat({impl_->hand_rest, mask.unsqueeze(-1)}, -1);
+  auto [h_local, h_cond] = net.hand_cvae->condition(hand_in, torch::Tensor(), f_dsc);
+  auto hand_map = (torch::sigmoid(net.hand_cvae->decode(
+                       h_local, h_cond, torch::randn({1, c.cvae_latent}, gen))) > 0.5)
+                      .to(torch::kFloat32);
+
+  // Ancestral sampling with x^0 prediction.
+  touch::DenoiserInputs in;
+  in.object = torch::cat({object, obj_map.unsqueeze(-1)}, -1);
+  in.hand = torch::cat({impl_->hand_rest, hand_map.unsqueeze(-1)}, -1);
+  in.scale = scale;
+  in.ssc = f_ssc;
+  in.dsc = f_dsc;
+  in.keep = torch::ones({1, 5});
+  const auto& abar = impl_->schedule->alpha_bar;
+  const touch::DenoiserConditions cond = net.diffusion->conditions(in);  // once, not per step
+  auto x = torch::randn({1, kHandTokens, 3}, gen);
+  for (int t = c.diffusion_steps - 1; t >= 0; --t) {
+    auto x0 = net.diffusion->denoise(x, torch::full({1}, t, torch::kInt64), cond);
+    if (t == 0) {
+      x = x0;
+      break;
+    }
+    const double a_t = abar[t].item<double>(), a_prev = abar[t - 1].item<double>();
+    const double alpha_t = a_t / a_prev, beta_t = 1 - alpha_t;
+    const double c0 = std::sqrt(a_prev) * beta_t / (1 - a_t);
+    const double ct = std::sqrt(alpha_t) * (1 - a_prev) / (1 - a_t);
+    const double var = beta_t * (1 - a_prev) / (1 - a_t);
+    x = c0 * x0 + ct * x + std::sqrt(var) * torch::randn({1, kHandTokens, 3}, gen);
+  }
+
+  TouchGenerated out;
+  out.diffusion_steps = c.diffusion_steps;
+  auto xa = x.contiguous();
+  const float* xp = xa.data_ptr<float>();
+  for (int i = 0; i < 45; ++i) out.hand.hand_pose[static_cast<std::size_t>(i)] = xp[i];
+  for (int i = 0; i < 3; ++i) {
+    out.hand.global_rot[static_cast<std::size_t>(i)] = xp[3 * kGlobalRotToken + i];
+    out.hand.transl[static_cast<std::size_t>(i)] =
+        xp[3 * kTranslToken + i] * pts.scale_m + pts.centre_m[i];
+  }
+  out.hand.side = static_cast<std::uint8_t>(impl_->hand->model.side);
+  auto om = obj_map.to(torch::kUInt8).contiguous(), hm = hand_map.to(torch::kUInt8).contiguous();
+  out.object_contact.assign(om.data_ptr<std::uint8_t>(), om.data_ptr<std::uint8_t>() + n);
+  out.hand_contact.assign(hm.data_ptr<std::uint8_t>(), hm.data_ptr<std::uint8_t>() + v);
+  return out;
+}
+
+}  // namespace freehoi

@@ -1,0 +1,54 @@
+// Generation with a trained TOUCH run (paper §4): for an object and a caption, the contact
+// CVAEs sample binary contact maps (z ~ N(0, I), threshold 1/2), then the diffusion
+// transformer denoises the hand tokens from x_T ~ N(0, I) with DDPM's ancestral sampler
+// (x^0 prediction, posterior q(x_{t-1} | x_t, x^0) of Ho et al. 2020), over the run's
+// diffusion_steps. Torch-free header (pimpl): systems and the CLI include it freely.
+//
+// Randomness comes from a generator seeded by (seed, sample id) per call, so a store of
+// generated samples does not depend on the thread count. Not built yet: the refiner and
+// test-time adaptation (docs/touch.md).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "components/mano_params.hpp"
+#include "components/object_points.hpp"
+#include "systems/touch/touch_config.hpp"
+
+namespace freehoi {
+
+struct TouchGenerated {
+  ManoParams hand;                           // metres, in the object's frame (beta zero)
+  std::vector<std::uint8_t> object_contact;  // (N_O,) the object CVAE's map
+  std::vector<std::uint8_t> hand_contact;    // (N_H,) the hand CVAE's map
+  int diffusion_steps = 0;
+};
+
+class TouchGenerator {
+ public:
+  // Loads RUN/config.json and the model of RUN/latest (or of `checkpoint`, a folder under
+  // RUN/checkpoints). Throws std::runtime_error naming the file when it is missing or corrupt,
+  // or when the run was made for another hand model.
+  TouchGenerator(const std::string& run_dir, const std::string& hand = "builtin-right",
+                 const std::string& checkpoint = "");
+  ~TouchGenerator();
+
+  // points: the sample's ObjectPoints (N_O rows, as the run was trained on); hand_parts: the
+  // 17 parts the DSC names (the hand CVAE's part mask). Throws std::invalid_argument on a
+  // point count the model was not made for. Safe to call from several threads at once.
+  TouchGenerated generate(const ObjectPoints& points, const std::string& ssc,
+                          const std::string& dsc, const std::array<bool, 17>& hand_parts,
+                          std::uint64_t seed) const;
+
+  const TouchConfig& config() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace freehoi

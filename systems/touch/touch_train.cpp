@@ -1,0 +1,348 @@
+#include "systems/touch/touch_train.hpp"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <tbb/global_control.h>
+#include <tbb/task_group.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <stdexcept>
+
+#include "components/split.hpp"
+#include "engine/progress.hpp"
+#include "engine/store/shard_file.hpp"
+#include "systems/hand/hand_parts.hpp"
+#include "systems/touch/loss_curve.hpp"
+#include "systems/touch/touch_batch.hpp"
+#include "systems/touch/touch_config_json.hpp"
+
+namespace freehoi {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using touch::TouchNet;
+
+namespace {
+
+struct StagePlan {
+  std::string name;
+  std::int64_t first_step = 0, steps = 0;  // global steps [first, first + steps)
+};
+
+std::vector<torch::Tensor> stage_parameters(touch::TouchNetImpl& net, const std::string& stage) {
+  std::vector<torch::Tensor> p;
+  auto add = [&](const torch::nn::Module& m) {
+    for (const auto& t : m.parameters()) p.push_back(t);
+  };
+  if (stage == "cvae") {
+    add(*net.text);
+    add(*net.object_cvae);
+    add(*net.hand_cvae);
+  } else {
+    add(*net.diffusion);
+  }
+  return p;
+}
+
+json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("train: cannot read " + path.string());
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::runtime_error("train: " + path.string() + " is not valid JSON: " + e.what());
+  }
+}
+
+void write_file_atomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("train: cannot write " + tmp.string());
+  }
+  fsync_path(tmp.string(), false);
+  fs::rename(tmp, path);
+  fsync_path(path.parent_path().string(), true);
+}
+
+torch::Tensor rng_state() {
+  auto gen = at::detail::getDefaultCPUGenerator();
+  std::lock_guard<std::mutex> lock(gen.mutex());
+  return gen.get_state();
+}
+
+void set_rng_state(const torch::Tensor& state) {
+  auto gen = at::detail::getDefaultCPUGenerator();
+  std::lock_guard<std::mutex> lock(gen.mutex());
+  gen.set_state(state);
+}
+
+json curve_json(const std::vector<TouchTrainStep>& curve) {
+  json a = json::array();
+  for (const auto& s : curve)
+    a.push_back({{"step", s.step}, {"stage", s.stage}, {"loss", s.loss}, {"terms", s.terms}});
+  return a;
+}
+
+std::vector<TouchTrainStep> curve_from_json(const json& a) {
+  std::vector<TouchTrainStep> c;
+  for (const auto& e : a)
+    c.push_back({e.at("step").get<std::int64_t>(), e.at("stage").get<std::string>(),
+                 e.at("loss").get<double>(), e.at("terms").get<std::vector<double>>()});
+  return c;
+}
+
+void write_curve_files(const fs::path& run, const std::vector<TouchTrainStep>& curve) {
+  std::string csv = "step,stage,loss,term0,term1,term2\n";
+  std::vector<LossPoint> pts;
+  for (const auto& s : curve) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%lld,%s,%.9g", static_cast<long long>(s.step),
+                  s.stage.c_str(), s.loss);
+    csv += line;
+    for (double t : s.terms) {
+      std::snprintf(line, sizeof line, ",%.9g", t);
+      csv += line;
+    }
+    csv += "\n";
+    pts.push_back({static_cast<long>(s.step), s.stage, s.loss});
+  }
+  write_file_atomic(run / "loss.csv", csv);
+  write_loss_curve_png(pts, (run / "loss.png").string());
+}
+
+// checkpoints/step-N: written under a temporary name, flushed, renamed; then `latest`.
+void write_checkpoint(const fs::path& run, TouchNet& net, torch::optim::Optimizer& opt,
+                      std::int64_t step, const std::string& stage,
+                      const std::vector<TouchTrainStep>& curve) {
+  char name[32];
+  std::snprintf(name, sizeof name, "step-%08lld", static_cast<long long>(step));
+  const fs::path dir = run / "checkpoints" / name;
+  const fs::path tmp = run / "checkpoints" / (std::string(name) + ".tmp");
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  torch::save(net, (tmp / "model.pt").string());
+  torch::save(opt, (tmp / "optimizer.pt").string());
+  torch::save(rng_state(), (tmp / "rng.pt").string());
+  {
+    std::ofstream out(tmp / "state.json");
+    out << json{{"step", step}, {"stage", stage}, {"curve", curve_json(curve)}}.dump() << "\n";
+    if (!out.flush())
+      throw std::runtime_error("train: cannot write " + (tmp / "state.json").string());
+  }
+  for (const char* f : {"model.pt", "optimizer.pt", "rng.pt", "state.json"})
+    fsync_path((tmp / f).string(), false);
+  fs::remove_all(dir);
+  fs::rename(tmp, dir);
+  fsync_path((run / "checkpoints").string(), true);
+  write_file_atomic(run / "latest", std::string(name) + "\n");
+  // Keep the last two checkpoints.
+  std::vector<fs::path> all;
+  for (const auto& e : fs::directory_iterator(run / "checkpoints"))
+    if (e.is_directory() && e.path().filename().string().rfind("step-", 0) == 0 &&
+        e.path().extension() != ".tmp")
+      all.push_back(e.path());
+  std::sort(all.begin(), all.end());
+  for (std::size_t i = 0; i + 2 < all.size(); ++i) fs::remove_all(all[i]);
+  write_curve_files(run, curve);
+}
+
+std::uint64_t epoch_seed(std::uint64_t seed, std::size_t stage, std::int64_t epoch) {
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                    static_cast<std::uint32_t>(stage), static_cast<std::uint32_t>(epoch)};
+  std::uint64_t out[1];
+  std::uint32_t words[2];
+  seq.generate(words, words + 2);
+  out[0] = (std::uint64_t(words[0]) << 32) | words[1];
+  return out[0];
+}
+
+}  // namespace
+
+TouchTrainResult train_touch(const TouchTrainOptions& o) {
+  if (o.stage != "cvae" && o.stage != "diffusion" && o.stage != "all")
+    throw std::runtime_error(
+        "train: --stage must be cvae, diffusion or all (the refiner stage "
+        "is not built yet), got '" +
+        o.stage + "'");
+  if (o.batch <= 0 || o.epochs < 0)
+    throw std::runtime_error("train: --batch must be positive and --epochs not negative");
+  const fs::path run(o.run_dir);
+  const int threads = std::max(1, o.threads);
+  at::set_num_threads(threads);
+  tbb::global_control tbb_threads(tbb::global_control::max_allowed_parallelism,
+                                  static_cast<std::size_t>(threads));
+
+  // The run's settings: from config.json when resuming, else from the options (written now).
+  TouchTrainOptions opt = o;
+  if (o.resume && fs::exists(run / "config.json")) {
+    const json c = read_json(run / "config.json");
+    opt.config = c.at("model").get<TouchConfig>();
+    opt.stage = c.at("stage").get<std::string>();
+    opt.epochs = c.at("epochs").get<int>();
+    opt.batch = c.at("batch").get<int>();
+    opt.lr = c.at("lr").get<double>();
+    opt.seed = c.at("seed").get<std::uint64_t>();
+    opt.hand = c.at("hand").get<std::string>();
+  }
+  auto labelled = labelled_hand(opt.hand);
+  const HandModel& hand = labelled->model;
+  if (opt.config.hand_vertices == 0)
+    opt.config.hand_vertices = static_cast<int>(hand.num_vertices());
+  if (opt.config.hand_vertices != hand.num_vertices())
+    throw std::runtime_error("train: the config has " + std::to_string(opt.config.hand_vertices) +
+                             " hand vertices, hand model " + hand.name + " has " +
+                             std::to_string(hand.num_vertices()));
+
+  TouchData data = load_touch_samples(opt.data_store, opt.config.object_points, labelled->labels,
+                                      static_cast<std::uint8_t>(SplitKind::kTrain));
+  for (const auto& p : data.skipped)
+    std::cerr << "train: skipped entity " << p.id << " (" << p.key << "): " << p.component << " "
+              << p.what << "\n";
+  if (data.samples.empty())
+    throw std::runtime_error("train: no usable training sample in " + opt.data_store + " (" +
+                             std::to_string(data.skipped.size()) + " skipped)");
+
+  std::vector<StagePlan> plan;
+  const auto n = static_cast<std::int64_t>(data.samples.size());
+  const std::int64_t per_epoch = (n + opt.batch - 1) / opt.batch;
+  std::int64_t first = 0;
+  for (const char* s : {"cvae", "diffusion"})
+    if (opt.stage == "all" || opt.stage == s) {
+      plan.push_back({s, first, per_epoch * opt.epochs});
+      first += per_epoch * opt.epochs;
+    }
+  const std::int64_t total = first;
+
+  torch::manual_seed(opt.seed);
+  TouchNet net(opt.config);
+  std::int64_t step = 0;
+  std::string ckpt_stage;
+  std::vector<TouchTrainStep> curve;
+  fs::path resume_dir;
+  if (o.resume && fs::exists(run / "latest")) {
+    std::ifstream in(run / "latest");
+    std::string name;
+    in >> name;
+    resume_dir = run / "checkpoints" / name;
+    try {
+      torch::load(net, (resume_dir / "model.pt").string());
+    } catch (const c10::Error& e) {
+      throw std::runtime_error(
+          "train: checkpoint " + (resume_dir / "model.pt").string() +
+          " cannot be read (corrupt, or another model's): " + e.what_without_backtrace());
+    }
+    const json st = read_json(resume_dir / "state.json");
+    step = st.at("step").get<std::int64_t>();
+    ckpt_stage = st.at("stage").get<std::string>();
+    curve = curve_from_json(st.at("curve"));
+    torch::Tensor rng;
+    torch::load(rng, (resume_dir / "rng.pt").string());
+    set_rng_state(rng);
+    std::cerr << "train: resuming " << run.string() << " at step " << step << "/" << total << "\n";
+  } else {
+    fs::create_directories(run / "checkpoints");
+    json c{{"model", opt.config}, {"stage", opt.stage},    {"epochs", opt.epochs},
+           {"batch", opt.batch},  {"lr", opt.lr},          {"seed", opt.seed},
+           {"hand", opt.hand},    {"data", opt.data_store}};
+    write_file_atomic(run / "config.json", c.dump(2) + "\n");
+  }
+
+  touch::NoiseSchedule schedule(opt.config.diffusion_steps);
+  TouchTrainResult result;
+  result.samples = data.samples.size();
+  result.skipped = data.skipped.size();
+  result.total_steps = total;
+  Progress progress("train", total - step, 1.0, opt.progress);
+  std::int64_t done_here = 0;
+
+  for (std::size_t si = 0; si < plan.size(); ++si) {
+    const StagePlan& sp = plan[si];
+    if (step >= sp.first_step + sp.steps) continue;
+    net->train();
+    torch::optim::Adam adam(stage_parameters(*net, sp.name), torch::optim::AdamOptions(opt.lr));
+    if (!resume_dir.empty() && ckpt_stage == sp.name && step > sp.first_step)
+      torch::load(adam, (resume_dir / "optimizer.pt").string());
+
+    // The batches of one epoch: a permutation from (seed, stage, epoch).
+    std::int64_t cached_epoch = -1;
+    std::vector<std::size_t> order;
+    const auto batch_at = [&](std::int64_t s) {
+      const std::int64_t local = s - sp.first_step, epoch = local / per_epoch,
+                         k = local % per_epoch;
+      if (epoch != cached_epoch) {
+        order.resize(data.samples.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::mt19937_64 rng(epoch_seed(opt.seed, si, epoch));
+        std::shuffle(order.begin(), order.end(), rng);
+        cached_epoch = epoch;
+      }
+      std::vector<const TouchSample*> b;
+      for (std::int64_t i = k * opt.batch; i < std::min<std::int64_t>(n, (k + 1) * opt.batch); ++i)
+        b.push_back(&data.samples[order[static_cast<std::size_t>(i)]]);
+      return b;
+    };
+
+    // The data side: the next batch is collated on a oneTBB task while this step runs.
+    tbb::task_group prefetch;
+    touch::TouchBatch next;
+    auto start_prefetch = [&](std::int64_t s) {
+      if (s >= sp.first_step + sp.steps) return;
+      auto samples = batch_at(s);
+      prefetch.run(
+          [&next, samples, &hand, &opt] { next = touch::collate(samples, hand, opt.config); });
+    };
+    start_prefetch(step);
+    while (step < sp.first_step + sp.steps) {
+      if (opt.stop_after >= 0 && done_here >= opt.stop_after) break;
+      prefetch.wait();
+      touch::TouchBatch batch = std::move(next);
+      start_prefetch(step + 1);
+
+      adam.zero_grad();
+      TouchTrainStep rec{step + 1, sp.name, 0, {}};
+      torch::Tensor loss;
+      if (sp.name == "cvae") {
+        auto l = touch::cvae_loss(*net, batch);
+        loss = l.total;
+        rec.terms = {l.focal.item<double>(), l.dice.item<double>(), l.kl.item<double>()};
+      } else {
+        auto l = touch::diffusion_loss(*net, batch, schedule, hand);
+        loss = l.total;
+        rec.terms = {l.diff.item<double>(), l.global.item<double>(), l.dmap.item<double>()};
+      }
+      loss.backward();
+      adam.step();
+      rec.loss = loss.item<double>();
+      if (!std::isfinite(rec.loss))
+        throw std::runtime_error("train: the " + sp.name + " loss is not finite at step " +
+                                 std::to_string(rec.step) + " (lower --lr?)");
+      curve.push_back(rec);
+      ++step;
+      ++done_here;
+      progress.tick();
+      if (step % opt.checkpoint_every == 0 || step == sp.first_step + sp.steps) {
+        prefetch.wait();  // the prefetch reads nothing the checkpoint writes, but keep it simple
+        write_checkpoint(run, net, adam, step, sp.name, curve);
+        if (opt.progress)
+          std::cerr << "\ntrain: step " << step << "/" << total << " " << sp.name << " loss "
+                    << rec.loss << " (checkpoint written)\n";
+      }
+    }
+    prefetch.wait();
+    if (opt.stop_after >= 0 && done_here >= opt.stop_after) break;
+    resume_dir.clear();
+  }
+  progress.finish();
+  result.steps_done = step;
+  result.curve = curve;
+  result.finished = step >= total;
+  return result;
+}
+
+}  // namespace freehoi

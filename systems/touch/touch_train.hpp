@@ -1,0 +1,65 @@
+// `freehoi train`: TOUCH's training run over a sample store (paper §4, appendix), resumable.
+// Torch-free header: the CLI includes it without libtorch's headers.
+//
+// Stages, in order: "cvae" (the text encoder and the two contact CVAEs, L_contact), then
+// "diffusion" (the diffusion transformer, L_total; the text encoder frozen). "all" runs both.
+// Each stage runs `epochs` epochs over the train split, in mini-batches of `batch` samples,
+// shuffled per epoch from the seed, with Adam at `lr`.
+//
+// The run directory (docs/touch.md):
+//   RUN/config.json                    the TouchConfig and the options of the run
+//   RUN/checkpoints/step-NNNNNNNN/     model.pt (torch::save of the whole TouchNet, which
+//                                      Python opens with torch.jit.load), optimizer.pt,
+//                                      rng.pt (torch's generator state), state.json
+//   RUN/latest                         the name of the last complete checkpoint
+//   RUN/loss.csv, RUN/loss.png         the loss curve
+// A checkpoint is written into a temporary folder, flushed, and renamed; `latest` is replaced
+// by rename after it, so a run killed at any point resumes from a complete checkpoint.
+// `resume` continues from `latest` with the run's own config.json; with the same seed and
+// threads it reproduces the loss curve of an uninterrupted run.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "systems/touch/touch_config.hpp"
+
+namespace freehoi {
+
+struct TouchTrainOptions {
+  std::string data_store;
+  std::string run_dir;
+  std::string stage = "all";  // cvae | diffusion | all
+  int epochs = 10;            // per stage
+  int batch = 32;
+  double lr = 1e-4;
+  bool resume = false;
+  std::uint64_t seed = 0;
+  int threads = 1;               // libtorch intra-op threads and oneTBB workers
+  int checkpoint_every = 100;    // steps (and always at the end)
+  std::int64_t stop_after = -1;  // stop after this many steps in this call (tests); -1: run all
+  std::string hand = "builtin-right";
+  TouchConfig config;
+  bool progress = true;
+};
+
+struct TouchTrainStep {
+  std::int64_t step = 0;
+  std::string stage;
+  double loss = 0;
+  std::vector<double> terms;  // cvae: focal, dice, kl; diffusion: diff, global, dmap
+};
+
+struct TouchTrainResult {
+  std::int64_t steps_done = 0, total_steps = 0;
+  std::size_t samples = 0, skipped = 0;
+  std::vector<TouchTrainStep> curve;  // the whole run's, from step 1
+  bool finished = false;
+};
+
+// Throws std::runtime_error naming the file or setting at fault (a missing or corrupt
+// checkpoint, a store with no usable sample, a config that does not match the hand model).
+TouchTrainResult train_touch(const TouchTrainOptions& options);
+
+}  // namespace freehoi

@@ -1,0 +1,177 @@
+// TOUCH's networks (systems/touch/touch_model.*): the paper's sizes, and the same outputs as
+// the independent Python reference (bench/python/touch_reference.py) from the same weights.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "systems/touch/text_hash.hpp"
+#include "systems/touch/touch_config_json.hpp"
+#include "systems/touch/touch_model.hpp"
+#include "test_util.hpp"
+
+namespace freehoi::touch {
+namespace {
+
+// Closed-form parameter counts of the layers (weights + biases).
+std::int64_t linear(std::int64_t in, std::int64_t out) { return in * out + out; }
+std::int64_t mha(std::int64_t d) { return 4 * d * d + 4 * d; }  // in_proj (3D x D) + out_proj
+std::int64_t ln(std::int64_t d) { return 2 * d; }
+std::int64_t pointnet(std::int64_t in, std::int64_t w) {
+  return linear(in, 64) + linear(64, 128) + linear(128, w);
+}
+
+std::int64_t expected_diffusion(const TouchConfig& c) {
+  const std::int64_t w = c.point_width, d = c.latent, t = c.text_dim;
+  std::int64_t n = pointnet(7, w) + pointnet(4, w);
+  n += linear(w + 1, d) + c.local_object * d + mha(d);
+  n += linear(w + 1, d) + c.local_hand * d + mha(d);
+  n += linear(3, d) + kHandTokens * d + 2 * linear(d, d);
+  for (int i = 0; i < c.layers; ++i) {
+    const bool local = i >= c.first_local_block;
+    n += linear(local ? w + 1 + t + d : 2 * w + 1 + t + d, 2 * d);
+    n += 3 * ln(d) + mha(d) + linear(d, c.feed_forward) + linear(c.feed_forward, d);
+    if (local) n += ln(d) + mha(d);
+  }
+  return n + ln(d) + linear(d, 3);
+}
+
+std::int64_t expected_cvae(const TouchConfig& c, int in, bool scale) {
+  const std::int64_t w = c.point_width, z = c.cvae_latent;
+  return pointnet(in, w) + linear(w + (scale ? 1 : 0) + c.text_dim, w) + linear(w + 1, w) +
+         linear(2 * w, 2 * z) + linear(2 * w + z, 128) + linear(128, 1);
+}
+
+TEST(TouchModel, PaperSizes) {
+  TouchConfig c;  // the paper's: latent 512, 8 blocks, 4 heads, feed-forward 1024, 128 / 64
+  c.hand_vertices = 1360;
+  TouchNet net(c);
+  auto& dit = *net->diffusion;
+  ASSERT_EQ(dit.blocks->size(), 8u);
+  for (std::size_t i = 0; i < 8; ++i) {
+    auto b = dit.blocks->ptr<DitBlockImpl>(i);
+    EXPECT_EQ(b->has_local, i >= 4) << "block " << i;
+    EXPECT_EQ(b->self->options.num_heads(), 4);
+    EXPECT_EQ(b->self->options.embed_dim(), 512);
+    EXPECT_EQ(b->ff1->weight.sizes(), (std::vector<std::int64_t>{1024, 512}));
+    EXPECT_NEAR(b->dropout->options.p(), 0.1, 1e-12);
+  }
+  EXPECT_EQ(dit.select_object->queries.sizes(), (std::vector<std::int64_t>{128, 512}));
+  EXPECT_EQ(dit.select_hand->queries.sizes(), (std::vector<std::int64_t>{64, 512}));
+  EXPECT_EQ(parameter_count(*net->diffusion), expected_diffusion(c));
+  EXPECT_EQ(parameter_count(*net->refiner), expected_diffusion(c));
+  EXPECT_EQ(parameter_count(*net->object_cvae), expected_cvae(c, 6, true));
+  EXPECT_EQ(parameter_count(*net->hand_cvae), expected_cvae(c, 4, false));
+  EXPECT_EQ(parameter_count(*net->text), c.hash_buckets * c.text_dim + ln(c.text_dim));
+
+  // Shapes of one forward pass at N_O = 3000 and the hand's 1360 vertices.
+  net->eval();
+  torch::NoGradGuard no_grad;
+  const int b = 2;
+  DenoiserInputs in;
+  in.x_t = torch::randn({b, kHandTokens, 3});
+  in.step = torch::tensor({0, 99}, torch::kInt64);
+  in.object = torch::rand({b, 3000, 7});
+  in.hand = torch::rand({b, 1360, 4});
+  in.scale = torch::full({b, 1}, 0.1);
+  in.ssc = torch::randn({b, 512});
+  in.dsc = torch::randn({b, 512});
+  in.keep = torch::ones({b, 5});
+  EXPECT_EQ(net->diffusion(in).sizes(), (std::vector<std::int64_t>{b, kHandTokens, 3}));
+  auto [logits, mu, logvar] =
+      net->object_cvae(torch::rand({b, 3000, 6}), in.scale, in.dsc, torch::zeros({b, 3000}));
+  EXPECT_EQ(logits.sizes(), (std::vector<std::int64_t>{b, 3000}));
+  EXPECT_EQ(mu.sizes(), (std::vector<std::int64_t>{b, 64}));
+}
+
+TEST(TouchModel, BadConfigIsAClearError) {
+  TouchConfig c;
+  c.first_local_block = 9;
+  EXPECT_THROW(
+      {
+        try {
+          TouchNet net(c);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("first_local_block"), std::string::npos);
+          throw;
+        }
+      },
+      std::invalid_argument);
+}
+
+TEST(TouchModel, MatchesThePythonReference) {
+  TouchConfig c;
+  c.object_points = 200;
+  c.hand_vertices = 50;
+  c.text_dim = 32;
+  c.hash_buckets = 512;
+  c.point_width = 32;
+  c.cvae_latent = 8;
+  c.latent = 64;
+  c.layers = 3;
+  c.first_local_block = 1;
+  c.feed_forward = 128;
+  c.local_object = 16;
+  c.local_hand = 8;
+  torch::manual_seed(3);
+  TouchNet net(c);
+  net->eval();
+  test::TempDir dir;
+  std::ofstream(dir / "config.json") << nlohmann::json(c).dump();
+  torch::save(net, dir / "model.pt");
+
+  const int b = 3;
+  std::vector<std::int64_t> toks, offs;
+  for (const char* t : {"lift the mug", "", "press [hand_contact] on the lid of the box"}) {
+    offs.push_back(static_cast<std::int64_t>(toks.size()));
+    for (auto k : text_hash_tokens(t, c.hash_buckets)) toks.push_back(k);
+  }
+  auto tokens = torch::tensor(toks, torch::kInt64), offsets = torch::tensor(offs, torch::kInt64);
+  auto obj = torch::rand({b, 200, 7}), scale = torch::rand({b, 1}) * 0.2 + 0.05;
+  auto contact = (torch::rand({b, 200}) > 0.7).to(torch::kFloat32);
+  auto hand = torch::rand({b, 50, 4}), hand_contact = torch::rand({b, 50});
+  auto z = torch::randn({b, 8}), x_t = torch::randn({b, kHandTokens, 3});
+  auto step = torch::tensor({0, 17, 99}, torch::kInt64);
+  auto ssc = torch::randn({b, 32}), dsc = torch::randn({b, 32});
+  auto keep = torch::tensor(std::vector<float>{1, 1, 1, 1, 1, 0, 1, 1, 0, 1, 1, 0, 0, 1, 0})
+                  .reshape({b, 5});
+
+  torch::NoGradGuard no_grad;
+  auto text = net->text(tokens, offsets);
+  auto [local, cond] = net->object_cvae->condition(obj.slice(2, 0, 6), scale, text);
+  auto [mu, logvar] = net->object_cvae->encode(local, cond, contact);
+  auto logits = net->object_cvae->decode(local, cond, z);
+  const DenoiserInputs din{x_t, step, obj, hand, scale, ssc, dsc, keep};
+  auto x0 = net->diffusion(din);
+
+  const auto save = [](const std::vector<torch::Tensor>& v, const std::string& path) {
+    const std::vector<char> bytes = torch::pickle_save(c10::List<torch::Tensor>(v));
+    std::ofstream(path, std::ios::binary)
+        .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  };
+  save({tokens, offsets, obj, scale, contact, hand, hand_contact, z, x_t, step, ssc, dsc, keep},
+       dir / "inputs.pt");
+  save({text, mu, logvar, logits, x0}, dir / "outputs.pt");
+  std::string out;
+  ASSERT_EQ(test::run_python("touch_reference_check.py", dir.path(), &out), 0) << out;
+  const auto r = nlohmann::json::parse(out.substr(out.find('{')));
+  for (const char* k : {"text", "cvae_mu", "cvae_logvar", "cvae_logits", "diffusion_x0"})
+    EXPECT_LT(r[k].get<double>(), 1e-4) << k << ": " << out;
+  EXPECT_GT(r["scale_of_x0"].get<double>(), 0.1);  // the outputs are not trivially zero
+  EXPECT_EQ(r["parameters"].get<std::int64_t>(), parameter_count(*net));
+}
+
+TEST(TextHash, WordsBigramsAndPlaceholders) {
+  const auto a = text_hash_tokens("Press [hand_contact] on the LID.", 1 << 20);
+  ASSERT_EQ(a.size(), 2u * 5 - 1);  // 5 words, 4 bigrams
+  EXPECT_EQ(a, text_hash_tokens("press   [hand_contact] on the lid", 1 << 20));
+  EXPECT_EQ(text_hash_tokens("lid", 1 << 20)[0], a[8]);  // the word "lid", last
+  EXPECT_NE(a[0], a[2]);
+  EXPECT_TRUE(text_hash_tokens("  ,. ", 64).empty());
+  for (auto t : text_hash_tokens("a b c d e f g", 7)) EXPECT_TRUE(t >= 0 && t < 7);
+  EXPECT_THROW(text_hash_tokens("x", 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace freehoi::touch

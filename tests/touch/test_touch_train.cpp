@@ -1,0 +1,285 @@
+// `freehoi train` (systems/touch/touch_train.*) on a small store the HOI demo graph makes from
+// two spheres: the loss falls on a tiny set, the same seed gives the same run, a resumed run
+// equals an uninterrupted one, and bad inputs are clear errors.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "components/catalog.hpp"
+#include "components/hand_vertices.hpp"
+#include "engine/entity_record.hpp"
+#include "engine/store/store_reader.hpp"
+#include "engine/store/store_writer.hpp"
+#include "graphs/generate.hpp"
+#include "graphs/hoi_demo.hpp"
+#include "graphs/import_meshes.hpp"
+#include "product_util.hpp"
+#include "systems/touch/touch_model.hpp"
+#include "systems/touch/touch_train.hpp"
+
+namespace freehoi {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr int kPoints = 256;
+
+// Six samples: two spheres (3 and 5 cm) x poke, push, lift, with captions.
+class TouchTrain : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    fs::create_directories(*dir_ / "meshes");
+    test::write_sphere_obj(*dir_ / "meshes/small.obj", 0.03, 2);
+    test::write_sphere_obj(*dir_ / "meshes/large.obj", 0.05, 2);
+    ImportMeshesOptions imp;
+    imp.input_dir = *dir_ / "meshes";
+    imp.store_dir = *dir_ / "objects";
+    imp.progress = false;
+    imp.sample.num_points = kPoints;
+    ASSERT_EQ(import_meshes(imp).failed, 0u);
+    HoiDemoOptions h;
+    h.objects_store = *dir_ / "objects";
+    h.out_store = *dir_ / "hoi";
+    h.progress = false;
+    ASSERT_EQ(build_hoi_demo(h).written, 6u);
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static TouchTrainOptions tiny(const std::string& run) {
+    TouchTrainOptions o;
+    o.data_store = *dir_ / "hoi";
+    o.run_dir = run;
+    o.config.object_points = kPoints;
+    o.config.text_dim = 32;
+    o.config.hash_buckets = 256;
+    o.config.point_width = 32;
+    o.config.cvae_latent = 8;
+    o.config.latent = 64;
+    o.config.layers = 2;
+    o.config.first_local_block = 1;
+    o.config.feed_forward = 128;
+    o.config.local_object = 16;
+    o.config.local_hand = 8;
+    o.batch = 3;
+    o.lr = 3e-3;
+    o.progress = false;
+    return o;
+  }
+  static test::TempDir* dir_;
+};
+test::TempDir* TouchTrain::dir_ = nullptr;
+
+double mean_last(const TouchTrainResult& r, const std::string& stage, int n) {
+  double s = 0;
+  int k = 0;
+  for (auto it = r.curve.rbegin(); it != r.curve.rend() && k < n; ++it)
+    if (it->stage == stage) s += it->loss, ++k;
+  return s / k;
+}
+
+double first_of(const TouchTrainResult& r, const std::string& stage) {
+  for (const auto& s : r.curve)
+    if (s.stage == stage) return s.loss;
+  return NAN;
+}
+
+// A numeric run of ~45 s: not under the sanitizers (the other tests here run the same training
+// and generation code under them, on fewer steps).
+TEST_F(TouchTrain, TinySetIsLearned) {
+  if (FREEHOI_SANITIZED)
+    GTEST_SKIP()
+        << "a long numeric run; the sanitizers cover this code in the other TouchTrain tests";
+  test::TempDir run;
+  auto o = tiny(run / "run");
+  o.stage = "all";
+  o.epochs = 250;  // 2 steps an epoch: 500 steps a stage
+  o.checkpoint_every = 1000;
+  const TouchTrainResult r = train_touch(o);
+  ASSERT_TRUE(r.finished);
+  EXPECT_EQ(r.samples, 6u);
+  EXPECT_EQ(r.steps_done, 1000);
+  const double c0 = first_of(r, "cvae"), c1 = mean_last(r, "cvae", 10);
+  const double d0 = first_of(r, "diffusion"), d1 = mean_last(r, "diffusion", 10);
+  std::printf("cvae loss %.4g -> %.4g, diffusion loss %.4g -> %.4g\n", c0, c1, d0, d1);
+  EXPECT_LT(c1, c0 / 3) << "cvae " << c0 << " -> " << c1;
+  EXPECT_LT(d1, d0 / 10) << "diffusion " << d0 << " -> " << d1;
+  EXPECT_TRUE(fs::exists(run / "run/loss.png"));
+  EXPECT_GT(fs::file_size(run / "run/loss.png"), 1000u);
+  std::ifstream csv(run / "run/loss.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "step,stage,loss,term0,term1,term2");
+
+  // Generated hands on the training objects, against their targets (vertex error, mm).
+  GenerateOptions g;
+  g.model_run = run / "run";
+  g.captions_store = *dir_ / "hoi";
+  g.split = "all";
+  g.out_store = run / "generated";
+  g.progress = false;
+  ASSERT_EQ(generate_store(g).written, 6u);
+  StoreReader gen(run / "generated", component_catalog()), gt(*dir_ / "hoi", component_catalog());
+  double sum_mm = 0;
+  for (EntityId id : gt.ids()) {
+    ASSERT_TRUE(gen.contains(id)) << id;
+    EntityRecord a(id), b(id);
+    gen.read(id, a);
+    gt.read(id, b);
+    const auto& va = a.find<HandVertices>()->vertices;
+    const auto& vb = b.find<HandVertices>()->vertices;
+    sum_mm += 1000.0 * (va - vb).rowwise().norm().mean();
+  }
+  const double mpvpe_mm = sum_mm / 6;
+  std::printf("generated hands: MPVPE %.2f mm against their training targets\n", mpvpe_mm);
+  EXPECT_LT(mpvpe_mm, 10.0);  // 7.3 mm here; the targets span several cm
+}
+
+TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
+  test::TempDir run;
+  auto whole = tiny(run / "whole");
+  whole.epochs = 3;  // 6 steps a stage, 12 in all
+  whole.checkpoint_every = 4;
+  const TouchTrainResult a = train_touch(whole);
+  ASSERT_TRUE(a.finished);
+  ASSERT_EQ(a.curve.size(), 12u);
+
+  // Interrupted after 11 steps: the last checkpoint is at step 8, inside the diffusion stage
+  // (checkpoints at 4, 6 = the end of the cvae stage, 8), so the optimizer's state is restored.
+  auto cut = tiny(run / "cut");
+  cut.epochs = 3;
+  cut.checkpoint_every = 4;
+  cut.stop_after = 11;
+  const TouchTrainResult b1 = train_touch(cut);
+  EXPECT_FALSE(b1.finished);
+  cut.stop_after = -1;
+  cut.resume = true;
+  cut.epochs = 99;  // ignored: a resumed run keeps its own settings
+  const TouchTrainResult b = train_touch(cut);
+  ASSERT_TRUE(b.finished);
+  ASSERT_EQ(b.curve.size(), a.curve.size());
+  for (std::size_t i = 0; i < a.curve.size(); ++i) {
+    EXPECT_EQ(a.curve[i].loss, b.curve[i].loss) << "step " << a.curve[i].step;
+    EXPECT_EQ(a.curve[i].stage, b.curve[i].stage);
+  }
+  // The same weights at the end.
+  auto load = [](const std::string& run_dir) {
+    std::ifstream in(run_dir + "/latest");
+    std::string name;
+    in >> name;
+    touch::TouchNet net(tiny("").config);
+    torch::load(net, run_dir + "/checkpoints/" + name + "/model.pt");
+    return net;
+  };
+  auto wa = load(run / "whole"), wb = load(run / "cut");
+  auto pa = wa->named_parameters(), pb = wb->named_parameters();
+  for (const auto& item : pa) EXPECT_TRUE(torch::equal(item.value(), pb[item.key()])) << item.key();
+  // Only the last two checkpoints are kept.
+  int kept = 0;
+  for (const auto& e : fs::directory_iterator(run / "whole/checkpoints")) kept += e.is_directory();
+  EXPECT_EQ(kept, 2);
+
+  // Generation from the run: deterministic whatever the thread count.
+  std::string bytes[2];
+  for (int threads : {1, 2}) {
+    GenerateOptions g;
+    g.model_run = run / "whole";
+    g.captions_store = *dir_ / "hoi";
+    g.split = "all";
+    g.samples = 2;
+    g.threads = threads;
+    g.out_store = run / ("gen" + std::to_string(threads));
+    g.progress = false;
+    ASSERT_EQ(generate_store(g).written, 12u);
+    StoreReader r(g.out_store, component_catalog());
+    auto ids = r.ids();
+    std::sort(ids.begin(), ids.end());
+    ASSERT_EQ(ids.size(), 12u);
+    for (EntityId id : ids) {
+      EntityRecord e(id);
+      r.read(id, e);
+      const auto* m = e.find<ManoParams>();
+      bytes[threads - 1].append(reinterpret_cast<const char*>(m), sizeof(ManoParams));
+    }
+  }
+  EXPECT_EQ(bytes[0], bytes[1]);
+
+  // A run with another seed differs.
+  auto other = tiny(run / "other");
+  other.epochs = 1;
+  other.seed = 7;
+  const TouchTrainResult c = train_touch(other);
+  EXPECT_NE(c.curve[0].loss, a.curve[0].loss);
+}
+
+TEST_F(TouchTrain, CorruptCheckpointIsAClearError) {
+  test::TempDir run;
+  auto o = tiny(run / "run");
+  o.epochs = 1;
+  o.stage = "cvae";
+  train_touch(o);
+  std::ifstream in(run / "run/latest");
+  std::string name;
+  in >> name;
+  const std::string model = run / ("run/checkpoints/" + name + "/model.pt");
+  fs::resize_file(model, fs::file_size(model) / 2);
+  o.resume = true;
+  try {
+    train_touch(o);
+    FAIL() << "a truncated checkpoint was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("model.pt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot be read"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(TouchTrain, BadSamplesAreSkippedWithTheirNames) {
+  test::TempDir run;
+  // A copy of the store where one sample lost its Captions and one has too few points.
+  std::vector<EntityId> ids;
+  {
+    StoreReader in(*dir_ / "hoi", component_catalog());
+    StoreWriter w(run / "store", component_catalog(), OpenMode::kCreate);
+    ids = in.ids();
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      EntityRecord e(ids[i]);
+      in.read(ids[i], e);
+      if (i == 0) e.remove(component_type_id<Captions>());
+      if (i == 1) {
+        auto* p = e.find<ObjectPoints>();
+        p->points.conservativeResize(100, 3);
+        p->normals.conservativeResize(100, 3);
+      }
+      w.add(e);
+    }
+    w.close();
+  }
+  auto o = tiny(run / "run");
+  o.data_store = run / "store";
+  o.epochs = 1;
+  o.stage = "cvae";
+  testing::internal::CaptureStderr();
+  const TouchTrainResult r = train_touch(o);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(r.samples, 4u);
+  EXPECT_EQ(r.skipped, 2u);
+  EXPECT_NE(err.find(std::to_string(ids[0]) + " "), std::string::npos) << err;
+  EXPECT_NE(err.find("Captions missing"), std::string::npos) << err;
+  EXPECT_NE(err.find("ObjectPoints has 100 points, the model needs 256"), std::string::npos) << err;
+
+  // A store with no usable sample, and a missing store, stop with a reason.
+  o.data_store = run / "nothing";
+  EXPECT_THROW(train_touch(o), std::runtime_error);
+  o.stage = "refiner";
+  try {
+    train_touch(o);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("--stage"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace freehoi
