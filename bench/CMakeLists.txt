@@ -29,3 +29,12 @@ target_link_libraries(freehoi_eval_bench PRIVATE freehoi_systems)
 # Reconstruction (reconstruction issue): seconds per sample, 1 -> 2 threads, recovery table.
 add_executable(freehoi_recon_bench recon_bench.cpp)
 target_link_libraries(freehoi_recon_bench PRIVATE freehoi_systems nlohmann_json::nlohmann_json)
+
+# TOUCH (generation issue): a training step against the same model in Python PyTorch, 1 -> 2
+# threads, generation seconds per sample.
+add_executable(freehoi_touch_bench touch_bench.cpp)
+target_link_libraries(freehoi_touch_bench PRIVATE freehoi_touch freehoi_systems ${TORCH_LIBRARIES}
+  nlohmann_json::nlohmann_json)
+target_compile_options(freehoi_touch_bench PRIVATE ${TORCH_CXX_FLAGS})
+target_include_directories(freehoi_touch_bench SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+target_compile_definitions(freehoi_touch_bench PRIVATE FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -138,6 +138,11 @@ DiffusionLoss diffusion_loss(TouchNetImpl& net, const TouchBatch& batch,
              (x0_hat.index({Slice(), kTranslToken}) - batch.x0.index({Slice(), kTranslToken}))
                  .abs()
                  .mean();
+  l.dmap = torch::zeros({});
+  if (c.lambda_dmap == 0) {  // no d_map term: skip the hand model
+    l.total = c.lambda_simple * l.diff + c.lambda_global * l.global;
+    return l;
+  }
   auto points = batch.object.index({Slice(), Slice(), Slice(0, 3)});
   auto scale3 = batch.scale.unsqueeze(-1);
   auto keys_hat =

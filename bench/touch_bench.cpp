@@ -1,0 +1,156 @@
+// TOUCH figures (issue 11), in one run beside their baselines:
+//   - one training step at batch B (default 32), the paper's sizes, against the same networks
+//     in Python PyTorch (bench/python/touch_step.py, Debian's python3-torch 1.13, the same
+//     libtorch and threads): the CVAE stage and the diffusion stage without d_map (the Python
+//     model has no hand model), then the C++ diffusion step with d_map;
+//   - training 1 -> 2 threads;
+//   - generation per sample on one thread (the diffusion steps of the config; no TTA yet).
+// Usage: freehoi_touch_bench [BATCH] [STEPS]
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "systems/hand/hand_parts.hpp"
+#include "systems/touch/touch_batch.hpp"
+#include "systems/touch/touch_config_json.hpp"
+#include "systems/touch/touch_generator.hpp"
+
+using namespace freehoi;
+namespace fs = std::filesystem;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+touch::TouchBatch random_batch(int b, const TouchConfig& c, const HandModel& hand) {
+  touch::TouchBatch x;
+  const int n = c.object_points, v = c.hand_vertices;
+  x.object = torch::rand({b, n, 6});
+  x.object_contact = (torch::rand({b, n}) > 0.8).to(torch::kFloat32);
+  x.scale = torch::rand({b, 1}) * 0.1 + 0.05;
+  x.hand_rest = torch::rand({b, v, 3});
+  x.hand_part_mask = (torch::rand({b, v}) > 0.5).to(torch::kFloat32);
+  x.hand_contact = (torch::rand({b, v}) > 0.8).to(torch::kFloat32);
+  x.x0 = torch::randn({b, kHandTokens, 3}) * 0.3;
+  x.beta = torch::zeros({b, 10});
+  x.ssc_tokens = torch::randint(0, c.hash_buckets, {b * 12}, torch::kInt64);
+  x.ssc_offsets = torch::arange(b, torch::kInt64) * 12;
+  x.dsc_tokens = x.ssc_tokens;
+  x.dsc_offsets = x.ssc_offsets;
+  (void)hand;
+  return x;
+}
+
+// Seconds per step of one stage, after a warm-up step.
+double time_steps(touch::TouchNet& net, const std::string& stage, const touch::TouchBatch& batch,
+                  const HandModel& hand, int steps) {
+  std::vector<torch::Tensor> params;
+  auto add = [&](const torch::nn::Module& m) {
+    for (const auto& p : m.parameters()) params.push_back(p);
+  };
+  if (stage == "cvae") {
+    add(*net->text);
+    add(*net->object_cvae);
+    add(*net->hand_cvae);
+  } else {
+    add(*net->diffusion);
+  }
+  torch::optim::Adam adam(params, torch::optim::AdamOptions(1e-4));
+  touch::NoiseSchedule schedule(net->config.diffusion_steps);
+  auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i <= steps; ++i) {
+    if (i == 1) start = std::chrono::steady_clock::now();
+    adam.zero_grad();
+    auto loss = stage == "cvae" ? touch::cvae_loss(*net, batch).total
+                                : touch::diffusion_loss(*net, batch, schedule, hand).total;
+    loss.backward();
+    adam.step();
+  }
+  return seconds_since(start) / steps;
+}
+
+nlohmann::json python_steps(int batch, int steps, int threads, int n_hand) {
+  const std::string cmd = std::string("/usr/bin/python3 ") + FREEHOI_SOURCE_DIR +
+                          "/bench/python/touch_step.py " + std::to_string(batch) + " " +
+                          std::to_string(steps) + " " + std::to_string(threads) + " " +
+                          std::to_string(n_hand);
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (p && fgets(buf, sizeof buf, p)) out += buf;
+  if (!p || pclose(p) != 0) throw std::runtime_error("bench: " + cmd + " failed: " + out);
+  return nlohmann::json::parse(out.substr(out.find('{')));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int batch = argc > 1 ? std::atoi(argv[1]) : 32;
+  const int steps = argc > 2 ? std::atoi(argv[2]) : 3;
+  auto hand = labelled_hand("builtin-right");
+  TouchConfig c;  // the paper's sizes
+  c.hand_vertices = static_cast<int>(hand->model.num_vertices());
+  std::printf("TOUCH bench: batch %d, %d timed steps, N_O %d, N_H %d, latent %d x %d blocks\n\n",
+              batch, steps, c.object_points, c.hand_vertices, c.latent, c.layers);
+  std::printf(
+      "| threads | stage | C++ s/step | Python s/step | C++ / Python "
+      "|\n|---:|---|---:|---:|---:|\n");
+  std::map<int, double> full;
+  for (int threads : {1, 2}) {
+    at::set_num_threads(threads);
+    torch::manual_seed(0);
+    touch::TouchNet net(c);
+    net->train();
+    const auto b = random_batch(batch, c, hand->model);
+    const nlohmann::json py = python_steps(batch, steps, threads, c.hand_vertices);
+    const double cv = time_steps(net, "cvae", b, hand->model, steps);
+    std::printf("| %d | cvae | %.3f | %.3f | %.2f |\n", threads, cv, py["cvae"].get<double>(),
+                cv / py["cvae"].get<double>());
+    TouchConfig no_dmap = c;
+    no_dmap.lambda_dmap = 0;
+    net->config = no_dmap;
+    const double df = time_steps(net, "diffusion", b, hand->model, steps);
+    std::printf("| %d | diffusion (no d_map) | %.3f | %.3f | %.2f |\n", threads, df,
+                py["diffusion"].get<double>(), df / py["diffusion"].get<double>());
+    net->config = c;
+    full[threads] = time_steps(net, "diffusion", b, hand->model, steps);
+    std::printf("| %d | diffusion with d_map (C++ only) | %.3f | | |\n", threads, full[threads]);
+  }
+  std::printf("\ntraining 1 -> 2 threads (diffusion step with d_map): %.2fx\n", full[1] / full[2]);
+
+  // Generation on one thread, from an untrained model of the paper's sizes.
+  at::set_num_threads(1);
+  const fs::path run = fs::temp_directory_path() / "freehoi-touch-bench-run";
+  fs::remove_all(run);
+  fs::create_directories(run / "checkpoints/step-00000000");
+  {
+    torch::manual_seed(0);
+    touch::TouchNet net(c);
+    torch::save(net, (run / "checkpoints/step-00000000/model.pt").string());
+    std::ofstream(run / "config.json") << nlohmann::json{{"model", c}}.dump();
+    std::ofstream(run / "latest") << "step-00000000\n";
+  }
+  TouchGenerator gen(run.string());
+  ObjectPoints pts;
+  pts.points = PointsXf::Random(c.object_points, 3);
+  pts.normals = PointsXf::Random(c.object_points, 3);
+  pts.scale_m = 0.08f;
+  std::array<bool, 17> parts{};
+  parts[1] = true;
+  gen.generate(pts, "lift the mug", "lift [obj_category]", parts, 0);  // warm-up
+  const int samples = 3;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < samples; ++i)
+    gen.generate(pts, "lift the mug", "lift [obj_category]", parts,
+                 static_cast<std::uint64_t>(i + 1));
+  std::printf("generation on 1 thread: %.2f s per sample, %d diffusion steps (no TTA: not built)\n",
+              seconds_since(t0) / samples, c.diffusion_steps);
+  fs::remove_all(run);
+  return 0;
+}
