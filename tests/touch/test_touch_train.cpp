@@ -206,6 +206,27 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   }
   EXPECT_EQ(bytes[0], bytes[1]);
 
+  // From an objects store and one text: the parts the text names are the hand's part mask.
+  {
+    GenerateOptions g;
+    g.model_run = run / "whole";
+    g.objects_store = *dir_ / "objects";
+    g.text = "press the ball with the index pad";
+    g.out_store = run / "gen-text";
+    g.progress = false;
+    ASSERT_EQ(generate_store(g).written, 2u);
+    StoreReader r(g.out_store, component_catalog());
+    for (EntityId id : r.ids()) {
+      EntityRecord e(id);
+      r.read(id, e);
+      ASSERT_NE(e.find<HandVertices>(), nullptr);
+      EXPECT_EQ(e.find<Captions>()->dsc_hand_contact, std::vector<std::string>{"index pad"});
+      EXPECT_NE(e.find<SourceFile>()->key.find("#text:press the ball"), std::string::npos);
+    }
+    g.objects_store.clear();
+    EXPECT_THROW(generate_store(g), std::runtime_error);  // neither --captions nor --objects
+  }
+
   // A run with another seed differs.
   auto other = tiny(run / "other");
   other.epochs = 1;
