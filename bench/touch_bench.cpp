@@ -28,7 +28,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-touch::TouchBatch random_batch(int b, const TouchConfig& c, const HandModel& hand) {
+touch::TouchBatch random_batch(int b, const TouchConfig& c) {
   touch::TouchBatch x;
   const int n = c.object_points, v = c.hand_vertices;
   x.object = torch::rand({b, n, 6});
@@ -43,25 +43,13 @@ touch::TouchBatch random_batch(int b, const TouchConfig& c, const HandModel& han
   x.ssc_offsets = torch::arange(b, torch::kInt64) * 12;
   x.dsc_tokens = x.ssc_tokens;
   x.dsc_offsets = x.ssc_offsets;
-  (void)hand;
   return x;
 }
 
 // Seconds per step of one stage, after a warm-up step.
 double time_steps(touch::TouchNet& net, const std::string& stage, const touch::TouchBatch& batch,
                   const HandModel& hand, int steps) {
-  std::vector<torch::Tensor> params;
-  auto add = [&](const torch::nn::Module& m) {
-    for (const auto& p : m.parameters()) params.push_back(p);
-  };
-  if (stage == "cvae") {
-    add(*net->text);
-    add(*net->object_cvae);
-    add(*net->hand_cvae);
-  } else {
-    add(*net->diffusion);
-  }
-  torch::optim::Adam adam(params, torch::optim::AdamOptions(1e-4));
+  torch::optim::Adam adam(touch::stage_parameters(*net, stage), torch::optim::AdamOptions(1e-4));
   touch::NoiseSchedule schedule(net->config.diffusion_steps);
   auto start = std::chrono::steady_clock::now();
   for (int i = 0; i <= steps; ++i) {
@@ -107,7 +95,7 @@ int main(int argc, char** argv) {
     torch::manual_seed(0);
     touch::TouchNet net(c);
     net->train();
-    const auto b = random_batch(batch, c, hand->model);
+    const auto b = random_batch(batch, c);
     const nlohmann::json py = python_steps(batch, steps, threads, c.hand_vertices);
     const double cv = time_steps(net, "cvae", b, hand->model, steps);
     std::printf("| %d | cvae | %.3f | %.3f | %.2f |\n", threads, cv, py["cvae"].get<double>(),

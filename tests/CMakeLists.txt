@@ -38,13 +38,17 @@ set(FREEHOI_PRODUCT_TESTS
 
 add_executable(freehoi_tests test_util.cpp product_util.cpp ${FREEHOI_PRODUCT_TESTS})
 target_link_libraries(freehoi_tests PRIVATE freehoi_systems GTest::gtest_main GTest::gmock)
-target_compile_definitions(freehoi_tests PRIVATE
-  FREEHOI_BIN="$<TARGET_FILE:freehoi>"
-  FREEHOI_BUILD_DIR="${PROJECT_BINARY_DIR}"
-  FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FREEHOI_PYTHON="/usr/bin/python3"
-  FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache"
-  FREEHOI_SANITIZED=$<BOOL:${FREEHOI_SANITIZE}>)
+# What the product's tests know of the build (test_util.hpp): the binary, the trees, Python.
+function(freehoi_test_definitions target)
+  target_compile_definitions(${target} PRIVATE
+    FREEHOI_BIN="$<TARGET_FILE:freehoi>"
+    FREEHOI_BUILD_DIR="${PROJECT_BINARY_DIR}"
+    FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FREEHOI_PYTHON="/usr/bin/python3"
+    FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache"
+    FREEHOI_SANITIZED=$<BOOL:${FREEHOI_SANITIZE}>)
+endfunction()
+freehoi_test_definitions(freehoi_tests)
 target_include_directories(freehoi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(freehoi_tests freehoi)
 gtest_discover_tests(freehoi_tests DISCOVERY_TIMEOUT 120)
@@ -106,12 +110,6 @@ target_link_libraries(freehoi_touch_tests PRIVATE freehoi_touch freehoi_systems 
 target_compile_options(freehoi_touch_tests PRIVATE ${TORCH_CXX_FLAGS})
 target_include_directories(freehoi_touch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(freehoi_touch_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_compile_definitions(freehoi_touch_tests PRIVATE
-  FREEHOI_BIN="$<TARGET_FILE:freehoi>"
-  FREEHOI_BUILD_DIR="${PROJECT_BINARY_DIR}"
-  FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FREEHOI_PYTHON="/usr/bin/python3"
-  FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache"
-  FREEHOI_SANITIZED=$<BOOL:${FREEHOI_SANITIZE}>)
+freehoi_test_definitions(freehoi_touch_tests)
 add_dependencies(freehoi_tests freehoi_touch_tests)  # built wherever the tests are
 gtest_discover_tests(freehoi_touch_tests DISCOVERY_TIMEOUT 120)

@@ -12,7 +12,8 @@
 namespace freehoi::hand_detail {
 
 // Rodrigues' formula; below 1e-12 rad^2 the first-order form R = I + [w]x keeps Jet
-// derivatives finite at zero (sqrt has no derivative there), as Ceres' AngleAxisToRotationMatrix does.
+// derivatives finite at zero (sqrt has no derivative there), as Ceres' AngleAxisToRotationMatrix
+// does.
 template <class T>
 Eigen::Matrix<T, 3, 3> rodrigues(const T* w) {
   using std::cos;
@@ -74,7 +75,8 @@ void kinematics(const HandModel& m, const T* beta, const T* pose45, const T* glo
   for (int j = 1; j < 16; ++j)
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c)
-        k.features[static_cast<std::size_t>(9 * (j - 1) + 3 * r + c)] = R[j](r, c) - T(r == c ? 1 : 0);
+        k.features[static_cast<std::size_t>(9 * (j - 1) + 3 * r + c)] =
+            R[j](r, c) - T(r == c ? 1 : 0);
 }
 
 // Skins one vertex whose unposed position (blend shapes applied) is x.
@@ -103,28 +105,34 @@ void keypoints_from(const HandModel& m, const Kinematics<T>& k, const T* vertice
   }
 }
 
+// Vertex v before skinning: v_template + shape_dirs beta (+ pose_dirs features).
+template <class T>
+Eigen::Matrix<T, 3, 1> blended_vertex(const HandModel& m, const Kinematics<T>& k, const T* beta,
+                                      Eigen::Index v) {
+  const bool pose_blend = m.pose_dirs.rows() > 0;
+  Eigen::Matrix<T, 3, 1> x;
+  for (int c = 0; c < 3; ++c) {
+    const Eigen::Index row = 3 * v + c;
+    T s = T(m.v_template(v, c));
+    const double* sd = m.shape_dirs.data() + row * 10;
+    for (int i = 0; i < 10; ++i) s += sd[i] * beta[i];
+    if (pose_blend) {
+      const double* pd = m.pose_dirs.data() + row * 135;
+      for (int i = 0; i < 135; ++i) s += pd[i] * k.features[static_cast<std::size_t>(i)];
+    }
+    x[c] = s;
+  }
+  return x;
+}
+
 // The whole forward pass for one hand. vertices: 3V outputs; keypoints: 63 outputs (or null).
 template <class T>
 void hand_forward(const HandModel& m, const T* beta, const T* pose45, const T* global_rot,
                   const T* transl, T* vertices, T* keypoints) {
   Kinematics<T> k;
   kinematics(m, beta, pose45, global_rot, transl, k);
-  const bool pose_blend = m.pose_dirs.rows() > 0;
-  for (Eigen::Index v = 0; v < m.num_vertices(); ++v) {
-    Eigen::Matrix<T, 3, 1> x;
-    for (int c = 0; c < 3; ++c) {
-      const Eigen::Index row = 3 * v + c;
-      T s = T(m.v_template(v, c));
-      const double* sd = m.shape_dirs.data() + row * 10;
-      for (int i = 0; i < 10; ++i) s += sd[i] * beta[i];
-      if (pose_blend) {
-        const double* pd = m.pose_dirs.data() + row * 135;
-        for (int i = 0; i < 135; ++i) s += pd[i] * k.features[static_cast<std::size_t>(i)];
-      }
-      x[c] = s;
-    }
-    skin_vertex(m, k, v, x, vertices + 3 * v);
-  }
+  for (Eigen::Index v = 0; v < m.num_vertices(); ++v)
+    skin_vertex(m, k, v, blended_vertex(m, k, beta, v), vertices + 3 * v);
   if (keypoints) keypoints_from(m, k, vertices, keypoints);
 }
 
@@ -135,23 +143,10 @@ void hand_keypoints(const HandModel& m, const T* beta, const T* pose45, const T*
                     const T* transl, T* keypoints) {
   Kinematics<T> k;
   kinematics(m, beta, pose45, global_rot, transl, k);
-  const bool pose_blend = m.pose_dirs.rows() > 0;
   std::array<T, 15> tips;
   for (int f = 0; f < 5; ++f) {
     const Eigen::Index v = m.tip_vertices[static_cast<std::size_t>(f)];
-    Eigen::Matrix<T, 3, 1> x;
-    for (int c = 0; c < 3; ++c) {
-      const Eigen::Index row = 3 * v + c;
-      T s = T(m.v_template(v, c));
-      const double* sd = m.shape_dirs.data() + row * 10;
-      for (int i = 0; i < 10; ++i) s += sd[i] * beta[i];
-      if (pose_blend) {
-        const double* pd = m.pose_dirs.data() + row * 135;
-        for (int i = 0; i < 135; ++i) s += pd[i] * k.features[static_cast<std::size_t>(i)];
-      }
-      x[c] = s;
-    }
-    skin_vertex(m, k, v, x, &tips[static_cast<std::size_t>(3 * f)]);
+    skin_vertex(m, k, v, blended_vertex(m, k, beta, v), &tips[static_cast<std::size_t>(3 * f)]);
   }
   for (int i = 0; i < 21; ++i) {
     const int j = HandModel::kKeypointOrder[static_cast<std::size_t>(i)];

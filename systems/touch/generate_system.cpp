@@ -11,11 +11,7 @@ System make_touch_generate_system(std::shared_ptr<const TouchGenerator> generato
   System s =
       make_system("touch_generate", [generator, seed](EntityId id, const ObjectPoints& pts,
                                                       const Captions& caps, ManoParams& hand) {
-        std::array<bool, kHandParts> parts{};
-        for (const auto& name : caps.dsc_hand_contact)
-          for (int p = 0; p < kHandParts; ++p)
-            if (name == kHandPartNames[static_cast<std::size_t>(p)])
-              parts[static_cast<std::size_t>(p)] = true;
+        const std::array<bool, kHandParts> parts = hand_parts_named(caps.dsc_hand_contact);
         try {
           hand = generator
                      ->generate(pts, caps.ssc, dsc_text(caps), parts,

@@ -58,7 +58,6 @@ torch::Tensor hand_forward(const HandModel& model, const torch::Tensor& params,
                            bool with_vertices) {
   if (params.dim() != 2 || params.size(1) != kHandParameters)
     throw std::invalid_argument("hand_forward: params must be (B, 61), got " +
-                                std::string(params.sizes().vec().empty() ? "a scalar" : "") +
                                 c10::str(params.sizes()));
   return HandForwardFunction::apply(params, &model, with_vertices);
 }

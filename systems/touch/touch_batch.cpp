@@ -24,6 +24,28 @@ void text_tokens(const std::vector<std::string>& texts, int buckets, torch::Tens
 
 }  // namespace
 
+torch::Tensor hand_rest_vertices(const HandModel& hand) {
+  auto rest = torch::from_blob(const_cast<double*>(hand.v_template.data()),
+                               {hand.num_vertices(), 3}, torch::kFloat64)
+                  .to(torch::kFloat32);
+  return (rest - rest.mean(0, true)) / 0.1;
+}
+
+std::vector<torch::Tensor> stage_parameters(TouchNetImpl& net, const std::string& stage) {
+  std::vector<torch::Tensor> p;
+  auto add = [&](const torch::nn::Module& m) {
+    for (const auto& t : m.parameters()) p.push_back(t);
+  };
+  if (stage == "cvae") {
+    add(*net.text);
+    add(*net.object_cvae);
+    add(*net.hand_cvae);
+  } else {
+    add(*net.diffusion);
+  }
+  return p;
+}
+
 TouchBatch collate(const std::vector<const TouchSample*>& samples, const HandModel& hand,
                    const TouchConfig& config) {
   const auto b = static_cast<std::int64_t>(samples.size());
@@ -64,11 +86,7 @@ TouchBatch collate(const std::vector<const TouchSample*>& samples, const HandMod
     ssc.push_back(s.ssc);
     dsc.push_back(s.dsc);
   }
-  // Rest vertices, centred, in units of 10 cm.
-  auto rest = torch::from_blob(const_cast<double*>(hand.v_template.data()), {v, 3}, torch::kFloat64)
-                  .to(torch::kFloat32);
-  rest = (rest - rest.mean(0, true)) / 0.1;
-  out.hand_rest = rest.unsqueeze(0).expand({b, v, 3}).contiguous();
+  out.hand_rest = hand_rest_vertices(hand).unsqueeze(0).expand({b, v, 3}).contiguous();
   out.beta = params.index({Slice(), Slice(0, 10)}).contiguous();
   auto pose = params.index({Slice(), Slice(10, 55)}).reshape({b, 15, 3});
   auto rot = params.index({Slice(), Slice(55, 58)}).unsqueeze(1);

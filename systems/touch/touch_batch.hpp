@@ -26,6 +26,13 @@ struct TouchBatch {
   torch::Tensor ssc_tokens, ssc_offsets, dsc_tokens, dsc_offsets;
 };
 
+// The hand model's rest vertices, centred, in units of 10 cm: (N_H, 3).
+torch::Tensor hand_rest_vertices(const HandModel& hand);
+
+// The parameters a stage trains: "cvae" the text encoder and both CVAEs, else the diffusion
+// transformer.
+std::vector<torch::Tensor> stage_parameters(TouchNetImpl& net, const std::string& stage);
+
 TouchBatch collate(const std::vector<const TouchSample*>& samples, const HandModel& hand,
                    const TouchConfig& config);
 

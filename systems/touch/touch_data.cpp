@@ -23,6 +23,15 @@ std::string dsc_text(const Captions& c) {
   return s;
 }
 
+std::array<bool, 17> hand_parts_named(const std::vector<std::string>& names) {
+  std::array<bool, kHandParts> named{};
+  for (const auto& name : names)
+    for (int p = 0; p < kHandParts; ++p)
+      if (name == kHandPartNames[static_cast<std::size_t>(p)])
+        named[static_cast<std::size_t>(p)] = true;
+  return named;
+}
+
 TouchData load_touch_samples(const std::string& store_dir, int object_points,
                              const std::vector<int>& hand_labels, std::uint8_t split) {
   StoreReader reader(store_dir, component_catalog());
@@ -96,11 +105,8 @@ TouchData load_touch_samples(const std::string& store_dir, int object_points,
     std::copy(mano->transl.begin(), mano->transl.end(), s.hand.begin() + 58);
     s.ssc = caps->ssc;
     s.dsc = dsc_text(*caps);
-    std::array<bool, kHandParts> named{};
-    bool any = false;
-    for (const auto& name : caps->dsc_hand_contact)
-      for (int p = 0; p < kHandParts; ++p)
-        if (name == kHandPartNames[p]) named[p] = any = true;
+    std::array<bool, kHandParts> named = hand_parts_named(caps->dsc_hand_contact);
+    const bool any = std::find(named.begin(), named.end(), true) != named.end();
     if (!any)
       if (const auto* pc = rec.find<PartContacts>())
         for (int p = 0; p < kHandParts; ++p) named[p] = pc->parts[p] != 0;

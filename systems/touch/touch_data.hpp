@@ -48,6 +48,9 @@ struct TouchData {
 // sentences, then the hand parts, space-separated.
 std::string dsc_text(const Captions& captions);
 
+// Which of the 17 hand parts (hand_parts.hpp) the names list (Captions.dsc_hand_contact).
+std::array<bool, 17> hand_parts_named(const std::vector<std::string>& names);
+
 // Reads every entity of `store_dir`. object_points: the N_O the model expects; hand_labels:
 // the hand model's per-vertex part labels (its size is N_H). `split`: 0 takes every sample,
 // otherwise only those of that SplitKind (stores without Split count as train).

@@ -8,6 +8,7 @@
 
 #include "systems/hand/hand_parts.hpp"
 #include "systems/touch/text_hash.hpp"
+#include "systems/touch/touch_batch.hpp"
 #include "systems/touch/touch_config_json.hpp"
 #include "systems/touch/touch_losses.hpp"
 #include "systems/touch/touch_model.hpp"
@@ -61,11 +62,7 @@ TouchGenerator::TouchGenerator(const std::string& run_dir, const std::string& ha
   }
   impl_->net->eval();
   impl_->schedule = std::make_unique<touch::NoiseSchedule>(impl_->config.diffusion_steps);
-  const auto& m = impl_->hand->model;
-  auto rest = torch::from_blob(const_cast<double*>(m.v_template.data()), {m.num_vertices(), 3},
-                               torch::kFloat64)
-                  .to(torch::kFloat32);
-  impl_->hand_rest = ((rest - rest.mean(0, true)) / 0.1).unsqueeze(0);
+  impl_->hand_rest = touch::hand_rest_vertices(impl_->hand->model).unsqueeze(0);
 }
 
 TouchGenerator::~TouchGenerator() = default;

@@ -32,21 +32,6 @@ struct StagePlan {
   std::int64_t first_step = 0, steps = 0;  // global steps [first, first + steps)
 };
 
-std::vector<torch::Tensor> stage_parameters(touch::TouchNetImpl& net, const std::string& stage) {
-  std::vector<torch::Tensor> p;
-  auto add = [&](const torch::nn::Module& m) {
-    for (const auto& t : m.parameters()) p.push_back(t);
-  };
-  if (stage == "cvae") {
-    add(*net.text);
-    add(*net.object_cvae);
-    add(*net.hand_cvae);
-  } else {
-    add(*net.diffusion);
-  }
-  return p;
-}
-
 json read_json(const fs::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("train: cannot read " + path.string());
@@ -155,11 +140,9 @@ void write_checkpoint(const fs::path& run, TouchNet& net, torch::optim::Optimize
 std::uint64_t epoch_seed(std::uint64_t seed, std::size_t stage, std::int64_t epoch) {
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
                     static_cast<std::uint32_t>(stage), static_cast<std::uint32_t>(epoch)};
-  std::uint64_t out[1];
   std::uint32_t words[2];
   seq.generate(words, words + 2);
-  out[0] = (std::uint64_t(words[0]) << 32) | words[1];
-  return out[0];
+  return (std::uint64_t(words[0]) << 32) | words[1];
 }
 
 }  // namespace
@@ -265,7 +248,8 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     const StagePlan& sp = plan[si];
     if (step >= sp.first_step + sp.steps) continue;
     net->train();
-    torch::optim::Adam adam(stage_parameters(*net, sp.name), torch::optim::AdamOptions(opt.lr));
+    torch::optim::Adam adam(touch::stage_parameters(*net, sp.name),
+                            torch::optim::AdamOptions(opt.lr));
     if (!resume_dir.empty() && ckpt_stage == sp.name && step > sp.first_step)
       torch::load(adam, (resume_dir / "optimizer.pt").string());
 
