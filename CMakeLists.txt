@@ -29,7 +29,9 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(FREEHOI_SANITIZE STREQUAL "address")
   # vptr is off: oneTBB 2021.8 flow-graph tasks trip its downcast check although they are
   # valid objects (the allocator constructs them in place), so every graph run would abort.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+  # -O1, as the ASan documentation advises: at -O0 the Eigen-heavy tests ran 20-30x slower than
+  # release and made most of CI's time; asserts stay on (the build type is Debug).
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 elseif(FREEHOI_SANITIZE STREQUAL "thread")

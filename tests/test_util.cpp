@@ -30,6 +30,32 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ec);
 }
 
+std::string build_once(const std::string& name,
+                       const std::function<void(const std::string&)>& build) {
+  namespace fs = std::filesystem;
+  const fs::path exe = fs::read_symlink("/proc/self/exe");
+  const auto stamp = fs::last_write_time(exe).time_since_epoch().count();
+  const fs::path root = FREEHOI_TEST_CACHE_DIR;
+  const std::string prefix = name + "-";
+  const fs::path dir =
+      root / (prefix + std::to_string(fs::file_size(exe)) + "-" + std::to_string(stamp));
+  if (fs::exists(dir)) return dir.string();
+  fs::create_directories(root);
+  const fs::path tmp = dir.string() + ".tmp" + std::to_string(::getpid());
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  build(tmp.string());
+  std::error_code taken;
+  fs::rename(tmp, dir, taken);  // fails when another process renamed its set first
+  if (taken) fs::remove_all(tmp);
+  for (const auto& old : fs::directory_iterator(root)) {  // sets of earlier builds
+    const std::string f = old.path().filename().string();
+    if (f.rfind(prefix, 0) == 0 && old.path() != dir && f.find(".tmp") == std::string::npos)
+      fs::remove_all(old.path(), taken);
+  }
+  return dir.string();
+}
+
 int run_command(const std::string& command, std::string* output) {
   FILE* pipe = popen((command + " 2>&1").c_str(), "r");
   if (!pipe) return -1;

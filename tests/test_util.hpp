@@ -38,6 +38,16 @@ class TmpfsMount {
   bool ok_ = false;
 };
 
+// A directory made once per build of the running test binary and shared by its processes
+// (ctest runs every test in a process of its own; under AddressSanitizer some sets take a minute
+// to make). It lives under FREEHOI_TEST_CACHE_DIR as NAME-<binary size>-<binary time>, so a
+// rebuilt binary makes a fresh one and older ones are removed. `build` writes into the
+// temporary folder it is given, which is then renamed into place: a process running beside
+// never sees half a set; when two build at once, the first rename wins and the other's copy
+// is dropped. Returns the directory's path.
+std::string build_once(const std::string& name,
+                       const std::function<void(const std::string&)>& build);
+
 // Runs a command through /bin/sh; returns its exit status; output goes to `output` if given.
 int run_command(const std::string& command, std::string* output = nullptr);
 

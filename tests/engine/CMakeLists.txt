@@ -16,5 +16,6 @@ target_link_libraries(freehoi_core_tests PRIVATE freehoi_core GTest::gtest_main)
 target_include_directories(freehoi_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(freehoi_core_tests PRIVATE
   FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FREEHOI_PYTHON="/usr/bin/python3")
+  FREEHOI_PYTHON="/usr/bin/python3"
+  FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache")
 gtest_discover_tests(freehoi_core_tests PROPERTIES LABELS engine DISCOVERY_TIMEOUT 120)

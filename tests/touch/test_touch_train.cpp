@@ -26,31 +26,36 @@ namespace fs = std::filesystem;
 
 constexpr int kPoints = 256;
 
-// Six samples: two spheres (3 and 5 cm) x poke, push, lift, with captions.
+// Six samples: two spheres (3 and 5 cm) x poke, push, lift, with captions. Made once per build
+// of this binary and shared by its test processes (test::build_once): under AddressSanitizer
+// the HOI demo graph takes most of a minute.
 class TouchTrain : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new test::TempDir;
-    fs::create_directories(*dir_ / "meshes");
-    test::write_sphere_obj(*dir_ / "meshes/small.obj", 0.03, 2);
-    test::write_sphere_obj(*dir_ / "meshes/large.obj", 0.05, 2);
-    ImportMeshesOptions imp;
-    imp.input_dir = *dir_ / "meshes";
-    imp.store_dir = *dir_ / "objects";
-    imp.progress = false;
-    imp.sample.num_points = kPoints;
-    ASSERT_EQ(import_meshes(imp).failed, 0u);
-    HoiDemoOptions h;
-    h.objects_store = *dir_ / "objects";
-    h.out_store = *dir_ / "hoi";
-    h.progress = false;
-    ASSERT_EQ(build_hoi_demo(h).written, 6u);
+  // The folder with `objects` (the imported spheres) and `hoi` (the captioned samples).
+  static const fs::path& set() {
+    static const fs::path dir = test::build_once("touch-set", [](const std::string& tmp) {
+      const fs::path d = tmp;
+      fs::create_directories(d / "meshes");
+      test::write_sphere_obj(d / "meshes/small.obj", 0.03, 2);
+      test::write_sphere_obj(d / "meshes/large.obj", 0.05, 2);
+      ImportMeshesOptions imp;
+      imp.input_dir = d / "meshes";
+      imp.store_dir = d / "objects";
+      imp.progress = false;
+      imp.sample.num_points = kPoints;
+      if (import_meshes(imp).failed != 0) throw std::runtime_error("import of the spheres failed");
+      HoiDemoOptions h;
+      h.objects_store = d / "objects";
+      h.out_store = d / "hoi";
+      h.progress = false;
+      if (build_hoi_demo(h).written != 6u) throw std::runtime_error("the HOI demo wrote != 6");
+    });
+    return dir;
   }
-  static void TearDownTestSuite() { delete dir_; }
 
   static TouchTrainOptions tiny(const std::string& run) {
     TouchTrainOptions o;
-    o.data_store = *dir_ / "hoi";
+    o.data_store = set() / "hoi";
     o.run_dir = run;
     o.config.object_points = kPoints;
     o.config.text_dim = 32;
@@ -68,9 +73,7 @@ class TouchTrain : public ::testing::Test {
     o.progress = false;
     return o;
   }
-  static test::TempDir* dir_;
 };
-test::TempDir* TouchTrain::dir_ = nullptr;
 
 double mean_last(const TouchTrainResult& r, const std::string& stage, int n) {
   double s = 0;
@@ -116,12 +119,12 @@ TEST_F(TouchTrain, TinySetIsLearned) {
   // Generated hands on the training objects, against their targets (vertex error, mm).
   GenerateOptions g;
   g.model_run = run / "run";
-  g.captions_store = *dir_ / "hoi";
+  g.captions_store = set() / "hoi";
   g.split = "all";
   g.out_store = run / "generated";
   g.progress = false;
   ASSERT_EQ(generate_store(g).written, 6u);
-  StoreReader gen(run / "generated", component_catalog()), gt(*dir_ / "hoi", component_catalog());
+  StoreReader gen(run / "generated", component_catalog()), gt(set() / "hoi", component_catalog());
   double sum_mm = 0;
   for (EntityId id : gt.ids()) {
     ASSERT_TRUE(gen.contains(id)) << id;
@@ -186,7 +189,7 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   for (int threads : {1, 2}) {
     GenerateOptions g;
     g.model_run = run / "whole";
-    g.captions_store = *dir_ / "hoi";
+    g.captions_store = set() / "hoi";
     g.split = "all";
     g.samples = 2;
     g.threads = threads;
@@ -210,7 +213,7 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   {
     GenerateOptions g;
     g.model_run = run / "whole";
-    g.objects_store = *dir_ / "objects";
+    g.objects_store = set() / "objects";
     g.text = "press the ball with the index pad";
     g.out_store = run / "gen-text";
     g.progress = false;
@@ -261,7 +264,7 @@ TEST_F(TouchTrain, BadSamplesAreSkippedWithTheirNames) {
   // A copy of the store where one sample lost its Captions and one has too few points.
   std::vector<EntityId> ids;
   {
-    StoreReader in(*dir_ / "hoi", component_catalog());
+    StoreReader in(set() / "hoi", component_catalog());
     StoreWriter w(run / "store", component_catalog(), OpenMode::kCreate);
     ids = in.ids();
     for (std::size_t i = 0; i < ids.size(); ++i) {

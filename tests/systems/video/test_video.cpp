@@ -32,30 +32,19 @@ namespace fs = std::filesystem;
 const std::string kSrc = FREEHOI_SOURCE_DIR;
 const std::string kData = kSrc + "/data/open/";
 
-// A directory that outlives the test process (unlike test::TempDir).
-struct KeptDir {
+// Four synthetic clips (push, poke, lift, spin) of OpenCV's viz bunny, read-only for the tests;
+// under AddressSanitizer one set takes minutes to render, so it is made once per build of this
+// binary (test::build_once) and shared by the test processes.
+struct KeptDir {  // a directory that outlives the test process (unlike test::TempDir)
   std::string p;
   const std::string& path() const { return p; }
   std::string operator/(const std::string& name) const { return p + "/" + name; }
 };
-
-// Four synthetic clips (push, poke, lift, spin) of OpenCV's viz bunny, read-only for the tests.
-// ctest runs every test in its own process and under AddressSanitizer one set takes minutes to
-// render, so the set is rendered once per build of this binary (the directory is keyed by the
-// binary's size and time: a rebuilt generator renders a fresh set) and shared. It is written
-// under a temporary name and renamed, so a process running beside never sees half a set.
 struct SynthSet {
   KeptDir dir;
   std::vector<std::string> ids;
   SynthSet() {
-    const fs::path exe = fs::read_symlink("/proc/self/exe");
-    const auto stamp = fs::last_write_time(exe).time_since_epoch().count();
-    const fs::path root = fs::path(FREEHOI_TEST_CACHE_DIR);
-    dir.p = (root / ("synth-" + std::to_string(fs::file_size(exe)) + "-" + std::to_string(stamp)))
-                .string();
-    if (!fs::exists(dir / "labels.json")) {
-      const std::string tmp = dir.p + ".tmp" + std::to_string(::getpid());
-      fs::remove_all(tmp);
+    dir.p = test::build_once("synth", [](const std::string& tmp) {
       SyntheticDatasetOptions o;
       o.out_dir = tmp;
       o.mesh_files = {kData + "meshes/bunny_viz.ply"};
@@ -63,14 +52,7 @@ struct SynthSet {
       o.hand = kData + "hand/right.glb";
       o.clips = 4;
       write_synthetic_dataset(o);
-      std::error_code taken;
-      fs::rename(tmp, dir.p, taken);  // fails when another process renamed its set first
-      if (taken) fs::remove_all(tmp);
-      for (const auto& old : fs::directory_iterator(root))  // sets of earlier builds
-        if (old.path().filename().string().rfind("synth-", 0) == 0 &&
-            old.path() != fs::path(dir.p) && old.path().string().find(".tmp") == std::string::npos)
-          fs::remove_all(old.path(), taken);
-    }
+    });
     std::ifstream in(dir / "labels.json");
     for (const auto& l : nlohmann::json::parse(in)) ids.push_back(l["id"].get<std::string>());
   }
