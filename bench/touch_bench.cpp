@@ -4,7 +4,9 @@
 //     libtorch and threads): the CVAE stage and the diffusion stage without d_map (the Python
 //     model has no hand model), then the C++ diffusion step with d_map;
 //   - training 1 -> 2 threads;
-//   - generation per sample on one thread (the diffusion steps of the config; no TTA yet).
+//   - generation per sample on one thread (the diffusion steps of the config), and its
+//     test-time adaptation (500 iterations) on the bunny, 15 cm across, with PD and PV before
+//     and after.
 // Usage: freehoi_touch_bench [BATCH] [STEPS]
 #include <torch/torch.h>
 
@@ -14,10 +16,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_parts.hpp"
+#include "systems/mesh/mesh_file.hpp"
+#include "systems/mesh/seal.hpp"
 #include "systems/touch/touch_batch.hpp"
 #include "systems/touch/touch_config_json.hpp"
 #include "systems/touch/touch_generator.hpp"
+#include "systems/touch/tta_system.hpp"
 
 using namespace freehoi;
 namespace fs = std::filesystem;
@@ -125,20 +131,54 @@ int main(int argc, char** argv) {
     std::ofstream(run / "latest") << "step-00000000\n";
   }
   TouchGenerator gen(run.string());
+  // The bunny, 15 cm across, centred at the origin; N_O of its vertices as the object points.
+  ObjectMesh bunny = seal_mesh(
+      load_mesh_file(std::string(FREEHOI_SOURCE_DIR) + "/data/open/meshes/bunny.obj", {}));
+  const Eigen::RowVector3f lo = bunny.vertices.colwise().minCoeff(),
+                           hi = bunny.vertices.colwise().maxCoeff();
+  bunny.vertices = (bunny.vertices.rowwise() - 0.5f * (lo + hi)) * (0.15f / (hi - lo).maxCoeff());
   ObjectPoints pts;
-  pts.points = PointsXf::Random(c.object_points, 3);
-  pts.normals = PointsXf::Random(c.object_points, 3);
-  pts.scale_m = 0.08f;
+  pts.points.resize(c.object_points, 3);
+  pts.normals = PointsXf::Zero(c.object_points, 3);
+  for (int i = 0; i < c.object_points; ++i)
+    pts.points.row(i) = bunny.vertices.row(i * (bunny.vertices.rows() / c.object_points)) / 0.075f;
+  pts.scale_m = 0.075f;
   std::array<bool, 17> parts{};
   parts[1] = true;
-  gen.generate(pts, "lift the mug", "lift [obj_category]", parts, 0);  // warm-up
+  gen.generate(pts, "lift the bunny", "lift [obj_category]", parts, 0);  // warm-up
   const int samples = 3;
+  std::vector<TouchGenerated> made;
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < samples; ++i)
-    gen.generate(pts, "lift the mug", "lift [obj_category]", parts,
-                 static_cast<std::uint64_t>(i + 1));
-  std::printf("generation on 1 thread: %.2f s per sample, %d diffusion steps (no TTA: not built)\n",
+    made.push_back(gen.generate(pts, "lift the bunny", "lift [obj_category]", parts,
+                                static_cast<std::uint64_t>(i + 1)));
+  std::printf("generation on 1 thread: %.2f s per sample, %d diffusion steps\n",
               seconds_since(t0) / samples, c.diffusion_steps);
+
+  // Test-time adaptation of those hands (an untrained model's: far from plausible).
+  const HandPhysics physics = make_hand_physics(hand->model);
+  const PointsXd object_m = pts.points.cast<double>() * 0.075;
+  double tta_s = 0, pd[2] = {0, 0}, pv[2] = {0, 0};
+  for (auto& g : made) {
+    ContactMaps targets;
+    targets.object = g.object_contact;
+    targets.hand = g.hand_contact;
+    for (int k = 0; k < 2; ++k) {
+      if (k == 1) {
+        const auto t1 = std::chrono::steady_clock::now();
+        refine_hand(hand->model, physics, bunny, object_m, g.hand, tta_settings(500), &targets);
+        tta_s += seconds_since(t1);
+      }
+      const PointsXf v = pose_hand(hand->model, g.hand).vertices;
+      pd[k] += penetration_depth_cm(v, bunny) / samples;
+      pv[k] +=
+          penetration_volume_cm3(seal_mesh(ObjectMesh{v, hand->model.faces, {}}), bunny) / samples;
+    }
+  }
+  std::printf(
+      "test-time adaptation on 1 thread: %.2f s per sample (500 iterations); PD %.2f -> %.2f cm, "
+      "PV %.2f -> %.2f cm3 (means over %d samples)\n",
+      tta_s / samples, pd[0], pd[1], pv[0], pv[1], samples);
   fs::remove_all(run);
   return 0;
 }

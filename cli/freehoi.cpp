@@ -764,7 +764,7 @@ int main(int argc, char** argv) {
   auto* generate_cmd = app.add_subcommand(
       "generate",
       "hands for objects and captions with a trained TOUCH run: contact maps from the CVAEs, "
-      "then DDPM sampling of the diffusion transformer (no refiner or test-time adaptation "
+      "then DDPM sampling of the diffusion transformer, then test-time adaptation (no refiner "
       "yet); the hands get contact maps and part contacts, ready for `freehoi evaluate`");
   generate_cmd->add_option("--model", gen.model_run, "run directory of `freehoi train`")->required();
   generate_cmd->add_option("--checkpoint", gen.checkpoint, "a folder of RUN/checkpoints (default: RUN/latest)");
@@ -775,6 +775,11 @@ int main(int argc, char** argv) {
   generate_cmd->add_option("--objects", gen.objects_store, "or: a store of objects (ObjectPoints) ...");
   generate_cmd->add_option("--text", gen.text, "... and one caption for all of them");
   generate_cmd->add_option("--samples", gen.samples, "generations per input (default 1)");
+  generate_cmd->add_flag("!--no-tta", gen.tta,
+                         "no test-time adaptation (by default each hand's pose is optimised "
+                         "against L_phy + 10 L_cyc towards the contact CVAEs' maps)");
+  generate_cmd->add_option("--tta-iterations", gen.tta_iterations,
+                           "test-time adaptation iterations (default 500, Adam, lr 1e-2 rad)");
   generate_cmd->add_option("--out", gen.out_store, "store to write")->required();
   generate_cmd->add_option("--seed", gen.seed, "seed (default 0)");
   generate_cmd->add_option("--hand", gen.hand, "hand model (default builtin-right)");

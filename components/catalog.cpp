@@ -54,7 +54,8 @@ const ComponentCatalog& component_catalog() {
   static const ComponentCatalog catalog(
       catalog_entries<SourceFile, ClipMeta, FramePair, Masks, ObjectMesh, ObjectPoints, Camera,
                       ManoParams, HandVertices, Joints21, ContactZone, ContactMaps, PartContacts,
-                      Captions, TextFeatures, Split, Quality, Failure, Provenance>(),
+                      Captions, TextFeatures, Split, Quality, Failure, Provenance,
+                      PredictedContacts>(),
       index_columns());
   return catalog;
 }

@@ -24,6 +24,7 @@
 #include "components/object_mesh.hpp"
 #include "components/object_points.hpp"
 #include "components/part_contacts.hpp"
+#include "components/predicted_contacts.hpp"
 #include "components/quality.hpp"
 #include "components/split.hpp"
 #include "components/text_features.hpp"

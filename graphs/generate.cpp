@@ -14,6 +14,7 @@
 #include "systems/hand/hand_parts.hpp"
 #include "systems/hand/pose_hand_system.hpp"
 #include "systems/touch/generate_system.hpp"
+#include "systems/touch/tta_system.hpp"
 
 namespace freehoi {
 namespace {
@@ -92,7 +93,10 @@ GenerateResult generate_store(const GenerateOptions& o) {
   auto generator = std::make_shared<const TouchGenerator>(o.model_run, o.hand, o.checkpoint);
   auto model = std::make_shared<const HandModel>(load_hand_model(o.hand));
   Scheduler graph;
+  if (o.tta_iterations < 1)
+    throw std::runtime_error("generate: --tta-iterations must be at least 1");
   graph.add(make_touch_generate_system(generator, o.seed));
+  if (o.tta) graph.add(make_tta_system(model, tta_settings(o.tta_iterations)));
   graph.add(make_pose_hand_system(model));
   graph.add(make_contact_map_system());
   graph.add(make_part_contacts_system(model));

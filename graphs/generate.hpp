@@ -1,8 +1,11 @@
 // The generate graph (`freehoi generate`): TOUCH's samples for the objects and captions of a
 // store, into a new store that `freehoi evaluate` compares with the ground truth.
 //
-//   GenerationSource (sample x K) -> touch_generate -> pose_hand -> contact_map
+//   GenerationSource (sample x K) -> touch_generate -> tta -> pose_hand -> contact_map
 //     -> part_contacts -> store
+//
+// tta is test-time adaptation (systems/touch/tta_system.hpp), left out with `tta = false`
+// (`--no-tta`).
 //
 // From a dataset store (`captions_store`): each sample of the chosen split with its own
 // ObjectPoints and Captions; the first of its K generations keeps the sample's entity id (so
@@ -26,6 +29,8 @@ struct GenerateOptions {
   std::string objects_store;   // or: objects (ObjectPoints) ...
   std::string text;            // ... and one caption
   int samples = 1;             // K generations per input
+  bool tta = true;             // test-time adaptation of each generated hand ...
+  int tta_iterations = 500;    // ... over this many iterations
   std::string out_store;
   std::string hand = "builtin-right";
   std::uint64_t seed = 0;

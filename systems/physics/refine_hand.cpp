@@ -12,6 +12,9 @@ nlohmann::json RefineHandSettings::to_json() const {
   return {{"iterations", iterations},
           {"step_rad", step_rad},
           {"step_m", step_m},
+          {"stop_when_free", stop_when_free},
+          {"move_global", move_global},
+          {"never_deeper", never_deeper},
           {"weights",
            {{"penetration", weights.penetration},
             {"contact", weights.contact},
@@ -22,7 +25,8 @@ nlohmann::json RefineHandSettings::to_json() const {
 
 RefineHandReport refine_hand(const HandModel& model, const HandPhysics& physics,
                              const ObjectMesh& object, const PointsXd& object_points,
-                             ManoParams& params, const RefineHandSettings& s) {
+                             ManoParams& params, const RefineHandSettings& s,
+                             const ContactMaps* targets) {
   if (object.vertices.rows() == 0 || object.faces.rows() == 0)
     throw std::invalid_argument("refine_hand: empty object mesh");
   if (object_points.rows() == 0) throw std::invalid_argument("refine_hand: no object points");
@@ -32,26 +36,41 @@ RefineHandReport refine_hand(const HandModel& model, const HandPhysics& physics,
   scene.object_surface = &surface;
   scene.object_inside = &inside;
   scene.object_points = object_points;
-  {
-    const HandPose start = pose_hand(model, params);
+  if (targets) {
+    if (targets->object.size() != static_cast<std::size_t>(object_points.rows()))
+      throw std::invalid_argument("refine_hand: " + std::to_string(targets->object.size()) +
+                                  " object contact targets for " +
+                                  std::to_string(object_points.rows()) + " object points");
+    if (targets->hand.size() != static_cast<std::size_t>(model.num_vertices()))
+      throw std::invalid_argument("refine_hand: " + std::to_string(targets->hand.size()) +
+                                  " hand contact targets for a hand of " +
+                                  std::to_string(model.num_vertices()) + " vertices");
+    scene.object_contact = targets->object;
+    scene.hand_contact = targets->hand;
+  }
+  const HandPose start = pose_hand(model, params);
+  if (!targets) {
     const ContactMapResult maps =
         compute_contact_maps(object_points, start.vertices.cast<double>());
     // The object side of the map is left out: at a penetrating start its points are where the
     // hand sank in, and pulling the nearest hand vertices to them holds the hand there.
     scene.object_contact.assign(maps.object.size(), 0);
     scene.hand_contact = maps.hand;
-    // Contact vertices that start inside are the penetration term's: attraction to the
-    // surface would hold them at the depth where the two balance (Hasson et al.'s split:
-    // attraction for the outside, repulsion for the inside).
-    for (Eigen::Index v = 0; v < start.vertices.rows(); ++v)
-      if (inside.inside(start.vertices.row(v).cast<double>().transpose()))
-        scene.hand_contact[static_cast<std::size_t>(v)] = 0;
   }
+  // Contact vertices that start inside are the penetration term's: attraction to the surface
+  // would hold them at the depth where the two balance (Hasson et al.'s split: attraction for
+  // the outside, repulsion for the inside).
+  for (Eigen::Index v = 0; v < start.vertices.rows(); ++v)
+    if (inside.inside(start.vertices.row(v).cast<double>().transpose()))
+      scene.hand_contact[static_cast<std::size_t>(v)] = 0;
   HandParameterVector x = pack_hand_parameters(params), best = x;
   // Per-parameter step: shape fixed, rotations in radians, translation in metres.
   HandParameterVector step = HandParameterVector::Zero();
-  step.segment<48>(10).setConstant(s.step_rad);
-  step.tail<3>().setConstant(s.step_m);
+  step.segment<45>(10).setConstant(s.step_rad);
+  if (s.move_global) {
+    step.segment<3>(55).setConstant(s.step_rad);
+    step.tail<3>().setConstant(s.step_m);
+  }
   HandParameterVector m = HandParameterVector::Zero(), v = HandParameterVector::Zero();
   constexpr double kBeta1 = 0.9, kBeta2 = 0.999, kEps = 1e-12;
   RefineHandReport report;
@@ -63,12 +82,14 @@ RefineHandReport refine_hand(const HandModel& model, const HandPhysics& physics,
       report.initial_loss = best_loss = L.total;
       report.initial_penetration = report.final_penetration = L.penetration;
     }
-    if (L.total < best_loss) {
+    // With `never_deeper`, a pose counts only if it penetrates no more than the start did.
+    const bool allowed = !s.never_deeper || L.penetration <= report.initial_penetration;
+    if (L.total < best_loss && allowed) {
       best_loss = L.total;
       best = x;
       report.final_penetration = L.penetration;
     }
-    if (L.penetration == 0 && s.weights.penetration > 0) {  // touching, nothing inside
+    if (s.stop_when_free && L.penetration == 0 && s.weights.penetration > 0) {  // nothing inside
       best = x;
       best_loss = L.total;
       report.final_penetration = 0;

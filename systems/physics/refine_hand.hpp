@@ -13,13 +13,20 @@
 // the vertices that start inside (left to the penetration term). The gradient reaches the 61
 // parameters through the hand Jacobian.
 //
+// Given contact `targets` (a model's predicted maps, as test-time adaptation uses them: the
+// paper's L_refiner = L_phy + l_cyc L_cyc), both sides of them are the targets of L_contact and
+// L_cyc instead (less, again, the hand vertices that start inside).
+//
 // Units: metres, radians. Adam's step sizes are per parameter group: `step_rad` for the pose
-// and global rotation, `step_m` for the translation; both decay linearly to 10 % over the
-// iterations. The result is the first pose without penetration, else the lowest loss seen.
+// and global rotation, `step_m` for the translation (with `move_global` false only the finger
+// pose moves); both decay linearly to 10 % over the
+// iterations. The result is the first pose without penetration (`stop_when_free`), else the
+// pose of the lowest loss seen.
 #pragma once
 
 #include <memory>
 
+#include "components/contact_maps.hpp"
 #include "components/mano_params.hpp"
 #include "components/object_mesh.hpp"
 #include "engine/field.hpp"
@@ -33,6 +40,10 @@ struct RefineHandSettings {
   int iterations = 100;
   double step_rad = 0.01;
   double step_m = 1e-3;
+  bool stop_when_free = true;  // stop at the first pose with nothing inside the object
+  bool move_global = true;     // optimise the global rotation and translation too (else only
+                               // the 45 finger-pose parameters)
+  bool never_deeper = false;   // keep only poses whose L_pen is at most the start's
   PhysicsWeights weights = [] {
     PhysicsWeights w;
     w.cycle = 0;
@@ -49,10 +60,12 @@ struct RefineHandReport {
 };
 
 // object: a closed mesh in metres (seal it first); object_points: (N, 3) metres. Updates
-// `params` in place. Throws std::invalid_argument for empty inputs.
+// `params` in place. targets: optional, object (N_O,) and hand (V,) 0/1, not kept. Throws
+// std::invalid_argument for empty inputs or targets of the wrong sizes.
 RefineHandReport refine_hand(const HandModel& model, const HandPhysics& physics,
                              const ObjectMesh& object, const PointsXd& object_points,
-                             ManoParams& params, const RefineHandSettings& settings = {});
+                             ManoParams& params, const RefineHandSettings& settings = {},
+                             const ContactMaps* targets = nullptr);
 
 // System: ObjectMesh + ObjectPoints (normalized; scaled back to metres) + ManoParams ->
 // ManoParams refined. The hand model (and its physics, computed once) is shared by workers.

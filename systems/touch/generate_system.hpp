@@ -1,4 +1,5 @@
-// System: ObjectPoints + Captions -> ManoParams, by TOUCH's generation (touch_generator.hpp).
+// System: ObjectPoints + Captions -> ManoParams and PredictedContacts (the contact CVAEs' maps),
+// by TOUCH's generation (touch_generator.hpp).
 // The hand CVAE's part mask is the parts Captions.dsc_hand_contact names (the 17 part names);
 // SSC and DSC as in training (touch_data.hpp). Seeded by (seed, entity id).
 #pragma once

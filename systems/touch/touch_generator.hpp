@@ -5,8 +5,8 @@
 // diffusion_steps. Torch-free header (pimpl): systems and the CLI include it freely.
 //
 // Randomness comes from a generator seeded by (seed, sample id) per call, so a store of
-// generated samples does not depend on the thread count. Not built yet: the refiner and
-// test-time adaptation (docs/touch.md).
+// generated samples does not depend on the thread count. Test-time adaptation is a system of its
+// own (tta_system.hpp); the refiner is not built yet (docs/touch.md).
 #pragma once
 
 #include <array>

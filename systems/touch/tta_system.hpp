@@ -1,0 +1,33 @@
+// TOUCH's test-time adaptation (paper §4): after generation, the hand's pose is optimised
+// against L_refiner = L_phy + l_cyc L_cyc for 500 iterations at learning rate 1e-2, with the
+// contact CVAEs' maps (PredictedContacts) as the targets of L_contact and L_cyc. The
+// optimisation is refine_hand (systems/physics/refine_hand.hpp) with these settings:
+//   - weights: the refiner's (l_pene 100, l_contact 100, l_cyc 10, l_self 10000,
+//     l_anatomy 0.1);
+//   - Adam on the 45 finger-pose parameters at 1e-2 rad (the paper's "pose parameters" and lr;
+//     TTA "fine-tunes local contact details, such as finger placements", the global placement
+//     being the refiner's); global rotation, translation and shape fixed; steps decay linearly
+//     to 10 %. With the global placement free, L_cyc (an L1 distance in metres, weight 10)
+//     outweighs L_pen (squared depths in m^2, weight 100) and pulls the hand into the object
+//     (measured on the bunny: PD 0.36 -> 0.54 cm);
+//   - all iterations run (no stop at the first pose without penetration); the result is the
+//     pose of the lowest L_refiner seen.
+// Units: metres, radians.
+#pragma once
+
+#include <memory>
+
+#include "engine/system.hpp"
+#include "systems/hand/hand_model.hpp"
+#include "systems/physics/refine_hand.hpp"
+
+namespace freehoi {
+
+RefineHandSettings tta_settings(int iterations = 500);
+
+// System: ObjectMesh + ObjectPoints (normalized; scaled back to metres) + PredictedContacts +
+// ManoParams -> ManoParams adapted. The hand model is shared by the workers.
+System make_tta_system(std::shared_ptr<const HandModel> model,
+                       const RefineHandSettings& settings = tta_settings());
+
+}  // namespace freehoi
