@@ -40,7 +40,13 @@ SoftNearest soft_nearest(const Eigen::Vector3d& y, const PointsXd& P, double tau
     best = std::min(best, d);
   }
   double sum = 0;
-  for (double& x : s.w) sum += (x = std::exp(-(x - best) / tau));  // shifted for stability
+  // Shifted by the nearest for stability. Weights below e^-40 (4e-18, under the rounding of a
+  // sum that holds the nearest's weight 1) are set to 0 instead of computed: exp's underflow
+  // path was a quarter of test-time adaptation's time.
+  for (double& x : s.w) {
+    const double a = (x - best) / tau;
+    sum += (x = a > 40.0 ? 0.0 : std::exp(-a));
+  }
   s.point.setZero();
   for (Eigen::Index i = 0; i < P.rows(); ++i) {
     s.w[static_cast<std::size_t>(i)] /= sum;
