@@ -7,7 +7,7 @@
 //   - generation per sample on one thread (the diffusion steps of the config), and its
 //     test-time adaptation (500 iterations) on the bunny, 15 cm across, with PD and PV before
 //     and after.
-// Usage: freehoi_touch_bench [BATCH] [STEPS]
+// Usage: freehoi_touch_bench [BATCH] [STEPS] [generation]  ("generation": only the last part)
 #include <torch/torch.h>
 
 #include <chrono>
@@ -87,6 +87,8 @@ nlohmann::json python_steps(int batch, int steps, int threads, int n_hand) {
 int main(int argc, char** argv) {
   const int batch = argc > 1 ? std::atoi(argv[1]) : 32;
   const int steps = argc > 2 ? std::atoi(argv[2]) : 3;
+  const bool generation_only = argc > 3 && std::string(argv[3]) == "generation";
+  setvbuf(stdout, nullptr, _IOLBF, 0);  // rows as they come
   auto hand = labelled_hand("builtin-right");
   TouchConfig c;  // the paper's sizes
   c.hand_vertices = static_cast<int>(hand->model.num_vertices());
@@ -97,6 +99,7 @@ int main(int argc, char** argv) {
       "|\n|---:|---|---:|---:|---:|\n");
   std::map<int, double> full;
   for (int threads : {1, 2}) {
+    if (generation_only) break;
     at::set_num_threads(threads);
     torch::manual_seed(0);
     touch::TouchNet net(c);
@@ -116,7 +119,9 @@ int main(int argc, char** argv) {
     full[threads] = time_steps(net, "diffusion", b, hand->model, steps);
     std::printf("| %d | diffusion with d_map (C++ only) | %.3f | | |\n", threads, full[threads]);
   }
-  std::printf("\ntraining 1 -> 2 threads (diffusion step with d_map): %.2fx\n", full[1] / full[2]);
+  if (!generation_only)
+    std::printf("\ntraining 1 -> 2 threads (diffusion step with d_map): %.2fx\n",
+                full[1] / full[2]);
 
   // Generation on one thread, from an untrained model of the paper's sizes.
   at::set_num_threads(1);
