@@ -110,18 +110,30 @@ RefineHandReport refine_hand(const HandModel& model, const HandPhysics& physics,
   return report;
 }
 
+RefineHandReport refine_sample_hand(const HandModel& model, const HandPhysics& physics,
+                                    const ObjectMesh& mesh, const ObjectPoints& pts,
+                                    ManoParams& params, const RefineHandSettings& settings,
+                                    const ContactMaps* targets) {
+  if (pts.points.rows() == 0) throw ComponentError("ObjectPoints", "no points");
+  if (mesh.faces.rows() == 0) throw ComponentError("ObjectMesh", "no faces");
+  const PointsXd o = (pts.points.cast<double>() * static_cast<double>(pts.scale_m)).rowwise() +
+                     pts.centre_m.cast<double>().transpose();
+  try {
+    return refine_hand(model, physics, seal_mesh(mesh), o, params, settings, targets);
+  } catch (const std::invalid_argument& e) {
+    if (targets) throw ComponentError("PredictedContacts", e.what());
+    throw;
+  }
+}
+
 System make_refine_hand_system(std::shared_ptr<const HandModel> model,
                                const RefineHandSettings& settings) {
   auto physics = std::make_shared<const HandPhysics>(make_hand_physics(*model));
-  System s = make_system("refine_hand", [model, physics, settings](const ObjectMesh& mesh,
-                                                                   const ObjectPoints& pts,
-                                                                   ManoParams& params) {
-    if (pts.points.rows() == 0) throw ComponentError("ObjectPoints", "no points");
-    if (mesh.faces.rows() == 0) throw ComponentError("ObjectMesh", "no faces");
-    const PointsXd o = (pts.points.cast<double>() * static_cast<double>(pts.scale_m)).rowwise() +
-                       pts.centre_m.cast<double>().transpose();
-    refine_hand(*model, *physics, seal_mesh(mesh), o, params, settings);
-  });
+  System s = make_system("refine_hand",
+                         [model, physics, settings](const ObjectMesh& mesh, const ObjectPoints& pts,
+                                                    ManoParams& params) {
+                           refine_sample_hand(*model, *physics, mesh, pts, params, settings);
+                         });
   s.settings = settings.to_json();
   s.settings["model"] = model->name;
   return s;

@@ -19,9 +19,8 @@
 //
 // Units: metres, radians. Adam's step sizes are per parameter group: `step_rad` for the pose
 // and global rotation, `step_m` for the translation (with `move_global` false only the finger
-// pose moves); both decay linearly to 10 % over the
-// iterations. The result is the first pose without penetration (`stop_when_free`), else the
-// pose of the lowest loss seen.
+// pose moves); both decay linearly to 10 % over the iterations. The result is the first pose
+// without penetration (`stop_when_free`), else the pose of the lowest loss seen.
 #pragma once
 
 #include <memory>
@@ -29,6 +28,7 @@
 #include "components/contact_maps.hpp"
 #include "components/mano_params.hpp"
 #include "components/object_mesh.hpp"
+#include "components/object_points.hpp"
 #include "engine/field.hpp"
 #include "engine/system.hpp"
 #include "systems/hand/hand_model.hpp"
@@ -66,6 +66,14 @@ RefineHandReport refine_hand(const HandModel& model, const HandPhysics& physics,
                              const ObjectMesh& object, const PointsXd& object_points,
                              ManoParams& params, const RefineHandSettings& settings = {},
                              const ContactMaps* targets = nullptr);
+
+// refine_hand on one sample's components, as the systems call it: checks them (ComponentError
+// naming ObjectPoints, ObjectMesh, or PredictedContacts for `targets` of the wrong sizes),
+// scales the normalized ObjectPoints back to metres and seals the mesh.
+RefineHandReport refine_sample_hand(const HandModel& model, const HandPhysics& physics,
+                                    const ObjectMesh& mesh, const ObjectPoints& points,
+                                    ManoParams& params, const RefineHandSettings& settings,
+                                    const ContactMaps* targets = nullptr);
 
 // System: ObjectMesh + ObjectPoints (normalized; scaled back to metres) + ManoParams ->
 // ManoParams refined. The hand model (and its physics, computed once) is shared by workers.
