@@ -9,7 +9,10 @@ every sample has ObjectPoints with 3000 points), then times:
   DataLoader: HOIDataset(["ObjectPoints.points", "ObjectPoints.normals", "ObjectPoints.scale"]),
               DataLoader(batch_size=32, num_workers=2): every sample, collated into batches as
               training reads them
-Prints one JSON line with both rates (samples/s) and their ratio."""
+  batched:    the same dataset's ds.loader(32, num_workers=2): whole batches read in the workers
+              straight into shared-memory tensors
+The three run in turn twice (raw, DataLoader, batched, raw, ...); a rate is the mean of its two
+runs. Prints one JSON line with the rates (samples/s) and the ratios to raw."""
 import glob
 import json
 import os
@@ -30,7 +33,7 @@ store = os.path.join(work, f"store{n}")
 if not os.path.isdir(store):
     meshes = os.path.join(work, f"meshes{n}")
     os.makedirs(meshes, exist_ok=True)
-    src = os.path.join(source, "data/open/meshes/box.glb")
+    src = os.path.abspath(os.path.join(source, "data/open/meshes/box.glb"))
     for i in range(n):
         link = os.path.join(meshes, f"m{i:06d}.glb")
         if not os.path.lexists(link):
@@ -63,14 +66,43 @@ def loader():
     return count
 
 
+def batched():
+    ds = freehoi.torch.HOIDataset(store, ["ObjectPoints.points", "ObjectPoints.normals", "ObjectPoints.scale"])
+    count = 0
+    for batch in ds.loader(32, num_workers=2):
+        count += len(batch["id"])
+    return count
+
+
 torch.set_num_threads(1)
-results = {}
-for name, fn in [("raw_h5py", raw), ("dataloader_2_workers", loader), ("raw_h5py_again", raw)]:
+runs = {"raw_h5py": [], "dataloader_2_workers": [], "batched_loader_2_workers": []}
+for _ in range(2):
+    for name, fn in [("raw_h5py", raw), ("dataloader_2_workers", loader), ("batched_loader_2_workers", batched)]:
+        t0 = time.perf_counter()
+        count = fn()
+        runs[name].append(count / (time.perf_counter() - t0))
+        assert count == n, (name, count)
+rate = {name: sum(r) / len(r) for name, r in runs.items()}
+
+
+def fresh_page_us():
+    """What touching a never-used page costs here (µs per 4 KiB page): worker batches cross to the
+    main process in new shared memory, so every batch pays this for each of its pages; a reused
+    heap buffer of the same size, as the raw loop's arrays are, does not."""
+    import mmap
+    size, reps = 1 << 21, 20
+    data = b"\1" * size
     t0 = time.perf_counter()
-    count = fn()
-    results[name] = count / (time.perf_counter() - t0)
-    assert count == n, (name, count)
-base = (results["raw_h5py"] + results["raw_h5py_again"]) / 2
+    for _ in range(reps):
+        m = mmap.mmap(-1, size)
+        m.write(data)
+        m.close()
+    return (time.perf_counter() - t0) / reps / (size / 4096) * 1e6
+
+base = rate["raw_h5py"]
 print(json.dumps({"samples": n, "raw_h5py_per_s": round(base, 1),
-                  "dataloader_per_s": round(results["dataloader_2_workers"], 1),
-                  "ratio": round(results["dataloader_2_workers"] / base, 3), "target": ">= 0.8"}))
+                  "dataloader_per_s": round(rate["dataloader_2_workers"], 1),
+                  "ratio": round(rate["dataloader_2_workers"] / base, 3),
+                  "batched_loader_per_s": round(rate["batched_loader_2_workers"], 1),
+                  "batched_ratio": round(rate["batched_loader_2_workers"] / base, 3), "target": ">= 0.8",
+                  "fresh_page_us": round(fresh_page_us(), 2)}))

@@ -121,6 +121,57 @@ class Store:
                          if only is None or name + "." + fname in only}
         return out
 
+    def read_many(self, entity_ids, components=None, fields=None):
+        """read() for several entities at once: a list of {name: {field: value}} in the order of
+        entity_ids (repeats allowed). Rows that lie next to each other in a shard are read with
+        one h5py call per field, so a batch of neighbouring samples costs a few reads, not one
+        per sample and field (what HOIDataset's batched fetch uses). KeyError for an id not in
+        the store."""
+        keys = [int(e) for e in entity_ids]
+        for key in keys:
+            if key not in self._where:
+                raise KeyError(f"entity {key} is not in {', '.join(self.paths)}")
+        only = None if fields is None else set(fields)
+        if components is None and only is not None:
+            components = sorted({f.split(".", 1)[0] for f in only})
+        out = {key: {} for key in keys}
+        by_shard = {}
+        for key in dict.fromkeys(keys):
+            by_shard.setdefault(self._where[key][0], []).append(key)
+        for s, shard_keys in by_shard.items():
+            for name in self._shards[s].components if components is None else components:
+                c = self._component(s, name)
+                if c is None:
+                    continue
+                rows, fields_here = c
+                present = sorted((rows[k], k) for k in shard_keys if k in rows)
+                for k in (k for _, k in present):
+                    out[k][name] = {}
+                for fname, kind, obj in fields_here:
+                    if only is not None and name + "." + fname not in only:
+                        continue
+                    for run in _runs(present):
+                        values = _read_run(obj, kind, run[0][0], run[-1][0] + 1)
+                        for (_, k), v in zip(run, values):
+                            out[k][name][fname] = v
+        return [out[key] for key in keys]
+
+    def _cell(self, entity_id, component, field):
+        """Where one field of one entity lies: (kind, reader, row, shard) with reader as
+        _field_reader gives it, or None when the entity lacks the component. KeyError for an
+        id not in the store or a field the component does not have."""
+        key = int(entity_id)
+        if key not in self._where:
+            raise KeyError(f"entity {key} is not in {', '.join(self.paths)}")
+        s, _ = self._where[key]
+        c = self._component(s, component)
+        if c is None or key not in c[0]:
+            return None
+        for fname, kind, obj in c[1]:
+            if fname == field:
+                return kind, obj, c[0][key], s
+        raise KeyError(f"{component} has no field {field!r}")
+
     def _component(self, s, name):
         """(rows by id, [(field, kind, h5py object)]) of a component in shard s, cached per
         process; None when the shard lacks it."""
@@ -193,3 +244,29 @@ def _read_field(obj, kind, r):
         return []
     v = values[int(items[0]):int(items[-1])]
     return [v[items[i] - items[0]:items[i + 1] - items[0]].tobytes().decode() for i in range(len(items) - 1)]
+
+
+def _runs(rows_and_keys):
+    """Split sorted (row, key) pairs into runs of consecutive rows."""
+    run = []
+    for rk in rows_and_keys:
+        if run and rk[0] != run[-1][0] + 1:
+            yield run
+            run = []
+        run.append(rk)
+    if run:
+        yield run
+
+
+def _read_run(obj, kind, r0, r1):
+    """Rows r0..r1-1 of a field, one value per row as _read_field gives it, with one read of the
+    values for the whole run (ragged kinds: values[o[r0]:o[r1]], then split by the offsets)."""
+    if kind == "fixed":
+        return list(obj[r0:r1])
+    if kind in ("ragged", "string"):
+        values, o = obj
+        base = int(o[r0])
+        block = values[base:int(o[r1])]
+        parts = [block[int(o[r]) - base:int(o[r + 1]) - base] for r in range(r0, r1)]
+        return parts if kind == "ragged" else [p.tobytes().decode() for p in parts]
+    return [_read_field(obj, kind, r) for r in range(r0, r1)]

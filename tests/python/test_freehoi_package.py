@@ -4,7 +4,8 @@ usage: test_freehoi_package.py FREEHOI_BIN SOURCE_DIR
 Installs the package with pip (--target, no network), then checks: Store.read equals
 `freehoi show --full` for every entity and component; Store.query equals `freehoi query` for a
 set of expressions; several stores (parts) read as one; HOIDataset through a DataLoader with 2
-workers yields the stored values; bad input is a clear error. Exits non-zero on the first
+workers yields the stored values, and so do its batched loader (shuffled, 2 workers) and
+Store.read_many; bad input is a clear error. Exits non-zero on the first
 mismatch."""
 import atexit
 import json
@@ -109,5 +110,38 @@ for item in loader:
     assert item["SourceFile.key"] == rec["SourceFile"]["key"]
     seen += 1
 assert seen == len(s.query("has:ObjectPoints")) > 0
+
+# Batched loading: ds.loader() fetches whole batches, shuffled by a seeded generator, in 2
+# workers (shared-memory batch tensors filled by read_direct); every batch equals the per-entity
+# reads, ragged fields of unequal lengths come as lists, and the batches cover each entity once.
+fields = ["ObjectPoints.points", "ObjectPoints.scale", "ObjectPoints.centre", "ObjectMesh.vertices",
+          "SourceFile.key"]
+ds = freehoi.torch.HOIDataset(both, fields, where="has:ObjectPoints and has:ObjectMesh")
+batched = []
+for batch in ds.loader(3, shuffle=True, generator=torch.Generator().manual_seed(7), num_workers=2):
+    assert batch["id"].dtype == torch.int64 and batch["ObjectPoints.points"].shape[1:] == (3000, 3)
+    assert batch["ObjectPoints.scale"].shape == (len(batch["id"]),)
+    for j, eid in enumerate(batch["id"].tolist()):
+        rec = s.read(eid, ["ObjectPoints", "ObjectMesh", "SourceFile"])
+        assert torch.equal(batch["ObjectPoints.points"][j], torch.from_numpy(rec["ObjectPoints"]["points"]))
+        assert torch.equal(batch["ObjectPoints.centre"][j], torch.from_numpy(rec["ObjectPoints"]["centre"]))
+        assert float(batch["ObjectPoints.scale"][j]) == float(rec["ObjectPoints"]["scale"])
+        assert torch.equal(batch["ObjectMesh.vertices"][j], torch.from_numpy(rec["ObjectMesh"]["vertices"])), eid
+        assert batch["SourceFile.key"][j] == rec["SourceFile"]["key"]
+    batched += batch["id"].tolist()
+assert sorted(batched) == sorted(int(i) for i in s.query("has:ObjectPoints and has:ObjectMesh"))
+assert batched != sorted(batched), "shuffle=True gave the store order"
+assert isinstance(ds.batch(range(len(ds)))["ObjectMesh.vertices"], list), \
+    "meshes of different sizes should batch as a list"
+whole_ds = freehoi.torch.HOIDataset(whole, fields[:3], where="has:ObjectPoints")
+n = len(whole_ds)
+for order in [list(range(n)), [0, 2, 3, 5, 1, 4][:n], [n - 1, 1, 2, 0, n - 2], [3, 3, 4]]:
+    ref = torch.utils.data.default_collate([whole_ds[i] for i in order])
+    mine = whole_ds[order]  # in this process; neighbouring rows are read in one run
+    for f in ["id"] + fields[:3]:
+        assert torch.equal(torch.as_tensor(ref[f]), mine[f]), (order, f)
+many = s.read_many([ids[2], ids[0], ids[2]], ["ObjectPoints"])
+assert [float(m["ObjectPoints"]["scale"]) for m in many] == [
+    float(s.read(i)["ObjectPoints"]["scale"]) for i in [ids[2], ids[0], ids[2]]]
 print(f"python package: {len(ids)} entities match freehoi show, 10 queries match freehoi query, "
-      f"{seen} DataLoader items")
+      f"{seen} DataLoader items, {len(batched)} entities in shuffled batches")
