@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nanoflann.hpp>
 #include <stdexcept>
 
 namespace freehoi {
@@ -25,32 +26,49 @@ std::vector<Eigen::Index> selected(const std::vector<std::uint8_t>& map, Eigen::
   return idx;
 }
 
-// Soft nearest neighbour of y among the rows of P: weights softmax(-|y - P_i|^2 / tau).
+// Soft nearest neighbour of y among the rows of P: weights softmax(-|y - P_i|^2 / tau), kept
+// sparse. Weights below e^-40 of the nearest's (4e-18, under the rounding of a sum that holds
+// the nearest's weight 1) are 0, so only the points with |y - P_i|^2 <= d_min + 40 tau count;
+// a k-d tree finds them (nanoflann radius search) instead of a pass over all of P. The sums
+// run over those points in index order, as a dense pass that adds the zeros would: the result
+// is the dense one's, bit for bit.
+using PointTree = nanoflann::KDTreeEigenMatrixAdaptor<PointsXd, 3, nanoflann::metric_L2_Simple>;
 struct SoftNearest {
   Eigen::Vector3d point;
-  std::vector<double> w;
+  std::vector<Eigen::Index> index;  // the points with a non-zero weight, ascending
+  std::vector<double> w;            // their weights (sum 1)
 };
-SoftNearest soft_nearest(const Eigen::Vector3d& y, const PointsXd& P, double tau) {
+SoftNearest soft_nearest(const Eigen::Vector3d& y, const PointsXd& P, const PointTree& tree,
+                         double tau) {
+  const double q[3] = {y.x(), y.y(), y.z()};
+  Eigen::Index nearest = 0;
+  double nearest_d2 = 0;
+  tree.index->knnSearch(q, 1, &nearest, &nearest_d2);
+  const double d_nearest = (P.row(nearest).transpose() - y).squaredNorm();
+  std::vector<std::pair<Eigen::Index, double>> hits;
+  // The radius has slack for nanoflann's own rounding; the exact test is below.
+  tree.index->radiusSearch(q, (d_nearest + 40.0 * tau) * (1 + 1e-9) + 1e-300, hits,
+                           nanoflann::SearchParams(32, 0.f, false));
+  std::sort(hits.begin(), hits.end());
   SoftNearest s;
-  s.w.resize(static_cast<std::size_t>(P.rows()));
-  double best = 1e300;
-  for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    const double d = (P.row(i).transpose() - y).squaredNorm();
-    s.w[static_cast<std::size_t>(i)] = d;
-    best = std::min(best, d);
+  std::vector<double> d(hits.size());
+  double best = d_nearest;
+  for (std::size_t k = 0; k < hits.size(); ++k) {
+    d[k] = (P.row(hits[k].first).transpose() - y).squaredNorm();
+    best = std::min(best, d[k]);
   }
   double sum = 0;
-  // Shifted by the nearest for stability. Weights below e^-40 (4e-18, under the rounding of a
-  // sum that holds the nearest's weight 1) are set to 0 instead of computed: exp's underflow
-  // path was a quarter of test-time adaptation's time.
-  for (double& x : s.w) {
-    const double a = (x - best) / tau;
-    sum += (x = a > 40.0 ? 0.0 : std::exp(-a));
+  for (std::size_t k = 0; k < hits.size(); ++k) {
+    const double a = (d[k] - best) / tau;  // shifted by the nearest for stability
+    if (a > 40.0) continue;
+    s.index.push_back(hits[k].first);
+    s.w.push_back(std::exp(-a));
+    sum += s.w.back();
   }
   s.point.setZero();
-  for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    s.w[static_cast<std::size_t>(i)] /= sum;
-    s.point += s.w[static_cast<std::size_t>(i)] * P.row(i).transpose();
+  for (std::size_t k = 0; k < s.index.size(); ++k) {
+    s.w[k] /= sum;
+    s.point += s.w[k] * P.row(s.index[k]).transpose();
   }
   return s;
 }
@@ -59,11 +77,9 @@ SoftNearest soft_nearest(const Eigen::Vector3d& y, const PointsXd& P, double tau
 Eigen::Vector3d soft_nearest_vjp(const SoftNearest& s, const PointsXd& P, double tau,
                                  const Eigen::Vector3d& g) {
   Eigen::Vector3d out = Eigen::Vector3d::Zero();
-  for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    const double w = s.w[static_cast<std::size_t>(i)];
-    if (w < 1e-300) continue;
-    const Eigen::Vector3d d = P.row(i).transpose() - s.point;
-    out += w * d * d.dot(g);
+  for (std::size_t k = 0; k < s.index.size(); ++k) {
+    const Eigen::Vector3d d = P.row(s.index[k]).transpose() - s.point;
+    out += s.w[k] * d * d.dot(g);
   }
   return 2.0 / tau * out;
 }
@@ -72,11 +88,10 @@ Eigen::Vector3d soft_nearest_vjp(const SoftNearest& s, const PointsXd& P, double
 // w_j g + (2 / tau) w_j (y - P_j)((P_j - m) . g).
 void soft_nearest_vjp_points(const SoftNearest& s, const PointsXd& P, double tau,
                              const Eigen::Vector3d& y, const Eigen::Vector3d& g, PointsXd& grad) {
-  for (Eigen::Index j = 0; j < P.rows(); ++j) {
-    const double w = s.w[static_cast<std::size_t>(j)];
-    if (w < 1e-300) continue;
-    const Eigen::Vector3d pj = P.row(j).transpose();
-    grad.row(j) += (w * g + 2.0 / tau * w * (y - pj) * (pj - s.point).dot(g)).transpose();
+  for (std::size_t k = 0; k < s.index.size(); ++k) {
+    const double w = s.w[k];
+    const Eigen::Vector3d pj = P.row(s.index[k]).transpose();
+    grad.row(s.index[k]) += (w * g + 2.0 / tau * w * (y - pj) * (pj - s.point).dot(g)).transpose();
   }
 }
 
@@ -158,11 +173,23 @@ LossTerm contact_loss(const PointsXd& V, const std::vector<std::uint8_t>& hand_c
     t.grad_vertices.row(v) +=
         2.0 * (V.row(v) - cp.point.transpose()) / static_cast<double>(ch.size());
   }
-  // Nearest hand vertex by exhaustive search: |C_O| x V is ~10^5 distances, less than
-  // building a k-d tree over the hand for every pose.
+  // Nearest hand vertex from a k-d tree over this pose's hand; ties go to the lowest index, as
+  // an exhaustive pass would choose.
+  if (co.empty()) return t;
+  const PointTree hand_tree(3, std::cref(V), 10);
+  std::vector<std::pair<Eigen::Index, double>> hits;
   for (Eigen::Index i : co) {
+    const double q[3] = {O(i, 0), O(i, 1), O(i, 2)};
     Eigen::Index best = 0;
-    const double d2 = (V.rowwise() - O.row(i)).rowwise().squaredNorm().minCoeff(&best);
+    double d2 = 0;
+    hand_tree.index->knnSearch(q, 1, &best, &d2);
+    d2 = (V.row(best) - O.row(i)).squaredNorm();
+    hand_tree.index->radiusSearch(q, d2 * (1 + 1e-9) + 1e-300, hits,
+                                  nanoflann::SearchParams(32, 0.f, false));
+    for (const auto& hit : hits) {  // the exact distances decide, not nanoflann's rounding
+      const double e = (V.row(hit.first) - O.row(i)).squaredNorm();
+      if (e < d2 || (e == d2 && hit.first < best)) d2 = e, best = hit.first;
+    }
     t.value += d2 / static_cast<double>(co.size());
     t.grad_vertices.row(best) += 2.0 * (V.row(best) - O.row(i)) / static_cast<double>(co.size());
   }
@@ -177,10 +204,11 @@ LossTerm cycle_loss(const PointsXd& V, const std::vector<std::uint8_t>& hand_con
   const auto ch = selected(hand_contact, V.rows(), "hand contact map");
   const auto co = selected(object_contact, O.rows(), "object contact map");
   if (O.rows() == 0) return t;
+  const PointTree object_tree(3, std::cref(O), 10), hand_tree(3, std::cref(V), 10);
   for (Eigen::Index a : ch) {  // h -> Phi(h) = y -> Psi(y), residual Psi(y) - h
     const Eigen::Vector3d h = V.row(a).transpose();
-    const SoftNearest phi = soft_nearest(h, O, tau);
-    const SoftNearest psi = soft_nearest(phi.point, V, tau);
+    const SoftNearest phi = soft_nearest(h, O, object_tree, tau);
+    const SoftNearest psi = soft_nearest(phi.point, V, hand_tree, tau);
     const Eigen::Vector3d r = psi.point - h, g = sign(r) / static_cast<double>(ch.size());
     t.value += r.cwiseAbs().sum() / static_cast<double>(ch.size());
     t.grad_vertices.row(a) -= g.transpose();
@@ -190,8 +218,8 @@ LossTerm cycle_loss(const PointsXd& V, const std::vector<std::uint8_t>& hand_con
   }
   for (Eigen::Index b : co) {  // o -> Psi(o) = z -> Phi(z), residual Phi(z) - o
     const Eigen::Vector3d o = O.row(b).transpose();
-    const SoftNearest psi = soft_nearest(o, V, tau);
-    const SoftNearest phi = soft_nearest(psi.point, O, tau);
+    const SoftNearest psi = soft_nearest(o, V, hand_tree, tau);
+    const SoftNearest phi = soft_nearest(psi.point, O, object_tree, tau);
     const Eigen::Vector3d r = phi.point - o, g = sign(r) / static_cast<double>(co.size());
     t.value += r.cwiseAbs().sum() / static_cast<double>(co.size());
     const Eigen::Vector3d gz = soft_nearest_vjp(phi, O, tau, g);

@@ -15,9 +15,13 @@ const std::string kData = std::string(FREEHOI_SOURCE_DIR) + "/data/open/";
 void cube(double s, const Eigen::Vector3d& c, PointsXd& V, FacesXi& F) {
   V.resize(8, 3);
   for (int i = 0; i < 8; ++i)
-    V.row(i) = (Eigen::Vector3d(((i & 1) ? 0.5 : -0.5) * s, ((i & 2) ? 0.5 : -0.5) * s, ((i & 4) ? 0.5 : -0.5) * s) + c).transpose();
+    V.row(i) = (Eigen::Vector3d(((i & 1) ? 0.5 : -0.5) * s, ((i & 2) ? 0.5 : -0.5) * s,
+                                ((i & 4) ? 0.5 : -0.5) * s) +
+                c)
+                   .transpose();
   F.resize(12, 3);  // outward
-  F << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5;
+  F << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1,
+      3, 5, 3, 7, 5;
 }
 
 // The bunny (sealed, 0.15 m) and the built-in hand posed so that its palm presses ~8 mm into
@@ -46,15 +50,19 @@ struct Scene {
     const Eigen::Vector3d n = palmar_direction(model);
     const Eigen::AngleAxisd aa(Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d(0, -1, 0)));
     const Eigen::Vector3d r = aa.angle() * aa.axis();
-    params.global_rot = {static_cast<float>(r.x()), static_cast<float>(r.y()), static_cast<float>(r.z())};
+    params.global_rot = {static_cast<float>(r.x()), static_cast<float>(r.y()),
+                         static_cast<float>(r.z())};
     for (int i = 0; i < 15; ++i) params.hand_pose[static_cast<std::size_t>(3 * i + 2)] = 0.15f;
     const HandPose p = pose_hand(model, params);
     Eigen::Index top;
     bunny_v.col(1).maxCoeff(&top);
     Eigen::Index low;
     p.vertices.col(1).minCoeff(&low);
-    const Eigen::Vector3d shift = bunny_v.row(top).transpose() - p.vertices.row(low).transpose().cast<double>() + Eigen::Vector3d(0, -0.008, 0);
-    for (int c = 0; c < 3; ++c) params.transl[static_cast<std::size_t>(c)] = static_cast<float>(shift[c]);
+    const Eigen::Vector3d shift = bunny_v.row(top).transpose() -
+                                  p.vertices.row(low).transpose().cast<double>() +
+                                  Eigen::Vector3d(0, -0.008, 0);
+    for (int c = 0; c < 3; ++c)
+      params.transl[static_cast<std::size_t>(c)] = static_cast<float>(shift[c]);
   }
   PointsXd hand() const { return pose_hand(model, params).vertices.cast<double>(); }
 };
@@ -67,8 +75,8 @@ const Scene& scene() {
 // absolute difference against `grad`, and the largest gradient magnitude seen (so a test
 // can check the gradient was not trivially zero).
 template <class F>
-std::pair<double, double> check_gradient(F f, PointsXd X, const PointsXd& grad, const std::vector<Eigen::Index>& rows,
-                                         double step) {
+std::pair<double, double> check_gradient(F f, PointsXd X, const PointsXd& grad,
+                                         const std::vector<Eigen::Index>& rows, double step) {
   double worst = 0, largest = 0;
   for (Eigen::Index r : rows)
     for (int c = 0; c < 3; ++c) {
@@ -101,20 +109,26 @@ TEST(MeshDistance, MatchesBruteForceAndRayParityOnTheBunny) {
     const Eigen::Vector3d p(u(rng), u(rng), u(rng));
     double best = 1e9;
     for (Eigen::Index f = 0; f < s.bunny_f.rows(); ++f)
-      best = std::min(best, (closest_point_on_triangle(p, s.bunny_v.row(s.bunny_f(f, 0)).transpose(), s.bunny_v.row(s.bunny_f(f, 1)).transpose(),
-                                                       s.bunny_v.row(s.bunny_f(f, 2)).transpose()) - p).norm());
+      best =
+          std::min(best, (closest_point_on_triangle(p, s.bunny_v.row(s.bunny_f(f, 0)).transpose(),
+                                                    s.bunny_v.row(s.bunny_f(f, 1)).transpose(),
+                                                    s.bunny_v.row(s.bunny_f(f, 2)).transpose()) -
+                          p)
+                             .norm());
     const ClosestPoint cp = s.bunny->closest(p);
     ASSERT_NEAR(cp.distance, best, 1e-12) << i;
     // Ray parity along an irrational direction (Moller-Trumbore over all faces).
     const Eigen::Vector3d dir = Eigen::Vector3d(1, 0.3183, 0.2718).normalized();
     int crossings = 0;
     for (Eigen::Index f = 0; f < s.bunny_f.rows(); ++f) {
-      const Eigen::Vector3d a = s.bunny_v.row(s.bunny_f(f, 0)), b = s.bunny_v.row(s.bunny_f(f, 1)), c = s.bunny_v.row(s.bunny_f(f, 2));
+      const Eigen::Vector3d a = s.bunny_v.row(s.bunny_f(f, 0)), b = s.bunny_v.row(s.bunny_f(f, 1)),
+                            c = s.bunny_v.row(s.bunny_f(f, 2));
       const Eigen::Vector3d e1 = b - a, e2 = c - a, q = dir.cross(e2);
       const double det = e1.dot(q);
       if (std::abs(det) < 1e-15) continue;
       const Eigen::Vector3d t = p - a;
-      const double bu = t.dot(q) / det, bv = dir.dot(t.cross(e1)) / det, d = e2.dot(t.cross(e1)) / det;
+      const double bu = t.dot(q) / det, bv = dir.dot(t.cross(e1)) / det,
+                   d = e2.dot(t.cross(e1)) / det;
       if (bu >= 0 && bv >= 0 && bu + bv <= 1 && d > 0) ++crossings;
     }
     const bool is_inside = crossings % 2 == 1;
@@ -148,7 +162,9 @@ TEST(PhysicalLosses, PenetrationGradientMatchesFiniteDifferences) {
   const PointsXd V = s.hand();
   const LossTerm t = penetration_loss(V, s.physics, *s.bunny, s.object_points);
   ASSERT_GT(t.value, 0);
-  auto f = [&](const PointsXd& X) { return penetration_loss(X, s.physics, *s.bunny, s.object_points).value; };
+  auto f = [&](const PointsXd& X) {
+    return penetration_loss(X, s.physics, *s.bunny, s.object_points).value;
+  };
   const auto rows = nonzero_rows(t.grad_vertices, 12);
   ASSERT_GE(rows.size(), 10u);
   const auto [worst, largest] = check_gradient(f, V, t.grad_vertices, rows, 1e-7);
@@ -158,13 +174,17 @@ TEST(PhysicalLosses, PenetrationGradientMatchesFiniteDifferences) {
 TEST(PhysicalLosses, ContactAndCycleGradientsMatchFiniteDifferences) {
   const Scene& s = scene();
   const PointsXd V = s.hand();
-  std::vector<std::uint8_t> hc(static_cast<std::size_t>(V.rows()), 0), oc(static_cast<std::size_t>(s.object_points.rows()), 0);
+  std::vector<std::uint8_t> hc(static_cast<std::size_t>(V.rows()), 0),
+      oc(static_cast<std::size_t>(s.object_points.rows()), 0);
   for (std::size_t i = 0; i < hc.size(); i += 23) hc[i] = 1;
   for (std::size_t i = 0; i < oc.size(); i += 17) oc[i] = 1;
   const LossTerm con = contact_loss(V, hc, *s.bunny, s.object_points, oc);
   ASSERT_GT(con.value, 0);
-  auto fc = [&](const PointsXd& X) { return contact_loss(X, hc, *s.bunny, s.object_points, oc).value; };
-  auto [worst, largest] = check_gradient(fc, V, con.grad_vertices, nonzero_rows(con.grad_vertices, 25), 1e-7);
+  auto fc = [&](const PointsXd& X) {
+    return contact_loss(X, hc, *s.bunny, s.object_points, oc).value;
+  };
+  auto [worst, largest] =
+      check_gradient(fc, V, con.grad_vertices, nonzero_rows(con.grad_vertices, 25), 1e-7);
   EXPECT_GT(largest, 0);
   EXPECT_LT(worst, 1e-4 * largest + 1e-9);
 
@@ -172,9 +192,48 @@ TEST(PhysicalLosses, ContactAndCycleGradientsMatchFiniteDifferences) {
   const LossTerm cyc = cycle_loss(V, hc, s.object_points, oc, tau);
   ASSERT_GT(cyc.value, 0);
   auto fy = [&](const PointsXd& X) { return cycle_loss(X, hc, s.object_points, oc, tau).value; };
-  std::tie(worst, largest) = check_gradient(fy, V, cyc.grad_vertices, nonzero_rows(cyc.grad_vertices, 30), 1e-8);
+  std::tie(worst, largest) =
+      check_gradient(fy, V, cyc.grad_vertices, nonzero_rows(cyc.grad_vertices, 30), 1e-8);
   EXPECT_GT(largest, 0);
   EXPECT_LT(worst, 1e-3 * largest + 1e-8);
+}
+
+// L_cyc against a plain dense softmin over every point (no cut-off, no k-d tree), for the
+// temperature the refiner uses (1 mm^2), a wider one, and one where every point has weight.
+TEST(PhysicalLosses, CycleLossMatchesADenseSoftmin) {
+  const Scene& s = scene();
+  const PointsXd& O = s.object_points;
+  auto soft = [](const Eigen::Vector3d& y, const PointsXd& P, double tau) {
+    Eigen::VectorXd d = (P.rowwise() - y.transpose()).rowwise().squaredNorm();
+    const Eigen::VectorXd w = (-(d.array() - d.minCoeff()) / tau).exp().matrix();
+    return Eigen::Vector3d((P.transpose() * w) / w.sum());
+  };
+  for (const double shift_m : {0.0, 0.004}) {
+    PointsXd V = s.hand();
+    V.col(2).array() += shift_m;
+    std::vector<std::uint8_t> hc(static_cast<std::size_t>(V.rows()), 0),
+        oc(static_cast<std::size_t>(O.rows()), 0);
+    for (std::size_t i = 0; i < hc.size(); i += 7) hc[i] = 1;
+    for (std::size_t i = 0; i < oc.size(); i += 5) oc[i] = 1;
+    for (const double tau : {1e-6, 1e-5, 1.0}) {
+      double ref_h = 0, ref_o = 0;
+      int nh = 0, no = 0;
+      for (Eigen::Index a = 0; a < V.rows(); ++a)
+        if (hc[static_cast<std::size_t>(a)]) {
+          const Eigen::Vector3d h = V.row(a).transpose();
+          ref_h += (soft(soft(h, O, tau), V, tau) - h).cwiseAbs().sum(), ++nh;
+        }
+      for (Eigen::Index b = 0; b < O.rows(); ++b)
+        if (oc[static_cast<std::size_t>(b)]) {
+          const Eigen::Vector3d o = O.row(b).transpose();
+          ref_o += (soft(soft(o, V, tau), O, tau) - o).cwiseAbs().sum(), ++no;
+        }
+      const double ref = ref_h / nh + ref_o / no;
+      ASSERT_GT(ref, 0);
+      EXPECT_NEAR(cycle_loss(V, hc, O, oc, tau).value, ref, 1e-12 * ref)
+          << "tau " << tau << " m^2, hand shifted " << shift_m << " m";
+    }
+  }
 }
 
 TEST(PhysicalLosses, CycleLossIsZeroForMatchingPointSets) {
@@ -198,7 +257,9 @@ TEST(PhysicalLosses, AnatomyLimitsAreClosedFormWithFiniteDifferenceGradient) {
   // Index PIP (joint 2): bending 60 degrees towards the palm is allowed; hyperextending
   // 20 degrees costs (20 deg)^2; a 10 degree twist costs (10 deg)^2.
   const Eigen::Matrix3d& F = a.frame[2];
-  auto set = [&](const Eigen::Vector3d& aa) { for (int c = 0; c < 3; ++c) pose[static_cast<std::size_t>(3 + c)] = aa[c]; };
+  auto set = [&](const Eigen::Vector3d& aa) {
+    for (int c = 0; c < 3; ++c) pose[static_cast<std::size_t>(3 + c)] = aa[c];
+  };
   const double deg = M_PI / 180;
   set(60 * deg * F.col(2));
   EXPECT_NEAR(anatomy_loss(a, pose).value, 0.0, 1e-15);
@@ -208,7 +269,8 @@ TEST(PhysicalLosses, AnatomyLimitsAreClosedFormWithFiniteDifferenceGradient) {
   EXPECT_NEAR(anatomy_loss(a, pose).value, std::pow(10 * deg, 2), 1e-12);
   // Positive bend moves the fingertip towards the palm.
   ManoParams bent;
-  for (int c = 0; c < 3; ++c) bent.hand_pose[static_cast<std::size_t>(3 + c)] = static_cast<float>(60 * deg * F(c, 2));
+  for (int c = 0; c < 3; ++c)
+    bent.hand_pose[static_cast<std::size_t>(3 + c)] = static_cast<float>(60 * deg * F(c, 2));
   const HandPose rest = pose_hand(s.model, ManoParams{}), p = pose_hand(s.model, bent);
   const Eigen::Vector3d palmar = palmar_direction(s.model);
   EXPECT_GT((p.joints.row(8) - rest.joints.row(8)).cast<double>().dot(palmar.transpose()), 0.005);
@@ -230,22 +292,29 @@ TEST(PhysicalLosses, AnatomyLimitsAreClosedFormWithFiniteDifferenceGradient) {
 TEST(PhysicalLosses, SelfPenetrationIsZeroAtRestAndCatchesCrossedFingers) {
   const Scene& s = scene();
   const HandPose rest = pose_hand(s.model, ManoParams{});
-  EXPECT_EQ(self_penetration_loss(s.physics.self, rest.vertices.cast<double>(), rest.joints.cast<double>()).value, 0.0);
+  EXPECT_EQ(self_penetration_loss(s.physics.self, rest.vertices.cast<double>(),
+                                  rest.joints.cast<double>())
+                .value,
+            0.0);
   // Swing the index finger across the middle finger (spread about its palmar axis).
   ManoParams crossed;
   const Eigen::Matrix3d& F = s.physics.anatomy.frame[1];
   for (const double sign : {1.0, -1.0}) {
-    for (int c = 0; c < 3; ++c) crossed.hand_pose[static_cast<std::size_t>(c)] = static_cast<float>(sign * 0.5 * F(c, 1));
+    for (int c = 0; c < 3; ++c)
+      crossed.hand_pose[static_cast<std::size_t>(c)] = static_cast<float>(sign * 0.5 * F(c, 1));
     const HandPose p = pose_hand(s.model, crossed);
     const PointsXd V = p.vertices.cast<double>();
     const Keypoints21d K = p.joints.cast<double>();
     const LossTerm t = self_penetration_loss(s.physics.self, V, K);
     if (t.value == 0) continue;  // swung away from the middle finger
     auto fv = [&](const PointsXd& X) { return self_penetration_loss(s.physics.self, X, K).value; };
-    auto [worst, largest] = check_gradient(fv, V, t.grad_vertices, nonzero_rows(t.grad_vertices, 25), 1e-8);
+    auto [worst, largest] =
+        check_gradient(fv, V, t.grad_vertices, nonzero_rows(t.grad_vertices, 25), 1e-8);
     EXPECT_LT(worst, 1e-4 * largest + 1e-10);
     PointsXd Kd = K;
-    auto fk = [&](const PointsXd& X) { return self_penetration_loss(s.physics.self, V, Keypoints21d(X)).value; };
+    auto fk = [&](const PointsXd& X) {
+      return self_penetration_loss(s.physics.self, V, Keypoints21d(X)).value;
+    };
     const PointsXd gk = t.grad_keypoints;
     std::tie(worst, largest) = check_gradient(fk, Kd, gk, nonzero_rows(gk, 21), 1e-8);
     EXPECT_GT(largest, 0);
@@ -271,14 +340,17 @@ TEST(PhysicalLosses, RefinementGradientMatchesFiniteDifferencesAndDescentSeparat
   const RefinementLoss r = refinement_loss(s.model, s.physics, x, hoi, w);
   EXPECT_GT(r.penetration, 0);
   EXPECT_GT(r.contact, 0);
-  EXPECT_NEAR(r.total, 100 * r.penetration + 100 * r.contact + 10 * r.cycle + 1e4 * r.self + 0.1 * r.anatomy, 1e-12);
+  EXPECT_NEAR(r.total,
+              100 * r.penetration + 100 * r.contact + 10 * r.cycle + 1e4 * r.self + 0.1 * r.anatomy,
+              1e-12);
   // Translation and global rotation: finite differences of the total.
   for (int i = 55; i < 61; ++i) {
     HandParameterVector a = x, b = x;
     a[i] += 1e-7;
     b[i] -= 1e-7;
     const double fd = (refinement_loss(s.model, s.physics, a, hoi, w, false).total -
-                       refinement_loss(s.model, s.physics, b, hoi, w, false).total) / 2e-7;
+                       refinement_loss(s.model, s.physics, b, hoi, w, false).total) /
+                      2e-7;
     EXPECT_NEAR(fd, r.gradient[i], 2e-3 * std::abs(r.gradient[i]) + 1e-6) << i;
   }
   // Gradient steps on the translation alone lower the penetration.
@@ -287,7 +359,8 @@ TEST(PhysicalLosses, RefinementGradientMatchesFiniteDifferencesAndDescentSeparat
   double before = refinement_loss(s.model, s.physics, x, hoi, pen_only, false).penetration;
   for (int step = 0; step < 20; ++step) {
     const RefinementLoss g = refinement_loss(s.model, s.physics, x, hoi, pen_only);
-    x.tail<3>() -= 1e-4 * g.gradient.tail<3>() / std::max(g.gradient.tail<3>().norm(), 1e-12);  // 0.1 mm steps
+    x.tail<3>() -=
+        1e-4 * g.gradient.tail<3>() / std::max(g.gradient.tail<3>().norm(), 1e-12);  // 0.1 mm steps
   }
   const double after = refinement_loss(s.model, s.physics, x, hoi, pen_only, false).penetration;
   EXPECT_LT(after, 0.6 * before);
