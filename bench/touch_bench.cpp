@@ -10,12 +10,14 @@
 // Usage: freehoi_touch_bench [BATCH] [STEPS] [generation]  ("generation": only the last part)
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "systems/contact/contact_map.hpp"
 #include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/mesh_file.hpp"
@@ -184,6 +186,31 @@ int main(int argc, char** argv) {
       "test-time adaptation on 1 thread: %.2f s per sample (500 iterations); PD %.2f -> %.2f cm, "
       "PV %.2f -> %.2f cm3 (means over %d samples)\n",
       tta_s / samples, pd[0], pd[1], pv[0], pv[1], samples);
+  // The cost grows with the contact maps (L_cyc and L_contact visit every contact point); an
+  // untrained model's maps are broad. The same hands again, towards the contact maps of their
+  // own poses (Eq. 1's maps: what a contact CVAE that agrees with the hand would give).
+  double own_s = 0, sizes[2][2] = {{0, 0}, {0, 0}};
+  for (const auto& g : made) {
+    sizes[0][0] +=
+        std::count(g.object_contact.begin(), g.object_contact.end(), 1) / double(samples);
+    sizes[0][1] += std::count(g.hand_contact.begin(), g.hand_contact.end(), 1) / double(samples);
+    const PointsXd v = pose_hand(hand->model, g.hand).vertices.cast<double>();
+    const ContactMapResult own = compute_contact_maps(object_m, v);
+    ContactMaps targets;
+    targets.object = own.object;
+    targets.hand = own.hand;
+    sizes[1][0] += std::count(own.object.begin(), own.object.end(), 1) / double(samples);
+    sizes[1][1] += std::count(own.hand.begin(), own.hand.end(), 1) / double(samples);
+    ManoParams p = g.hand;
+    const auto t1 = std::chrono::steady_clock::now();
+    refine_hand(hand->model, physics, bunny, object_m, p, tta_settings(500), &targets);
+    own_s += seconds_since(t1);
+  }
+  std::printf(
+      "test-time adaptation towards the hands' own contact maps: %.2f s per sample; contact "
+      "points object/hand: predicted %.0f/%.0f, own %.0f/%.0f (of %d/%d)\n",
+      own_s / samples, sizes[0][0], sizes[0][1], sizes[1][0], sizes[1][1], c.object_points,
+      static_cast<int>(hand->model.num_vertices()));
   fs::remove_all(run);
   return 0;
 }

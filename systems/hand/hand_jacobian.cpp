@@ -22,8 +22,10 @@ HandParameterVector pack_hand_parameters(const ManoParams& p) {
 ManoParams unpack_hand_parameters(const HandParameterVector& x, HandSide side) {
   ManoParams p;
   for (int i = 0; i < 10; ++i) p.beta[static_cast<std::size_t>(i)] = static_cast<float>(x[i]);
-  for (int i = 0; i < 45; ++i) p.hand_pose[static_cast<std::size_t>(i)] = static_cast<float>(x[10 + i]);
-  for (int i = 0; i < 3; ++i) p.global_rot[static_cast<std::size_t>(i)] = static_cast<float>(x[55 + i]);
+  for (int i = 0; i < 45; ++i)
+    p.hand_pose[static_cast<std::size_t>(i)] = static_cast<float>(x[10 + i]);
+  for (int i = 0; i < 3; ++i)
+    p.global_rot[static_cast<std::size_t>(i)] = static_cast<float>(x[55 + i]);
   for (int i = 0; i < 3; ++i) p.transl[static_cast<std::size_t>(i)] = static_cast<float>(x[58 + i]);
   p.side = static_cast<std::uint8_t>(side);
   return p;
@@ -39,7 +41,8 @@ void jacobian_at(const HandModel& m, const double* x, Eigen::MatrixXd& J, double
   for (int i = 0; i < kHandParameters; ++i) in[static_cast<std::size_t>(i)] = Jet(x[i], i);
   const Eigen::Index nv = m.num_vertices();
   std::vector<Jet> out(static_cast<std::size_t>(3 * nv + 63));
-  hand_detail::hand_forward<Jet>(m, &in[0], &in[10], &in[55], &in[58], out.data(), out.data() + 3 * nv);
+  hand_detail::hand_forward<Jet>(m, &in[0], &in[10], &in[55], &in[58], out.data(),
+                                 out.data() + 3 * nv);
   J.resize(3 * nv + 63, kHandParameters);
   for (Eigen::Index r = 0; r < J.rows(); ++r) {
     J.row(r) = out[static_cast<std::size_t>(r)].v.transpose();
@@ -105,9 +108,40 @@ Eigen::MatrixXd hand_jacobian(const HandModel& model, const HandParameterVector&
   return J;
 }
 
+HandParameterVector hand_vjp(const HandModel& m, const HandParameterVector& x,
+                             const Eigen::VectorXd& g) {
+  const Eigen::Index nv = m.num_vertices();
+  if (g.size() != 3 * nv + 63)
+    throw std::invalid_argument("hand_vjp: " + std::to_string(g.size()) + " output gradients for " +
+                                std::to_string(3 * nv + 63) + " outputs");
+  std::array<Jet, kHandParameters> in;
+  for (int i = 0; i < kHandParameters; ++i) in[static_cast<std::size_t>(i)] = Jet(x[i], i);
+  hand_detail::Kinematics<Jet> k;
+  hand_detail::kinematics(m, &in[0], &in[10], &in[55], &in[58], k);
+  HandParameterVector out = HandParameterVector::Zero();
+  auto add_vertex = [&](Eigen::Index v, const double* gv) {
+    Jet y[3];
+    hand_detail::skin_vertex(m, k, v, hand_detail::blended_vertex(m, k, &in[0], v), y);
+    for (int c = 0; c < 3; ++c) out += gv[c] * y[c].v;
+  };
+  for (Eigen::Index v = 0; v < nv; ++v)
+    if (g[3 * v] != 0 || g[3 * v + 1] != 0 || g[3 * v + 2] != 0) add_vertex(v, g.data() + 3 * v);
+  for (int i = 0; i < 21; ++i) {  // keypoints: joints, or the fingertip vertices
+    const double* gk = g.data() + 3 * nv + 3 * i;
+    if (gk[0] == 0 && gk[1] == 0 && gk[2] == 0) continue;
+    const int j = HandModel::kKeypointOrder[static_cast<std::size_t>(i)];
+    if (j < 16) {
+      for (int c = 0; c < 3; ++c) out += gk[c] * k.joints[static_cast<std::size_t>(j)][c].v;
+    } else {
+      add_vertex(m.tip_vertices[static_cast<std::size_t>(j - 16)], gk);
+    }
+  }
+  return out;
+}
+
 Eigen::Matrix<double, 63, kHandParameters> keypoint_jacobian(const HandModel& m,
-                                                              const HandParameterVector& x,
-                                                              double* keypoints) {
+                                                             const HandParameterVector& x,
+                                                             double* keypoints) {
   std::array<Jet, kHandParameters> in;
   for (int i = 0; i < kHandParameters; ++i) in[static_cast<std::size_t>(i)] = Jet(x[i], i);
   std::array<Jet, 63> out;
@@ -120,11 +154,12 @@ Eigen::Matrix<double, 63, kHandParameters> keypoint_jacobian(const HandModel& m,
   return J;
 }
 
-HandFitReport fit_hand_to_vertices(const HandModel& model, const PointsXd& target, ManoParams& params,
-                                   const HandFitOptions& options) {
+HandFitReport fit_hand_to_vertices(const HandModel& model, const PointsXd& target,
+                                   ManoParams& params, const HandFitOptions& options) {
   if (target.rows() != model.num_vertices())
-    throw std::invalid_argument("fit to " + std::to_string(target.rows()) + " target vertices, model " +
-                                model.name + " has " + std::to_string(model.num_vertices()));
+    throw std::invalid_argument("fit to " + std::to_string(target.rows()) +
+                                " target vertices, model " + model.name + " has " +
+                                std::to_string(model.num_vertices()));
   HandParameterVector x = pack_hand_parameters(params);
   double* beta = x.data();
   double* pose = x.data() + 10;

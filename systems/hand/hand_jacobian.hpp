@@ -23,11 +23,20 @@ ManoParams unpack_hand_parameters(const HandParameterVector& x, HandSide side = 
 Eigen::MatrixXd hand_jacobian(const HandModel& model, const ManoParams& params);
 Eigen::MatrixXd hand_jacobian(const HandModel& model, const HandParameterVector& params);
 
+// J^T g without forming J: g holds one value per output of hand_jacobian (3V + 63: the
+// vertices, then the keypoints), for example a loss's gradient with respect to the outputs;
+// the result is that loss's gradient with respect to the 61 parameters. Only the outputs with
+// a non-zero g are differentiated (a vertex with g = 0 is not skinned), so a loss that touches
+// few vertices costs few. Equal to hand_jacobian(model, params).transpose() * g up to rounding.
+// Throws std::invalid_argument when g has the wrong size.
+HandParameterVector hand_vjp(const HandModel& model, const HandParameterVector& params,
+                             const Eigen::VectorXd& g);
+
 // The 21 keypoints alone: values (63, metres) into `keypoints` and their Jacobian (63 x 61),
 // without skinning the mesh (the rows 3V .. 3V+62 of hand_jacobian, much faster).
 Eigen::Matrix<double, 63, kHandParameters> keypoint_jacobian(const HandModel& model,
-                                                              const HandParameterVector& params,
-                                                              double* keypoints = nullptr);
+                                                             const HandParameterVector& params,
+                                                             double* keypoints = nullptr);
 
 struct HandFitOptions {
   int max_iterations = 100;
@@ -47,7 +56,7 @@ struct HandFitReport {
 
 // Levenberg-Marquardt (Ceres) on the vertex residuals, starting from and updating `params`.
 // target: (V, 3) metres, the model's vertex order. Throws std::invalid_argument on a size mismatch.
-HandFitReport fit_hand_to_vertices(const HandModel& model, const PointsXd& target, ManoParams& params,
-                                   const HandFitOptions& options = {});
+HandFitReport fit_hand_to_vertices(const HandModel& model, const PointsXd& target,
+                                   ManoParams& params, const HandFitOptions& options = {});
 
 }  // namespace freehoi

@@ -40,7 +40,7 @@ RefinementLoss refinement_loss(const HandModel& model, const HandPhysics& physic
   const Keypoints21d gk = w.self * self.grad_keypoints;
   g_out.head(3 * nv) = Eigen::Map<const Eigen::VectorXd>(gv.data(), 3 * nv);
   g_out.tail(63) = Eigen::Map<const Eigen::VectorXd>(gk.data(), 63);
-  r.gradient = hand_jacobian(model, x).transpose() * g_out;
+  r.gradient = hand_vjp(model, x, g_out);
   r.gradient.segment<45>(10) += w.anatomy * anat.grad_pose;
   return r;
 }

@@ -87,12 +87,11 @@ TEST(HandModel, MatchesAnIndependentNumpyLbsOfTheGlb) {
         worst = std::max(worst, std::abs(mine.vertices(v, c) - ref[v * 3 + c]));
     for (int k = 0; k < 21; ++k)
       for (int c = 0; c < 3; ++c)
-        worst = std::max(worst,
-                         std::abs(mine.joints(k, c) - ref[(h.v_template.rows() + k) * 3 + c]));
+        worst =
+            std::max(worst, std::abs(mine.joints(k, c) - ref[(h.v_template.rows() + k) * 3 + c]));
     EXPECT_LT(worst, 2e-6) << "trial " << trial;  // float32 storage of metre coordinates
   }
 }
-
 
 // Runs tests/python/mano_reference.py on `model_file` for the parameter sets; returns per set
 // (V + 21) x 3 doubles.
@@ -105,11 +104,13 @@ std::vector<std::vector<double>> numpy_forward(const std::string& model_file, Ei
     params.insert(params.end(), x.data(), x.data() + kHandParameters);
   }
   std::ofstream(dir / "params.f64", std::ios::binary)
-      .write(reinterpret_cast<const char*>(params.data()), static_cast<std::streamsize>(params.size() * 8));
+      .write(reinterpret_cast<const char*>(params.data()),
+             static_cast<std::streamsize>(params.size() * 8));
   std::string out;
-  EXPECT_EQ(test::run_python("mano_reference.py",
-                             model_file + " " + (dir / "params.f64") + " " + (dir / "out.f64"), &out),
-            0)
+  EXPECT_EQ(
+      test::run_python("mano_reference.py",
+                       model_file + " " + (dir / "params.f64") + " " + (dir / "out.f64"), &out),
+      0)
       << out;
   std::ifstream in(dir / "out.f64", std::ios::binary);
   std::vector<std::vector<double>> result;
@@ -126,10 +127,13 @@ double worst_difference(const HandPose& mine, const std::vector<double>& ref) {
   const Eigen::Index nv = mine.vertices.rows();
   double worst = 0;
   for (Eigen::Index v = 0; v < nv; ++v)
-    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(mine.vertices(v, c) - ref[static_cast<std::size_t>(v * 3 + c)]));
+    for (int c = 0; c < 3; ++c)
+      worst =
+          std::max(worst, std::abs(mine.vertices(v, c) - ref[static_cast<std::size_t>(v * 3 + c)]));
   for (int k = 0; k < 21; ++k)
     for (int c = 0; c < 3; ++c)
-      worst = std::max(worst, std::abs(mine.joints(k, c) - ref[static_cast<std::size_t>((nv + k) * 3 + c)]));
+      worst = std::max(
+          worst, std::abs(mine.joints(k, c) - ref[static_cast<std::size_t>((nv + k) * 3 + c)]));
   return worst;
 }
 
@@ -167,7 +171,9 @@ TEST(HandModel, BuiltInShapeSpaceAndSavedFileMatchNumpyMano) {
 TEST(HandModel, ShapeDirectionsDoWhatTheyAreNamed) {
   const HandModel h = load_webxr_hand(kHand);
   const HandPose rest = pose_hand(h, ManoParams{});
-  auto length = [](const HandPose& p, int a, int b) { return (p.joints.row(a) - p.joints.row(b)).norm(); };
+  auto length = [](const HandPose& p, int a, int b) {
+    return (p.joints.row(a) - p.joints.row(b)).norm();
+  };
   // beta_0 = 1: every distance from the wrist grows by 5 %.
   ManoParams size;
   size.beta[0] = 1;
@@ -179,7 +185,8 @@ TEST(HandModel, ShapeDirectionsDoWhatTheyAreNamed) {
   index.beta[4] = 1;
   const HandPose longer = pose_hand(h, index);
   EXPECT_NEAR(length(longer, 8, 5) / length(rest, 8, 5), 1.05, 2e-3);
-  for (int k : {4, 12, 16, 20}) EXPECT_LT((longer.joints.row(k) - rest.joints.row(k)).norm(), 1e-6f) << k;
+  for (int k : {4, 12, 16, 20})
+    EXPECT_LT((longer.joints.row(k) - rest.joints.row(k)).norm(), 1e-6f) << k;
   // beta_8 (palm thickness) moves no joint but moves palm vertices.
   ManoParams thick;
   thick.beta[8] = 2;
@@ -205,13 +212,17 @@ TEST(HandModel, MatchesNumpyOnAConvertedSyntheticManoPickle) {
   // posed by freehoi; numpy poses the true arrays the pickle was made from.
   test::TempDir dir;
   for (const std::string side : {"right", "left"}) {
-    const std::string pkl = dir / ("MANO_" + std::string(side == "right" ? "RIGHT" : "LEFT") + ".pkl");
+    const std::string pkl =
+        dir / ("MANO_" + std::string(side == "right" ? "RIGHT" : "LEFT") + ".pkl");
     const std::string truth = dir / (side + ".npz");
     std::string out;
-    ASSERT_EQ(test::run_python("make_synthetic_mano_pkl.py", pkl + " " + truth + " " + side, &out), 0) << out;
+    ASSERT_EQ(test::run_python("make_synthetic_mano_pkl.py", pkl + " " + truth + " " + side, &out),
+              0)
+        << out;
     const std::string h5 = dir / (side + ".h5");
     ASSERT_EQ(test::run_command("/usr/bin/python3 " + std::string(FREEHOI_SOURCE_DIR) +
-                                    "/scripts/convert-mano " + pkl + " " + h5, &out),
+                                    "/scripts/convert-mano " + pkl + " " + h5,
+                                &out),
               0)
         << out;
     const HandModel m = load_hand_model_file(h5);
@@ -233,8 +244,8 @@ TEST(HandModel, ModelFileErrorsNameTheDataset) {
   test::TempDir dir;
   const HandModel h = load_webxr_hand(kHand);
   save_hand_model(h, dir / "m.h5");
-  ASSERT_EQ(test::run_command("/usr/bin/python3 -c \"import h5py; f = h5py.File('" + (dir / "m.h5") +
-                                  "', 'a'); del f['weights']\"",
+  ASSERT_EQ(test::run_command("/usr/bin/python3 -c \"import h5py; f = h5py.File('" +
+                                  (dir / "m.h5") + "', 'a'); del f['weights']\"",
                               nullptr),
             0);
   try {
@@ -255,7 +266,8 @@ TEST(HandModel, JacobianMatchesFiniteDifferences) {
   ASSERT_EQ(J.rows(), 3 * nv + 63);
   auto eval = [&](const HandParameterVector& x) {
     Eigen::VectorXd out(3 * nv + 63);
-    pose_hand_d(h, x.data(), x.data() + 10, x.data() + 55, x.data() + 58, out.data(), out.data() + 3 * nv);
+    pose_hand_d(h, x.data(), x.data() + 10, x.data() + 55, x.data() + 58, out.data(),
+                out.data() + 3 * nv);
     return out;
   };
   double worst = 0, scale = 0;
@@ -272,6 +284,30 @@ TEST(HandModel, JacobianMatchesFiniteDifferences) {
   EXPECT_LT(worst, 1e-6);
 }
 
+TEST(HandModel, VectorJacobianProductIsTheJacobianTransposedTimesG) {
+  const HandModel h = load_webxr_hand(kHand);
+  const HandParameterVector x = pack_hand_parameters(random_params(1, 33)[0]);
+  const Eigen::MatrixXd J = hand_jacobian(h, x);
+  const Eigen::Index nv = h.num_vertices();
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal;
+  // Sparse output gradients as losses give them: a few vertices, a fingertip vertex, joints
+  // and fingertip keypoints; then every output at once; then none.
+  Eigen::VectorXd sparse = Eigen::VectorXd::Zero(3 * nv + 63);
+  for (Eigen::Index v = 0; v < nv; v += 37) sparse.segment<3>(3 * v) << normal(rng), normal(rng), 0;
+  sparse.segment<3>(3 * h.tip_vertices[1]) << normal(rng), normal(rng), normal(rng);
+  for (int i : {0, 3, 4, 8, 20}) sparse.segment<3>(3 * nv + 3 * i) << normal(rng), 0, normal(rng);
+  Eigen::VectorXd dense(3 * nv + 63);
+  for (Eigen::Index r = 0; r < dense.size(); ++r) dense[r] = normal(rng);
+  for (const Eigen::VectorXd& g : {sparse, dense}) {
+    const HandParameterVector ref = J.transpose() * g, mine = hand_vjp(h, x, g);
+    EXPECT_LT((mine - ref).cwiseAbs().maxCoeff(), 1e-12 * ref.cwiseAbs().maxCoeff());
+    EXPECT_GT(ref.cwiseAbs().maxCoeff(), 1e-3);
+  }
+  EXPECT_EQ(hand_vjp(h, x, Eigen::VectorXd::Zero(3 * nv + 63)), HandParameterVector::Zero());
+  EXPECT_THROW(hand_vjp(h, x, Eigen::VectorXd::Zero(3 * nv)), std::invalid_argument);
+}
+
 TEST(HandModel, CeresRecoversAPoseFromItsVertices) {
   const HandModel h = load_webxr_hand(kHand);
   ManoParams truth = random_params(1, 9)[0];
@@ -284,7 +320,6 @@ TEST(HandModel, CeresRecoversAPoseFromItsVertices) {
   EXPECT_GT(r.initial_rms_m, 0.01);
   EXPECT_LT(r.final_rms_m, 1e-5) << r.summary;  // 10 micrometres
 }
-
 
 TEST(HandModel, BatchedForwardEqualsOneHandAtATime) {
   HandModel h = load_webxr_hand(kHand);
@@ -306,7 +341,9 @@ TEST(HandModel, BatchedForwardEqualsOneHandAtATime) {
     const HandPose one = pose_hand(h, sets[i]);
     for (Eigen::Index v = 0; v < nv; ++v)
       for (int c = 0; c < 3; ++c)
-        ASSERT_NEAR(vertices[static_cast<std::size_t>(3 * nv * static_cast<Eigen::Index>(i) + 3 * v + c)], one.vertices(v, c), 1e-6);
+        ASSERT_NEAR(
+            vertices[static_cast<std::size_t>(3 * nv * static_cast<Eigen::Index>(i) + 3 * v + c)],
+            one.vertices(v, c), 1e-6);
     EXPECT_EQ(many[i].vertices, one.vertices);
     EXPECT_NEAR(keypoints[63 * i + 3 * 8], one.joints(8, 0), 1e-6);
   }
