@@ -12,10 +12,17 @@ struct ObjectPoints {
   static constexpr const char* kName = "ObjectPoints";
   static constexpr int kVersion = 1;
 
-  PointsXf points;   // (N_O, 3) normalized, unitless
-  PointsXf normals;  // (N_O, 3) unit outward normals of the sampled faces
-  float scale_m = 0.f;                // s_O, metres
-  Vec3f centre_m = Vec3f::Zero();     // metres, in the mesh frame
+  PointsXf points;                 // (N_O, 3) normalized, unitless
+  PointsXf normals;                // (N_O, 3) unit outward normals of the sampled faces
+  float scale_m = 0.f;             // s_O, metres
+  Vec3f centre_m = Vec3f::Zero();  // metres, in the mesh frame
+
+  // The cloud back in metres, in the mesh frame: p_m = p_normalized * scale_m + centre_m
+  // (double, for computation).
+  PointsXd points_m() const {
+    return (points.cast<double>() * static_cast<double>(scale_m)).rowwise() +
+           centre_m.cast<double>().transpose();
+  }
 
   template <class Self, class V>
   static void visit(Self& s, V& v) {

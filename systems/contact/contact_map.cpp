@@ -192,8 +192,7 @@ System make_contact_map_system(const ContactMapSettings& settings) {
                                                    const HandVertices& hand, ContactMaps& out) {
     if (obj.points.rows() == 0) throw ComponentError("ObjectPoints", "no points");
     if (hand.vertices.rows() == 0) throw ComponentError("HandVertices", "no vertices");
-    PointsXd o = (obj.points.cast<double>() * static_cast<double>(obj.scale_m)).rowwise() +
-                 obj.centre_m.cast<double>().transpose();
+    PointsXd o = obj.points_m();
     PointsXd h = hand.vertices.cast<double>();
     if (!o.allFinite()) throw ComponentError("ObjectPoints", "non-finite points");
     if (!h.allFinite()) throw ComponentError("HandVertices", "non-finite vertices");

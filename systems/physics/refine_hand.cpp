@@ -116,8 +116,7 @@ RefineHandReport refine_sample_hand(const HandModel& model, const HandPhysics& p
                                     const ContactMaps* targets) {
   if (pts.points.rows() == 0) throw ComponentError("ObjectPoints", "no points");
   if (mesh.faces.rows() == 0) throw ComponentError("ObjectMesh", "no faces");
-  const PointsXd o = (pts.points.cast<double>() * static_cast<double>(pts.scale_m)).rowwise() +
-                     pts.centre_m.cast<double>().transpose();
+  const PointsXd o = pts.points_m();
   try {
     return refine_hand(model, physics, seal_mesh(mesh), o, params, settings, targets);
   } catch (const std::invalid_argument& e) {

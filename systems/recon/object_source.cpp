@@ -96,8 +96,7 @@ CanonicalObject make_canonical_object(ObjectMesh mesh, std::string source, int n
   CanonicalObject o;
   o.source = std::move(source);
   const ObjectPoints pts = sample_surface_points(mesh, num_points, seed, nullptr, &o.point_colours);
-  o.points = (pts.points.cast<double>() * static_cast<double>(pts.scale_m)).rowwise() +
-             pts.centre_m.cast<double>().transpose();
+  o.points = pts.points_m();
   o.mesh = std::move(mesh);
   return o;
 }

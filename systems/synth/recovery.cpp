@@ -107,8 +107,7 @@ Recovery recovery_of(const EntityRecord& e, const std::string& dir, const HandMo
        t_true.transpose())
           .cast<float>();
   const ObjectPoints pts = sample_surface_points(true_obj, 3000, 1);
-  const PointsXd o = (pts.points.cast<double>() * static_cast<double>(pts.scale_m)).rowwise() +
-                     pts.centre_m.cast<double>().transpose();
+  const PointsXd o = pts.points_m();
   const ContactMapResult want = compute_contact_maps(o, truth.vertices.cast<double>());
   if (const auto* cm = e.find<ContactMaps>(); cm && cm->hand.size() == want.hand.size()) {
     double inter = 0, uni = 0;
