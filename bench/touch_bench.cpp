@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
 
   // Test-time adaptation of those hands (an untrained model's: far from plausible).
   const HandPhysics physics = make_hand_physics(hand->model);
-  const PointsXd object_m = pts.points.cast<double>() * 0.075;
+  const PointsXd object_m = pts.points_m();
   double tta_s = 0, pd[2] = {0, 0}, pv[2] = {0, 0};
   for (auto& g : made) {
     ContactMaps targets;

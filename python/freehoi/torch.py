@@ -20,7 +20,7 @@ to the collated tensor, that tensor to shared memory)."""
 import numpy as np
 import torch
 
-from .store import Store
+from .store import Store, _read_field
 
 
 class HOIDataset(torch.utils.data.Dataset):
@@ -74,7 +74,7 @@ class HOIDataset(torch.utils.data.Dataset):
                     raise KeyError(f"entity {e} has no {comp} (asked for {f})")
                 cells.append(c)
             out[f] = _stack(cells, shared) if all(c[0] in ("fixed", "ragged") for c in cells) else [
-                _value(self.store.read(e, fields=[f])[comp][field]) for e in eids]
+                _value(_read_field(obj, kind, r)) for kind, obj, r, _ in cells]
         return out
 
     def _item(self, eid, rec):
@@ -107,7 +107,7 @@ def _stack(cells, shared):
     neighbouring rows; a list of per-sample tensors when the shapes differ."""
     shapes = [_shape(c) for c in cells]
     if len(set(shapes)) != 1:
-        return [torch.from_numpy(np.ascontiguousarray(_read_one(c))) for c in cells]
+        return [_value(_read_field(obj, kind, r)) for kind, obj, r, _ in cells]
     shape, dtype = shapes[0]
     full = (len(cells),) + tuple(shape)
     proto = torch.from_numpy(np.empty(0, dtype))
@@ -133,10 +133,3 @@ def _stack(cells, shared):
         j = k
     return dest
 
-
-def _read_one(cell):
-    kind, obj, r, _ = cell
-    if kind == "fixed":
-        return obj[r]
-    values, o = obj
-    return values[int(o[r]):int(o[r + 1])]

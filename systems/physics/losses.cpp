@@ -33,6 +33,15 @@ std::vector<Eigen::Index> selected(const std::vector<std::uint8_t>& map, Eigen::
 // run over those points in index order, as a dense pass that adds the zeros would: the result
 // is the dense one's, bit for bit.
 using PointTree = nanoflann::KDTreeEigenMatrixAdaptor<PointsXd, 3, nanoflann::metric_L2_Simple>;
+
+// The points of the tree within squared distance r2 of q (with slack for nanoflann's own
+// rounding: callers decide with exact distances), in ascending index order.
+void points_within(const PointTree& tree, const double* q, double r2,
+                   std::vector<std::pair<Eigen::Index, double>>& hits) {
+  tree.index->radiusSearch(q, r2 * (1 + 1e-9) + 1e-300, hits,
+                           nanoflann::SearchParams(32, 0.f, false));
+  std::sort(hits.begin(), hits.end());
+}
 struct SoftNearest {
   Eigen::Vector3d point;
   std::vector<Eigen::Index> index;  // the points with a non-zero weight, ascending
@@ -46,10 +55,7 @@ SoftNearest soft_nearest(const Eigen::Vector3d& y, const PointsXd& P, const Poin
   tree.index->knnSearch(q, 1, &nearest, &nearest_d2);
   const double d_nearest = (P.row(nearest).transpose() - y).squaredNorm();
   std::vector<std::pair<Eigen::Index, double>> hits;
-  // The radius has slack for nanoflann's own rounding; the exact test is below.
-  tree.index->radiusSearch(q, (d_nearest + 40.0 * tau) * (1 + 1e-9) + 1e-300, hits,
-                           nanoflann::SearchParams(32, 0.f, false));
-  std::sort(hits.begin(), hits.end());
+  points_within(tree, q, d_nearest + 40.0 * tau, hits);
   SoftNearest s;
   std::vector<double> d(hits.size());
   double best = d_nearest;
@@ -184,8 +190,7 @@ LossTerm contact_loss(const PointsXd& V, const std::vector<std::uint8_t>& hand_c
     double d2 = 0;
     hand_tree.index->knnSearch(q, 1, &best, &d2);
     d2 = (V.row(best) - O.row(i)).squaredNorm();
-    hand_tree.index->radiusSearch(q, d2 * (1 + 1e-9) + 1e-300, hits,
-                                  nanoflann::SearchParams(32, 0.f, false));
+    points_within(hand_tree, q, d2, hits);
     for (const auto& hit : hits) {  // the exact distances decide, not nanoflann's rounding
       const double e = (V.row(hit.first) - O.row(i)).squaredNorm();
       if (e < d2 || (e == d2 && hit.first < best)) d2 = e, best = hit.first;
