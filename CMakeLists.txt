@@ -112,6 +112,7 @@ add_library(freehoi_systems
   systems/contact/contact_map.cpp systems/contact/part_contacts.cpp
   systems/mesh/solid_grid.cpp systems/eval/metrics.cpp systems/eval/diversity.cpp
   systems/eval/point_features.cpp systems/eval/sample_metrics.cpp systems/eval/hand_features.cpp
+  systems/eval/penetration_quality.cpp
   systems/hand/hand_model.cpp systems/hand/webxr_hand.cpp systems/hand/hand_model_file.cpp
   systems/hand/hand_jacobian.cpp systems/hand/hand_parts.cpp systems/hand/pose_hand_system.cpp
   systems/hand/scripted_placement.cpp systems/hand/perturb_pose.cpp
@@ -135,7 +136,7 @@ add_library(freehoi_systems
   systems/touch/tta_system.cpp  # TOUCH's test-time adaptation: physics only, no torch
   graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp
   graphs/contacts.cpp graphs/demo.cpp graphs/reconstruct.cpp graphs/dsc_prompts.cpp
-  graphs/split_store.cpp graphs/build_dataset.cpp)
+  graphs/split_store.cpp graphs/build_dataset.cpp graphs/object_actions.cpp graphs/synth_hoi.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
   nanoflann::nanoflann Ceres::ceres freehoi_pointcloud PkgConfig::HTTPLIB)
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})

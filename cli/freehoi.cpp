@@ -27,6 +27,7 @@
 #include "graphs/import_meshes.hpp"
 #include "graphs/reconstruct.hpp"
 #include "graphs/split_store.hpp"
+#include "graphs/synth_hoi.hpp"
 #include "systems/data/data_dir.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/export_mesh.hpp"
@@ -718,6 +719,29 @@ int main(int argc, char** argv) {
   prompts_cmd->add_option("STORE", store, "a reconstructed store")->required();
   prompts_cmd->add_option("--out", prompts_out, "output folder")->required();
 
+  SynthHoiOptions shoi;
+  auto* synth_hoi_cmd = app.add_subcommand(
+      "synth-hoi",
+      "a TOUCH training set without licensed data: scripted interactions (poke, push, lift; "
+      "randomised approach direction, finger, depth, roll, curl) on the objects of a store, "
+      "refined with the physical losses, with contact maps, part contacts, SSC, the rule-based "
+      "DSC and the 4:1 split. Scripted poses, not captured ones");
+  synth_hoi_cmd->add_option("--objects", shoi.objects_store, "an import-meshes store")->required();
+  synth_hoi_cmd->add_option("--out", shoi.out_store, "output store (OUT.unsplit kept beside)")
+      ->required();
+  synth_hoi_cmd->add_option("--samples", shoi.samples, "number of samples (default 300)");
+  synth_hoi_cmd->add_option("--seed", shoi.seed, "placement seed (default 0)");
+  synth_hoi_cmd->add_option("--split-seed", shoi.split.seed, "split seed (default 0)");
+  synth_hoi_cmd->add_option("--hand", shoi.hand, "hand model (default builtin-right)");
+  synth_hoi_cmd->add_option("--object-size-m", shoi.object_size_m,
+                            "longest side of each object, metres (default 0.12)");
+  synth_hoi_cmd->add_option("--iterations", shoi.refinement.iterations,
+                            "refinement iterations at most (default 100)");
+  synth_hoi_cmd->add_option("--max-pd-cm", shoi.max_pd_cm,
+                            "refined samples deeper than this fail (default 0.5 cm)");
+  synth_hoi_cmd->add_option("--threads", shoi.threads, "worker threads (default: all cores)");
+  synth_hoi_cmd->add_flag("!--no-progress", shoi.progress, "no progress line");
+
   SplitStoreOptions spl;
   auto* split_cmd = app.add_subcommand(
       "split",
@@ -915,6 +939,25 @@ int main(int argc, char** argv) {
         std::printf("train: first loss %.6g, last loss %.6g (%s); curve in %s/loss.png\n",
                     r.curve.front().loss, r.curve.back().loss, r.curve.back().stage.c_str(),
                     tr.run_dir.c_str());
+      return 0;
+    }
+    if (*synth_hoi_cmd) {
+      const SynthHoiResult r = synth_hoi(shoi);
+      std::printf("synth-hoi: %zu samples written to %s.unsplit, %zu failed%s\n", r.written,
+                  shoi.out_store.c_str(), r.failed, r.interrupted ? ", INTERRUPTED" : "");
+      for (const auto& [why, n] : r.failures) std::printf("  failed in %s: %zu\n", why.c_str(), n);
+      if (r.interrupted) return kExitInterrupted;
+      std::printf(
+          "\n| %zu plausible samples | PD mean (cm) | PD max (cm) | PV mean (cm^3) | in contact "
+          "|\n|---|---:|---:|---:|---:|\n",
+          r.refined.samples);
+      for (const auto* row : {&r.placed, &r.refined})
+        std::printf("| %s | %.3f | %.3f | %.3f | %.0f %% |\n",
+                    row == &r.placed ? "placed" : "refined", row->pd_cm, row->max_pd_cm,
+                    row->pv_cm3, 100 * row->contact);
+      std::printf("\nsplit into %s: %zu train, %zu test (%zu labels, %zu pooled)\n",
+                  shoi.out_store.c_str(), r.split.train, r.split.test, r.split.by_label.size(),
+                  r.split.pooled_labels);
       return 0;
     }
     if (*split_cmd) {

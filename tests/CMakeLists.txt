@@ -14,6 +14,7 @@ set(FREEHOI_PRODUCT_TESTS
   graphs/test_reconstruct.cpp
   graphs/test_parts_merge.cpp
   graphs/test_slurm.cpp
+  graphs/test_synth_hoi.cpp
   systems/mesh/test_mesh_import.cpp
   systems/mesh/test_sample_points.cpp
   systems/mesh/test_solid_grid.cpp

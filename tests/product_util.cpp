@@ -2,10 +2,12 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 
 #include "components/catalog.hpp"
+#include "graphs/import_meshes.hpp"
 
 namespace freehoi::test {
 
@@ -147,6 +149,17 @@ void write_sphere_obj(const std::string& path, double radius, int levels) {
   for (auto& p : v)
     out << "v " << p[0] * radius << " " << p[1] * radius << " " << p[2] * radius << "\n";
   for (auto& tri : f) out << "f " << tri[0] + 1 << " " << tri[1] + 1 << " " << tri[2] + 1 << "\n";
+}
+
+std::size_t import_ball_store(const TempDir& dir, double radius_m, int levels, int points) {
+  std::filesystem::create_directories(dir / "meshes");
+  write_sphere_obj(dir / "meshes/ball.obj", radius_m, levels);
+  ImportMeshesOptions imp;
+  imp.input_dir = dir / "meshes";
+  imp.store_dir = dir / "objects";
+  imp.progress = false;
+  imp.sample.num_points = points;
+  return import_meshes(imp).failed;
 }
 
 }  // namespace freehoi::test

@@ -18,4 +18,8 @@ void fill_every_component(EntityRecord& e, std::uint64_t seed);
 // written as an OBJ file.
 void write_sphere_obj(const std::string& path, double radius_m, int levels);
 
+// An object store as import-meshes makes it, at dir/objects, from dir/meshes/ball.obj (a sphere
+// of `radius_m` and `levels`) sampled at `points` points. Returns the import's failure count.
+std::size_t import_ball_store(const TempDir& dir, double radius_m, int levels, int points);
+
 }  // namespace freehoi::test

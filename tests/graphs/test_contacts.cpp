@@ -7,7 +7,6 @@
 #include "engine/store/store_reader.hpp"
 #include "engine/store/store_writer.hpp"
 #include "graphs/hoi_demo.hpp"
-#include "graphs/import_meshes.hpp"
 #include "product_util.hpp"
 #include "systems/contact/contact_map.hpp"
 #include "systems/hand/hand_parts.hpp"
@@ -17,14 +16,7 @@ namespace {
 
 TEST(Contacts, CommandComputesMapsAndPartsAndCopiesTheRest) {
   test::TempDir dir;
-  std::filesystem::create_directories(dir / "meshes");
-  test::write_sphere_obj(dir / "meshes/ball.obj", 0.04, 3);
-  ImportMeshesOptions imp;
-  imp.input_dir = dir / "meshes";
-  imp.store_dir = dir / "objects";
-  imp.progress = false;
-  imp.sample.num_points = 1000;
-  ASSERT_EQ(import_meshes(imp).failed, 0u);
+  ASSERT_EQ(test::import_ball_store(dir, 0.04, 3, 1000), 0u);
   HoiDemoOptions h;
   h.objects_store = dir / "objects";
   h.out_store = dir / "hoi";

@@ -9,7 +9,6 @@
 #include "components/catalog.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/hoi_demo.hpp"
-#include "graphs/import_meshes.hpp"
 #include "product_util.hpp"
 
 namespace freehoi {
@@ -31,14 +30,7 @@ TEST(Cli, HandRenderAndEvaluate) {
   EXPECT_NE(test::run_command(kBin + " hand --model nonsense 2>&1", &out), 0);
   EXPECT_NE(out.find("unknown hand model"), std::string::npos) << out;
 
-  std::filesystem::create_directories(dir / "meshes");
-  test::write_sphere_obj(dir / "meshes/ball.obj", 0.04, 2);
-  ImportMeshesOptions imp;
-  imp.input_dir = dir / "meshes";
-  imp.store_dir = dir / "objects";
-  imp.progress = false;
-  imp.sample.num_points = 800;
-  import_meshes(imp);
+  ASSERT_EQ(test::import_ball_store(dir, 0.04, 2, 800), 0u);
   HoiDemoOptions h;
   h.objects_store = dir / "objects";
   h.out_store = dir / "gt";

@@ -1,0 +1,117 @@
+#include "graphs/synth_hoi.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "components/catalog.hpp"
+#include "components/quality.hpp"
+#include "engine/failure.hpp"
+#include "engine/pipeline.hpp"
+#include "engine/store/store_reader.hpp"
+#include "engine/store/store_writer.hpp"
+#include "graphs/object_actions.hpp"
+#include "systems/caption/captions_system.hpp"
+#include "systems/contact/contact_map.hpp"
+#include "systems/contact/part_contacts.hpp"
+#include "systems/eval/penetration_quality.hpp"
+#include "systems/hand/pose_hand_system.hpp"
+#include "systems/hand/scripted_placement.hpp"
+#include "systems/recon/recon_systems.hpp"
+
+namespace freehoi {
+
+namespace {
+
+System make_plausible_system(double max_pd_cm) {
+  // Declares ManoParams written (it is left as it is) so that the systems after it, which read
+  // ManoParams, run only on the samples it passed.
+  System s = make_system("plausible", [max_pd_cm](const Quality& q, ManoParams&) {
+    const double pd = q.get("refined_pd_cm"), contact = q.get("refined_contact");
+    if (!(pd <= max_pd_cm))
+      throw ComponentError("ManoParams", "the refined hand is still inside the object",
+                           {{"pd_cm", pd}, {"max_pd_cm", max_pd_cm}}, kPoseFailure);
+    if (contact != 1.0)
+      throw ComponentError("ManoParams", "the refined hand does not touch the object",
+                           {{"pd_cm", pd}}, kNonInteractive);
+  });
+  s.settings = {{"max_pd_cm", max_pd_cm}};
+  return s;
+}
+
+void add(PenetrationSummary& s, const Quality& q, const std::string& prefix) {
+  const double pd = q.get(prefix + "pd_cm");
+  s.samples += 1;
+  s.pd_cm += pd;
+  s.pv_cm3 += q.get(prefix + "pv_cm3");
+  s.contact += q.get(prefix + "contact");
+  s.max_pd_cm = std::max(s.max_pd_cm, pd);
+}
+
+void finish(PenetrationSummary& s) {
+  if (s.samples == 0) return;
+  const double n = static_cast<double>(s.samples);
+  s.pd_cm /= n;
+  s.pv_cm3 /= n;
+  s.contact /= n;
+}
+
+}  // namespace
+
+SynthHoiResult synth_hoi(const SynthHoiOptions& o) {
+  if (o.samples <= 0) throw std::invalid_argument("synth-hoi: --samples must be positive");
+  auto model = std::make_shared<const HandModel>(load_hand_model(o.hand));
+  Scheduler graph;
+  graph.add(make_varied_placement_system(model, o.seed));
+  graph.add(make_penetration_quality_system(model, "placed_"));
+  graph.add(make_refine_hand_system(model, o.refinement));
+  graph.add(make_penetration_quality_system(model, "refined_"));
+  graph.add(make_plausible_system(o.max_pd_cm));
+  graph.add(make_pose_hand_system(model));
+  graph.add(make_contact_map_system());
+  graph.add(make_part_contacts_system(model));
+  graph.add(make_captions_system());
+
+  const std::string unsplit = o.out_store + ".unsplit";
+  SynthHoiResult r;
+  {
+    StoreReader objects(o.objects_store, component_catalog());
+    ObjectActionsSource source(objects, o.object_size_m, o.samples);
+    StoreWriter store(unsplit, component_catalog(), OpenMode::kCreate, o.write);
+    PipelineOptions run;
+    run.name = "synth-hoi";
+    run.progress = o.progress;
+    run.run.threads = o.threads;
+    run.run.batch = 1;  // each sample is a refinement (~0.1-1 s): spread them over the cores
+    const PipelineSummary s = run_to_store(graph, source, store, run);
+    r.written = s.stored;
+    r.failed = s.failed;
+    r.failures = s.failures;
+    r.interrupted = s.interrupted;
+  }
+  if (r.interrupted) return r;
+
+  StoreReader written(unsplit, component_catalog());
+  const std::vector<std::string> only = {"Quality", "Failure"};
+  for (EntityId id : written.ids()) {
+    EntityRecord e(id);
+    written.read(id, e, &only);
+    const Quality* q = e.find<Quality>();
+    if (e.find<Failure>() || !q) continue;
+    add(r.placed, *q, "placed_");
+    add(r.refined, *q, "refined_");
+  }
+  finish(r.placed);
+  finish(r.refined);
+
+  SplitStoreOptions split;
+  split.input_store = unsplit;
+  split.output_store = o.out_store;
+  split.split = o.split;
+  split.threads = o.threads;
+  split.progress = o.progress;
+  r.split = split_store(split);
+  r.interrupted = r.split.interrupted;
+  return r;
+}
+
+}  // namespace freehoi

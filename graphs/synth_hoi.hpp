@@ -1,0 +1,62 @@
+// freehoi synth-hoi: a TOUCH training set without licensed data (issue "TOUCH", paper §4).
+//
+// For N samples over the objects of an import-meshes store (graphs/object_actions.hpp: each
+// object rescaled to hand size, cycling over the scripted action groups poke, push, lift):
+//
+//   ObjectActionsSource -> varied_placement (random_placement_variation: approach direction,
+//     contact finger, press depth, roll, curl; seeded by entity id ^ seed)
+//     -> placed_penetration (Quality placed_pd_cm, placed_pv_cm3, placed_contact)
+//     -> refine_hand (the physical losses, refine_hand.hpp) -> refined_penetration
+//     -> plausible (fails samples still too deep, or not touching: Failure categories below)
+//     -> pose_hand -> contact_map -> part_contacts -> captions (SSC, rule-based DSC)
+//     -> OUT.unsplit, then the 4:1 split per 7-bit part-contact label (split_store.hpp) -> OUT
+//
+// Scripted poses are not captured interactions: they are plausible (touching, not sunk in)
+// by construction and by the refinement, varied, and labelled consistently, which is what a
+// pipeline and a model need to be exercised on; they are not a substitute for WildO2.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "engine/store/write_options.hpp"
+#include "graphs/split_store.hpp"
+#include "systems/physics/refine_hand.hpp"
+
+namespace freehoi {
+
+struct SynthHoiOptions {
+  std::string objects_store;  // from import-meshes (ObjectMesh + ObjectPoints)
+  std::string out_store;      // the split set; OUT.unsplit is kept beside it
+  std::int64_t samples = 300;
+  std::string hand = "builtin-right";
+  double object_size_m = 0.12;  // longest side of each object after rescaling
+  RefineHandSettings refinement;
+  // After the refinement a sample fails when its PD is above this ("Pose Estimation Failure")
+  // or no hand vertex is inside or within 5 mm of the object ("Non-Interactive").
+  double max_pd_cm = 0.5;
+  std::uint64_t seed = 0;  // placements; the split's seed is split.seed
+  SplitSettings split;
+  int threads = 0;
+  bool progress = true;
+  WriteOptions write;
+};
+
+// Means over the samples that passed, before (placed) and after (refined) the refinement.
+struct PenetrationSummary {
+  std::size_t samples = 0;
+  double pd_cm = 0, pv_cm3 = 0, contact = 0;  // contact: the fraction in contact
+  double max_pd_cm = 0;
+};
+
+struct SynthHoiResult {
+  std::size_t written = 0, failed = 0;
+  std::map<std::string, std::size_t> failures;  // by "system/category"
+  PenetrationSummary placed, refined;
+  SplitStoreResult split;
+  bool interrupted = false;
+};
+
+SynthHoiResult synth_hoi(const SynthHoiOptions& options);
+
+}  // namespace freehoi
