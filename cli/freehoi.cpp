@@ -739,6 +739,9 @@ int main(int argc, char** argv) {
                             "refinement iterations at most (default 100)");
   synth_hoi_cmd->add_option("--max-pd-cm", shoi.max_pd_cm,
                             "refined samples deeper than this fail (default 0.5 cm)");
+  add_part_option(synth_hoi_cmd, shoi.part);
+  synth_hoi_cmd->add_flag("--resume", shoi.resume,
+                          "continue OUT.unsplit (a larger --samples adds the rest), split again");
   synth_hoi_cmd->add_option("--threads", shoi.threads, "worker threads (default: all cores)");
   synth_hoi_cmd->add_flag("!--no-progress", shoi.progress, "no progress line");
 
@@ -943,8 +946,10 @@ int main(int argc, char** argv) {
     }
     if (*synth_hoi_cmd) {
       const SynthHoiResult r = synth_hoi(shoi);
-      std::printf("synth-hoi: %zu samples written to %s.unsplit, %zu failed%s\n", r.written,
-                  shoi.out_store.c_str(), r.failed, r.interrupted ? ", INTERRUPTED" : "");
+      std::printf("synth-hoi: %zu samples written to %s%s, %zu failed, %zu already there, %zu left "
+                  "to other parts%s\n",
+                  r.written, shoi.out_store.c_str(), shoi.part.whole() ? ".unsplit" : "", r.failed,
+                  r.skipped, r.other_parts, r.interrupted ? ", INTERRUPTED" : "");
       for (const auto& [why, n] : r.failures) std::printf("  failed in %s: %zu\n", why.c_str(), n);
       if (r.interrupted) return kExitInterrupted;
       std::printf(
@@ -955,6 +960,11 @@ int main(int argc, char** argv) {
         std::printf("| %s | %.3f | %.3f | %.3f | %.0f %% |\n",
                     row == &r.placed ? "placed" : "refined", row->pd_cm, row->max_pd_cm,
                     row->pv_cm3, 100 * row->contact);
+      if (!shoi.part.whole()) {
+        std::printf("\npart %s: freehoi merge the parts' stores, then freehoi split\n",
+                    shoi.part.to_string().c_str());
+        return 0;
+      }
       std::printf("\nsplit into %s: %zu train, %zu test (%zu labels, %zu pooled)\n",
                   shoi.out_store.c_str(), r.split.train, r.split.test, r.split.by_label.size(),
                   r.split.pooled_labels);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <stdexcept>
 
 #include "components/catalog.hpp"
 #include "components/quality.hpp"
@@ -19,6 +21,8 @@
 #include "systems/recon/recon_systems.hpp"
 
 namespace freehoi {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -71,20 +75,24 @@ SynthHoiResult synth_hoi(const SynthHoiOptions& o) {
   graph.add(make_part_contacts_system(model));
   graph.add(make_captions_system());
 
-  const std::string unsplit = o.out_store + ".unsplit";
+  const std::string unsplit = o.part.whole() ? o.out_store + ".unsplit" : o.out_store;
   SynthHoiResult r;
   {
     StoreReader objects(o.objects_store, component_catalog());
     ObjectActionsSource source(objects, o.object_size_m, o.samples);
-    StoreWriter store(unsplit, component_catalog(), OpenMode::kCreate, o.write);
+    StoreWriter store(unsplit, component_catalog(),
+                      o.resume ? OpenMode::kAppend : OpenMode::kCreate, o.write);
     PipelineOptions run;
     run.name = "synth-hoi";
+    run.part = o.part;
     run.progress = o.progress;
     run.run.threads = o.threads;
     run.run.batch = 1;  // each sample is a refinement (~0.1-1 s): spread them over the cores
     const PipelineSummary s = run_to_store(graph, source, store, run);
     r.written = s.stored;
     r.failed = s.failed;
+    r.skipped = s.skipped;
+    r.other_parts = s.other_parts;
     r.failures = s.failures;
     r.interrupted = s.interrupted;
   }
@@ -102,6 +110,14 @@ SynthHoiResult synth_hoi(const SynthHoiOptions& o) {
   }
   finish(r.placed);
   finish(r.refined);
+  if (!o.part.whole()) return r;  // a part: merge the parts, then split
+
+  if (o.resume && fs::exists(o.out_store)) {
+    if (!fs::exists(fs::path(o.out_store) / "freehoi-store.json"))
+      throw std::runtime_error("synth-hoi --resume: " + o.out_store +
+                               " exists and is not a freehoi store; not replacing it");
+    fs::remove_all(o.out_store);  // the split is made again from every sample
+  }
 
   SplitStoreOptions split;
   split.input_store = unsplit;

@@ -11,6 +11,10 @@
 //     -> pose_hand -> contact_map -> part_contacts -> captions (SSC, rule-based DSC)
 //     -> OUT.unsplit, then the 4:1 split per 7-bit part-contact label (split_store.hpp) -> OUT
 //
+// --resume continues OUT.unsplit (the samples it holds are skipped, so a larger --samples adds
+// the rest) and makes OUT again. With --part I/N only this part's samples are made, into OUT
+// itself; `freehoi merge` of the parts, then `freehoi split`, give the set.
+//
 // Scripted poses are not captured interactions: they are plausible (touching, not sunk in)
 // by construction and by the refinement, varied, and labelled consistently, which is what a
 // pipeline and a model need to be exercised on; they are not a substitute for WildO2.
@@ -19,6 +23,7 @@
 #include <cstdint>
 #include <string>
 
+#include "engine/part.hpp"
 #include "engine/store/write_options.hpp"
 #include "graphs/split_store.hpp"
 #include "systems/physics/refine_hand.hpp"
@@ -37,6 +42,8 @@ struct SynthHoiOptions {
   double max_pd_cm = 0.5;
   std::uint64_t seed = 0;  // placements; the split's seed is split.seed
   SplitSettings split;
+  bool resume = false;
+  Part part;
   int threads = 0;
   bool progress = true;
   WriteOptions write;
@@ -51,6 +58,8 @@ struct PenetrationSummary {
 
 struct SynthHoiResult {
   std::size_t written = 0, failed = 0;
+  std::size_t skipped = 0;                      // already in OUT.unsplit (resume)
+  std::size_t other_parts = 0;                  // left to the other parts
   std::map<std::string, std::size_t> failures;  // by "system/category"
   PenetrationSummary placed, refined;
   SplitStoreResult split;

@@ -11,8 +11,10 @@
 #include <set>
 
 #include "components/catalog.hpp"
+#include "engine/entity_json.hpp"
 #include "engine/failure.hpp"
 #include "engine/source_file.hpp"
+#include "engine/store/merge_stores.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/synth_hoi.hpp"
 #include "product_util.hpp"
@@ -197,6 +199,55 @@ TEST(SynthHoi, SameStoreWhateverTheThreadCount) {
   EXPECT_EQ(
       test::run_python("compare_stores.py", (set.dir / "one") + " " + (set.dir / "two"), &out), 0)
       << out;
+}
+
+TEST(SynthHoi, ResumeAddsTheMissingSamplesAndPartsMergeToTheWhole) {
+  // 3 samples, then --resume with 6: the set equals a run of 6 in one go; so do parts 0/2 and
+  // 1/2 merged. Samples are compared component by component (JSON), Provenance times fixed.
+  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  SynthSet set;
+  SynthHoiOptions o = set.options;
+  o.out_store = set.dir / "whole";
+  o.samples = 6;
+  const SynthHoiResult whole = synth_hoi(o);
+  o.out_store = set.dir / "resumed";
+  o.samples = 3;
+  synth_hoi(o);
+  o.samples = 6;
+  o.resume = true;
+  const SynthHoiResult resumed = synth_hoi(o);
+  EXPECT_EQ(resumed.skipped, 3u);
+  EXPECT_EQ(resumed.written, 3u);
+  EXPECT_EQ(resumed.split.train + resumed.split.test, whole.split.train + whole.split.test);
+  o.resume = false;
+  MergeOptions merge;
+  for (int i = 0; i < 2; ++i) {
+    o.part = Part{i, 2};
+    o.out_store = set.dir / ("part" + std::to_string(i));
+    const SynthHoiResult r = synth_hoi(o);
+    EXPECT_EQ(r.written + r.other_parts, 6u);
+    merge.inputs.push_back(o.out_store);
+  }
+  merge.output = set.dir / "merged";
+  merge_stores(merge, component_catalog());
+  unsetenv("SOURCE_DATE_EPOCH");
+
+  StoreReader a(set.dir / "whole", component_catalog()),
+      b(set.dir / "resumed", component_catalog()),
+      unsplit(set.dir / "whole.unsplit", component_catalog()),
+      merged(set.dir / "merged", component_catalog());
+  ASSERT_EQ(a.ids().size(), 6u);
+  ASSERT_EQ(b.ids().size(), 6u);
+  ASSERT_EQ(merged.ids().size(), 6u);
+  for (EntityId id : a.ids()) {
+    EntityRecord x, y, u, m;
+    a.read(id, x);
+    b.read(id, y);
+    EXPECT_EQ(entity_to_json(x, component_catalog()), entity_to_json(y, component_catalog())) << id;
+    unsplit.read(id, u);
+    merged.read(id, m);
+    EXPECT_EQ(entity_to_json(u, component_catalog()), entity_to_json(m, component_catalog())) << id;
+  }
 }
 
 TEST(SynthHoi, PenetrationAgainstTheClosedFormOnASphereAndTooDeepSamplesFail) {
