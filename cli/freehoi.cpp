@@ -317,6 +317,55 @@ int cmd_hand(const std::string& model_name, const std::string& parts_png, const 
 }
 
 int cmd_evaluate(const EvaluateOptions& o, const std::string& format, const std::string& out,
+                 const std::string& per_sample);
+
+// Several --pred: one evaluation each against the same ground truth, one table row each.
+int cmd_evaluate_methods(EvaluateOptions o, const std::vector<std::string>& preds,
+                         const std::vector<std::string>& names, const std::string& format,
+                         const std::string& out) {
+  std::vector<EvaluationReport> reports;
+  std::vector<EvaluationRow> rows;
+  for (std::size_t i = 0; i < preds.size(); ++i) {
+    o.prediction_store = preds[i];
+    o.method = names.empty() ? preds[i] : names[i];
+    reports.push_back(evaluate_stores(o));
+    rows.push_back(reports.back().overall);
+    if (reports.back().interrupted) return kExitInterrupted;
+  }
+  std::string text;
+  if (format == "json") {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& r : reports) j.push_back(nlohmann::json::parse(r.json()));
+    text = j.dump(2) + "\n";
+  } else if (format == "csv") {
+    for (std::size_t i = 0; i < reports.size(); ++i) {
+      const std::string c = reports[i].csv();
+      text += i == 0 ? c : c.substr(c.find('\n') + 1);  // one header
+    }
+  } else {
+    text = table1_markdown(rows) + "\n";
+    for (const auto& r : reports)
+      text += r.overall.name + ": " + std::to_string(r.predictions) + " predictions, " +
+              std::to_string(r.matched) + " matched, " + std::to_string(r.failed) + " failed\n";
+    text += "P-FID features: " + reports.front().features +
+            "; per action group: evaluate one --pred at a time\n";
+  }
+  if (out.empty()) {
+    std::cout << text;
+  } else {
+    std::ofstream(out) << text;
+    std::printf("wrote %s\n", out.c_str());
+  }
+  bool matched = true;
+  for (const auto& r : reports) {
+    for (const auto& e : r.errors)
+      std::fprintf(stderr, "freehoi evaluate (%s): %s\n", r.overall.name.c_str(), e.c_str());
+    matched = matched && r.matched > 0;
+  }
+  return matched ? 0 : 1;
+}
+
+int cmd_evaluate(const EvaluateOptions& o, const std::string& format, const std::string& out,
                  const std::string& per_sample) {
   const EvaluationReport r = evaluate_stores(o);
   if (!per_sample.empty()) {
@@ -588,15 +637,18 @@ int main(int argc, char** argv) {
       "the paper's Table 1 (P-IoU, P-F1, MPVPE, PD, PV, entropy, cluster size, P-FID, "
       "contact ratio; per action group when present) for a prediction store against a "
       "ground-truth store, matched by entity id");
+  std::vector<std::string> ev_preds, ev_names;
   evaluate
-      ->add_option("--pred", ev.prediction_store,
-                   "store of predictions (HandVertices, Joints21, PartContacts or ContactMaps)")
+      ->add_option("--pred", ev_preds,
+                   "store of predictions (HandVertices, Joints21, PartContacts or ContactMaps); "
+                   "repeat it (with --name each) for one table row per method, e.g. TOUCH and "
+                   "TOUCH without TTA")
       ->required();
   evaluate
       ->add_option("--gt", ev.ground_truth_store,
                    "store of ground truth (HandVertices, PartContacts or ContactMaps, ObjectMesh)")
       ->required();
-  evaluate->add_option("--name", ev.method, "method name for the table row");
+  evaluate->add_option("--name", ev_names, "method name for the table row (one per --pred)");
   evaluate->add_option("--format", ev_format, "md, csv or json")
       ->check(CLI::IsMember({"md", "csv", "json"}));
   evaluate->add_option("--out", ev_out, "write the table to this file");
@@ -999,6 +1051,17 @@ int main(int argc, char** argv) {
     if (*evaluate) {
       ev.metrics.pv_convention = pv == "halo" ? PvConvention::kHalo : PvConvention::kGraspTta;
       ev.metrics.pv_pitch_m = pitch_mm * 1e-3;
+      if (!ev_names.empty() && ev_names.size() != ev_preds.size())
+        throw std::invalid_argument("evaluate: " + std::to_string(ev_names.size()) +
+                                    " --name for " + std::to_string(ev_preds.size()) +
+                                    " --pred (give one name per prediction store, or none)");
+      if (ev_preds.size() > 1) {
+        if (!per_sample.empty())
+          throw std::invalid_argument("evaluate: --per-sample takes a single --pred");
+        return cmd_evaluate_methods(ev, ev_preds, ev_names, ev_format, ev_out);
+      }
+      ev.prediction_store = ev_preds.front();
+      if (!ev_names.empty()) ev.method = ev_names.front();
       return cmd_evaluate(ev, ev_format, ev_out, per_sample);
     }
     if (*render_cmd) return cmd_render(store, id, out, render_size);

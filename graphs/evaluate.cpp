@@ -170,15 +170,24 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
-std::string EvaluationReport::markdown() const {
+std::string table1_markdown(const std::vector<EvaluationRow>& rows) {
   std::ostringstream o;
   o << "| Method | samples |";
   for (const auto& c : columns()) o << " " << c.header << " |";
   o << "\n|---|---:|";
   for (std::size_t i = 0; i < columns().size(); ++i) o << "---:|";
-  o << "\n| " << overall.name << " | " << overall.samples << " |";
-  for (const auto& c : columns()) o << " " << fmt(overall.*c.field, c.digits) << " |";
   o << "\n";
+  for (const auto& r : rows) {
+    o << "| " << r.name << " | " << r.samples << " |";
+    for (const auto& c : columns()) o << " " << fmt(r.*c.field, c.digits) << " |";
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string EvaluationReport::markdown() const {
+  std::ostringstream o;
+  o << table1_markdown({overall});
   if (!per_verb.empty()) {
     o << "\nPer action group (the paper's per-verb table):\n\n| metric |";
     for (const auto& r : per_verb) o << " " << r.name << " |";

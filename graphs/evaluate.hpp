@@ -63,4 +63,7 @@ struct EvaluationReport {
 
 EvaluationReport evaluate_stores(const EvaluateOptions& options);
 
+// Table 1 with one row per method (each an EvaluationReport's overall row), in Markdown.
+std::string table1_markdown(const std::vector<EvaluationRow>& rows);
+
 }  // namespace freehoi

@@ -91,6 +91,39 @@ TEST(Cli, HandRenderAndEvaluate) {
       << out;
   EXPECT_NE(out.find("| Method | samples | P-IoU"), std::string::npos) << out;
   EXPECT_NE(out.find("grasptta"), std::string::npos) << out;
+
+  // Several methods, one row each (Table 1's TOUCH / without TTA rows): each row is that
+  // store's own evaluation; the ground truth against itself has MPVPE 0 and P-IoU 1.
+  ASSERT_EQ(test::run_command(kBin + " evaluate --no-progress --format json --pred " +
+                                  (dir / "pred") + " --name noisy --pred " + (dir / "gt") +
+                                  " --name truth --gt " + (dir / "gt") + " --out " +
+                                  (dir / "two.json"),
+                              &out),
+            0)
+      << out;
+  std::ifstream two_file(dir / "two.json");
+  const auto two = nlohmann::json::parse(two_file);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0]["overall"]["name"], "noisy");
+  for (const char* c : {"p_iou", "mpvpe_mm", "pd_cm", "pv_cm3"})
+    EXPECT_DOUBLE_EQ(two[0]["overall"][c].get<double>(), j["overall"][c].get<double>()) << c;
+  EXPECT_EQ(two[1]["overall"]["name"], "truth");
+  EXPECT_DOUBLE_EQ(two[1]["overall"]["mpvpe_mm"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(two[1]["overall"]["p_iou"].get<double>(), 1.0);
+  ASSERT_EQ(test::run_command(kBin + " evaluate --no-progress --pred " + (dir / "pred") +
+                                  " --name noisy --pred " + (dir / "gt") + " --name truth --gt " +
+                                  (dir / "gt"),
+                              &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("| noisy | 3 |"), std::string::npos) << out;
+  EXPECT_NE(out.find("| truth | 3 | 1.000 |"), std::string::npos) << out;
+  EXPECT_NE(test::run_command(kBin + " evaluate --no-progress --pred " + (dir / "pred") +
+                                  " --pred " + (dir / "gt") + " --name one --gt " + (dir / "gt") +
+                                  " 2>&1",
+                              &out),
+            0);
+  EXPECT_NE(out.find("1 --name for 2 --pred"), std::string::npos) << out;
 }
 
 }  // namespace
