@@ -106,7 +106,7 @@ target_link_libraries(freehoi_pointcloud PUBLIC Eigen3::Eigen
 # Systems and graphs of the pipeline stages.
 add_library(freehoi_systems
   components/catalog.cpp
-  systems/data/data_dir.cpp
+  systems/data/data_dir.cpp systems/data/feature_file.cpp
   systems/mesh/mesh_file.cpp systems/mesh/import_mesh.cpp systems/mesh/sample_points.cpp
   systems/mesh/export_mesh.cpp systems/mesh/seal.cpp systems/mesh/mesh_distance.cpp
   systems/contact/contact_map.cpp systems/contact/part_contacts.cpp

@@ -827,6 +827,11 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--epochs", tr.epochs, "epochs per stage (default 10)");
   train_cmd->add_option("--batch", tr.batch, "samples per step (default 32)");
   train_cmd->add_option("--lr", tr.lr, "Adam learning rate (default 1e-4)");
+  train_cmd->add_option(
+      "--text-features", tr.text_features,
+      "HDF5 file of caption features computed outside (e.g. Qwen-7B's 4096-d): ssc/ids, "
+      "ssc/features (N, D), dsc/ids, dsc/features by entity id; projected to 512 by the paper's "
+      "MLP + GELU + LayerNorm instead of the built-in hashed-n-gram encoder");
   train_cmd->add_option("--seed", tr.seed, "seed of weights, batches, noise (default 0)");
   train_cmd->add_option("--threads", tr.threads, "libtorch and oneTBB threads (default 1)");
   train_cmd->add_option("--checkpoint-every", tr.checkpoint_every, "steps (default 100)");
@@ -853,6 +858,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"train", "test", "all"}));
   generate_cmd->add_option("--objects", gen.objects_store, "or: a store of objects (ObjectPoints) ...");
   generate_cmd->add_option("--text", gen.text, "... and one caption for all of them");
+  generate_cmd->add_option("--text-features", gen.text_features,
+                           "for a run trained with --text-features: the same kind of file, with "
+                           "rows for the --captions store's samples");
   generate_cmd->add_option("--samples", gen.samples, "generations per input (default 1)");
   generate_cmd->add_flag("!--no-tta", gen.tta,
                          "no test-time adaptation (by default each hand's pose is optimised "

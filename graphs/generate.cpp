@@ -11,6 +11,7 @@
 #include "engine/store/store_reader.hpp"
 #include "systems/contact/contact_map.hpp"
 #include "systems/contact/part_contacts.hpp"
+#include "systems/data/feature_file.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/hand/pose_hand_system.hpp"
 #include "systems/touch/generate_system.hpp"
@@ -22,7 +23,13 @@ namespace {
 // The inputs, K times each. Keeps a reference to the reader, which must outlive it.
 class GenerationSource final : public EntitySource {
  public:
-  GenerationSource(StoreReader& reader, const GenerateOptions& o) : reader_(reader), o_(o) {
+  GenerationSource(StoreReader& reader, const GenerateOptions& o,
+                   std::shared_ptr<CaptionFeatureHandoff> handoff)
+      : reader_(reader), o_(o), handoff_(std::move(handoff)) {
+    if (handoff_) {
+      ssc_ = read_feature_group(o.text_features, "ssc");
+      dsc_ = read_feature_group(o.text_features, "dsc");
+    }
     const std::uint8_t want = o.split == "train"  ? static_cast<std::uint8_t>(SplitKind::kTrain)
                               : o.split == "test" ? static_cast<std::uint8_t>(SplitKind::kTest)
                                                   : 0;
@@ -66,6 +73,17 @@ class GenerationSource final : public EntitySource {
       s.key = key;
       out.emplace(s);
     }
+    // The source sample's caption features, for the generate system (absent: it fails the
+    // entity with a TextFeatures error).
+    if (handoff_) {
+      const auto a = ssc_.find(id), b = dsc_.find(id);
+      if (a != ssc_.end() && b != dsc_.end()) {
+        CaptionFeatures f;
+        f.ssc.assign(a->second.data(), a->second.data() + a->second.size());
+        f.dsc.assign(b->second.data(), b->second.data() + b->second.size());
+        handoff_->put(out.id(), std::move(f));
+      }
+    }
     return true;
   }
   std::int64_t size_hint() const override {
@@ -75,6 +93,8 @@ class GenerationSource final : public EntitySource {
  private:
   StoreReader& reader_;
   const GenerateOptions& o_;
+  std::shared_ptr<CaptionFeatureHandoff> handoff_;
+  FeatureTable ssc_, dsc_;
   std::vector<EntityId> ids_;
   std::size_t next_ = 0;
   int k_ = 0;
@@ -95,7 +115,15 @@ GenerateResult generate_store(const GenerateOptions& o) {
   Scheduler graph;
   if (o.tta_iterations < 1)
     throw std::runtime_error("generate: --tta-iterations must be at least 1");
-  graph.add(make_touch_generate_system(generator, o.seed));
+  std::shared_ptr<CaptionFeatureHandoff> handoff;
+  if (!o.text_features.empty()) {
+    if (!o.text.empty())
+      throw std::runtime_error(
+          "generate: --text-features gives features per captions-store sample; it does not go "
+          "with --text");
+    handoff = std::make_shared<CaptionFeatureHandoff>();
+  }
+  graph.add(make_touch_generate_system(generator, o.seed, handoff));
   if (o.tta) graph.add(make_tta_system(model, tta_settings(o.tta_iterations)));
   graph.add(make_pose_hand_system(model));
   graph.add(make_contact_map_system());
@@ -103,7 +131,7 @@ GenerateResult generate_store(const GenerateOptions& o) {
 
   StoreReader reader(o.captions_store.empty() ? o.objects_store : o.captions_store,
                      component_catalog());
-  GenerationSource source(reader, o);
+  GenerationSource source(reader, o, handoff);
   StoreWriter store(o.out_store, component_catalog(), OpenMode::kCreate, o.write);
   PipelineOptions run;
   run.name = "generate";

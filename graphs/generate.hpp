@@ -28,9 +28,12 @@ struct GenerateOptions {
   std::string split = "test";  // ... of this split: train, test or all
   std::string objects_store;   // or: objects (ObjectPoints) ...
   std::string text;            // ... and one caption
-  int samples = 1;             // K generations per input
-  bool tta = true;             // test-time adaptation of each generated hand ...
-  int tta_iterations = 500;    // ... over this many iterations
+  // For a run trained on text features from outside: the feature file (feature_file.hpp,
+  // groups ssc and dsc) with a row for every captions-store sample generated from.
+  std::string text_features;
+  int samples = 1;           // K generations per input
+  bool tta = true;           // test-time adaptation of each generated hand ...
+  int tta_iterations = 500;  // ... over this many iterations
   std::string out_store;
   std::string hand = "builtin-right";
   std::uint64_t seed = 0;

@@ -23,6 +23,7 @@ class Config:
         self.hand_vertices = 0
         self.text_dim = 512
         self.hash_buckets = 8192
+        self.external_text_dim = 0  # > 0: caption features from outside, through TextProjection
         self.point_width = 256
         self.cvae_latent = 64
         self.kl_weight = 0.01
@@ -185,10 +186,24 @@ class DiffusionTransformer(nn.Module):
         return self.token_out(self.out_norm(x))
 
 
+class TextProjection(nn.Module):
+    """Caption features from outside (e.g. Qwen-7B's 4096) to text_dim: Linear, GELU, LayerNorm."""
+
+    def __init__(self, in_features, c):
+        super().__init__()
+        self.linear = nn.Linear(in_features, c.text_dim)
+        self.norm = nn.LayerNorm(c.text_dim)
+
+    def forward(self, features):
+        return self.norm(F.gelu(self.linear(features)))
+
+
 class TouchNet(nn.Module):
     def __init__(self, c):
         super().__init__()
         self.text = TextEncoder(c)
+        if c.external_text_dim > 0:
+            self.text_projection = TextProjection(c.external_text_dim, c)
         self.object_cvae = ContactCvae(6, True, c)
         self.hand_cvae = ContactCvae(4, False, c)
         self.diffusion = DiffusionTransformer(c)

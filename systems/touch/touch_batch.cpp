@@ -37,7 +37,10 @@ std::vector<torch::Tensor> stage_parameters(TouchNetImpl& net, const std::string
     for (const auto& t : m.parameters()) p.push_back(t);
   };
   if (stage == "cvae") {
-    add(*net.text);
+    if (net.text_projection)
+      add(*net.text_projection);
+    else
+      add(*net.text);
     add(*net.object_cvae);
     add(*net.hand_cvae);
   } else {
@@ -94,7 +97,30 @@ TouchBatch collate(const std::vector<const TouchSample*>& samples, const HandMod
   out.x0 = torch::cat({pose, rot, transl}, 1).contiguous();
   text_tokens(ssc, config.hash_buckets, out.ssc_tokens, out.ssc_offsets);
   text_tokens(dsc, config.hash_buckets, out.dsc_tokens, out.dsc_offsets);
+  if (config.external_text_dim > 0) {
+    const std::int64_t d = config.external_text_dim;
+    out.ssc_features = torch::empty({b, d});
+    out.dsc_features = torch::empty({b, d});
+    for (std::int64_t i = 0; i < b; ++i) {
+      const TouchSample& s = *samples[static_cast<std::size_t>(i)];
+      if (static_cast<std::int64_t>(s.ssc_features.size()) != d ||
+          static_cast<std::int64_t>(s.dsc_features.size()) != d)
+        throw std::invalid_argument("collate: sample " + std::to_string(s.id) + " has " +
+                                    std::to_string(s.ssc_features.size()) +
+                                    " text features, the model takes " + std::to_string(d));
+      out.ssc_features[i] = torch::from_blob(const_cast<float*>(s.ssc_features.data()), {d});
+      out.dsc_features[i] = torch::from_blob(const_cast<float*>(s.dsc_features.data()), {d});
+    }
+  }
   return out;
+}
+
+std::pair<torch::Tensor, torch::Tensor> caption_features(TouchNetImpl& net,
+                                                         const TouchBatch& batch) {
+  if (net.text_projection)
+    return {net.text_projection(batch.ssc_features), net.text_projection(batch.dsc_features)};
+  return {net.text(batch.ssc_tokens, batch.ssc_offsets),
+          net.text(batch.dsc_tokens, batch.dsc_offsets)};
 }
 
 torch::Tensor tokens_to_hand_parameters(const torch::Tensor& x0, const torch::Tensor& beta,
@@ -107,7 +133,8 @@ torch::Tensor tokens_to_hand_parameters(const torch::Tensor& x0, const torch::Te
 }
 
 CvaeLoss cvae_loss(TouchNetImpl& net, const TouchBatch& batch) {
-  auto f_dsc = net.text(batch.dsc_tokens, batch.dsc_offsets);
+  auto f_dsc = net.text_projection ? net.text_projection(batch.dsc_features)
+                                   : net.text(batch.dsc_tokens, batch.dsc_offsets);
   auto [obj_logits, obj_mu, obj_logvar] =
       net.object_cvae(batch.object, batch.scale, f_dsc, batch.object_contact);
   auto hand_in = torch::cat({batch.hand_rest, batch.hand_part_mask.unsqueeze(-1)}, -1);
@@ -131,8 +158,7 @@ DenoiserInputs denoiser_inputs(TouchNetImpl& net, const TouchBatch& batch,
   in.scale = batch.scale;
   {
     torch::NoGradGuard no_grad;
-    in.ssc = net.text(batch.ssc_tokens, batch.ssc_offsets);
-    in.dsc = net.text(batch.dsc_tokens, batch.dsc_offsets);
+    std::tie(in.ssc, in.dsc) = caption_features(net, batch);
   }
   in.keep = torch::ones({batch.x0.size(0), 5});
   return in;

@@ -8,6 +8,7 @@
 //   hand_part_mask, hand_contact (B, N_H) 0/1 float
 //   x0 (B, 17, 3) the hand tokens (touch_config.hpp); beta (B, 10)
 //   ssc_tokens / dsc_tokens (sum of lengths,) int64 with their offsets (B,) int64
+//   ssc_features / dsc_features (B, D) float: features from outside (external_text_dim D > 0)
 #pragma once
 
 #include <torch/torch.h>
@@ -24,13 +25,19 @@ namespace freehoi::touch {
 struct TouchBatch {
   torch::Tensor object, object_contact, scale, hand_rest, hand_part_mask, hand_contact, x0, beta;
   torch::Tensor ssc_tokens, ssc_offsets, dsc_tokens, dsc_offsets;
+  torch::Tensor ssc_features, dsc_features;
 };
+
+// F_SSC and F_DSC (B, text_dim): the built-in encoder over the tokens, or TextProjection of the
+// features from outside when the model takes them.
+std::pair<torch::Tensor, torch::Tensor> caption_features(TouchNetImpl& net,
+                                                         const TouchBatch& batch);
 
 // The hand model's rest vertices, centred, in units of 10 cm: (N_H, 3).
 torch::Tensor hand_rest_vertices(const HandModel& hand);
 
-// The parameters a stage trains: "cvae" the text encoder and both CVAEs, else the diffusion
-// transformer.
+// The parameters a stage trains: "cvae" the text encoder (or projection) and both CVAEs, else
+// the diffusion transformer.
 std::vector<torch::Tensor> stage_parameters(TouchNetImpl& net, const std::string& stage);
 
 TouchBatch collate(const std::vector<const TouchSample*>& samples, const HandModel& hand,

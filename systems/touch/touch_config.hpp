@@ -21,6 +21,10 @@ struct TouchConfig {
   // Text features (built-in encoder: hashed words and word bigrams into a learned table).
   int text_dim = 512;
   int hash_buckets = 8192;
+  // Text features computed outside instead (a feature file, systems/data/feature_file.hpp: one
+  // D-dimensional vector per caption, e.g. Qwen-7B's 4096): D, projected to text_dim by
+  // TextProjection (Linear, GELU, LayerNorm). 0: the built-in encoder.
+  int external_text_dim = 0;
 
   // PointNet (shared per-point MLP 64-128-width, max pooling) and the contact CVAEs.
   int point_width = 256;

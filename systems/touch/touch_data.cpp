@@ -1,6 +1,7 @@
 #include "systems/touch/touch_data.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "components/captions.hpp"
@@ -12,6 +13,7 @@
 #include "components/split.hpp"
 #include "engine/entity_record.hpp"
 #include "engine/store/store_reader.hpp"
+#include "systems/data/feature_file.hpp"
 #include "systems/hand/hand_parts.hpp"
 
 namespace freehoi {
@@ -30,6 +32,34 @@ std::array<bool, 17> hand_parts_named(const std::vector<std::string>& names) {
       if (name == kHandPartNames[static_cast<std::size_t>(p)])
         named[static_cast<std::size_t>(p)] = true;
   return named;
+}
+
+int attach_text_features(TouchData& data, const std::string& path) {
+  const FeatureTable ssc = read_feature_group(path, "ssc"), dsc = read_feature_group(path, "dsc");
+  if (ssc.empty() || dsc.empty())
+    throw std::runtime_error("features file " + path + ": the ssc and dsc groups need rows");
+  const auto dim = ssc.begin()->second.size();
+  for (const auto* t : {&ssc, &dsc})
+    for (const auto& [id, row] : *t)
+      if (row.size() != dim)
+        throw std::runtime_error("features file " + path + ": entity " + std::to_string(id) +
+                                 " has " + std::to_string(row.size()) + " features, others " +
+                                 std::to_string(dim));
+  std::vector<TouchSample> kept;
+  for (TouchSample& s : data.samples) {
+    const auto a = ssc.find(s.id), b = dsc.find(s.id);
+    if (a == ssc.end() || b == dsc.end()) {
+      data.skipped.push_back(
+          {s.id, s.key, "TextFeatures",
+           std::string("no ") + (a == ssc.end() ? "ssc" : "dsc") + " features in " + path});
+      continue;
+    }
+    s.ssc_features.assign(a->second.data(), a->second.data() + dim);
+    s.dsc_features.assign(b->second.data(), b->second.data() + dim);
+    kept.push_back(std::move(s));
+  }
+  data.samples = std::move(kept);
+  return static_cast<int>(dim);
 }
 
 TouchData load_touch_samples(const std::string& store_dir, int object_points,

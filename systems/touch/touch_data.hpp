@@ -31,7 +31,8 @@ struct TouchSample {
   std::vector<std::uint8_t> hand_part_mask;  // (N_H,) from the DSC's hand parts
   std::array<float, 61> hand{};  // beta 10, pose 45, global rotation 3, translation 3 (metres)
   std::string ssc, dsc;          // dsc: general, physical and contact sentences joined
-  std::uint8_t split = 0;        // SplitKind (0 when the store has no Split)
+  std::vector<float> ssc_features, dsc_features;  // (D,) each, from a feature file, else empty
+  std::uint8_t split = 0;                         // SplitKind (0 when the store has no Split)
 };
 
 struct TouchSampleProblem {
@@ -55,6 +56,12 @@ std::array<bool, 17> hand_parts_named(const std::vector<std::string>& names);
 // the hand model's per-vertex part labels (its size is N_H). `split`: 0 takes every sample,
 // otherwise only those of that SplitKind (stores without Split count as train).
 // Throws std::runtime_error when the store cannot be opened.
+// Gives each sample its captions' features from a feature file (systems/data/feature_file.hpp,
+// groups "ssc" and "dsc", rows by entity id). A sample without both moves to `skipped`
+// (component "TextFeatures"). Returns D. Throws std::runtime_error for a bad file, or groups of
+// different D.
+int attach_text_features(TouchData& data, const std::string& path);
+
 TouchData load_touch_samples(const std::string& store_dir, int object_points,
                              const std::vector<int>& hand_labels, std::uint8_t split = 0);
 

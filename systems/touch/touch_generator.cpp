@@ -71,8 +71,8 @@ const TouchConfig& TouchGenerator::config() const { return impl_->config; }
 
 TouchGenerated TouchGenerator::generate(const ObjectPoints& pts, const std::string& ssc,
                                         const std::string& dsc,
-                                        const std::array<bool, 17>& hand_parts,
-                                        std::uint64_t seed) const {
+                                        const std::array<bool, 17>& hand_parts, std::uint64_t seed,
+                                        const CaptionFeatures* features) const {
   using torch::indexing::Slice;
   const auto& c = impl_->config;
   auto& net = *impl_->net;
@@ -82,11 +82,25 @@ TouchGenerated TouchGenerator::generate(const ObjectPoints& pts, const std::stri
                                 " points, the model was trained on " + std::to_string(n));
   torch::NoGradGuard no_grad;
   auto gen = at::make_generator<at::CPUGeneratorImpl>(seed);
-  auto text = [&](const std::string& s) {
+  if ((c.external_text_dim > 0) != (features != nullptr))
+    throw TextFeaturesError(
+        c.external_text_dim > 0
+            ? "the run was trained on text features from outside (" +
+                  std::to_string(c.external_text_dim) + " values); give them (--text-features)"
+            : std::string("the run uses its built-in text encoder; it takes no text features"));
+  auto text = [&](const std::string& s, const std::vector<float>* values) {
+    if (values) {
+      if (static_cast<int>(values->size()) != c.external_text_dim)
+        throw TextFeaturesError(std::to_string(values->size()) + " values, the run takes " +
+                                std::to_string(c.external_text_dim));
+      return net.text_projection(
+          torch::from_blob(const_cast<float*>(values->data()), {1, c.external_text_dim}));
+    }
     const auto ids = text_hash_tokens(s, c.hash_buckets);
     return net.text(torch::tensor(ids, torch::kInt64), torch::zeros({1}, torch::kInt64));
   };
-  const auto f_ssc = text(ssc), f_dsc = text(dsc);
+  const auto f_ssc = text(ssc, features ? &features->ssc : nullptr),
+             f_dsc = text(dsc, features ? &features->dsc : nullptr);
   auto object = torch::empty({1, n, 6});
   object.index_put_({0, Slice(), Slice(0, 3)},
                     torch::from_blob(const_cast<float*>(pts.points.data()), {n, 3}));

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,17 @@ struct TouchGenerated {
   int diffusion_steps = 0;
 };
 
+// The features of a sample's captions computed outside (systems/data/feature_file.hpp), for
+// a run trained with them (TouchConfig::external_text_dim values each).
+struct CaptionFeatures {
+  std::vector<float> ssc, dsc;
+};
+
+// Text features missing, not wanted, or of the wrong size for the run.
+struct TextFeaturesError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
 class TouchGenerator {
  public:
   // Loads RUN/config.json and the model of RUN/latest (or of `checkpoint`, a folder under
@@ -40,9 +52,11 @@ class TouchGenerator {
   // points: the sample's ObjectPoints (N_O rows, as the run was trained on); hand_parts: the
   // 17 parts the DSC names (the hand CVAE's part mask). Throws std::invalid_argument on a
   // point count the model was not made for. Safe to call from several threads at once.
+  // `features`: the captions' features from outside; required by a run trained with them (the
+  // texts are then unused), refused by one that was not (TextFeaturesError).
   TouchGenerated generate(const ObjectPoints& points, const std::string& ssc,
                           const std::string& dsc, const std::array<bool, 17>& hand_parts,
-                          std::uint64_t seed) const;
+                          std::uint64_t seed, const CaptionFeatures* features = nullptr) const;
 
   const TouchConfig& config() const;
 

@@ -216,6 +216,8 @@ torch::Tensor DiffusionTransformerImpl::forward(const DenoiserInputs& in) {
 
 TouchNetImpl::TouchNetImpl(const TouchConfig& c) : config(c) {
   text = register_module("text", TextEncoder(c));
+  if (c.external_text_dim > 0)
+    text_projection = register_module("text_projection", TextProjection(c.external_text_dim, c));
   object_cvae = register_module("object_cvae", ContactCvae(6, true, c));
   hand_cvae = register_module("hand_cvae", ContactCvae(4, false, c));
   diffusion = register_module("diffusion", DiffusionTransformer(c));

@@ -133,11 +133,14 @@ struct DiffusionTransformerImpl : torch::nn::Module {
 TORCH_MODULE(DiffusionTransformer);
 
 // The whole model: the shared text encoder, the two contact CVAEs, the diffusion transformer
-// and the refiner (the same architecture, trained after it with it frozen).
+// and the refiner (the same architecture, trained after it with it frozen). With
+// config.external_text_dim > 0 the captions' features come from outside through
+// `text_projection` (registered only then); the built-in encoder stays, unused.
 struct TouchNetImpl : torch::nn::Module {
   explicit TouchNetImpl(const TouchConfig& config);
   TouchConfig config;
   TextEncoder text{nullptr};
+  TextProjection text_projection{nullptr};
   ContactCvae object_cvae{nullptr}, hand_cvae{nullptr};
   DiffusionTransformer diffusion{nullptr}, refiner{nullptr};
 };

@@ -172,6 +172,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     opt.lr = c.at("lr").get<double>();
     opt.seed = c.at("seed").get<std::uint64_t>();
     opt.hand = c.at("hand").get<std::string>();
+    opt.text_features = c.value("text_features", std::string());
   }
   auto labelled = labelled_hand(opt.hand);
   const HandModel& hand = labelled->model;
@@ -184,6 +185,14 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
 
   TouchData data = load_touch_samples(opt.data_store, opt.config.object_points, labelled->labels,
                                       static_cast<std::uint8_t>(SplitKind::kTrain));
+  if (!opt.text_features.empty()) {
+    const int dim = attach_text_features(data, opt.text_features);
+    if (o.resume && opt.config.external_text_dim != dim)
+      throw std::runtime_error("train: " + opt.text_features + " has " + std::to_string(dim) +
+                               " text features, the run was made with " +
+                               std::to_string(opt.config.external_text_dim));
+    opt.config.external_text_dim = dim;
+  }
   for (const auto& p : data.skipped)
     std::cerr << "train: skipped entity " << p.id << " (" << p.key << "): " << p.component << " "
               << p.what << "\n";
@@ -230,9 +239,9 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     std::cerr << "train: resuming " << run.string() << " at step " << step << "/" << total << "\n";
   } else {
     fs::create_directories(run / "checkpoints");
-    json c{{"model", opt.config}, {"stage", opt.stage},    {"epochs", opt.epochs},
-           {"batch", opt.batch},  {"lr", opt.lr},          {"seed", opt.seed},
-           {"hand", opt.hand},    {"data", opt.data_store}};
+    json c{{"model", opt.config}, {"stage", opt.stage},     {"epochs", opt.epochs},
+           {"batch", opt.batch},  {"lr", opt.lr},           {"seed", opt.seed},
+           {"hand", opt.hand},    {"data", opt.data_store}, {"text_features", opt.text_features}};
     write_file_atomic(run / "config.json", c.dump(2) + "\n");
   }
 

@@ -40,6 +40,10 @@ struct TouchTrainOptions {
   int checkpoint_every = 100;    // steps (and always at the end)
   std::int64_t stop_after = -1;  // stop after this many steps in this call (tests); -1: run all
   std::string hand = "builtin-right";
+  // Caption features computed outside (feature_file.hpp, groups ssc and dsc by entity id)
+  // instead of the built-in text encoder: config.external_text_dim becomes their D; samples
+  // without a row are skipped. Kept in config.json, so --resume uses the same file.
+  std::string text_features;
   TouchConfig config;
   bool progress = true;
 };

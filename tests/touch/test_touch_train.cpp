@@ -7,10 +7,12 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "components/catalog.hpp"
 #include "components/hand_vertices.hpp"
 #include "engine/entity_record.hpp"
+#include "engine/failure.hpp"
 #include "engine/store/store_reader.hpp"
 #include "engine/store/store_writer.hpp"
 #include "graphs/generate.hpp"
@@ -308,6 +310,78 @@ TEST_F(TouchTrain, CorruptCheckpointIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("model.pt"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("cannot be read"), std::string::npos) << e.what();
   }
+}
+
+TEST_F(TouchTrain, TextFeaturesFromOutsideTrainTheProjectionAndDriveGeneration) {
+  // A feature file as h5py writes it (24-d rows by entity id; one sample has no dsc row): the
+  // run projects them (TextProjection) instead of the built-in encoder, skips the sample
+  // without features, learns the projection, and generation needs the same kind of file.
+  test::TempDir run;
+  StoreReader in(set() / "hoi", component_catalog());
+  const std::vector<EntityId> ids = in.ids();
+  {
+    std::ofstream f(run / "ids.txt");
+    for (EntityId id : ids) f << id << "\n";
+  }
+  std::string out;
+  ASSERT_EQ(test::run_python("write_text_features.py",
+                             (run / "ids.txt") + " " + (run / "text.h5") + " 24 2", &out),
+            0)
+      << out;
+  auto o = tiny(run / "run");
+  o.text_features = run / "text.h5";
+  o.epochs = 2;
+  testing::internal::CaptureStderr();
+  const TouchTrainResult r = train_touch(o);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(r.samples, 5u);
+  EXPECT_EQ(r.skipped, 1u);
+  EXPECT_NE(err.find(std::to_string(ids[2]) + " "), std::string::npos) << err;
+  EXPECT_NE(err.find("TextFeatures no dsc features"), std::string::npos) << err;
+  std::ifstream cfg(run / "run/config.json");
+  const auto config = nlohmann::json::parse(cfg);
+  EXPECT_EQ(config["model"]["external_text_dim"], 24);
+  EXPECT_EQ(config["text_features"], run / "text.h5");
+
+  // The projection's weights moved from their initial values (same seed, same init).
+  auto c = tiny("").config;
+  c.external_text_dim = 24;
+  torch::manual_seed(o.seed);
+  touch::TouchNet init(c), trained(c);
+  std::ifstream latest(run / "run/latest");
+  std::string name;
+  latest >> name;
+  torch::load(trained, run / ("run/checkpoints/" + name + "/model.pt"));
+  ASSERT_TRUE(trained->text_projection);
+  EXPECT_EQ(trained->text_projection->parameters().front().size(1), 24);
+  EXPECT_GT(
+      (trained->text_projection->parameters().front() - init->text_projection->parameters().front())
+          .abs()
+          .max()
+          .item<float>(),
+      1e-4);
+
+  GenerateOptions g;
+  g.model_run = run / "run";
+  g.captions_store = set() / "hoi";
+  g.split = "all";
+  g.tta = false;
+  g.progress = false;
+  g.text_features = run / "text.h5";
+  g.out_store = run / "gen";
+  const GenerateResult with = generate_store(g);
+  EXPECT_EQ(with.written, 6u);
+  EXPECT_EQ(with.failed, 1u);  // the sample without a dsc row
+  g.text_features.clear();
+  g.out_store = run / "gen-without";
+  const GenerateResult without = generate_store(g);
+  EXPECT_EQ(without.failed, 6u);
+  StoreReader gen(run / "gen-without", component_catalog());
+  EntityRecord e(gen.ids().front());
+  gen.read(e.id(), e);
+  ASSERT_TRUE(e.find<Failure>());
+  EXPECT_EQ(e.find<Failure>()->component, "TextFeatures");
+  EXPECT_NE(e.find<Failure>()->message.find("--text-features"), std::string::npos);
 }
 
 TEST_F(TouchTrain, BadSamplesAreSkippedWithTheirNames) {
