@@ -163,7 +163,8 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
 
   // The run's settings: from config.json when resuming, else from the options (written now).
   TouchTrainOptions opt = o;
-  if (o.resume && fs::exists(run / "config.json")) {
+  const bool resumed_config = o.resume && fs::exists(run / "config.json");
+  if (resumed_config) {
     const json c = read_json(run / "config.json");
     opt.config = c.at("model").get<TouchConfig>();
     opt.stage = c.at("stage").get<std::string>();
@@ -187,7 +188,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
                                       static_cast<std::uint8_t>(SplitKind::kTrain));
   if (!opt.text_features.empty()) {
     const int dim = attach_text_features(data, opt.text_features);
-    if (o.resume && opt.config.external_text_dim != dim)
+    if (resumed_config && opt.config.external_text_dim != dim)
       throw std::runtime_error("train: " + opt.text_features + " has " + std::to_string(dim) +
                                " text features, the run was made with " +
                                std::to_string(opt.config.external_text_dim));

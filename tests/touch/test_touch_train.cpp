@@ -331,6 +331,7 @@ TEST_F(TouchTrain, TextFeaturesFromOutsideTrainTheProjectionAndDriveGeneration) 
   auto o = tiny(run / "run");
   o.text_features = run / "text.h5";
   o.epochs = 2;
+  o.resume = true;  // on a new run folder, as a requeued job starts: a fresh run
   testing::internal::CaptureStderr();
   const TouchTrainResult r = train_touch(o);
   const std::string err = testing::internal::GetCapturedStderr();
