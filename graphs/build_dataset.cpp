@@ -1,8 +1,5 @@
 #include "graphs/build_dataset.hpp"
 
-#include <filesystem>
-#include <stdexcept>
-
 namespace freehoi {
 
 BuildDatasetResult build_dataset(const BuildDatasetOptions& o) {
@@ -26,13 +23,8 @@ BuildDatasetResult build_dataset(const BuildDatasetOptions& o) {
   more.on_summary = [&](const PipelineSummary& s) { r.reconstruct.finish(s, con.store_dir); };
   r.construct = construct(con, &more);
   if (r.construct.interrupted || !o.part.whole()) return r;  // a part: merge, then split
-  if (o.resume && std::filesystem::exists(o.store_dir)) {
-    if (!std::filesystem::exists(std::filesystem::path(o.store_dir) / "freehoi-store.json"))
-      throw std::runtime_error("build-dataset --resume: " + o.store_dir +
-                               " exists and is not a freehoi store; not replacing it");
-    std::filesystem::remove_all(o.store_dir);  // the split is made again from every sample
-  }
   SplitStoreOptions split;
+  split.replace_output = o.resume;  // the split is made again from every sample
   split.input_store = con.store_dir;
   split.output_store = o.store_dir;
   split.split = o.split;

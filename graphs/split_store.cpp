@@ -1,5 +1,7 @@
 #include "graphs/split_store.hpp"
 
+#include <filesystem>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "components/catalog.hpp"
@@ -9,7 +11,15 @@
 
 namespace freehoi {
 
+namespace fs = std::filesystem;
+
 SplitStoreResult split_store(const SplitStoreOptions& o) {
+  if (o.replace_output && fs::exists(o.output_store)) {
+    if (!fs::exists(fs::path(o.output_store) / "freehoi-store.json"))
+      throw std::runtime_error("split: " + o.output_store +
+                               " exists and is not a freehoi store; not replacing it");
+    fs::remove_all(o.output_store);
+  }
   StoreReader input(o.input_store, component_catalog());
   std::vector<SplitSample> samples;
   std::vector<std::string> keys_only = {"ClipMeta", "PartContacts", "Failure"};

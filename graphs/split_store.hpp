@@ -15,6 +15,10 @@ namespace freehoi {
 struct SplitStoreOptions {
   std::string input_store, output_store;
   SplitSettings split;
+  // The output may already be a store (an earlier split of the same samples, as --resume of
+  // build-dataset and synth-hoi leaves it): it is removed and made again. Anything else at
+  // the output path is refused, never removed.
+  bool replace_output = false;
   int threads = 0;
   bool progress = true;
 };

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <stdexcept>
 
 #include "components/catalog.hpp"
@@ -21,8 +20,6 @@
 #include "systems/recon/recon_systems.hpp"
 
 namespace freehoi {
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -112,14 +109,8 @@ SynthHoiResult synth_hoi(const SynthHoiOptions& o) {
   finish(r.refined);
   if (!o.part.whole()) return r;  // a part: merge the parts, then split
 
-  if (o.resume && fs::exists(o.out_store)) {
-    if (!fs::exists(fs::path(o.out_store) / "freehoi-store.json"))
-      throw std::runtime_error("synth-hoi --resume: " + o.out_store +
-                               " exists and is not a freehoi store; not replacing it");
-    fs::remove_all(o.out_store);  // the split is made again from every sample
-  }
-
   SplitStoreOptions split;
+  split.replace_output = o.resume;  // the split is made again from every sample
   split.input_store = unsplit;
   split.output_store = o.out_store;
   split.split = o.split;
