@@ -149,7 +149,8 @@ add_library(freehoi_touch
   systems/touch/text_hash.cpp systems/touch/touch_model.cpp systems/touch/hand_autograd.cpp
   systems/touch/touch_losses.cpp systems/touch/touch_data.cpp systems/touch/touch_batch.cpp
   systems/touch/loss_curve.cpp systems/touch/touch_train.cpp systems/touch/touch_generator.cpp
-  systems/touch/generate_system.cpp graphs/generate.cpp)
+  systems/touch/generate_system.cpp systems/touch/physics_autograd.cpp
+  systems/touch/refiner_scene.cpp graphs/generate.cpp)
 target_link_libraries(freehoi_touch PUBLIC freehoi_systems PRIVATE ${TORCH_LIBRARIES})
 target_compile_options(freehoi_touch PRIVATE ${TORCH_CXX_FLAGS})
 target_include_directories(freehoi_touch SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -815,23 +815,39 @@ int main(int argc, char** argv) {
   auto* train_cmd = app.add_subcommand(
       "train",
       "train TOUCH (paper §4) on a sample store with libtorch on the CPU: the contact CVAEs "
-      "(stage cvae), then the multi-level diffusion transformer (stage diffusion); checkpoints "
-      "every K steps, --resume continues the run. Text features come from the built-in "
-      "hashed-n-gram encoder (not Qwen-7B). The refiner stage is not built yet");
-  train_cmd->add_option("--data", tr.data_store, "store of samples (ObjectPoints, ManoParams, "
-                        "ContactMaps, Captions; the train split when it has Split)")->required();
+      "(stage cvae), then the multi-level diffusion transformer (stage diffusion), then the "
+      "refiner on the frozen diffusion's output with the physical losses (stage refiner); "
+      "checkpoints every K steps, --resume continues the run. Text features come from the "
+      "built-in hashed-n-gram encoder (not Qwen-7B) unless --text-features gives them");
+  train_cmd
+      ->add_option("--data", tr.data_store,
+                   "store of samples (ObjectPoints, ManoParams, "
+                   "ContactMaps, Captions; the train split when it has Split)")
+      ->required();
   train_cmd->add_option("--out", tr.run_dir, "run directory (checkpoints, loss.csv, loss.png)")
       ->required();
-  train_cmd->add_option("--stage", tr.stage, "cvae, diffusion or all (default all)")
-      ->check(CLI::IsMember({"cvae", "diffusion", "all"}));
+  train_cmd
+      ->add_option("--stage", tr.stage,
+                   "cvae, diffusion, refiner (with --from) or all (default all: the three)")
+      ->check(CLI::IsMember({"cvae", "diffusion", "refiner", "all"}));
+  train_cmd->add_option("--from", tr.init_from,
+                        "start a new run from the latest model of this run (and its model "
+                        "config), e.g. --stage refiner on a run whose diffusion is trained");
   train_cmd->add_option("--epochs", tr.epochs, "epochs per stage (default 10)");
   train_cmd->add_option("--batch", tr.batch, "samples per step (default 32)");
   train_cmd->add_option("--lr", tr.lr, "Adam learning rate (default 1e-4)");
+  train_cmd->add_option("--refiner-lr", tr.refiner_lr,
+                        "the refiner stage's learning rate (default: --lr); it starts from the "
+                        "trained diffusion, which a high rate undoes");
   train_cmd->add_option(
       "--text-features", tr.text_features,
       "HDF5 file of caption features computed outside (e.g. Qwen-7B's 4096-d): ssc/ids, "
       "ssc/features (N, D), dsc/ids, dsc/features by entity id; projected to 512 by the paper's "
       "MLP + GELU + LayerNorm instead of the built-in hashed-n-gram encoder");
+  train_cmd->add_option("--refiner-physics", tr.config.refiner_physics,
+                        "weight of L_refiner (the physical losses at the paper's weights) in "
+                        "the refiner's loss (default 0.1, measured; 1 is the paper's table "
+                        "read literally)");
   train_cmd->add_option("--seed", tr.seed, "seed of weights, batches, noise (default 0)");
   train_cmd->add_option("--threads", tr.threads, "libtorch and oneTBB threads (default 1)");
   train_cmd->add_option("--checkpoint-every", tr.checkpoint_every, "steps (default 100)");
@@ -848,20 +864,27 @@ int main(int argc, char** argv) {
   auto* generate_cmd = app.add_subcommand(
       "generate",
       "hands for objects and captions with a trained TOUCH run: contact maps from the CVAEs, "
-      "then DDPM sampling of the diffusion transformer, then test-time adaptation (no refiner "
-      "yet); the hands get contact maps and part contacts, ready for `freehoi evaluate`");
-  generate_cmd->add_option("--model", gen.model_run, "run directory of `freehoi train`")->required();
-  generate_cmd->add_option("--checkpoint", gen.checkpoint, "a folder of RUN/checkpoints (default: RUN/latest)");
+      "then DDPM sampling of the diffusion transformer, the refiner's pass (when the run "
+      "trained it), then test-time adaptation; the hands get contact maps and part contacts, "
+      "ready for `freehoi evaluate`");
+  generate_cmd->add_option("--model", gen.model_run, "run directory of `freehoi train`")
+      ->required();
+  generate_cmd->add_option("--checkpoint", gen.checkpoint,
+                           "a folder of RUN/checkpoints (default: RUN/latest)");
   generate_cmd->add_option("--captions", gen.captions_store,
                            "store of samples (ObjectPoints, Captions): their objects and captions");
-  generate_cmd->add_option("--split", gen.split, "with --captions: train, test or all (default test)")
+  generate_cmd
+      ->add_option("--split", gen.split, "with --captions: train, test or all (default test)")
       ->check(CLI::IsMember({"train", "test", "all"}));
-  generate_cmd->add_option("--objects", gen.objects_store, "or: a store of objects (ObjectPoints) ...");
+  generate_cmd->add_option("--objects", gen.objects_store,
+                           "or: a store of objects (ObjectPoints) ...");
   generate_cmd->add_option("--text", gen.text, "... and one caption for all of them");
   generate_cmd->add_option("--text-features", gen.text_features,
                            "for a run trained with --text-features: the same kind of file, with "
                            "rows for the --captions store's samples");
   generate_cmd->add_option("--samples", gen.samples, "generations per input (default 1)");
+  generate_cmd->add_flag("!--no-refiner", gen.refiner,
+                         "leave out the refiner's pass (Table 1's \"w/o refiner\" row)");
   generate_cmd->add_flag("!--no-tta", gen.tta,
                          "no test-time adaptation (by default each hand's pose is optimised "
                          "against L_phy + 10 L_cyc towards the contact CVAEs' maps)");
@@ -989,8 +1012,12 @@ int main(int argc, char** argv) {
     }
     if (*generate_cmd) {
       const GenerateResult r = generate_store(gen);
-      std::printf("generate: %zu samples written (%zu failed) to %s\n", r.written, r.failed,
-                  gen.out_store.c_str());
+      std::printf(
+          "generate: %zu samples written (%zu failed) to %s; refiner %s, test-time "
+          "adaptation %s\n",
+          r.written, r.failed, gen.out_store.c_str(),
+          r.refined ? "applied" : (gen.refiner ? "not trained in this run" : "off"),
+          gen.tta ? "on" : "off");
       return r.interrupted ? kExitInterrupted : 0;
     }
     if (*train_cmd) {
@@ -1006,10 +1033,11 @@ int main(int argc, char** argv) {
     }
     if (*synth_hoi_cmd) {
       const SynthHoiResult r = synth_hoi(shoi);
-      std::printf("synth-hoi: %zu samples written to %s%s, %zu failed, %zu already there, %zu left "
-                  "to other parts%s\n",
-                  r.written, shoi.out_store.c_str(), shoi.part.whole() ? ".unsplit" : "", r.failed,
-                  r.skipped, r.other_parts, r.interrupted ? ", INTERRUPTED" : "");
+      std::printf(
+          "synth-hoi: %zu samples written to %s%s, %zu failed, %zu already there, %zu left "
+          "to other parts%s\n",
+          r.written, shoi.out_store.c_str(), shoi.part.whole() ? ".unsplit" : "", r.failed,
+          r.skipped, r.other_parts, r.interrupted ? ", INTERRUPTED" : "");
       for (const auto& [why, n] : r.failures) std::printf("  failed in %s: %zu\n", why.c_str(), n);
       if (r.interrupted) return kExitInterrupted;
       std::printf(

@@ -123,7 +123,7 @@ GenerateResult generate_store(const GenerateOptions& o) {
           "with --text");
     handoff = std::make_shared<CaptionFeatureHandoff>();
   }
-  graph.add(make_touch_generate_system(generator, o.seed, handoff));
+  graph.add(make_touch_generate_system(generator, o.seed, handoff, o.refiner));
   if (o.tta) graph.add(make_tta_system(model, tta_settings(o.tta_iterations)));
   graph.add(make_pose_hand_system(model));
   graph.add(make_contact_map_system());
@@ -139,7 +139,9 @@ GenerateResult generate_store(const GenerateOptions& o) {
   run.run.threads = o.threads;
   run.run.batch = 1;
   const PipelineSummary s = run_to_store(graph, source, store, run);
-  return {s.stored, s.failed, s.interrupted};
+  GenerateResult result{s.stored, s.failed, s.interrupted};
+  result.refined = o.refiner && generator->has_refiner();
+  return result;
 }
 
 }  // namespace freehoi

@@ -4,6 +4,8 @@
 //   GenerationSource (sample x K) -> touch_generate -> tta -> pose_hand -> contact_map
 //     -> part_contacts -> store
 //
+// touch_generate includes the refiner's pass when the run trained the refiner and `refiner`
+// is on (`--no-refiner` leaves it out: Table 1's "w/o refiner" row).
 // tta is test-time adaptation (systems/touch/tta_system.hpp), left out with `tta = false`
 // (`--no-tta`).
 //
@@ -32,6 +34,7 @@ struct GenerateOptions {
   // groups ssc and dsc) with a row for every captions-store sample generated from.
   std::string text_features;
   int samples = 1;           // K generations per input
+  bool refiner = true;       // the refiner's pass, when the run trained one (--no-refiner)
   bool tta = true;           // test-time adaptation of each generated hand ...
   int tta_iterations = 500;  // ... over this many iterations
   std::string out_store;
@@ -44,6 +47,7 @@ struct GenerateOptions {
 
 struct GenerateResult {
   std::size_t written = 0, failed = 0;
+  bool refined = false;  // the refiner's pass was applied (asked for, and the run has one)
   bool interrupted = false;
 };
 

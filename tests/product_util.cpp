@@ -110,7 +110,7 @@ void fill_every_component(EntityRecord& e, std::uint64_t seed) {
   e.emplace(p);
 }
 
-void write_sphere_obj(const std::string& path, double radius, int levels) {
+ObjectMesh sphere_mesh(double radius, int levels) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   std::vector<std::array<double, 3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
                                           {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
@@ -145,10 +145,25 @@ void write_sphere_obj(const std::string& path, double radius, int levels) {
     }
     f = std::move(next);
   }
+  ObjectMesh m;
+  m.vertices.resize(static_cast<Eigen::Index>(v.size()), 3);
+  m.faces.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      m.vertices(static_cast<Eigen::Index>(i), k) = static_cast<float>(v[i][k] * radius);
+  for (std::size_t i = 0; i < f.size(); ++i)
+    for (int k = 0; k < 3; ++k) m.faces(static_cast<Eigen::Index>(i), k) = f[i][k];
+  return m;
+}
+
+void write_sphere_obj(const std::string& path, double radius, int levels) {
+  const ObjectMesh m = sphere_mesh(radius, levels);
   std::ofstream out(path);
-  for (auto& p : v)
-    out << "v " << p[0] * radius << " " << p[1] * radius << " " << p[2] * radius << "\n";
-  for (auto& tri : f) out << "f " << tri[0] + 1 << " " << tri[1] + 1 << " " << tri[2] + 1 << "\n";
+  for (Eigen::Index i = 0; i < m.vertices.rows(); ++i)
+    out << "v " << m.vertices(i, 0) << " " << m.vertices(i, 1) << " " << m.vertices(i, 2) << "\n";
+  for (Eigen::Index i = 0; i < m.faces.rows(); ++i)
+    out << "f " << m.faces(i, 0) + 1 << " " << m.faces(i, 1) + 1 << " " << m.faces(i, 2) + 1
+        << "\n";
 }
 
 std::size_t import_ball_store(const TempDir& dir, double radius_m, int levels, int points) {

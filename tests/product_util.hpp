@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "components/object_mesh.hpp"
 #include "engine/entity_record.hpp"
 #include "test_util.hpp"
 
@@ -14,8 +15,10 @@ namespace freehoi::test {
 // bytes, string lists with empty strings.
 void fill_every_component(EntityRecord& e, std::uint64_t seed);
 
-// A closed triangle mesh of a sphere (icosahedron subdivided `levels` times), radius in m,
-// written as an OBJ file.
+// A closed triangle mesh of a sphere centred at the origin (icosahedron subdivided `levels`
+// times, outward faces), radius in m.
+ObjectMesh sphere_mesh(double radius_m, int levels);
+// The same, written as an OBJ file.
 void write_sphere_obj(const std::string& path, double radius_m, int levels);
 
 // An object store as import-meshes makes it, at dir/objects, from dir/meshes/ball.obj (a sphere

@@ -38,6 +38,10 @@ class Config:
         self.condition_drop = 0.1
         self.diffusion_steps = 100
         self.lambda_simple, self.lambda_global, self.lambda_dmap = 1.0, 0.1, 0.1
+        # The refiner stage's weights (trained in C++ only: its physical losses are freehoi's).
+        self.refiner_simple, self.refiner_global, self.refiner_physics = 5.0, 0.1, 0.1
+        self.refiner_pene, self.refiner_contact, self.refiner_cycle = 100.0, 100.0, 10.0
+        self.refiner_self, self.refiner_anatomy = 10000.0, 0.1
         for k, v in kw.items():
             if not hasattr(self, k):
                 raise KeyError(k)

@@ -9,8 +9,8 @@ namespace freehoi {
 
 System make_touch_generate_system(std::shared_ptr<const TouchGenerator> generator,
                                   std::uint64_t seed,
-                                  std::shared_ptr<CaptionFeatureHandoff> features) {
-  System s = make_system("touch_generate", [generator, seed, features](
+                                  std::shared_ptr<CaptionFeatureHandoff> features, bool refine) {
+  System s = make_system("touch_generate", [generator, seed, features, refine](
                                                EntityId id, const ObjectPoints& pts,
                                                const Captions& caps, ManoParams& hand,
                                                PredictedContacts& contacts) {
@@ -25,7 +25,7 @@ System make_touch_generate_system(std::shared_ptr<const TouchGenerator> generato
     try {
       TouchGenerated g =
           generator->generate(pts, caps.ssc, dsc_text(caps), parts,
-                              seed ^ (id * 0x9E3779B97F4A7C15ull), f ? &*f : nullptr);
+                              seed ^ (id * 0x9E3779B97F4A7C15ull), f ? &*f : nullptr, refine);
       hand = g.hand;
       contacts.model = "touch-cvae";
       contacts.object = std::move(g.object_contact);
@@ -38,7 +38,8 @@ System make_touch_generate_system(std::shared_ptr<const TouchGenerator> generato
   });
   s.settings = {{"seed", seed},
                 {"diffusion_steps", generator->config().diffusion_steps},
-                {"sampler", "ddpm-ancestral-x0"}};
+                {"sampler", "ddpm-ancestral-x0"},
+                {"refiner", refine && generator->has_refiner()}};
   return s;
 }
 

@@ -39,9 +39,11 @@ class CaptionFeatureHandoff {
   std::unordered_map<EntityId, CaptionFeatures> waiting_;
 };
 
-// features: null for a run with the built-in text encoder.
+// features: null for a run with the built-in text encoder. refine: the refiner's pass, when the
+// run has trained one (settings "refiner": whether it is applied).
 System make_touch_generate_system(std::shared_ptr<const TouchGenerator> generator,
                                   std::uint64_t seed,
-                                  std::shared_ptr<CaptionFeatureHandoff> features = nullptr);
+                                  std::shared_ptr<CaptionFeatureHandoff> features = nullptr,
+                                  bool refine = true);
 
 }  // namespace freehoi

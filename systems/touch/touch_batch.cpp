@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "systems/touch/hand_autograd.hpp"
+#include "systems/touch/physics_autograd.hpp"
 #include "systems/touch/text_hash.hpp"
 
 namespace freehoi::touch {
@@ -43,6 +44,8 @@ std::vector<torch::Tensor> stage_parameters(TouchNetImpl& net, const std::string
       add(*net.text);
     add(*net.object_cvae);
     add(*net.hand_cvae);
+  } else if (stage == "refiner") {
+    add(*net.refiner);
   } else {
     add(*net.diffusion);
   }
@@ -50,7 +53,7 @@ std::vector<torch::Tensor> stage_parameters(TouchNetImpl& net, const std::string
 }
 
 TouchBatch collate(const std::vector<const TouchSample*>& samples, const HandModel& hand,
-                   const TouchConfig& config) {
+                   const TouchConfig& config, const RefinerObjects* objects) {
   const auto b = static_cast<std::int64_t>(samples.size());
   const std::int64_t n = config.object_points, v = hand.num_vertices();
   if (b == 0) throw std::invalid_argument("collate: an empty batch");
@@ -60,6 +63,7 @@ TouchBatch collate(const std::vector<const TouchSample*>& samples, const HandMod
   out.scale = torch::empty({b, 1});
   out.hand_part_mask = torch::empty({b, v});
   out.hand_contact = torch::empty({b, v});
+  out.centre = torch::empty({b, 3});
   auto params = torch::empty({b, 61});
   std::vector<std::string> ssc, dsc;
   for (std::int64_t i = 0; i < b; ++i) {
@@ -84,8 +88,12 @@ TouchBatch collate(const std::vector<const TouchSample*>& samples, const HandMod
             .to(torch::kFloat32);
     out.scale[i][0] = s.scale_m;
     auto p = torch::from_blob(const_cast<float*>(s.hand.data()), {61}).clone();
-    for (int k = 0; k < 3; ++k) p[58 + k] -= s.centre_m[static_cast<std::size_t>(k)];
+    for (int k = 0; k < 3; ++k) {
+      p[58 + k] -= s.centre_m[static_cast<std::size_t>(k)];
+      out.centre[i][k] = s.centre_m[static_cast<std::size_t>(k)];
+    }
     params[i] = p;
+    if (objects) out.scenes.push_back(objects->scene(s));
     ssc.push_back(s.ssc);
     dsc.push_back(s.dsc);
   }
@@ -146,6 +154,66 @@ CvaeLoss cvae_loss(TouchNetImpl& net, const TouchBatch& batch) {
   l.dice = dice_loss(obj_logits, batch.object_contact) + dice_loss(hand_logits, batch.hand_contact);
   l.kl = kl_loss(obj_mu, obj_logvar) + kl_loss(hand_mu, hand_logvar);
   l.total = l.focal + l.dice + net.config.kl_weight * l.kl;
+  return l;
+}
+
+PhysicsWeights refiner_weights(const TouchConfig& c) {
+  PhysicsWeights w;
+  w.penetration = c.refiner_pene;
+  w.contact = c.refiner_contact;
+  w.cycle = c.refiner_cycle;
+  w.self = c.refiner_self;
+  w.anatomy = c.refiner_anatomy;
+  return w;
+}
+
+void init_refiner_from_diffusion(TouchNetImpl& net) {
+  torch::NoGradGuard no_grad;
+  auto from = net.diffusion->named_parameters(true), to = net.refiner->named_parameters(true);
+  for (const auto& item : from) to[item.key()].copy_(item.value());
+  auto from_b = net.diffusion->named_buffers(true), to_b = net.refiner->named_buffers(true);
+  for (const auto& item : from_b) to_b[item.key()].copy_(item.value());
+}
+
+torch::Tensor refine_tokens(TouchNetImpl& net, const DenoiserInputs& in, const torch::Tensor& x) {
+  return net.refiner->denoise(x, torch::zeros({x.size(0)}, torch::kInt64),
+                              net.refiner->conditions(in));
+}
+
+RefinerLoss refiner_loss(TouchNetImpl& net, const TouchBatch& batch, const NoiseSchedule& schedule,
+                         const HandModel& hand, const HandPhysics& physics) {
+  const auto b = batch.x0.size(0);
+  const auto& c = net.config;
+  if (static_cast<std::int64_t>(batch.scenes.size()) != b)
+    throw std::invalid_argument("refiner_loss: the batch has no object scenes");
+  DenoiserInputs in = denoiser_inputs(net, batch, batch.object_contact, batch.hand_contact);
+  torch::Tensor x_in;
+  {
+    torch::NoGradGuard no_grad;
+    const bool was_training = net.diffusion->is_training();
+    net.diffusion->eval();
+    in.step = torch::randint(0, schedule.steps, {b}, torch::kInt64);
+    in.x_t = schedule.add_noise(batch.x0, in.step, torch::randn_like(batch.x0));
+    x_in = net.diffusion(in);
+    net.diffusion->train(was_training);
+  }
+  auto x_ref = refine_tokens(net, in, x_in);
+
+  RefinerLoss l;
+  l.simple = (x_ref - batch.x0).pow(2).mean();
+  l.global =
+      (x_ref.index({Slice(), kGlobalRotToken}) - batch.x0.index({Slice(), kGlobalRotToken}))
+          .abs()
+          .mean() +
+      (x_ref.index({Slice(), kTranslToken}) - batch.x0.index({Slice(), kTranslToken})).abs().mean();
+  auto params = tokens_to_hand_parameters(x_ref, batch.beta, batch.scale);
+  params = params + torch::cat({torch::zeros({b, 58}), batch.centre}, 1);  // the mesh frame
+  std::vector<const HoiScene*> scenes;
+  for (const HoiScene& s : batch.scenes) scenes.push_back(&s);
+  const PhysicsWeights w = refiner_weights(c);
+  l.physics = physics_loss(hand, physics, params, scenes, w).mean();
+  l.total =
+      c.refiner_simple * l.simple + c.refiner_global * l.global + c.refiner_physics * l.physics;
   return l;
 }
 

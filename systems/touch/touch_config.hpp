@@ -46,6 +46,18 @@ struct TouchConfig {
   // Loss weights of the diffusion stage (L_total = lambda_simple L_diff + lambda_global
   // (|r^ - r| + |T^ - T|) + lambda_dmap |d^_map - d_map|).
   double lambda_simple = 1.0, lambda_global = 0.1, lambda_dmap = 0.1;
+
+  // Loss weights of the refiner stage (the paper's loss-weight table, "Refiner Network"):
+  // L = refiner_simple |x_ref - x0|^2 + refiner_global (|r^ - r| + |T^ - T|)
+  //     + refiner_physics L_refiner, with
+  // L_refiner = refiner_pene L_pen + refiner_contact L_contact + refiner_cycle L_cyc
+  // + refiner_self L_self + refiner_anatomy L_anatomy (refinement_loss.hpp, metres).
+  // refiner_physics is ours, not the paper's (1 reads its table literally): the paper does not
+  // give its losses' units, and with ours (mean squared metres, L1 metres) at 1 the physical
+  // term dominated and neither it nor the accuracy fell on the tests' tiny set (docs/touch.md).
+  double refiner_simple = 5.0, refiner_global = 0.1, refiner_physics = 0.1;
+  double refiner_pene = 100.0, refiner_contact = 100.0, refiner_cycle = 10.0,
+         refiner_self = 10000.0, refiner_anatomy = 0.1;
 };
 
 // The hand tokens the transformer denoises: the 15 joint rotations (axis-angle, radians),

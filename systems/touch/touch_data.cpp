@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string_view>
 #include <unordered_map>
 
 #include "components/captions.hpp"
 #include "components/catalog.hpp"
 #include "components/contact_maps.hpp"
 #include "components/mano_params.hpp"
+#include "components/object_mesh.hpp"
 #include "components/object_points.hpp"
 #include "components/part_contacts.hpp"
 #include "components/split.hpp"
@@ -62,8 +64,38 @@ int attach_text_features(TouchData& data, const std::string& path) {
   return static_cast<int>(dim);
 }
 
+namespace {
+
+// Samples of one object (synth-hoi's, or several generations of a store) carry the same mesh:
+// one copy is kept per distinct mesh.
+class MeshPool {
+ public:
+  std::shared_ptr<const ObjectMesh> get(const ObjectMesh& mesh) {
+    const std::string_view v(reinterpret_cast<const char*>(mesh.vertices.data()),
+                             sizeof(float) * static_cast<std::size_t>(mesh.vertices.size()));
+    const std::string_view f(reinterpret_cast<const char*>(mesh.faces.data()),
+                             sizeof(int) * static_cast<std::size_t>(mesh.faces.size()));
+    const std::size_t h =
+        std::hash<std::string_view>{}(v) ^ (std::hash<std::string_view>{}(f) << 1);
+    for (const auto& m : pool_[h])
+      if (m->vertices.rows() == mesh.vertices.rows() && m->faces.rows() == mesh.faces.rows() &&
+          m->vertices == mesh.vertices && m->faces == mesh.faces)
+        return m;
+    auto m = std::make_shared<const ObjectMesh>(mesh);
+    pool_[h].push_back(m);
+    return m;
+  }
+
+ private:
+  std::unordered_map<std::size_t, std::vector<std::shared_ptr<const ObjectMesh>>> pool_;
+};
+
+}  // namespace
+
 TouchData load_touch_samples(const std::string& store_dir, int object_points,
-                             const std::vector<int>& hand_labels, std::uint8_t split) {
+                             const std::vector<int>& hand_labels, std::uint8_t split,
+                             bool with_meshes) {
+  MeshPool meshes;
   StoreReader reader(store_dir, component_catalog());
   std::unordered_map<EntityId, std::string> keys;
   reader.for_each_index_row([&](EntityId id, const std::string& key) { keys[id] = key; });
@@ -116,6 +148,11 @@ TouchData load_touch_samples(const std::string& store_dir, int object_points,
                               " vertices");
       continue;
     }
+    const auto* mesh = rec.find<ObjectMesh>();
+    if (with_meshes && (!mesh || mesh->faces.rows() == 0)) {
+      skip("ObjectMesh", mesh ? "has no faces" : "missing (the refiner's physical losses need it)");
+      continue;
+    }
     const auto* split_c = rec.find<Split>();
     const std::uint8_t kind = split_c ? split_c->split : 1;
     if (split != 0 && kind != split) continue;
@@ -143,6 +180,7 @@ TouchData load_touch_samples(const std::string& store_dir, int object_points,
     s.hand_part_mask.resize(n_hand);
     for (std::size_t v = 0; v < n_hand; ++v) s.hand_part_mask[v] = named[hand_labels[v]] ? 1 : 0;
     s.split = kind;
+    if (with_meshes) s.mesh = meshes.get(*mesh);
     data.samples.push_back(std::move(s));
   }
   return data;

@@ -11,10 +11,12 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "components/captions.hpp"
+#include "components/object_mesh.hpp"
 #include "engine/entity.hpp"
 
 namespace freehoi {
@@ -33,6 +35,9 @@ struct TouchSample {
   std::string ssc, dsc;          // dsc: general, physical and contact sentences joined
   std::vector<float> ssc_features, dsc_features;  // (D,) each, from a feature file, else empty
   std::uint8_t split = 0;                         // SplitKind (0 when the store has no Split)
+  // The object's mesh (metres, the mesh frame ObjectPoints.centre_m is in), for the refiner
+  // stage's physical losses: loaded only when asked for; samples of the same mesh share one.
+  std::shared_ptr<const ObjectMesh> mesh;
 };
 
 struct TouchSampleProblem {
@@ -55,6 +60,8 @@ std::array<bool, 17> hand_parts_named(const std::vector<std::string>& names);
 // Reads every entity of `store_dir`. object_points: the N_O the model expects; hand_labels:
 // the hand model's per-vertex part labels (its size is N_H). `split`: 0 takes every sample,
 // otherwise only those of that SplitKind (stores without Split count as train).
+// `with_meshes`: keep each sample's ObjectMesh (TouchSample::mesh); a sample without one is
+// skipped (component "ObjectMesh").
 // Throws std::runtime_error when the store cannot be opened.
 // Gives each sample its captions' features from a feature file (systems/data/feature_file.hpp,
 // groups "ssc" and "dsc", rows by entity id). A sample without both moves to `skipped`
@@ -63,6 +70,7 @@ std::array<bool, 17> hand_parts_named(const std::vector<std::string>& names);
 int attach_text_features(TouchData& data, const std::string& path);
 
 TouchData load_touch_samples(const std::string& store_dir, int object_points,
-                             const std::vector<int>& hand_labels, std::uint8_t split = 0);
+                             const std::vector<int>& hand_labels, std::uint8_t split = 0,
+                             bool with_meshes = false);
 
 }  // namespace freehoi

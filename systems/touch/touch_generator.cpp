@@ -22,6 +22,7 @@ struct TouchGenerator::Impl {
   touch::TouchNet net{nullptr};
   std::unique_ptr<touch::NoiseSchedule> schedule;
   torch::Tensor hand_rest;  // (1, N_H, 3) centred, units of 10 cm
+  bool refiner_trained = false;
 };
 
 TouchGenerator::TouchGenerator(const std::string& run_dir, const std::string& hand,
@@ -61,6 +62,15 @@ TouchGenerator::TouchGenerator(const std::string& run_dir, const std::string& ha
         " cannot be read (missing, corrupt, or another model's): " + e.what_without_backtrace());
   }
   impl_->net->eval();
+  // Checkpoints of the refiner stage (state.json "stage") hold a trained refiner.
+  std::ifstream state(run / "checkpoints" / name / "state.json");
+  try {
+    impl_->refiner_trained =
+        state && nlohmann::json::parse(state).value("stage", std::string()) == "refiner";
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("generate: " + (run / "checkpoints" / name / "state.json").string() +
+                             " is not valid JSON: " + e.what());
+  }
   impl_->schedule = std::make_unique<touch::NoiseSchedule>(impl_->config.diffusion_steps);
   impl_->hand_rest = touch::hand_rest_vertices(impl_->hand->model).unsqueeze(0);
 }
@@ -69,10 +79,12 @@ TouchGenerator::~TouchGenerator() = default;
 
 const TouchConfig& TouchGenerator::config() const { return impl_->config; }
 
+bool TouchGenerator::has_refiner() const { return impl_->refiner_trained; }
+
 TouchGenerated TouchGenerator::generate(const ObjectPoints& pts, const std::string& ssc,
                                         const std::string& dsc,
                                         const std::array<bool, 17>& hand_parts, std::uint64_t seed,
-                                        const CaptionFeatures* features) const {
+                                        const CaptionFeatures* features, bool refine) const {
   using torch::indexing::Slice;
   const auto& c = impl_->config;
   auto& net = *impl_->net;
@@ -150,6 +162,10 @@ TouchGenerated TouchGenerator::generate(const ObjectPoints& pts, const std::stri
 
   TouchGenerated out;
   out.diffusion_steps = c.diffusion_steps;
+  if (refine && impl_->refiner_trained) {
+    x = touch::refine_tokens(net, in, x);
+    out.refined = true;
+  }
   auto xa = x.contiguous();
   const float* xp = xa.data_ptr<float>();
   for (int i = 0; i < 45; ++i) out.hand.hand_pose[static_cast<std::size_t>(i)] = xp[i];

@@ -6,7 +6,11 @@
 //
 // Randomness comes from a generator seeded by (seed, sample id) per call, so a store of
 // generated samples does not depend on the thread count. Test-time adaptation is a system of its
-// own (tta_system.hpp); the refiner is not built yet (docs/touch.md).
+// own (tta_system.hpp).
+//
+// The refiner: when the checkpoint's run has trained it (its state.json stage is "refiner"),
+// the sampled tokens go through it once (refiner(x, step 0), touch_batch.hpp) before they are
+// returned, as the paper's single forward pass that corrects the global placement.
 #pragma once
 
 #include <array>
@@ -27,6 +31,7 @@ struct TouchGenerated {
   std::vector<std::uint8_t> object_contact;  // (N_O,) the object CVAE's map
   std::vector<std::uint8_t> hand_contact;    // (N_H,) the hand CVAE's map
   int diffusion_steps = 0;
+  bool refined = false;  // the refiner's pass was applied
 };
 
 // The features of a sample's captions computed outside (systems/data/feature_file.hpp), for
@@ -54,9 +59,14 @@ class TouchGenerator {
   // point count the model was not made for. Safe to call from several threads at once.
   // `features`: the captions' features from outside; required by a run trained with them (the
   // texts are then unused), refused by one that was not (TextFeaturesError).
+  // `refine`: pass the sample through the refiner when the run has trained one.
   TouchGenerated generate(const ObjectPoints& points, const std::string& ssc,
                           const std::string& dsc, const std::array<bool, 17>& hand_parts,
-                          std::uint64_t seed, const CaptionFeatures* features = nullptr) const;
+                          std::uint64_t seed, const CaptionFeatures* features = nullptr,
+                          bool refine = true) const;
+
+  // Whether the checkpoint's run trained the refiner.
+  bool has_refiner() const;
 
   const TouchConfig& config() const;
 

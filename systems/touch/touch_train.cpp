@@ -16,7 +16,9 @@
 #include "engine/progress.hpp"
 #include "engine/store/shard_file.hpp"
 #include "systems/hand/hand_parts.hpp"
+#include "systems/physics/hand_physics.hpp"
 #include "systems/touch/loss_curve.hpp"
+#include "systems/touch/refiner_scene.hpp"
 #include "systems/touch/touch_batch.hpp"
 #include "systems/touch/touch_config_json.hpp"
 
@@ -148,11 +150,9 @@ std::uint64_t epoch_seed(std::uint64_t seed, std::size_t stage, std::int64_t epo
 }  // namespace
 
 TouchTrainResult train_touch(const TouchTrainOptions& o) {
-  if (o.stage != "cvae" && o.stage != "diffusion" && o.stage != "all")
-    throw std::runtime_error(
-        "train: --stage must be cvae, diffusion or all (the refiner stage "
-        "is not built yet), got '" +
-        o.stage + "'");
+  if (o.stage != "cvae" && o.stage != "diffusion" && o.stage != "refiner" && o.stage != "all")
+    throw std::runtime_error("train: --stage must be cvae, diffusion, refiner or all, got '" +
+                             o.stage + "'");
   if (o.batch <= 0 || o.epochs < 0)
     throw std::runtime_error("train: --batch must be positive and --epochs not negative");
   const fs::path run(o.run_dir);
@@ -171,10 +171,32 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     opt.epochs = c.at("epochs").get<int>();
     opt.batch = c.at("batch").get<int>();
     opt.lr = c.at("lr").get<double>();
+    opt.refiner_lr = c.value("refiner_lr", 0.0);
     opt.seed = c.at("seed").get<std::uint64_t>();
     opt.hand = c.at("hand").get<std::string>();
     opt.text_features = c.value("text_features", std::string());
+    opt.init_from = c.value("init_from", std::string());
   }
+  // A fresh run that starts from another run's trained model (e.g. --stage refiner on a run
+  // whose cvae and diffusion stages are done): that run's model config and text features.
+  fs::path init_model;
+  if (!opt.init_from.empty() && !resumed_config) {
+    const fs::path from(opt.init_from);
+    const json c = read_json(from / "config.json");
+    opt.config = c.at("model").get<TouchConfig>();
+    if (opt.text_features.empty()) opt.text_features = c.value("text_features", std::string());
+    std::ifstream latest(from / "latest");
+    std::string name;
+    if (!(latest >> name))
+      throw std::runtime_error("train: --from " + from.string() + " has no checkpoint (" +
+                               (from / "latest").string() + " is missing)");
+    init_model = from / "checkpoints" / name / "model.pt";
+  }
+  const bool with_refiner = opt.stage == "all" || opt.stage == "refiner";
+  if (opt.stage == "refiner" && opt.init_from.empty())
+    throw std::runtime_error(
+        "train: --stage refiner trains on a frozen, trained diffusion model: give the run that "
+        "has it with --from RUN (or train --stage all)");
   auto labelled = labelled_hand(opt.hand);
   const HandModel& hand = labelled->model;
   if (opt.config.hand_vertices == 0)
@@ -185,7 +207,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
                              std::to_string(hand.num_vertices()));
 
   TouchData data = load_touch_samples(opt.data_store, opt.config.object_points, labelled->labels,
-                                      static_cast<std::uint8_t>(SplitKind::kTrain));
+                                      static_cast<std::uint8_t>(SplitKind::kTrain), with_refiner);
   if (!opt.text_features.empty()) {
     const int dim = attach_text_features(data, opt.text_features);
     if (resumed_config && opt.config.external_text_dim != dim)
@@ -205,7 +227,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
   const auto n = static_cast<std::int64_t>(data.samples.size());
   const std::int64_t per_epoch = (n + opt.batch - 1) / opt.batch;
   std::int64_t first = 0;
-  for (const char* s : {"cvae", "diffusion"})
+  for (const char* s : {"cvae", "diffusion", "refiner"})
     if (opt.stage == "all" || opt.stage == s) {
       plan.push_back({s, first, per_epoch * opt.epochs});
       first += per_epoch * opt.epochs;
@@ -214,6 +236,15 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
 
   torch::manual_seed(opt.seed);
   TouchNet net(opt.config);
+  if (!init_model.empty()) {
+    try {
+      torch::load(net, init_model.string());
+    } catch (const c10::Error& e) {
+      throw std::runtime_error(
+          "train: --from model " + init_model.string() +
+          " cannot be read (corrupt, or another model's): " + e.what_without_backtrace());
+    }
+  }
   std::int64_t step = 0;
   std::string ckpt_stage;
   std::vector<TouchTrainStep> curve;
@@ -240,13 +271,28 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     std::cerr << "train: resuming " << run.string() << " at step " << step << "/" << total << "\n";
   } else {
     fs::create_directories(run / "checkpoints");
-    json c{{"model", opt.config}, {"stage", opt.stage},     {"epochs", opt.epochs},
-           {"batch", opt.batch},  {"lr", opt.lr},           {"seed", opt.seed},
-           {"hand", opt.hand},    {"data", opt.data_store}, {"text_features", opt.text_features}};
+    json c{{"model", opt.config},
+           {"stage", opt.stage},
+           {"epochs", opt.epochs},
+           {"batch", opt.batch},
+           {"lr", opt.lr},
+           {"refiner_lr", opt.refiner_lr},
+           {"seed", opt.seed},
+           {"hand", opt.hand},
+           {"data", opt.data_store},
+           {"text_features", opt.text_features},
+           {"init_from", opt.init_from}};
     write_file_atomic(run / "config.json", c.dump(2) + "\n");
   }
 
   touch::NoiseSchedule schedule(opt.config.diffusion_steps);
+  // The refiner stage's object side: each distinct mesh's closest-point and inside structures.
+  std::unique_ptr<RefinerObjects> objects;
+  std::unique_ptr<HandPhysics> physics;
+  if (with_refiner) {
+    objects = std::make_unique<RefinerObjects>(data.samples, hand);
+    physics = std::make_unique<HandPhysics>(make_hand_physics(hand));
+  }
   TouchTrainResult result;
   result.samples = data.samples.size();
   result.skipped = data.skipped.size();
@@ -258,8 +304,9 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     const StagePlan& sp = plan[si];
     if (step >= sp.first_step + sp.steps) continue;
     net->train();
-    torch::optim::Adam adam(touch::stage_parameters(*net, sp.name),
-                            torch::optim::AdamOptions(opt.lr));
+    if (sp.name == "refiner" && step == sp.first_step) touch::init_refiner_from_diffusion(*net);
+    const double lr = sp.name == "refiner" && opt.refiner_lr > 0 ? opt.refiner_lr : opt.lr;
+    torch::optim::Adam adam(touch::stage_parameters(*net, sp.name), torch::optim::AdamOptions(lr));
     if (!resume_dir.empty() && ckpt_stage == sp.name && step > sp.first_step)
       torch::load(adam, (resume_dir / "optimizer.pt").string());
 
@@ -288,8 +335,10 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     auto start_prefetch = [&](std::int64_t s) {
       if (s >= sp.first_step + sp.steps) return;
       auto samples = batch_at(s);
-      prefetch.run(
-          [&next, samples, &hand, &opt] { next = touch::collate(samples, hand, opt.config); });
+      const RefinerObjects* objs = sp.name == "refiner" ? objects.get() : nullptr;
+      prefetch.run([&next, samples, &hand, &opt, objs] {
+        next = touch::collate(samples, hand, opt.config, objs);
+      });
     };
     start_prefetch(step);
     while (step < sp.first_step + sp.steps) {
@@ -305,6 +354,10 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
         auto l = touch::cvae_loss(*net, batch);
         loss = l.total;
         rec.terms = {l.focal.item<double>(), l.dice.item<double>(), l.kl.item<double>()};
+      } else if (sp.name == "refiner") {
+        auto l = touch::refiner_loss(*net, batch, schedule, hand, *physics);
+        loss = l.total;
+        rec.terms = {l.simple.item<double>(), l.global.item<double>(), l.physics.item<double>()};
       } else {
         auto l = touch::diffusion_loss(*net, batch, schedule, hand);
         loss = l.total;

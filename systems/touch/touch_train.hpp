@@ -2,7 +2,10 @@
 // Torch-free header: the CLI includes it without libtorch's headers.
 //
 // Stages, in order: "cvae" (the text encoder and the two contact CVAEs, L_contact), then
-// "diffusion" (the diffusion transformer, L_total; the text encoder frozen). "all" runs both.
+// "diffusion" (the diffusion transformer, L_total; the text encoder frozen), then "refiner"
+// (the refiner, started as a copy of the diffusion transformer, on what the frozen diffusion
+// makes, with the physical losses; touch_batch.hpp's refiner_loss). "all" runs the three;
+// "refiner" alone starts from another run's trained model (`init_from`).
 // Each stage runs `epochs` epochs over the train split, in mini-batches of `batch` samples,
 // shuffled per epoch from the seed, with Adam at `lr`.
 //
@@ -30,10 +33,14 @@ namespace freehoi {
 struct TouchTrainOptions {
   std::string data_store;
   std::string run_dir;
-  std::string stage = "all";  // cvae | diffusion | all
+  std::string stage = "all";  // cvae | diffusion | refiner | all
   int epochs = 10;            // per stage
   int batch = 32;
   double lr = 1e-4;
+  // The refiner stage's Adam learning rate; 0: `lr` (the paper trains every stage at 1e-4). The
+  // refiner starts from the trained diffusion's weights, and a rate that trains a fresh model
+  // fast (3e-3 on the tests' tiny set) throws those away in its first steps.
+  double refiner_lr = 0;
   bool resume = false;
   std::uint64_t seed = 0;
   int threads = 1;               // libtorch intra-op threads and oneTBB workers
@@ -44,6 +51,9 @@ struct TouchTrainOptions {
   // instead of the built-in text encoder: config.external_text_dim becomes their D; samples
   // without a row are skipped. Kept in config.json, so --resume uses the same file.
   std::string text_features;
+  // A fresh run starts from the model of this run's latest checkpoint, with that run's model
+  // config (and text features unless given): how `--stage refiner` gets its trained diffusion.
+  std::string init_from;
   TouchConfig config;
   bool progress = true;
 };
@@ -52,7 +62,8 @@ struct TouchTrainStep {
   std::int64_t step = 0;
   std::string stage;
   double loss = 0;
-  std::vector<double> terms;  // cvae: focal, dice, kl; diffusion: diff, global, dmap
+  std::vector<double> terms;  // cvae: focal, dice, kl; diffusion: diff, global, dmap;
+                              // refiner: simple, global, physics (mean L_refiner)
 };
 
 struct TouchTrainResult {

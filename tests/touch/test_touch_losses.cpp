@@ -5,9 +5,14 @@
 
 #include <cmath>
 
+#include "product_util.hpp"
 #include "systems/hand/hand_jacobian.hpp"
 #include "systems/hand/hand_parts.hpp"
+#include "systems/mesh/mesh_distance.hpp"
+#include "systems/mesh/solid_grid.hpp"
+#include "systems/physics/hand_physics.hpp"
 #include "systems/touch/hand_autograd.hpp"
+#include "systems/touch/physics_autograd.hpp"
 #include "systems/touch/touch_losses.hpp"
 
 namespace freehoi::touch {
@@ -96,6 +101,84 @@ TEST(HandAutograd, MatchesTheForwardAndFiniteDifferences) {
   kf.sum().backward();
   EXPECT_EQ(pf.grad().scalar_type(), torch::kFloat32);
   EXPECT_THROW(hand_forward(m, torch::zeros({2, 60})), std::invalid_argument);
+}
+
+// L_refiner as an autograd function: its values are refinement_loss's, its backward is the
+// output gradient times refinement_loss's parameter gradient, and that matches central
+// differences of the wrapped function itself. The scene: a 4 cm ball the rest hand sinks into.
+TEST(PhysicsAutograd, MatchesTheRefinementLossAndFiniteDifferences) {
+  auto hand = labelled_hand("builtin-right");
+  const HandModel& m = hand->model;
+  const HandPhysics physics = make_hand_physics(m);
+  const ObjectMesh ball = test::sphere_mesh(0.04, 3);
+  const MeshDistance surface(ball.vertices.cast<double>(), ball.faces);
+  const InsideTest inside(ball.vertices, ball.faces);
+  HoiScene scene;
+  scene.object_surface = &surface;
+  scene.object_inside = &inside;
+  scene.object_points = ball.vertices.cast<double>();
+  scene.object_contact.assign(static_cast<std::size_t>(ball.vertices.rows()), 0);
+  scene.hand_contact.assign(static_cast<std::size_t>(m.num_vertices()), 0);
+  for (std::size_t i = 0; i < scene.hand_contact.size(); i += 31) scene.hand_contact[i] = 1;
+  for (std::size_t i = 0; i < scene.object_contact.size(); i += 29) scene.object_contact[i] = 1;
+  PhysicsWeights w;
+  w.cycle_tau_m2 = 4e-6;
+
+  // Two hands: the rest hand moved so its vertex centroid is 3.5 cm from the ball's centre
+  // (its palm inside), and the same with the fingers bent a little.
+  const Eigen::Vector3d centroid = m.v_template.colwise().mean().transpose();
+  auto params = torch::zeros({2, 61}, torch::kFloat64);
+  for (int k = 0; k < 3; ++k)
+    params.index_put_({torch::indexing::Slice(), 58 + k}, -centroid[k] + (k == 1 ? 0.035 : 0.0));
+  torch::manual_seed(3);
+  params[1].slice(0, 10, 55) += 0.2 * torch::rand({45}, torch::kFloat64);
+  params.requires_grad_(true);
+  const std::vector<const HoiScene*> scenes{&scene, &scene};
+  torch::Tensor terms;
+  auto loss = physics_loss(m, physics, params, scenes, w, &terms);
+  ASSERT_EQ(loss.sizes(), (std::vector<std::int64_t>{2}));
+  ASSERT_EQ(terms.sizes(), (std::vector<std::int64_t>{2, 5}));
+  std::vector<RefinementLoss> ref;
+  for (int b = 0; b < 2; ++b) {
+    auto p = params[b].detach().contiguous();
+    const HandParameterVector x = Eigen::Map<const HandParameterVector>(p.data_ptr<double>());
+    ref.push_back(refinement_loss(m, physics, x, scene, w));
+    EXPECT_NEAR(loss[b].item<double>(), ref[b].total, 1e-12 * std::abs(ref[b].total));
+    EXPECT_NEAR(terms[b][0].item<double>(), ref[b].penetration, 1e-15);
+    EXPECT_NEAR(terms[b][1].item<double>(), ref[b].contact, 1e-15);
+  }
+  EXPECT_GT(ref[0].penetration, 0) << "the scene must penetrate";
+  EXPECT_GT(ref[0].contact, 0);
+  (loss * torch::tensor({0.7, -1.3}, torch::kFloat64)).sum().backward();
+  auto grad = params.grad();
+  double worst = 0;
+  for (int b = 0; b < 2; ++b)
+    for (int k = 0; k < 61; ++k)
+      worst = std::max(
+          worst, std::abs(grad[b][k].item<double>() - (b == 0 ? 0.7 : -1.3) * ref[b].gradient[k]));
+  EXPECT_LT(worst, 1e-12 * std::max(1.0, ref[0].gradient.cwiseAbs().maxCoeff()));
+
+  // Central differences of the wrapped function along the global placement and one finger.
+  torch::NoGradGuard no_grad;
+  for (int k : {12, 55, 56, 57, 58, 59, 60}) {
+    auto a = params.detach().clone(), b = params.detach().clone();
+    a[0][k] += 1e-7;
+    b[0][k] -= 1e-7;
+    const double fd = (physics_loss(m, physics, a, scenes, w)[0].item<double>() -
+                       physics_loss(m, physics, b, scenes, w)[0].item<double>()) /
+                      2e-7;
+    EXPECT_NEAR(fd, ref[0].gradient[k], 2e-3 * std::abs(ref[0].gradient[k]) + 1e-6) << k;
+  }
+  EXPECT_GT(ref[0].gradient.tail<3>().norm(), 1e-3);  // the placement does matter
+
+  // float32 in, float32 out; mismatched sizes are errors.
+  auto f = physics_loss(m, physics, params.detach().to(torch::kFloat32), scenes, w);
+  EXPECT_EQ(f.scalar_type(), torch::kFloat32);
+  EXPECT_THROW(physics_loss(m, physics, params.detach(), {&scene}, w), std::invalid_argument);
+  EXPECT_THROW(physics_loss(m, physics, torch::zeros({2, 60}), scenes, w), std::invalid_argument);
+  HoiScene empty;
+  EXPECT_THROW(physics_loss(m, physics, params.detach(), {&scene, &empty}, w),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -75,6 +75,7 @@ class TouchTrain : public ::testing::Test {
     o.config.local_hand = 8;
     o.batch = 3;
     o.lr = 3e-3;
+    o.refiner_lr = 1e-4;  // at 3e-3 the refiner loses the diffusion's weights it starts from
     o.progress = false;
     return o;
   }
@@ -113,10 +114,23 @@ TEST_F(TouchTrain, TinySetIsLearned) {
   const TouchTrainResult r = train_touch(o);
   ASSERT_TRUE(r.finished);
   EXPECT_EQ(r.samples, 6u);
-  EXPECT_EQ(r.steps_done, 1000);
+  EXPECT_EQ(r.steps_done, 1500);
   const double c0 = first_of(r, "cvae"), c1 = mean_last(r, "cvae", 10);
   const double d0 = first_of(r, "diffusion"), d1 = mean_last(r, "diffusion", 10);
-  std::printf("cvae loss %.4g -> %.4g, diffusion loss %.4g -> %.4g\n", c0, c1, d0, d1);
+  const double f0 = first_of(r, "refiner"), f1 = mean_last(r, "refiner", 10);
+  // The refiner's terms over its first and last 100 steps (the batches' random diffusion steps
+  // make single steps noisy).
+  double phys0 = 0, phys1 = 0, simple0 = 0, simple1 = 0;
+  for (int i = 0; i < 100; ++i) {
+    phys0 += r.curve[1000 + i].terms[2] / 100;
+    simple0 += r.curve[1000 + i].terms[0] / 100;
+    phys1 += r.curve[r.curve.size() - 1 - i].terms[2] / 100;
+    simple1 += r.curve[r.curve.size() - 1 - i].terms[0] / 100;
+  }
+  std::printf(
+      "cvae loss %.4g -> %.4g, diffusion loss %.4g -> %.4g, refiner loss %.4g -> %.4g "
+      "(physics %.4g -> %.4g, simple %.4g -> %.4g)\n",
+      c0, c1, d0, d1, f0, f1, phys0, phys1, simple0, simple1);
   EXPECT_LT(c1, c0 / 3) << "cvae " << c0 << " -> " << c1;
   EXPECT_LT(d1, d0 / 10) << "diffusion " << d0 << " -> " << d1;
   EXPECT_TRUE(fs::exists(run / "run/loss.png"));
@@ -126,30 +140,57 @@ TEST_F(TouchTrain, TinySetIsLearned) {
   std::getline(csv, header);
   EXPECT_EQ(header, "step,stage,loss,term0,term1,term2");
 
-  // Generated hands on the training objects, against their targets (vertex error, mm): the
-  // model's own hands, without test-time adaptation.
+  // Generated hands on the training objects, against their targets (vertex error, mm), with
+  // PD and PV: the model's own hands, with and without the refiner's pass, no test-time
+  // adaptation.
+  StoreReader gt(set() / "hoi", component_catalog());
+  struct Quality {
+    double mpvpe_mm = 0, pd_cm = 0, pv_cm3 = 0;
+  };
+  auto measure = [&](const std::string& store) {
+    StoreReader gen(store, component_catalog());
+    Quality q;
+    for (EntityId id : gt.ids()) {
+      EXPECT_TRUE(gen.contains(id)) << id;
+      EntityRecord a(id), b(id);
+      gen.read(id, a);
+      gt.read(id, b);
+      const auto& va = a.find<HandVertices>()->vertices;
+      const auto& vb = b.find<HandVertices>()->vertices;
+      const ObjectMesh object = seal_mesh(*b.find<ObjectMesh>());
+      q.mpvpe_mm += 1000.0 * (va - vb).rowwise().norm().mean() / 6;
+      q.pd_cm += penetration_depth_cm(va, object) / 6;
+      q.pv_cm3 += penetration_volume_cm3(seal_mesh(ObjectMesh{va, hand_faces(), {}}), object) / 6;
+    }
+    return q;
+  };
   GenerateOptions g;
   g.model_run = run / "run";
   g.captions_store = set() / "hoi";
   g.split = "all";
-  g.out_store = run / "generated";
   g.progress = false;
   g.tta = false;
+  g.refiner = false;
+  g.out_store = run / "generated-norefiner";
   ASSERT_EQ(generate_store(g).written, 6u);
-  StoreReader gen(run / "generated", component_catalog()), gt(set() / "hoi", component_catalog());
-  double sum_mm = 0;
-  for (EntityId id : gt.ids()) {
-    ASSERT_TRUE(gen.contains(id)) << id;
-    EntityRecord a(id), b(id);
-    gen.read(id, a);
-    gt.read(id, b);
-    const auto& va = a.find<HandVertices>()->vertices;
-    const auto& vb = b.find<HandVertices>()->vertices;
-    sum_mm += 1000.0 * (va - vb).rowwise().norm().mean();
-  }
-  const double mpvpe_mm = sum_mm / 6;
-  std::printf("generated hands: MPVPE %.2f mm against their training targets\n", mpvpe_mm);
-  EXPECT_LT(mpvpe_mm, 10.0);  // 7.3 mm here; the targets span several cm
+  g.refiner = true;
+  g.out_store = run / "generated";
+  const GenerateResult gr = generate_store(g);
+  ASSERT_EQ(gr.written, 6u);
+  EXPECT_TRUE(gr.refined);
+  const Quality raw = measure(run / "generated-norefiner"), refined = measure(run / "generated");
+  std::printf(
+      "generated hands against their training targets: without the refiner MPVPE %.2f mm, "
+      "PD %.3f cm, PV %.3f cm3; with it %.2f mm, %.3f cm, %.3f cm3\n",
+      raw.mpvpe_mm, raw.pd_cm, raw.pv_cm3, refined.mpvpe_mm, refined.pd_cm, refined.pv_cm3);
+  EXPECT_LT(raw.mpvpe_mm, 10.0);  // 7.7 mm here; the targets span several cm
+  // The refiner's pass does no harm here (measured: 6.75 mm, PD 0.007 -> 0.000 cm, PV 0.003 ->
+  // 0.000 cm3; at refiner_physics 1 it moved the hands to 19.8 mm, PD 0.63 cm, PV 16 cm3).
+  EXPECT_LT(refined.mpvpe_mm, 10.0);
+  EXPECT_LE(refined.pd_cm, raw.pd_cm + 1e-3);
+  EXPECT_LE(refined.pv_cm3, raw.pv_cm3 + 1e-3);
+  const double mpvpe_mm = refined.mpvpe_mm;
+  StoreReader gen(run / "generated", component_catalog());
 
   // The same with test-time adaptation (200 iterations; the default is the paper's 500). These
   // hands barely penetrate (PD ~0.006 cm), so this checks that it does no harm: no deeper, still
@@ -195,23 +236,31 @@ TEST_F(TouchTrain, TinySetIsLearned) {
 TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   test::TempDir run;
   auto whole = tiny(run / "whole");
-  whole.epochs = 3;  // 6 steps a stage, 12 in all
+  whole.epochs = 3;  // 6 steps a stage, 18 in all (cvae, diffusion, refiner)
   whole.checkpoint_every = 4;
   const TouchTrainResult a = train_touch(whole);
   ASSERT_TRUE(a.finished);
-  ASSERT_EQ(a.curve.size(), 12u);
+  ASSERT_EQ(a.curve.size(), 18u);
+  EXPECT_EQ(a.curve[17].stage, "refiner");
+  EXPECT_EQ(a.curve[17].terms.size(), 3u);
 
   // Interrupted after 11 steps: the last checkpoint is at step 8, inside the diffusion stage
   // (checkpoints at 4, 6 = the end of the cvae stage, 8), so the optimizer's state is restored.
+  // Resumed, then interrupted again after step 17: the checkpoint at 16 is inside the refiner
+  // stage (started at 12), which must not start over from the diffusion's weights.
   auto cut = tiny(run / "cut");
   cut.epochs = 3;
   cut.checkpoint_every = 4;
   cut.stop_after = 11;
   const TouchTrainResult b1 = train_touch(cut);
   EXPECT_FALSE(b1.finished);
-  cut.stop_after = -1;
   cut.resume = true;
   cut.epochs = 99;  // ignored: a resumed run keeps its own settings
+  cut.stop_after = 9;
+  const TouchTrainResult b2 = train_touch(cut);
+  EXPECT_FALSE(b2.finished);
+  EXPECT_EQ(b2.steps_done, 17);
+  cut.stop_after = -1;
   const TouchTrainResult b = train_touch(cut);
   ASSERT_TRUE(b.finished);
   ASSERT_EQ(b.curve.size(), a.curve.size());
@@ -248,7 +297,9 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
     g.threads = threads;
     g.out_store = run / ("gen" + std::to_string(threads));
     g.progress = false;
-    ASSERT_EQ(generate_store(g).written, 12u);
+    const GenerateResult gr = generate_store(g);
+    ASSERT_EQ(gr.written, 12u);
+    EXPECT_TRUE(gr.refined);  // the run trained its refiner
     StoreReader r(g.out_store, component_catalog());
     auto ids = r.ids();
     std::sort(ids.begin(), ids.end());
@@ -310,6 +361,113 @@ TEST_F(TouchTrain, CorruptCheckpointIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("model.pt"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("cannot be read"), std::string::npos) << e.what();
   }
+}
+
+// The refiner stage: it trains the refiner alone, started from a copy of the trained
+// diffusion transformer, with everything else frozen; generation applies it when the run
+// trained it (not with --no-refiner, nor from a checkpoint before the stage); --stage refiner
+// --from RUN starts a new run from RUN's model.
+TEST_F(TouchTrain, RefinerStageTrainsOnlyTheRefinerFromTheFrozenDiffusion) {
+  test::TempDir run;
+  auto o = tiny(run / "run");
+  o.epochs = 2;  // 4 steps a stage: checkpoints 8 (end of diffusion) and 12 (end of refiner) kept
+  o.checkpoint_every = 4;
+  const TouchTrainResult r = train_touch(o);
+  ASSERT_TRUE(r.finished);
+  ASSERT_EQ(r.curve.size(), 12u);
+  for (std::size_t i = 8; i < 12; ++i) {
+    EXPECT_EQ(r.curve[i].stage, "refiner");
+    ASSERT_EQ(r.curve[i].terms.size(), 3u);
+    EXPECT_GT(r.curve[i].terms[2], 0) << "the physical losses are part of the refiner's loss";
+    EXPECT_NEAR(r.curve[i].loss,
+                5.0 * r.curve[i].terms[0] + 0.1 * r.curve[i].terms[1] + 0.1 * r.curve[i].terms[2],
+                1e-5 * r.curve[i].loss);
+  }
+  auto load = [](const fs::path& file) {
+    touch::TouchNet net(tiny("").config);
+    torch::load(net, file.string());
+    return net;
+  };
+  auto before = load(run / "run/checkpoints/step-00000008/model.pt");
+  auto after = load(run / "run/checkpoints/step-00000012/model.pt");
+  auto pb = before->named_parameters(), pa = after->named_parameters();
+  int refiner_changed = 0;
+  for (const auto& item : pb) {
+    if (item.key().rfind("refiner.", 0) == 0) {
+      refiner_changed += !torch::equal(item.value(), pa[item.key()]);
+      continue;
+    }
+    EXPECT_TRUE(torch::equal(item.value(), pa[item.key()])) << item.key() << " is not frozen";
+  }
+  EXPECT_GT(refiner_changed, 10);
+  // It started from the diffusion's weights: 4 Adam steps at the refiner's lr move a weight by
+  // at most 4 * 3.2 * lr (Kingma & Ba's bound on a step, lr (1 - b1) / sqrt(1 - b2)), while a
+  // fresh refiner is far from the diffusion.
+  auto distance = [](touch::TouchNet& net) {
+    auto d = net->diffusion->named_parameters(), f = net->refiner->named_parameters();
+    double worst = 0;
+    for (const auto& item : d)
+      worst = std::max(worst, (item.value() - f[item.key()]).abs().max().item<double>());
+    return worst;
+  };
+  std::printf("refiner: at most %.4g from the diffusion after 4 steps (untrained: %.3g)\n",
+              distance(after), distance(before));
+  EXPECT_LT(distance(after), 4 * 3.2 * o.refiner_lr);
+  EXPECT_GT(distance(after), 0);
+  EXPECT_GT(distance(before), 0.1);  // the untrained refiner of the diffusion stage's checkpoint
+
+  // Generation applies the trained refiner; --no-refiner and an earlier checkpoint do not.
+  auto generate = [&](const std::string& out, bool refiner, const std::string& checkpoint) {
+    GenerateOptions g;
+    g.model_run = run / "run";
+    g.checkpoint = checkpoint;
+    g.captions_store = set() / "hoi";
+    g.split = "all";
+    g.tta = false;
+    g.refiner = refiner;
+    g.out_store = run / out;
+    g.progress = false;
+    const GenerateResult res = generate_store(g);
+    EXPECT_EQ(res.written, 6u);
+    std::vector<ManoParams> hands;
+    StoreReader rd(g.out_store, component_catalog());
+    auto ids = rd.ids();
+    std::sort(ids.begin(), ids.end());
+    for (EntityId id : ids) {
+      EntityRecord e(id);
+      rd.read(id, e);
+      hands.push_back(*e.find<ManoParams>());
+    }
+    return std::make_pair(res.refined, hands);
+  };
+  const auto with = generate("with", true, ""), without = generate("without", false, ""),
+             early = generate("early", true, "step-00000008");
+  EXPECT_TRUE(with.first);
+  EXPECT_FALSE(without.first);
+  EXPECT_FALSE(early.first);
+  ASSERT_EQ(with.second.size(), without.second.size());
+  double moved = 0;
+  for (std::size_t i = 0; i < with.second.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      moved = std::max(
+          moved, std::abs(double(with.second[i].transl[k]) - double(without.second[i].transl[k])));
+  EXPECT_GT(moved, 1e-6) << "the refiner's pass changed nothing";
+
+  // --stage refiner --from RUN: a new run whose first model is RUN's; only the refiner trains.
+  auto from = tiny(run / "from");
+  from.stage = "refiner";
+  from.init_from = run / "run";
+  from.epochs = 1;
+  from.config.latent = 999;  // ignored: the model config is RUN's
+  const TouchTrainResult rf = train_touch(from);
+  ASSERT_TRUE(rf.finished);
+  ASSERT_EQ(rf.curve.size(), 2u);
+  EXPECT_EQ(rf.curve[0].stage, "refiner");
+  auto fresh = load(run / "from/checkpoints/step-00000002/model.pt");
+  auto pf = fresh->named_parameters();
+  for (const auto& item : pa)
+    if (item.key().rfind("refiner.", 0) != 0)
+      EXPECT_TRUE(torch::equal(item.value(), pf[item.key()])) << item.key();
 }
 
 TEST_F(TouchTrain, TextFeaturesFromOutsideTrainTheProjectionAndDriveGeneration) {
@@ -422,13 +580,39 @@ TEST_F(TouchTrain, BadSamplesAreSkippedWithTheirNames) {
   // A store with no usable sample, and a missing store, stop with a reason.
   o.data_store = run / "nothing";
   EXPECT_THROW(train_touch(o), std::runtime_error);
-  o.stage = "refiner";
+  o.stage = "refiner";  // without a trained diffusion to start from
+  o.data_store = run / "store";
   try {
     train_touch(o);
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("--stage"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("--from"), std::string::npos) << e.what();
   }
+  o.init_from = run / "no-such-run";
+  EXPECT_THROW(train_touch(o), std::runtime_error);
+
+  // The refiner's physical losses need the object's mesh: a sample without one is skipped.
+  {
+    StoreReader in(set() / "hoi", component_catalog());
+    StoreWriter w(run / "meshless", component_catalog(), OpenMode::kCreate);
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      EntityRecord e(ids[i]);
+      in.read(ids[i], e);
+      if (i == 2) e.remove(component_type_id<ObjectMesh>());
+      w.add(e);
+    }
+    w.close();
+  }
+  auto all = tiny(run / "run-all");
+  all.data_store = run / "meshless";
+  all.epochs = 1;
+  testing::internal::CaptureStderr();
+  const TouchTrainResult ra = train_touch(all);
+  const std::string err_all = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(ra.samples, 5u);
+  EXPECT_EQ(ra.skipped, 1u);
+  EXPECT_NE(err_all.find(std::to_string(ids[2]) + " "), std::string::npos) << err_all;
+  EXPECT_NE(err_all.find("ObjectMesh missing"), std::string::npos) << err_all;
 }
 
 }  // namespace

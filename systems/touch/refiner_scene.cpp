@@ -1,0 +1,92 @@
+#include "systems/touch/refiner_scene.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "systems/mesh/seal.hpp"
+
+namespace freehoi {
+
+namespace {
+
+PointsXd points_m(const TouchSample& s) {
+  const auto n = static_cast<Eigen::Index>(s.points.size() / 3);
+  PointsXd p(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+      p(i, k) = static_cast<double>(s.points[static_cast<std::size_t>(3 * i + k)]) * s.scale_m +
+                s.centre_m[static_cast<std::size_t>(k)];
+  return p;
+}
+
+}  // namespace
+
+RefinerObjects::RefinerObjects(const std::vector<TouchSample>& samples, const HandModel& hand,
+                               double touch_m) {
+  std::vector<const ObjectMesh*> distinct;
+  for (const TouchSample& s : samples) {
+    if (!s.mesh)
+      throw std::invalid_argument("entity " + std::to_string(s.id) + " (" + s.key +
+                                  "): ObjectMesh not loaded for the refiner's physical losses");
+    if (objects_.emplace(s.mesh.get(), nullptr).second) distinct.push_back(s.mesh.get());
+  }
+  std::vector<std::unique_ptr<Object>> built(distinct.size());
+  tbb::parallel_for(std::size_t{0}, distinct.size(), [&](std::size_t i) {
+    const ObjectMesh sealed = seal_mesh(*distinct[i]);
+    built[i] = std::unique_ptr<Object>(
+        new Object{MeshDistance(sealed.vertices.cast<double>(), sealed.faces),
+                   InsideTest(sealed.vertices, sealed.faces)});
+  });
+  for (std::size_t i = 0; i < distinct.size(); ++i) objects_[distinct[i]] = std::move(built[i]);
+
+  // The contact targets that touch in the ground truth.
+  std::vector<Targets> targets(samples.size());
+  tbb::parallel_for(std::size_t{0}, samples.size(), [&](std::size_t i) {
+    const TouchSample& s = samples[i];
+    const MeshDistance& surface = objects_.at(s.mesh.get())->surface;
+    ManoParams params;
+    std::copy(s.hand.begin(), s.hand.begin() + 10, params.beta.begin());
+    std::copy(s.hand.begin() + 10, s.hand.begin() + 55, params.hand_pose.begin());
+    std::copy(s.hand.begin() + 55, s.hand.begin() + 58, params.global_rot.begin());
+    std::copy(s.hand.begin() + 58, s.hand.end(), params.transl.begin());
+    const PointsXd verts = pose_hand(hand, params).vertices.cast<double>();
+    const PointsXd obj = points_m(s);
+    Targets& t = targets[i];
+    t.hand.assign(s.hand_contact.size(), 0);
+    for (std::size_t v = 0; v < s.hand_contact.size() && v < std::size_t(verts.rows()); ++v)
+      if (s.hand_contact[v] &&
+          surface.closest(verts.row(static_cast<Eigen::Index>(v)).transpose()).distance <= touch_m)
+        t.hand[v] = 1;
+    t.object.assign(s.object_contact.size(), 0);
+    for (std::size_t o = 0; o < s.object_contact.size() && o < std::size_t(obj.rows()); ++o)
+      if (s.object_contact[o] &&
+          ((verts.rowwise() - obj.row(static_cast<Eigen::Index>(o))).rowwise().squaredNorm())
+                  .minCoeff() <= touch_m * touch_m)
+        t.object[o] = 1;
+  });
+  for (std::size_t i = 0; i < samples.size(); ++i) targets_[samples[i].id] = std::move(targets[i]);
+}
+
+RefinerObjects::~RefinerObjects() = default;
+
+HoiScene RefinerObjects::scene(const TouchSample& s) const {
+  const auto it = objects_.find(s.mesh.get());
+  if (it == objects_.end() || !it->second)
+    throw std::invalid_argument("entity " + std::to_string(s.id) +
+                                ": its mesh is not among the refiner's objects");
+  const auto t = targets_.find(s.id);
+  if (t == targets_.end())
+    throw std::invalid_argument("entity " + std::to_string(s.id) +
+                                ": not among the refiner's samples");
+  HoiScene scene;
+  scene.object_surface = &it->second->surface;
+  scene.object_inside = &it->second->inside;
+  scene.object_points = points_m(s);
+  scene.object_contact = t->second.object;
+  scene.hand_contact = t->second.hand;
+  return scene;
+}
+
+}  // namespace freehoi
