@@ -59,11 +59,15 @@ TEST(ScriptedPlacement, RandomVariationsCoverTheirRanges) {
       ASSERT_GE(v.press_m, 0);
       ASSERT_LE(v.press_m, 3e-3);
       ASSERT_LE(std::abs(v.roll_rad), action == "lift" ? M_PI : M_PI / 4);
-      if (action != "poke") EXPECT_EQ(v.contact_part, "palm");
+      if (action != "poke") {
+        EXPECT_EQ(v.contact_part, "palm");
+      }
     }
     EXPECT_NEAR(cos_sum / n, 0.75, 0.01) << action;
     EXPECT_GE(min_cos, 0.5 - 1e-12) << action;
-    if (action == "poke") EXPECT_NEAR(index / double(n), 0.7, 0.03);
+    if (action == "poke") {
+      EXPECT_NEAR(index / double(n), 0.7, 0.03);
+    }
     EXPECT_EQ(random_placement_variation(action, 7).to_json(),
               random_placement_variation(action, 7).to_json());
   }

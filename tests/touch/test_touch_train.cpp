@@ -189,7 +189,6 @@ TEST_F(TouchTrain, TinySetIsLearned) {
   EXPECT_LT(refined.mpvpe_mm, 10.0);
   EXPECT_LE(refined.pd_cm, raw.pd_cm + 1e-3);
   EXPECT_LE(refined.pv_cm3, raw.pv_cm3 + 1e-3);
-  const double mpvpe_mm = refined.mpvpe_mm;
   StoreReader gen(run / "generated", component_catalog());
 
   // The same with test-time adaptation (200 iterations; the default is the paper's 500). These
@@ -465,9 +464,11 @@ TEST_F(TouchTrain, RefinerStageTrainsOnlyTheRefinerFromTheFrozenDiffusion) {
   EXPECT_EQ(rf.curve[0].stage, "refiner");
   auto fresh = load(run / "from/checkpoints/step-00000002/model.pt");
   auto pf = fresh->named_parameters();
-  for (const auto& item : pa)
-    if (item.key().rfind("refiner.", 0) != 0)
+  for (const auto& item : pa) {
+    if (item.key().rfind("refiner.", 0) != 0) {
       EXPECT_TRUE(torch::equal(item.value(), pf[item.key()])) << item.key();
+    }
+  }
 }
 
 TEST_F(TouchTrain, TextFeaturesFromOutsideTrainTheProjectionAndDriveGeneration) {
