@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "systems/hand/hand_jacobian.hpp"
 #include "systems/mesh/seal.hpp"
 
 namespace freehoi {
@@ -46,12 +47,10 @@ RefinerObjects::RefinerObjects(const std::vector<TouchSample>& samples, const Ha
   tbb::parallel_for(std::size_t{0}, samples.size(), [&](std::size_t i) {
     const TouchSample& s = samples[i];
     const MeshDistance& surface = objects_.at(s.mesh.get())->surface;
-    ManoParams params;
-    std::copy(s.hand.begin(), s.hand.begin() + 10, params.beta.begin());
-    std::copy(s.hand.begin() + 10, s.hand.begin() + 55, params.hand_pose.begin());
-    std::copy(s.hand.begin() + 55, s.hand.begin() + 58, params.global_rot.begin());
-    std::copy(s.hand.begin() + 58, s.hand.end(), params.transl.begin());
-    const PointsXd verts = pose_hand(hand, params).vertices.cast<double>();
+    const HandParameterVector x =
+        Eigen::Map<const Eigen::Matrix<float, kHandParameters, 1>>(s.hand.data()).cast<double>();
+    const PointsXd verts =
+        pose_hand(hand, unpack_hand_parameters(x, hand.side)).vertices.cast<double>();
     const PointsXd obj = points_m(s);
     Targets& t = targets[i];
     t.hand.assign(s.hand_contact.size(), 0);

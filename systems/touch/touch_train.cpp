@@ -139,6 +139,25 @@ void write_checkpoint(const fs::path& run, TouchNet& net, torch::optim::Optimize
   write_curve_files(run, curve);
 }
 
+// The name of a run's last complete checkpoint (RUN/latest); empty when it has none.
+std::string latest_name(const fs::path& run) {
+  std::ifstream in(run / "latest");
+  std::string name;
+  in >> name;
+  return name;
+}
+
+// `what` names the file's role in the error ("checkpoint", "--from model").
+void load_model(TouchNet& net, const fs::path& file, const std::string& what) {
+  try {
+    torch::load(net, file.string());
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(
+        "train: " + what + " " + file.string() +
+        " cannot be read (corrupt, or another model's): " + e.what_without_backtrace());
+  }
+}
+
 std::uint64_t epoch_seed(std::uint64_t seed, std::size_t stage, std::int64_t epoch) {
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
                     static_cast<std::uint32_t>(stage), static_cast<std::uint32_t>(epoch)};
@@ -185,9 +204,8 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     const json c = read_json(from / "config.json");
     opt.config = c.at("model").get<TouchConfig>();
     if (opt.text_features.empty()) opt.text_features = c.value("text_features", std::string());
-    std::ifstream latest(from / "latest");
-    std::string name;
-    if (!(latest >> name))
+    const std::string name = latest_name(from);
+    if (name.empty())
       throw std::runtime_error("train: --from " + from.string() + " has no checkpoint (" +
                                (from / "latest").string() + " is missing)");
     init_model = from / "checkpoints" / name / "model.pt";
@@ -236,31 +254,14 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
 
   torch::manual_seed(opt.seed);
   TouchNet net(opt.config);
-  if (!init_model.empty()) {
-    try {
-      torch::load(net, init_model.string());
-    } catch (const c10::Error& e) {
-      throw std::runtime_error(
-          "train: --from model " + init_model.string() +
-          " cannot be read (corrupt, or another model's): " + e.what_without_backtrace());
-    }
-  }
+  if (!init_model.empty()) load_model(net, init_model, "--from model");
   std::int64_t step = 0;
   std::string ckpt_stage;
   std::vector<TouchTrainStep> curve;
   fs::path resume_dir;
   if (o.resume && fs::exists(run / "latest")) {
-    std::ifstream in(run / "latest");
-    std::string name;
-    in >> name;
-    resume_dir = run / "checkpoints" / name;
-    try {
-      torch::load(net, (resume_dir / "model.pt").string());
-    } catch (const c10::Error& e) {
-      throw std::runtime_error(
-          "train: checkpoint " + (resume_dir / "model.pt").string() +
-          " cannot be read (corrupt, or another model's): " + e.what_without_backtrace());
-    }
+    resume_dir = run / "checkpoints" / latest_name(run);
+    load_model(net, resume_dir / "model.pt", "checkpoint");
     const json st = read_json(resume_dir / "state.json");
     step = st.at("step").get<std::int64_t>();
     ckpt_stage = st.at("stage").get<std::string>();

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "components/catalog.hpp"
@@ -546,25 +547,29 @@ TEST_F(TouchTrain, TextFeaturesFromOutsideTrainTheProjectionAndDriveGeneration) 
 
 TEST_F(TouchTrain, BadSamplesAreSkippedWithTheirNames) {
   test::TempDir run;
-  // A copy of the store where one sample lost its Captions and one has too few points.
-  std::vector<EntityId> ids;
-  {
+  // Copies of the set with the i-th sample changed by `edit`.
+  const std::vector<EntityId> ids = StoreReader(set() / "hoi", component_catalog()).ids();
+  auto copy_set = [&](const std::string& dir,
+                      const std::function<void(std::size_t, EntityRecord&)>& edit) {
     StoreReader in(set() / "hoi", component_catalog());
-    StoreWriter w(run / "store", component_catalog(), OpenMode::kCreate);
-    ids = in.ids();
+    StoreWriter w(dir, component_catalog(), OpenMode::kCreate);
     for (std::size_t i = 0; i < ids.size(); ++i) {
       EntityRecord e(ids[i]);
       in.read(ids[i], e);
-      if (i == 0) e.remove(component_type_id<Captions>());
-      if (i == 1) {
-        auto* p = e.find<ObjectPoints>();
-        p->points.conservativeResize(100, 3);
-        p->normals.conservativeResize(100, 3);
-      }
+      edit(i, e);
       w.add(e);
     }
     w.close();
-  }
+  };
+  // One sample lost its Captions and one has too few points.
+  copy_set(run / "store", [](std::size_t i, EntityRecord& e) {
+    if (i == 0) e.remove(component_type_id<Captions>());
+    if (i == 1) {
+      auto* p = e.find<ObjectPoints>();
+      p->points.conservativeResize(100, 3);
+      p->normals.conservativeResize(100, 3);
+    }
+  });
   auto o = tiny(run / "run");
   o.data_store = run / "store";
   o.epochs = 1;
@@ -593,17 +598,9 @@ TEST_F(TouchTrain, BadSamplesAreSkippedWithTheirNames) {
   EXPECT_THROW(train_touch(o), std::runtime_error);
 
   // The refiner's physical losses need the object's mesh: a sample without one is skipped.
-  {
-    StoreReader in(set() / "hoi", component_catalog());
-    StoreWriter w(run / "meshless", component_catalog(), OpenMode::kCreate);
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-      EntityRecord e(ids[i]);
-      in.read(ids[i], e);
-      if (i == 2) e.remove(component_type_id<ObjectMesh>());
-      w.add(e);
-    }
-    w.close();
-  }
+  copy_set(run / "meshless", [](std::size_t i, EntityRecord& e) {
+    if (i == 2) e.remove(component_type_id<ObjectMesh>());
+  });
   auto all = tiny(run / "run-all");
   all.data_store = run / "meshless";
   all.epochs = 1;
