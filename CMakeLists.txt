@@ -21,8 +21,12 @@ option(FREEHOI_FUZZ "build the libFuzzer targets (needs clang)" OFF)
 
 find_program(CCACHE ccache)
 if(CCACHE)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE})
-  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE})
+  # Paths relative to the source tree and the build directory left out of the hash, so that
+  # another checkout of the same commit (a CI clone beside a working tree) hits the same cache.
+  set(FREEHOI_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1
+                       ${CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${FREEHOI_LAUNCHER})
+  set(CMAKE_C_COMPILER_LAUNCHER ${FREEHOI_LAUNCHER})
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
