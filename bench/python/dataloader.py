@@ -10,7 +10,8 @@ every sample has ObjectPoints with 3000 points), then times:
               DataLoader(batch_size=32, num_workers=2): every sample, collated into batches as
               training reads them
   batched:    the same dataset's ds.loader(32, num_workers=2): whole batches read in the workers
-              straight into shared-memory tensors
+              straight into the loader's reused shared slots (BatchSlots), handed out as
+              tensors that view them
 The three run in turn twice (raw, DataLoader, batched, raw, ...); a rate is the mean of its two
 runs. Prints one JSON line with the rates (samples/s) and the ratios to raw."""
 import glob

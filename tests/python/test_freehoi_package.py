@@ -133,6 +133,81 @@ assert sorted(batched) == sorted(int(i) for i in s.query("has:ObjectPoints and h
 assert batched != sorted(batched), "shuffle=True gave the store order"
 assert isinstance(ds.batch(range(len(ds)))["ObjectMesh.vertices"], list), \
     "meshes of different sizes should batch as a list"
+
+# ds.loader()'s slot ring (BatchSlots): batches arrive in its slots, and a slot is reused only
+# after every tensor of its batch is gone. Kept alive all at once (more batches than slots), the
+# batches keep their values and the ones past the ring's size come in new shared memory; dropped,
+# they give every slot back; streamed, every batch comes in a slot; an iteration broken off
+# leaves no slot held for the next; a spawned worker (no ring inherited) still gives the values.
+pts = freehoi.torch.HOIDataset(whole, fields[:3], where="has:ObjectPoints")
+pts.ids = np.concatenate([pts.ids] * 4)  # repeats: more one-sample batches than slots
+ref = {int(i): s.read(int(i), ["ObjectPoints"])["ObjectPoints"] for i in pts.ids}
+loader = pts.loader(1, num_workers=2, prefetch_factor=1)
+ring = loader.slots
+lo = np.frombuffer(ring.data, np.uint8).ctypes.data
+hi = lo + len(ring.data)
+
+
+def in_ring(batch):
+    return all(lo <= batch[f].data_ptr() < hi for f in ["id"] + fields[:3])
+
+
+def check(batch):
+    eid = int(batch["id"][0])
+    assert torch.equal(batch["ObjectPoints.points"][0], torch.from_numpy(ref[eid]["points"])), eid
+    assert torch.equal(batch["ObjectPoints.centre"][0], torch.from_numpy(ref[eid]["centre"])), eid
+    assert float(batch["ObjectPoints.scale"][0]) == float(ref[eid]["scale"]), eid
+
+
+slot_count = len(ring.state)
+assert len(pts) > slot_count == 2 * 3, (len(pts), slot_count)
+kept = list(loader)
+assert [int(b["id"][0]) for b in kept] == [int(i) for i in pts.ids]
+for b in kept:
+    check(b)
+assert sum(in_ring(b) for b in kept) == slot_count, [in_ring(b) for b in kept]
+del kept, b
+assert not ring.live and bytes(ring.state) == bytes(slot_count), (ring.live, bytes(ring.state))
+streamed = 0
+for b in loader:
+    check(b)
+    assert in_ring(b), int(b["id"][0])
+    streamed += 1
+del b
+assert streamed == len(pts) and not ring.live
+for _ in range(3):  # each broken-off iteration leaves the batches it had queued in slots
+    for j, b in enumerate(loader):
+        if j == 2:
+            break
+    del b
+again = 0
+for b in loader:
+    check(b)
+    assert in_ring(b), ("a slot stayed held after the broken-off iteration", bytes(ring.state))
+    again += 1
+del b
+assert again == len(pts) and bytes(ring.state) == bytes(slot_count)
+# Spawned workers re-import the main module: a script of its own, with a main guard.
+spawn_script = os.path.join(work, "spawned.py")
+with open(spawn_script, "w") as f:
+    f.write(f'''import sys
+sys.path.insert(0, {target!r})
+import numpy as np, torch, freehoi, freehoi.torch
+if __name__ == "__main__":
+    s = freehoi.Store({whole!r})
+    ds = freehoi.torch.HOIDataset(s, ["ObjectPoints.points"], where="has:ObjectPoints")
+    got = []
+    for b in ds.loader(2, num_workers=1, multiprocessing_context="spawn"):
+        for j, eid in enumerate(b["id"].tolist()):
+            want = s.read(eid, ["ObjectPoints"])["ObjectPoints"]["points"]
+            assert torch.equal(b["ObjectPoints.points"][j], torch.from_numpy(want)), eid
+            got.append(eid)
+    assert got == [int(i) for i in ds.ids], got
+    print("spawned", len(got))
+''')
+spawned = subprocess.run([sys.executable, spawn_script], capture_output=True, text=True)
+assert spawned.returncode == 0 and "spawned" in spawned.stdout, spawned.stderr[-2000:]
+
 whole_ds = freehoi.torch.HOIDataset(whole, fields[:3], where="has:ObjectPoints")
 n = len(whole_ds)
 for order in [list(range(n)), [0, 2, 3, 5, 1, 4][:n], [n - 1, 1, 2, 0, n - 2], [3, 3, 4]]:
