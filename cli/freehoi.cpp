@@ -843,7 +843,9 @@ int main(int argc, char** argv) {
       "--text-features", tr.text_features,
       "HDF5 file of caption features computed outside (e.g. Qwen-7B's 4096-d): ssc/ids, "
       "ssc/features (N, D), dsc/ids, dsc/features by entity id; projected to 512 by the paper's "
-      "MLP + GELU + LayerNorm instead of the built-in hashed-n-gram encoder");
+      "MLP + GELU + LayerNorm instead of the built-in hashed-n-gram encoder. Token features "
+      "(BERT / MPNet's 768-d per token): features (N, L, D) with lengths (N,), pooled by "
+      "attention (a learned query) instead");
   train_cmd->add_option("--refiner-physics", tr.config.refiner_physics,
                         "weight of L_refiner (the physical losses at the paper's weights) in "
                         "the refiner's loss (default 0.1, measured; 1 is the paper's table "

@@ -27,8 +27,10 @@ class GenerationSource final : public EntitySource {
                    std::shared_ptr<CaptionFeatureHandoff> handoff)
       : reader_(reader), o_(o), handoff_(std::move(handoff)) {
     if (handoff_) {
-      ssc_ = read_feature_group(o.text_features, "ssc");
-      dsc_ = read_feature_group(o.text_features, "dsc");
+      // Either layout: a vector or the tokens per caption (the generator checks them against
+      // what the run was trained on).
+      ssc_ = read_feature_sequences(o.text_features, "ssc").rows;
+      dsc_ = read_feature_sequences(o.text_features, "dsc").rows;
     }
     const std::uint8_t want = o.split == "train"  ? static_cast<std::uint8_t>(SplitKind::kTrain)
                               : o.split == "test" ? static_cast<std::uint8_t>(SplitKind::kTest)

@@ -24,6 +24,8 @@ class Config:
         self.text_dim = 512
         self.hash_buckets = 8192
         self.external_text_dim = 0  # > 0: caption features from outside, through TextProjection
+        self.external_text_tokens = False  # per-token features, through TokenPooling
+        self.text_pool_heads = 8
         self.point_width = 256
         self.cvae_latent = 64
         self.kl_weight = 0.01
@@ -202,11 +204,32 @@ class TextProjection(nn.Module):
         return self.norm(F.gelu(self.linear(features)))
 
 
+class TokenPooling(nn.Module):
+    """Token features from outside (BERT / MPNet: 768 per token) to one text_dim vector: a
+    learned query attends over the tokens (padding masked), then Linear, GELU, LayerNorm."""
+
+    def __init__(self, in_features, c):
+        super().__init__()
+        self.query = nn.Parameter(torch.zeros(1, 1, in_features))
+        self.attention = nn.MultiheadAttention(in_features, c.text_pool_heads)
+        self.linear = nn.Linear(in_features, c.text_dim)
+        self.norm = nn.LayerNorm(c.text_dim)
+
+    def forward(self, tokens, padding):
+        """tokens (B, L, D), padding (B, L) bool (True: not a token) -> (B, text_dim)"""
+        q = self.query.expand(1, tokens.shape[0], -1)
+        kv = tokens.transpose(0, 1)
+        pooled = self.attention(q, kv, kv, key_padding_mask=padding, need_weights=False)[0][0]
+        return self.norm(F.gelu(self.linear(pooled)))
+
+
 class TouchNet(nn.Module):
     def __init__(self, c):
         super().__init__()
         self.text = TextEncoder(c)
-        if c.external_text_dim > 0:
+        if c.external_text_dim > 0 and c.external_text_tokens:
+            self.text_pooling = TokenPooling(c.external_text_dim, c)
+        elif c.external_text_dim > 0:
             self.text_projection = TextProjection(c.external_text_dim, c)
         self.object_cvae = ContactCvae(6, True, c)
         self.hand_cvae = ContactCvae(4, False, c)

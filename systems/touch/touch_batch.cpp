@@ -38,7 +38,9 @@ std::vector<torch::Tensor> stage_parameters(TouchNetImpl& net, const std::string
     for (const auto& t : m.parameters()) p.push_back(t);
   };
   if (stage == "cvae") {
-    if (net.text_projection)
+    if (net.text_pooling)
+      add(*net.text_pooling);
+    else if (net.text_projection)
       add(*net.text_projection);
     else
       add(*net.text);
@@ -106,27 +108,60 @@ TouchBatch collate(const std::vector<const TouchSample*>& samples, const HandMod
   text_tokens(ssc, config.hash_buckets, out.ssc_tokens, out.ssc_offsets);
   text_tokens(dsc, config.hash_buckets, out.dsc_tokens, out.dsc_offsets);
   if (config.external_text_dim > 0) {
-    const std::int64_t d = config.external_text_dim;
-    out.ssc_features = torch::empty({b, d});
-    out.dsc_features = torch::empty({b, d});
-    for (std::int64_t i = 0; i < b; ++i) {
-      const TouchSample& s = *samples[static_cast<std::size_t>(i)];
-      if (static_cast<std::int64_t>(s.ssc_features.size()) != d ||
-          static_cast<std::int64_t>(s.dsc_features.size()) != d)
-        throw std::invalid_argument("collate: sample " + std::to_string(s.id) + " has " +
-                                    std::to_string(s.ssc_features.size()) +
-                                    " text features, the model takes " + std::to_string(d));
-      out.ssc_features[i] = torch::from_blob(const_cast<float*>(s.ssc_features.data()), {d});
-      out.dsc_features[i] = torch::from_blob(const_cast<float*>(s.dsc_features.data()), {d});
+    std::vector<const std::vector<float>*> ssc_f, dsc_f;
+    for (const TouchSample* s : samples) {
+      ssc_f.push_back(&s->ssc_features);
+      dsc_f.push_back(&s->dsc_features);
     }
+    std::tie(out.ssc_features, out.ssc_padding) = outside_text_batch(ssc_f, config, samples);
+    std::tie(out.dsc_features, out.dsc_padding) = outside_text_batch(dsc_f, config, samples);
   }
   return out;
 }
 
+std::pair<torch::Tensor, torch::Tensor> outside_text_batch(
+    const std::vector<const std::vector<float>*>& rows, const TouchConfig& config,
+    const std::vector<const TouchSample*>& samples) {
+  const std::int64_t d = config.external_text_dim, b = static_cast<std::int64_t>(rows.size());
+  auto who = [&](std::size_t i) {
+    return i < samples.size() ? "collate: sample " + std::to_string(samples[i]->id) + " has "
+                              : std::string("the caption has ");
+  };
+  std::int64_t longest = 1;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto size = static_cast<std::int64_t>(rows[i]->size());
+    const bool ok = config.external_text_tokens ? size > 0 && size % d == 0 : size == d;
+    if (!ok)
+      throw std::invalid_argument(
+          who(i) + std::to_string(size) + " text feature values, the model takes " +
+          (config.external_text_tokens ? "a positive multiple of " + std::to_string(d) +
+                                             " (tokens of " + std::to_string(d) + ")"
+                                       : std::to_string(d)));
+    longest = std::max(longest, size / d);
+  }
+  if (!config.external_text_tokens) {
+    auto features = torch::empty({b, d});
+    for (std::int64_t i = 0; i < b; ++i)
+      features[i] =
+          torch::from_blob(const_cast<float*>(rows[static_cast<std::size_t>(i)]->data()), {d});
+    return {features, torch::Tensor()};
+  }
+  auto features = torch::zeros({b, longest, d});
+  auto padding = torch::ones({b, longest}, torch::kBool);
+  for (std::int64_t i = 0; i < b; ++i) {
+    const auto& r = *rows[static_cast<std::size_t>(i)];
+    const auto l = static_cast<std::int64_t>(r.size()) / d;
+    features[i].slice(0, 0, l) = torch::from_blob(const_cast<float*>(r.data()), {l, d});
+    padding[i].slice(0, 0, l) = false;
+  }
+  return {features, padding};
+}
+
 std::pair<torch::Tensor, torch::Tensor> caption_features(TouchNetImpl& net,
                                                          const TouchBatch& batch) {
-  if (net.text_projection)
-    return {net.text_projection(batch.ssc_features), net.text_projection(batch.dsc_features)};
+  if (net.text_projection || net.text_pooling)
+    return {net.outside_text(batch.ssc_features, batch.ssc_padding),
+            net.outside_text(batch.dsc_features, batch.dsc_padding)};
   return {net.text(batch.ssc_tokens, batch.ssc_offsets),
           net.text(batch.dsc_tokens, batch.dsc_offsets)};
 }
@@ -141,8 +176,9 @@ torch::Tensor tokens_to_hand_parameters(const torch::Tensor& x0, const torch::Te
 }
 
 CvaeLoss cvae_loss(TouchNetImpl& net, const TouchBatch& batch) {
-  auto f_dsc = net.text_projection ? net.text_projection(batch.dsc_features)
-                                   : net.text(batch.dsc_tokens, batch.dsc_offsets);
+  auto f_dsc = net.text_projection || net.text_pooling
+                   ? net.outside_text(batch.dsc_features, batch.dsc_padding)
+                   : net.text(batch.dsc_tokens, batch.dsc_offsets);
   auto [obj_logits, obj_mu, obj_logvar] =
       net.object_cvae(batch.object, batch.scale, f_dsc, batch.object_contact);
   auto hand_in = torch::cat({batch.hand_rest, batch.hand_part_mask.unsqueeze(-1)}, -1);

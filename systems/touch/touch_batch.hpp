@@ -8,7 +8,9 @@
 //   hand_part_mask, hand_contact (B, N_H) 0/1 float
 //   x0 (B, 17, 3) the hand tokens (touch_config.hpp); beta (B, 10)
 //   ssc_tokens / dsc_tokens (sum of lengths,) int64 with their offsets (B,) int64
-//   ssc_features / dsc_features (B, D) float: features from outside (external_text_dim D > 0)
+//   ssc_features / dsc_features (B, D) float: features from outside (external_text_dim D > 0);
+//   per token (external_text_tokens): (B, L, D) padded to the batch's longest caption, with
+//   ssc_padding / dsc_padding (B, L) bool, true where a row is padding
 //   centre (B, 3) ObjectPoints.centre_m, metres; scenes (B) the physics side of each sample
 //   (refiner_scene.hpp), only when collate is given the RefinerObjects
 #pragma once
@@ -29,7 +31,7 @@ namespace freehoi::touch {
 struct TouchBatch {
   torch::Tensor object, object_contact, scale, hand_rest, hand_part_mask, hand_contact, x0, beta;
   torch::Tensor ssc_tokens, ssc_offsets, dsc_tokens, dsc_offsets;
-  torch::Tensor ssc_features, dsc_features;
+  torch::Tensor ssc_features, dsc_features, ssc_padding, dsc_padding;
   torch::Tensor centre;
   std::vector<HoiScene> scenes;
 };
@@ -49,6 +51,15 @@ std::vector<torch::Tensor> stage_parameters(TouchNetImpl& net, const std::string
 // `objects`: the refiner stage's object physics (else no scenes); it must outlive the batch.
 TouchBatch collate(const std::vector<const TouchSample*>& samples, const HandModel& hand,
                    const TouchConfig& config, const RefinerObjects* objects = nullptr);
+
+// Caption features from outside as the model takes them: rows[i] is one caption's
+// (tokens * D) values (D = config.external_text_dim); gives (B, D) and an undefined padding, or
+// for per-token features (B, L, D) zero-padded to the longest with padding (B, L) bool.
+// `samples` (may be empty) name the rows in the error thrown (std::invalid_argument) for a row
+// of the wrong size.
+std::pair<torch::Tensor, torch::Tensor> outside_text_batch(
+    const std::vector<const std::vector<float>*>& rows, const TouchConfig& config,
+    const std::vector<const TouchSample*>& samples = {});
 
 // x0 tokens -> the 61 hand parameters (metres, relative to the object centre) and back.
 torch::Tensor tokens_to_hand_parameters(const torch::Tensor& x0, const torch::Tensor& beta,

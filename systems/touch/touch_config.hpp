@@ -25,6 +25,11 @@ struct TouchConfig {
   // D-dimensional vector per caption, e.g. Qwen-7B's 4096): D, projected to text_dim by
   // TextProjection (Linear, GELU, LayerNorm). 0: the built-in encoder.
   int external_text_dim = 0;
+  // The features from outside are per token (BERT / MPNet's 768-d hidden states, a feature file
+  // of (N, L, D) with lengths): TokenPooling (a learned query attending over the tokens with
+  // text_pool_heads heads, then Linear, GELU, LayerNorm) makes one text_dim vector per caption.
+  bool external_text_tokens = false;
+  int text_pool_heads = 8;  // must divide external_text_dim
 
   // PointNet (shared per-point MLP 64-128-width, max pooling) and the contact CVAEs.
   int point_width = 256;

@@ -36,17 +36,16 @@ std::array<bool, 17> hand_parts_named(const std::vector<std::string>& names) {
   return named;
 }
 
-int attach_text_features(TouchData& data, const std::string& path) {
-  const FeatureTable ssc = read_feature_group(path, "ssc"), dsc = read_feature_group(path, "dsc");
+OutsideText attach_text_features(TouchData& data, const std::string& path) {
+  const FeatureSequences ssc_file = read_feature_sequences(path, "ssc"),
+                         dsc_file = read_feature_sequences(path, "dsc");
+  const FeatureTable &ssc = ssc_file.rows, &dsc = dsc_file.rows;
   if (ssc.empty() || dsc.empty())
     throw std::runtime_error("features file " + path + ": the ssc and dsc groups need rows");
-  const auto dim = ssc.begin()->second.size();
-  for (const auto* t : {&ssc, &dsc})
-    for (const auto& [id, row] : *t)
-      if (row.size() != dim)
-        throw std::runtime_error("features file " + path + ": entity " + std::to_string(id) +
-                                 " has " + std::to_string(row.size()) + " features, others " +
-                                 std::to_string(dim));
+  if (ssc_file.dim != dsc_file.dim || ssc_file.tokens != dsc_file.tokens)
+    throw std::runtime_error("features file " + path + ": ssc has " + std::to_string(ssc_file.dim) +
+                             (ssc_file.tokens ? "-d token" : "-d") + " features, dsc " +
+                             std::to_string(dsc_file.dim) + (dsc_file.tokens ? "-d token" : "-d"));
   std::vector<TouchSample> kept;
   for (TouchSample& s : data.samples) {
     const auto a = ssc.find(s.id), b = dsc.find(s.id);
@@ -56,12 +55,12 @@ int attach_text_features(TouchData& data, const std::string& path) {
            std::string("no ") + (a == ssc.end() ? "ssc" : "dsc") + " features in " + path});
       continue;
     }
-    s.ssc_features.assign(a->second.data(), a->second.data() + dim);
-    s.dsc_features.assign(b->second.data(), b->second.data() + dim);
+    s.ssc_features.assign(a->second.data(), a->second.data() + a->second.size());
+    s.dsc_features.assign(b->second.data(), b->second.data() + b->second.size());
     kept.push_back(std::move(s));
   }
   data.samples = std::move(kept);
-  return static_cast<int>(dim);
+  return {ssc_file.dim, ssc_file.tokens};
 }
 
 namespace {

@@ -33,8 +33,10 @@ struct TouchSample {
   std::vector<std::uint8_t> hand_part_mask;  // (N_H,) from the DSC's hand parts
   std::array<float, 61> hand{};  // beta 10, pose 45, global rotation 3, translation 3 (metres)
   std::string ssc, dsc;          // dsc: general, physical and contact sentences joined
-  std::vector<float> ssc_features, dsc_features;  // (D,) each, from a feature file, else empty
-  std::uint8_t split = 0;                         // SplitKind (0 when the store has no Split)
+  // From a feature file, else empty: (D,) each, or for token features (tokens * D), the
+  // caption's tokens one after the other.
+  std::vector<float> ssc_features, dsc_features;
+  std::uint8_t split = 0;  // SplitKind (0 when the store has no Split)
   // The object's mesh (metres, the mesh frame ObjectPoints.centre_m is in), for the refiner
   // stage's physical losses: loaded only when asked for; samples of the same mesh share one.
   std::shared_ptr<const ObjectMesh> mesh;
@@ -64,10 +66,14 @@ std::array<bool, 17> hand_parts_named(const std::vector<std::string>& names);
 // skipped (component "ObjectMesh").
 // Throws std::runtime_error when the store cannot be opened.
 // Gives each sample its captions' features from a feature file (systems/data/feature_file.hpp,
-// groups "ssc" and "dsc", rows by entity id). A sample without both moves to `skipped`
-// (component "TextFeatures"). Returns D. Throws std::runtime_error for a bad file, or groups of
-// different D.
-int attach_text_features(TouchData& data, const std::string& path);
+// groups "ssc" and "dsc", rows by entity id; vectors or tokens). A sample without both moves to
+// `skipped` (component "TextFeatures"). Returns D and whether they are per token. Throws
+// std::runtime_error for a bad file, or groups of different D or layout.
+struct OutsideText {
+  int dim = 0;
+  bool tokens = false;
+};
+OutsideText attach_text_features(TouchData& data, const std::string& path);
 
 TouchData load_touch_samples(const std::string& store_dir, int object_points,
                              const std::vector<int>& hand_labels, std::uint8_t split = 0,

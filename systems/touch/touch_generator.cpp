@@ -102,11 +102,13 @@ TouchGenerated TouchGenerator::generate(const ObjectPoints& pts, const std::stri
             : std::string("the run uses its built-in text encoder; it takes no text features"));
   auto text = [&](const std::string& s, const std::vector<float>* values) {
     if (values) {
-      if (static_cast<int>(values->size()) != c.external_text_dim)
-        throw TextFeaturesError(std::to_string(values->size()) + " values, the run takes " +
-                                std::to_string(c.external_text_dim));
-      return net.text_projection(
-          torch::from_blob(const_cast<float*>(values->data()), {1, c.external_text_dim}));
+      torch::Tensor features, padding;
+      try {
+        std::tie(features, padding) = touch::outside_text_batch({values}, c);
+      } catch (const std::invalid_argument& e) {
+        throw TextFeaturesError(e.what());
+      }
+      return net.outside_text(features, padding);
     }
     const auto ids = text_hash_tokens(s, c.hash_buckets);
     return net.text(torch::tensor(ids, torch::kInt64), torch::zeros({1}, torch::kInt64));

@@ -35,7 +35,8 @@ struct TouchGenerated {
 };
 
 // The features of a sample's captions computed outside (systems/data/feature_file.hpp), for
-// a run trained with them (TouchConfig::external_text_dim values each).
+// a run trained with them: TouchConfig::external_text_dim values each, or for per-token features
+// (external_text_tokens) the caption's tokens one after the other, (tokens * external_text_dim).
 struct CaptionFeatures {
   std::vector<float> ssc, dsc;
 };

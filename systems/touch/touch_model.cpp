@@ -50,6 +50,26 @@ torch::Tensor TextProjectionImpl::forward(const torch::Tensor& features) {
   return norm(F::gelu(linear(features)));
 }
 
+TokenPoolingImpl::TokenPoolingImpl(int in_features, const TouchConfig& c) {
+  if (c.text_pool_heads < 1 || in_features % c.text_pool_heads != 0)
+    throw std::invalid_argument("TokenPooling: text_pool_heads " +
+                                std::to_string(c.text_pool_heads) + " does not divide the " +
+                                std::to_string(in_features) + " token features");
+  query = register_parameter("query", torch::zeros({1, 1, in_features}));
+  attention = register_module(
+      "attention", torch::nn::MultiheadAttention(
+                       torch::nn::MultiheadAttentionOptions(in_features, c.text_pool_heads)));
+  linear = register_module("linear", Linear(in_features, c.text_dim));
+  norm = register_module("norm", layer_norm(c.text_dim));
+}
+
+torch::Tensor TokenPoolingImpl::forward(const torch::Tensor& tokens, const torch::Tensor& padding) {
+  auto q = query.expand({1, tokens.size(0), query.size(2)});
+  auto kv = tokens.transpose(0, 1);  // (L, B, in): libtorch 1.13's attention is sequence-first
+  auto pooled = std::get<0>(attention(q, kv, kv, padding, /*need_weights=*/false))[0];
+  return norm(F::gelu(linear(pooled)));
+}
+
 PointNetImpl::PointNetImpl(int in_channels, int width) {
   l1 = register_module("l1", Linear(in_channels, 64));
   l2 = register_module("l2", Linear(64, 128));
@@ -216,12 +236,21 @@ torch::Tensor DiffusionTransformerImpl::forward(const DenoiserInputs& in) {
 
 TouchNetImpl::TouchNetImpl(const TouchConfig& c) : config(c) {
   text = register_module("text", TextEncoder(c));
-  if (c.external_text_dim > 0)
+  if (c.external_text_dim > 0 && c.external_text_tokens)
+    text_pooling = register_module("text_pooling", TokenPooling(c.external_text_dim, c));
+  else if (c.external_text_dim > 0)
     text_projection = register_module("text_projection", TextProjection(c.external_text_dim, c));
   object_cvae = register_module("object_cvae", ContactCvae(6, true, c));
   hand_cvae = register_module("hand_cvae", ContactCvae(4, false, c));
   diffusion = register_module("diffusion", DiffusionTransformer(c));
   refiner = register_module("refiner", DiffusionTransformer(c));
+}
+
+torch::Tensor TouchNetImpl::outside_text(const torch::Tensor& features,
+                                         const torch::Tensor& padding) {
+  if (text_pooling) return text_pooling(features, padding);
+  if (text_projection) return text_projection(features);
+  throw std::logic_error("TouchNet: this model takes no text features from outside");
 }
 
 std::int64_t parameter_count(const torch::nn::Module& module) {

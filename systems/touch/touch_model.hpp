@@ -4,6 +4,10 @@
 // Shapes (B batch, N_O object points, N_H hand vertices, T text_dim, W point_width, D latent):
 //   TextEncoder        tokens (sum of lengths,) int64 + offsets (B,) int64 -> (B, T)
 //   TextProjection     (B, in) external features (Qwen-7B: 4096) -> (B, T): Linear, GELU, LayerNorm
+//   TokenPooling       tokens (B, L, in) external token features (BERT / MPNet: 768), padding
+//                      (B, L) bool (true: not a token) -> (B, T): a learned query q (1, in)
+//                      attends over the tokens, MultiHeadAttention(q, tokens, tokens) with
+//                      text_pool_heads heads, then Linear, GELU, LayerNorm
 //   PointNet           (B, N, in) -> local (B, N, W), global (B, W) (max pooling)
 //   ContactCvae        points (B, N, in), scale (B, 1) or none, text (B, T), contact (B, N)
 //                      -> logits (B, N), mu and logvar (B, z)
@@ -50,6 +54,16 @@ struct TextProjectionImpl : torch::nn::Module {
   torch::nn::LayerNorm norm{nullptr};
 };
 TORCH_MODULE(TextProjection);
+
+struct TokenPoolingImpl : torch::nn::Module {
+  TokenPoolingImpl(int in_features, const TouchConfig& config);
+  torch::Tensor forward(const torch::Tensor& tokens, const torch::Tensor& padding);
+  torch::Tensor query;
+  torch::nn::MultiheadAttention attention{nullptr};
+  torch::nn::Linear linear{nullptr};
+  torch::nn::LayerNorm norm{nullptr};
+};
+TORCH_MODULE(TokenPooling);
 
 struct PointNetImpl : torch::nn::Module {
   PointNetImpl(int in_channels, int width);
@@ -135,12 +149,17 @@ TORCH_MODULE(DiffusionTransformer);
 // The whole model: the shared text encoder, the two contact CVAEs, the diffusion transformer
 // and the refiner (the same architecture, trained after it with it frozen). With
 // config.external_text_dim > 0 the captions' features come from outside through
-// `text_projection` (registered only then); the built-in encoder stays, unused.
+// `text_projection`, or `text_pooling` when they are per token (external_text_tokens; each
+// registered only then); the built-in encoder stays, unused.
 struct TouchNetImpl : torch::nn::Module {
   explicit TouchNetImpl(const TouchConfig& config);
+  // F_text (B, T) of caption features from outside: (B, L, D) tokens with their padding (B, L)
+  // bool through text_pooling, or (B, D) vectors (padding undefined) through text_projection.
+  torch::Tensor outside_text(const torch::Tensor& features, const torch::Tensor& padding);
   TouchConfig config;
   TextEncoder text{nullptr};
   TextProjection text_projection{nullptr};
+  TokenPooling text_pooling{nullptr};
   ContactCvae object_cvae{nullptr}, hand_cvae{nullptr};
   DiffusionTransformer diffusion{nullptr}, refiner{nullptr};
 };

@@ -227,12 +227,18 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
   TouchData data = load_touch_samples(opt.data_store, opt.config.object_points, labelled->labels,
                                       static_cast<std::uint8_t>(SplitKind::kTrain), with_refiner);
   if (!opt.text_features.empty()) {
-    const int dim = attach_text_features(data, opt.text_features);
-    if (resumed_config && opt.config.external_text_dim != dim)
-      throw std::runtime_error("train: " + opt.text_features + " has " + std::to_string(dim) +
-                               " text features, the run was made with " +
-                               std::to_string(opt.config.external_text_dim));
-    opt.config.external_text_dim = dim;
+    const OutsideText text = attach_text_features(data, opt.text_features);
+    auto kind = [](int dim, bool tokens) {
+      return std::to_string(dim) + (tokens ? "-d token" : "-d") + " text features";
+    };
+    if ((resumed_config || !init_model.empty()) && (opt.config.external_text_dim != text.dim ||
+                                                    opt.config.external_text_tokens != text.tokens))
+      throw std::runtime_error("train: " + opt.text_features + " has " +
+                               kind(text.dim, text.tokens) +
+                               ", the run (or --from) was made with " +
+                               kind(opt.config.external_text_dim, opt.config.external_text_tokens));
+    opt.config.external_text_dim = text.dim;
+    opt.config.external_text_tokens = text.tokens;
   }
   for (const auto& p : data.skipped)
     std::cerr << "train: skipped entity " << p.id << " (" << p.key << "): " << p.component << " "

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "systems/touch/text_hash.hpp"
+#include "systems/touch/touch_batch.hpp"
 #include "systems/touch/touch_config_json.hpp"
 #include "systems/touch/touch_model.hpp"
 #include "test_util.hpp"
@@ -83,6 +84,22 @@ TEST(TouchModel, PaperSizes) {
       net->object_cvae(torch::rand({b, 3000, 6}), in.scale, in.dsc, torch::zeros({b, 3000}));
   EXPECT_EQ(logits.sizes(), (std::vector<std::int64_t>{b, 3000}));
   EXPECT_EQ(mu.sizes(), (std::vector<std::int64_t>{b, 64}));
+
+  // The text adapters for features from outside: Qwen-7B's 4096-d vectors through Linear, GELU,
+  // LayerNorm; BERT's 768-d tokens through attention pooling (query, 8-head attention with its
+  // in and out projections, then the same Linear and LayerNorm), both to 512.
+  TouchConfig qwen = c, bert = c;
+  qwen.external_text_dim = 4096;
+  bert.external_text_dim = 768;
+  bert.external_text_tokens = true;
+  TouchNet q(qwen), t(bert);
+  ASSERT_TRUE(q->text_projection && !q->text_pooling && t->text_pooling && !t->text_projection);
+  EXPECT_EQ(parameter_count(*q->text_projection), 4096 * 512 + 512 + ln(512));
+  EXPECT_EQ(t->text_pooling->attention->options.num_heads(), 8);
+  EXPECT_EQ(parameter_count(*t->text_pooling),
+            768 + (3 * 768 * 768 + 3 * 768) + (768 * 768 + 768) + (768 * 512 + 512) + ln(512));
+  auto pooled = t->outside_text(torch::randn({b, 7, 768}), torch::zeros({b, 7}, torch::kBool));
+  EXPECT_EQ(pooled.sizes(), (std::vector<std::int64_t>{b, 512}));
 }
 
 TEST(TouchModel, BadConfigIsAClearError) {
@@ -94,6 +111,20 @@ TEST(TouchModel, BadConfigIsAClearError) {
           TouchNet net(c);
         } catch (const std::invalid_argument& e) {
           EXPECT_NE(std::string(e.what()).find("first_local_block"), std::string::npos);
+          throw;
+        }
+      },
+      std::invalid_argument);
+  TouchConfig h;
+  h.external_text_dim = 20;
+  h.external_text_tokens = true;
+  h.text_pool_heads = 8;  // does not divide 20
+  EXPECT_THROW(
+      {
+        try {
+          TouchNet net(h);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("text_pool_heads 8"), std::string::npos) << e.what();
           throw;
         }
       },
@@ -114,9 +145,16 @@ TEST(TouchModel, MatchesThePythonReference) {
   c.feed_forward = 128;
   c.local_object = 16;
   c.local_hand = 8;
+  c.external_text_dim = 16;  // token features from outside (BERT-like, 16-d here): TokenPooling
+  c.external_text_tokens = true;
+  c.text_pool_heads = 4;
   torch::manual_seed(3);
   TouchNet net(c);
   net->eval();
+  {
+    torch::NoGradGuard no_grad;  // a query that is not zero, so the tokens are not just averaged
+    net->text_pooling->query.normal_();
+  }
   test::TempDir dir;
   std::ofstream(dir / "config.json") << nlohmann::json(c).dump();
   torch::save(net, dir / "model.pt");
@@ -144,19 +182,43 @@ TEST(TouchModel, MatchesThePythonReference) {
   auto logits = net->object_cvae->decode(local, cond, z);
   const DenoiserInputs din{x_t, step, obj, hand, scale, ssc, dsc, keep};
   auto x0 = net->diffusion(din);
+  // Captions of 4, 1 and 6 tokens through outside_text_batch: padded rows must not count.
+  std::vector<std::vector<float>> captions;
+  for (int l : {4, 1, 6}) {
+    auto t = torch::randn({l, 16});
+    captions.emplace_back(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+  }
+  auto [feats, padding] = outside_text_batch({&captions[0], &captions[1], &captions[2]}, c);
+  ASSERT_EQ(feats.sizes(), (std::vector<std::int64_t>{3, 6, 16}));
+  EXPECT_EQ(padding.sum().item<std::int64_t>(), (6 - 4) + (6 - 1));
+  feats.index_put_({padding}, 1e3);  // garbage in the padding: masked, it changes nothing
+  auto pooled = net->text_pooling(feats, padding);
+  for (int i = 0; i < 3; ++i) {
+    auto [alone, none] = outside_text_batch({&captions[static_cast<std::size_t>(i)]}, c);
+    EXPECT_LT((net->text_pooling(alone, none) - pooled[i]).abs().max().item<float>(), 1e-5) << i;
+  }
+  EXPECT_THROW(outside_text_batch({&captions[0]},
+                                  [&] {
+                                    TouchConfig v = c;
+                                    v.external_text_tokens = false;
+                                    return v;
+                                  }()),
+               std::invalid_argument);  // 64 values for a model of 16-d vectors
 
   const auto save = [](const std::vector<torch::Tensor>& v, const std::string& path) {
     const std::vector<char> bytes = torch::pickle_save(c10::List<torch::Tensor>(v));
     std::ofstream(path, std::ios::binary)
         .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   };
-  save({tokens, offsets, obj, scale, contact, hand, hand_contact, z, x_t, step, ssc, dsc, keep},
+  save({tokens, offsets, obj, scale, contact, hand, hand_contact, z, x_t, step, ssc, dsc, keep,
+        feats, padding},
        dir / "inputs.pt");
-  save({text, mu, logvar, logits, x0}, dir / "outputs.pt");
+  save({text, mu, logvar, logits, x0, pooled}, dir / "outputs.pt");
   std::string out;
   ASSERT_EQ(test::run_python("touch_reference_check.py", dir.path(), &out), 0) << out;
   const auto r = nlohmann::json::parse(out.substr(out.find('{')));
-  for (const char* k : {"text", "cvae_mu", "cvae_logvar", "cvae_logits", "diffusion_x0"})
+  for (const char* k :
+       {"text", "cvae_mu", "cvae_logvar", "cvae_logits", "diffusion_x0", "text_pooling"})
     EXPECT_LT(r[k].get<double>(), 1e-4) << k << ": " << out;
   EXPECT_GT(r["scale_of_x0"].get<double>(), 0.1);  // the outputs are not trivially zero
   EXPECT_EQ(r["parameters"].get<std::int64_t>(), parameter_count(*net));

@@ -20,6 +20,7 @@
 #include "graphs/hoi_demo.hpp"
 #include "graphs/import_meshes.hpp"
 #include "product_util.hpp"
+#include "systems/data/feature_file.hpp"
 #include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_model.hpp"
 #include "systems/mesh/seal.hpp"
@@ -543,6 +544,96 @@ TEST_F(TouchTrain, TextFeaturesFromOutsideTrainTheProjectionAndDriveGeneration) 
   ASSERT_TRUE(e.find<Failure>());
   EXPECT_EQ(e.find<Failure>()->component, "TextFeatures");
   EXPECT_NE(e.find<Failure>()->message.find("--text-features"), std::string::npos);
+}
+
+TEST_F(TouchTrain, TokenFeaturesFromOutsideArePooledByAttention) {
+  // BERT-style token features as h5py writes them: features (N, 5, 16) with lengths, NaN in the
+  // padding. The reader gives each id its own tokens (checked against what numpy wrote); the run
+  // pools them (TokenPooling: 16-d, 8 heads) and learns the pooling; generation takes the same
+  // kind of file (or vectors: one token a caption); --from it with vectors is refused.
+  test::TempDir run;
+  const std::vector<EntityId> ids = StoreReader(set() / "hoi", component_catalog()).ids();
+  {
+    std::ofstream f(run / "ids.txt");
+    for (EntityId id : ids) f << id << "\n";
+  }
+  std::string out, vec_out;
+  ASSERT_EQ(
+      test::run_python("write_text_features.py",
+                       (run / "ids.txt") + " " + (run / "tokens.h5") + " 16 -1 --tokens 5", &out),
+      0)
+      << out;
+  ASSERT_EQ(test::run_python("write_text_features.py",
+                             (run / "ids.txt") + " " + (run / "vectors.h5") + " 16", &vec_out),
+            0)
+      << vec_out;
+  const auto expected = nlohmann::json::parse(out.substr(out.find('{')));
+  for (const char* group : {"ssc", "dsc"}) {
+    const FeatureSequences s = read_feature_sequences(run / "tokens.h5", group);
+    EXPECT_TRUE(s.tokens);
+    EXPECT_EQ(s.dim, 16);
+    ASSERT_EQ(s.rows.size(), ids.size());
+    for (EntityId id : ids) {
+      const auto& want = expected[group][std::to_string(id)];
+      const Eigen::VectorXd& got = s.rows.at(id);
+      EXPECT_EQ(got.size(), want[0].get<int>() * 16) << group << " " << id;
+      EXPECT_NEAR(got.sum(), want[1].get<double>(), 1e-4) << group << " " << id;
+    }
+  }
+  EXPECT_THROW(read_feature_group(run / "tokens.h5", "ssc"), std::runtime_error);
+
+  auto o = tiny(run / "run");
+  o.text_features = run / "tokens.h5";
+  o.epochs = 2;
+  const TouchTrainResult r = train_touch(o);
+  EXPECT_EQ(r.samples, 6u);
+  std::ifstream cfg(run / "run/config.json");
+  const auto config = nlohmann::json::parse(cfg);
+  EXPECT_EQ(config["model"]["external_text_dim"], 16);
+  EXPECT_EQ(config["model"]["external_text_tokens"], true);
+  auto c = tiny("").config;
+  c.external_text_dim = 16;
+  c.external_text_tokens = true;
+  torch::manual_seed(o.seed);
+  touch::TouchNet init(c), trained(c);
+  std::ifstream latest(run / "run/latest");
+  std::string name;
+  latest >> name;
+  torch::load(trained, run / ("run/checkpoints/" + name + "/model.pt"));
+  ASSERT_TRUE(trained->text_pooling);
+  EXPECT_GT((trained->text_pooling->attention->in_proj_weight -
+             init->text_pooling->attention->in_proj_weight)
+                .abs()
+                .max()
+                .item<float>(),
+            1e-4)
+      << "the pooling did not learn";
+
+  GenerateOptions g;
+  g.model_run = run / "run";
+  g.captions_store = set() / "hoi";
+  g.split = "all";
+  g.tta = false;
+  g.progress = false;
+  g.text_features = run / "tokens.h5";
+  g.out_store = run / "gen";
+  EXPECT_EQ(generate_store(g).written, 6u);
+  g.text_features = run / "vectors.h5";  // 16 values a caption: one token, also valid
+  g.out_store = run / "gen-vectors";
+  EXPECT_EQ(generate_store(g).written, 6u);
+
+  // A run --from this one with vector features is refused, naming both kinds.
+  auto from = tiny(run / "from");
+  from.init_from = run / "run";
+  from.text_features = run / "vectors.h5";
+  try {
+    train_touch(from);
+    ADD_FAILURE() << "--from a token-feature run with vector features was accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("has 16-d text features"), std::string::npos) << what;
+    EXPECT_NE(what.find("made with 16-d token text features"), std::string::npos) << what;
+  }
 }
 
 TEST_F(TouchTrain, BadSamplesAreSkippedWithTheirNames) {
