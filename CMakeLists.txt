@@ -138,6 +138,7 @@ add_library(freehoi_systems
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
   systems/render/contact_heat.cpp
   systems/touch/tta_system.cpp  # TOUCH's test-time adaptation: physics only, no torch
+  systems/touch/contact_fit.cpp  # the ContactGen-style baseline's hand placement: no torch
   graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp
   graphs/contacts.cpp graphs/demo.cpp graphs/reconstruct.cpp graphs/dsc_prompts.cpp
   graphs/split_store.cpp graphs/build_dataset.cpp graphs/object_actions.cpp graphs/synth_hoi.cpp)

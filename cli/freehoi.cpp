@@ -833,6 +833,13 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--from", tr.init_from,
                         "start a new run from the latest model of this run (and its model "
                         "config), e.g. --stage refiner on a run whose diffusion is trained");
+  train_cmd
+      ->add_option("--baseline", tr.baseline,
+                   "text2hoi: Table 1's Text2HOI-style baseline, the same transformer without the "
+                   "multi-level conditioning (every block the global condition of the first "
+                   "level, no local contact features); with --from RUN --stage diffusion it "
+                   "keeps RUN's text encoder and contact CVAEs. Not Text2HOI itself")
+      ->check(CLI::IsMember({"text2hoi"}));
   train_cmd->add_option("--epochs", tr.epochs, "epochs per stage (default 10)");
   train_cmd->add_option("--batch", tr.batch, "samples per step (default 32)");
   train_cmd->add_option("--lr", tr.lr, "Adam learning rate (default 1e-4)");
@@ -890,6 +897,14 @@ int main(int argc, char** argv) {
   generate_cmd->add_flag("!--no-tta", gen.tta,
                          "no test-time adaptation (by default each hand's pose is optimised "
                          "against L_phy + 10 L_cyc towards the contact CVAEs' maps)");
+  generate_cmd
+      ->add_option("--baseline", gen.baseline,
+                   "contactgen: Table 1's ContactGen-style contact-only baseline from the same "
+                   "run: the contact CVAEs' maps, the hand placed on them by rigid ICP from 96 "
+                   "start rotations, then optimised (pose, rotation and translation) against "
+                   "L_phy + 10 L_cyc towards the maps; no diffusion, no refiner, no separate "
+                   "TTA. Not ContactGen itself")
+      ->check(CLI::IsMember({"contactgen"}));
   generate_cmd->add_option("--tta-iterations", gen.tta_iterations,
                            "test-time adaptation iterations (default 500, Adam, lr 1e-2 rad)");
   generate_cmd->add_option("--out", gen.out_store, "store to write")->required();

@@ -125,8 +125,16 @@ GenerateResult generate_store(const GenerateOptions& o) {
           "with --text");
     handoff = std::make_shared<CaptionFeatureHandoff>();
   }
-  graph.add(make_touch_generate_system(generator, o.seed, handoff, o.refiner));
-  if (o.tta) graph.add(make_tta_system(model, tta_settings(o.tta_iterations)));
+  if (!o.baseline.empty() && o.baseline != "contactgen")
+    throw std::runtime_error("generate: --baseline must be contactgen (or not given), not '" +
+                             o.baseline + "'");
+  if (o.baseline == "contactgen") {
+    graph.add(make_contactgen_system(generator, model, o.seed, handoff));
+    graph.add(make_tta_system(model, contactgen_settings(o.tta_iterations)));
+  } else {
+    graph.add(make_touch_generate_system(generator, o.seed, handoff, o.refiner));
+    if (o.tta) graph.add(make_tta_system(model, tta_settings(o.tta_iterations)));
+  }
   graph.add(make_pose_hand_system(model));
   graph.add(make_contact_map_system());
   graph.add(make_part_contacts_system(model));
@@ -142,7 +150,7 @@ GenerateResult generate_store(const GenerateOptions& o) {
   run.run.batch = 1;
   const PipelineSummary s = run_to_store(graph, source, store, run);
   GenerateResult result{s.stored, s.failed, s.interrupted};
-  result.refined = o.refiner && generator->has_refiner();
+  result.refined = o.baseline.empty() && o.refiner && generator->has_refiner();
   return result;
 }
 

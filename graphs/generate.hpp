@@ -7,7 +7,8 @@
 // touch_generate includes the refiner's pass when the run trained the refiner and `refiner`
 // is on (`--no-refiner` leaves it out: Table 1's "w/o refiner" row).
 // tta is test-time adaptation (systems/touch/tta_system.hpp), left out with `tta = false`
-// (`--no-tta`).
+// (`--no-tta`). The contact-only baseline (`baseline = "contactgen"`):
+//   GenerationSource -> contactgen_style -> tta (contactgen_settings) -> pose_hand -> ...
 //
 // From a dataset store (`captions_store`): each sample of the chosen split with its own
 // ObjectPoints and Captions; the first of its K generations keeps the sample's entity id (so
@@ -37,6 +38,9 @@ struct GenerateOptions {
   bool refiner = true;       // the refiner's pass, when the run trained one (--no-refiner)
   bool tta = true;           // test-time adaptation of each generated hand ...
   int tta_iterations = 500;  // ... over this many iterations
+  // "contactgen": the ContactGen-style baseline (generate_system.hpp's make_contactgen_system,
+  // then the tta system with contactgen_settings(tta_iterations)); refiner and tta unused.
+  std::string baseline;
   std::string out_store;
   std::string hand = "builtin-right";
   std::uint64_t seed = 0;

@@ -35,7 +35,8 @@ set(FREEHOI_PRODUCT_TESTS
   systems/recon/test_camera_alignment.cpp
   systems/recon/test_contact_zone_icp.cpp
   systems/caption/test_dsc.cpp
-  systems/split/test_split.cpp)
+  systems/split/test_split.cpp
+  systems/touch/test_contact_fit.cpp)
 
 add_executable(freehoi_tests test_util.cpp product_util.cpp ${FREEHOI_PRODUCT_TESTS})
 target_link_libraries(freehoi_tests PRIVATE freehoi_systems GTest::gtest_main GTest::gmock)

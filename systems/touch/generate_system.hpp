@@ -1,5 +1,5 @@
-// System: ObjectPoints + Captions -> ManoParams and PredictedContacts (the contact CVAEs' maps),
-// by TOUCH's generation (touch_generator.hpp).
+// Systems: ObjectPoints + Captions -> ManoParams and PredictedContacts (the contact CVAEs' maps),
+// by TOUCH's generation (touch_generator.hpp), or by the contact-only baseline.
 // The hand CVAE's part mask is the parts Captions.dsc_hand_contact names (the 17 part names);
 // SSC and DSC as in training (touch_data.hpp). Seeded by (seed, entity id).
 // For a run trained on text features from outside, each entity's CaptionFeatures come from a
@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "engine/system.hpp"
+#include "systems/hand/hand_model.hpp"
 #include "systems/touch/touch_generator.hpp"
 
 namespace freehoi {
@@ -45,5 +46,14 @@ System make_touch_generate_system(std::shared_ptr<const TouchGenerator> generato
                                   std::uint64_t seed,
                                   std::shared_ptr<CaptionFeatureHandoff> features = nullptr,
                                   bool refine = true);
+
+// The ContactGen-style baseline (Table 1's contact-only row): the same run's contact CVAEs give
+// the maps (PredictedContacts, model "touch-cvae"), and fit_hand_to_contacts
+// (contact_fit.hpp) places the hand on them (ManoParams); the optimisation that completes it is
+// the tta system with contactgen_settings() after this one. No diffusion, no refiner.
+// `model`: the hand model the run was trained for.
+System make_contactgen_system(std::shared_ptr<const TouchGenerator> generator,
+                              std::shared_ptr<const HandModel> model, std::uint64_t seed,
+                              std::shared_ptr<CaptionFeatureHandoff> features = nullptr);
 
 }  // namespace freehoi

@@ -85,6 +85,19 @@ TouchGenerated TouchGenerator::generate(const ObjectPoints& pts, const std::stri
                                         const std::string& dsc,
                                         const std::array<bool, 17>& hand_parts, std::uint64_t seed,
                                         const CaptionFeatures* features, bool refine) const {
+  return run(pts, ssc, dsc, hand_parts, seed, features, refine, true);
+}
+
+TouchGenerated TouchGenerator::contacts(const ObjectPoints& pts, const std::string& dsc,
+                                        const std::array<bool, 17>& hand_parts, std::uint64_t seed,
+                                        const CaptionFeatures* features) const {
+  return run(pts, "", dsc, hand_parts, seed, features, false, false);
+}
+
+TouchGenerated TouchGenerator::run(const ObjectPoints& pts, const std::string& ssc,
+                                   const std::string& dsc, const std::array<bool, 17>& hand_parts,
+                                   std::uint64_t seed, const CaptionFeatures* features, bool refine,
+                                   bool diffuse) const {
   using torch::indexing::Slice;
   const auto& c = impl_->config;
   auto& net = *impl_->net;
@@ -137,6 +150,13 @@ TouchGenerated TouchGenerator::generate(const ObjectPoints& pts, const std::stri
                        h_local, h_cond, torch::randn({1, c.cvae_latent}, gen))) > 0.5)
                       .to(torch::kFloat32);
 
+  TouchGenerated out;
+  auto om = obj_map.to(torch::kUInt8).contiguous(), hm = hand_map.to(torch::kUInt8).contiguous();
+  out.object_contact.assign(om.data_ptr<std::uint8_t>(), om.data_ptr<std::uint8_t>() + n);
+  out.hand_contact.assign(hm.data_ptr<std::uint8_t>(), hm.data_ptr<std::uint8_t>() + v);
+  out.hand.side = static_cast<std::uint8_t>(impl_->hand->model.side);
+  if (!diffuse) return out;
+
   // Ancestral sampling with x^0 prediction.
   touch::DenoiserInputs in;
   in.object = torch::cat({object, obj_map.unsqueeze(-1)}, -1);
@@ -162,7 +182,6 @@ TouchGenerated TouchGenerator::generate(const ObjectPoints& pts, const std::stri
     x = c0 * x0 + ct * x + std::sqrt(var) * torch::randn({1, kHandTokens, 3}, gen);
   }
 
-  TouchGenerated out;
   out.diffusion_steps = c.diffusion_steps;
   if (refine && impl_->refiner_trained) {
     x = touch::refine_tokens(net, in, x);
@@ -176,10 +195,6 @@ TouchGenerated TouchGenerator::generate(const ObjectPoints& pts, const std::stri
     out.hand.transl[static_cast<std::size_t>(i)] =
         xp[3 * kTranslToken + i] * pts.scale_m + pts.centre_m[i];
   }
-  out.hand.side = static_cast<std::uint8_t>(impl_->hand->model.side);
-  auto om = obj_map.to(torch::kUInt8).contiguous(), hm = hand_map.to(torch::kUInt8).contiguous();
-  out.object_contact.assign(om.data_ptr<std::uint8_t>(), om.data_ptr<std::uint8_t>() + n);
-  out.hand_contact.assign(hm.data_ptr<std::uint8_t>(), hm.data_ptr<std::uint8_t>() + v);
   return out;
 }
 

@@ -66,12 +66,22 @@ class TouchGenerator {
                           std::uint64_t seed, const CaptionFeatures* features = nullptr,
                           bool refine = true) const;
 
+  // The contact CVAEs' maps alone (object_contact and hand_contact; hand left at zero,
+  // diffusion_steps 0): the contact-only baseline's model. The same maps as generate() gives
+  // for the same inputs and seed. Throws as generate() does.
+  TouchGenerated contacts(const ObjectPoints& points, const std::string& dsc,
+                          const std::array<bool, 17>& hand_parts, std::uint64_t seed,
+                          const CaptionFeatures* features = nullptr) const;
+
   // Whether the checkpoint's run trained the refiner.
   bool has_refiner() const;
 
   const TouchConfig& config() const;
 
  private:
+  TouchGenerated run(const ObjectPoints& points, const std::string& ssc, const std::string& dsc,
+                     const std::array<bool, 17>& hand_parts, std::uint64_t seed,
+                     const CaptionFeatures* features, bool refine, bool diffuse) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -195,7 +195,11 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     opt.hand = c.at("hand").get<std::string>();
     opt.text_features = c.value("text_features", std::string());
     opt.init_from = c.value("init_from", std::string());
+    opt.baseline = c.value("baseline", std::string());
   }
+  if (!opt.baseline.empty() && opt.baseline != "text2hoi")
+    throw std::runtime_error("train: --baseline must be text2hoi (or not given), not '" +
+                             opt.baseline + "'");
   // A fresh run that starts from another run's trained model (e.g. --stage refiner on a run
   // whose cvae and diffusion stages are done): that run's model config and text features.
   fs::path init_model;
@@ -210,6 +214,8 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
                                (from / "latest").string() + " is missing)");
     init_model = from / "checkpoints" / name / "model.pt";
   }
+  const TouchConfig init_config = opt.config;  // what init_model was made with
+  if (opt.baseline == "text2hoi") opt.config.first_local_block = opt.config.layers;
   const bool with_refiner = opt.stage == "all" || opt.stage == "refiner";
   if (opt.stage == "refiner" && opt.init_from.empty())
     throw std::runtime_error(
@@ -260,7 +266,20 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
 
   torch::manual_seed(opt.seed);
   TouchNet net(opt.config);
-  if (!init_model.empty()) load_model(net, init_model, "--from model");
+  if (!init_model.empty() && init_config.first_local_block == opt.config.first_local_block) {
+    load_model(net, init_model, "--from model");
+  } else if (!init_model.empty()) {  // another transformer: the text side and the CVAEs only
+    TouchNet source(init_config);
+    load_model(source, init_model, "--from model");
+    torch::NoGradGuard no_grad;
+    auto mine = net->named_parameters();
+    for (const auto& p : source->named_parameters()) {
+      const std::string& k = p.key();
+      if (k.rfind("text", 0) == 0 || k.rfind("object_cvae.", 0) == 0 ||
+          k.rfind("hand_cvae.", 0) == 0)
+        mine[k].copy_(p.value());
+    }
+  }
   std::int64_t step = 0;
   std::string ckpt_stage;
   std::vector<TouchTrainStep> curve;
@@ -288,7 +307,8 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
            {"hand", opt.hand},
            {"data", opt.data_store},
            {"text_features", opt.text_features},
-           {"init_from", opt.init_from}};
+           {"init_from", opt.init_from},
+           {"baseline", opt.baseline}};
     write_file_atomic(run / "config.json", c.dump(2) + "\n");
   }
 

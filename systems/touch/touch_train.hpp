@@ -54,6 +54,13 @@ struct TouchTrainOptions {
   // A fresh run starts from the model of this run's latest checkpoint, with that run's model
   // config (and text features unless given): how `--stage refiner` gets its trained diffusion.
   std::string init_from;
+  // "text2hoi": the Text2HOI-style baseline of Table 1, the same diffusion transformer without
+  // the multi-level conditioning: every block takes the first level's global condition
+  // [F^O_glb, F^H_glb, s_O, F^SSC, t] and no local features (config.first_local_block =
+  // layers). With init_from, only that run's text encoder and contact CVAEs are taken (its
+  // diffusion is the other architecture), so `--stage diffusion` trains the baseline's
+  // transformer on the same contact model. "" (default): TOUCH.
+  std::string baseline;
   TouchConfig config;
   bool progress = true;
 };

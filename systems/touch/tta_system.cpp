@@ -18,6 +18,14 @@ RefineHandSettings tta_settings(int iterations) {
   return s;
 }
 
+RefineHandSettings contactgen_settings(int iterations) {
+  RefineHandSettings s = tta_settings(iterations);
+  s.move_global = true;
+  s.step_m = 1e-3;
+  s.never_deeper = false;
+  return s;
+}
+
 System make_tta_system(std::shared_ptr<const HandModel> model, const RefineHandSettings& settings) {
   auto physics = std::make_shared<const HandPhysics>(make_hand_physics(*model));
   System s = make_system(

@@ -25,6 +25,12 @@ namespace freehoi {
 
 RefineHandSettings tta_settings(int iterations = 500);
 
+// The ContactGen-style baseline's optimisation (generate --baseline contactgen): the same loss
+// and targets, with the global placement free (rotation at step_rad, translation at 1 mm) and
+// no never-deeper rule: it starts from a rigid placement of the contact vertices onto the
+// contact points (contact_fit.hpp), which overlaps the object by construction.
+RefineHandSettings contactgen_settings(int iterations = 500);
+
 // System: ObjectMesh + ObjectPoints (normalized; scaled back to metres) + PredictedContacts +
 // ManoParams -> ManoParams adapted. The hand model is shared by the workers.
 System make_tta_system(std::shared_ptr<const HandModel> model,

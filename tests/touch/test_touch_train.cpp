@@ -12,8 +12,11 @@
 
 #include "components/catalog.hpp"
 #include "components/hand_vertices.hpp"
+#include "components/object_points.hpp"
+#include "components/predicted_contacts.hpp"
 #include "engine/entity_record.hpp"
 #include "engine/failure.hpp"
+#include "engine/provenance.hpp"
 #include "engine/store/store_reader.hpp"
 #include "engine/store/store_writer.hpp"
 #include "graphs/generate.hpp"
@@ -24,6 +27,7 @@
 #include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_model.hpp"
 #include "systems/mesh/seal.hpp"
+#include "systems/touch/touch_config_json.hpp"
 #include "systems/touch/touch_model.hpp"
 #include "systems/touch/touch_train.hpp"
 
@@ -634,6 +638,107 @@ TEST_F(TouchTrain, TokenFeaturesFromOutsideArePooledByAttention) {
     EXPECT_NE(what.find("has 16-d text features"), std::string::npos) << what;
     EXPECT_NE(what.find("made with 16-d token text features"), std::string::npos) << what;
   }
+}
+
+TEST_F(TouchTrain, TableOneBaselinesRunFromTheSameCode) {
+  // The two baselines of Table 1 on a briefly trained run. ContactGen-style: the run's contact
+  // maps, the hand placed on them and optimised; its predicted contact vertices end on the
+  // object, and the maps are the full model's for the same seed. Text2HOI-style: --from the
+  // run, single-level transformer (no local blocks), the run's CVAEs kept, and it generates.
+  test::TempDir run;
+  auto o = tiny(run / "run");
+  o.stage = "all";
+  o.epochs = 2;
+  ASSERT_TRUE(train_touch(o).finished);
+
+  GenerateOptions g;
+  g.model_run = run / "run";
+  g.captions_store = set() / "hoi";
+  g.split = "all";
+  g.progress = false;
+  g.tta_iterations = 40;
+  g.baseline = "contactgen";
+  g.out_store = run / "contactgen";
+  ASSERT_EQ(generate_store(g).written, 6u);
+  g.baseline.clear();
+  g.tta = false;
+  g.out_store = run / "touch";
+  ASSERT_EQ(generate_store(g).written, 6u);
+  StoreReader cg(run / "contactgen", component_catalog()), full(run / "touch", component_catalog()),
+      in(set() / "hoi", component_catalog());
+  int with_contacts = 0;
+  for (EntityId id : in.ids()) {
+    EntityRecord a(id), b(id), src(id);
+    cg.read(id, a);
+    full.read(id, b);
+    in.read(id, src);
+    const auto* pa = a.find<PredictedContacts>();
+    ASSERT_TRUE(pa && b.find<PredictedContacts>());
+    EXPECT_EQ(pa->object, b.find<PredictedContacts>()->object) << id;
+    EXPECT_EQ(pa->hand, b.find<PredictedContacts>()->hand) << id;
+    // The hand's predicted-contact vertices lie on the object (mean distance under 1 cm); with
+    // no vertex predicted in contact (this briefly trained CVAE often predicts none) the whole
+    // hand was fitted, and it touches the object.
+    const PointsXd object = src.find<ObjectPoints>()->points_m();
+    const PointsXf& v = a.find<HandVertices>()->vertices;
+    const bool any = std::count(pa->hand.begin(), pa->hand.end(), 1) > 0;
+    double sum = 0, nearest = 1e9;
+    int count = 0;
+    for (Eigen::Index i = 0; i < v.rows(); ++i) {
+      const double d = (object.rowwise() - v.row(i).cast<double>()).rowwise().norm().minCoeff();
+      nearest = std::min(nearest, d);
+      if (any && !pa->hand[static_cast<std::size_t>(i)]) continue;
+      sum += d;
+      ++count;
+    }
+    if (any) {
+      EXPECT_LT(sum / count, 0.01) << id << ": mean distance (m) of " << count << " vertices";
+      ++with_contacts;
+    }
+    EXPECT_LT(nearest, 0.01) << id;
+    const auto* prov = a.find<Provenance>();
+    ASSERT_NE(prov, nullptr);
+    EXPECT_NE(std::find(prov->systems.begin(), prov->systems.end(), "contactgen_style"),
+              prov->systems.end());
+  }
+  std::printf("contactgen-style: %d of 6 samples with predicted hand contacts\n", with_contacts);
+
+  auto t2h = tiny(run / "text2hoi");
+  t2h.init_from = run / "run";
+  t2h.baseline = "text2hoi";
+  t2h.stage = "diffusion";
+  t2h.epochs = 1;
+  ASSERT_TRUE(train_touch(t2h).finished);
+  std::ifstream cfg(run / "text2hoi/config.json");
+  const auto config = nlohmann::json::parse(cfg);
+  EXPECT_EQ(config["baseline"], "text2hoi");
+  EXPECT_EQ(config["model"]["first_local_block"], config["model"]["layers"]);
+  const auto load = [](const std::string& dir, TouchConfig c) {
+    touch::TouchNet net(c);
+    std::ifstream latest(dir + "/latest");
+    std::string name;
+    latest >> name;
+    torch::load(net, dir + "/checkpoints/" + name + "/model.pt");
+    return net;
+  };
+  auto base_config =
+      nlohmann::json::parse(std::ifstream(run / "run/config.json"))["model"].get<TouchConfig>();
+  auto single = config["model"].get<TouchConfig>();
+  auto src_net = load(run / "run", base_config), t2h_net = load(run / "text2hoi", single);
+  auto sp = src_net->named_parameters();
+  int kept = 0;
+  for (const auto& p : t2h_net->named_parameters())
+    if (p.key().rfind("object_cvae.", 0) == 0 || p.key().rfind("text.", 0) == 0) {
+      EXPECT_TRUE(torch::equal(p.value(), sp[p.key()])) << p.key();
+      ++kept;
+    }
+  EXPECT_GT(kept, 4);
+  for (std::size_t i = 0; i < t2h_net->diffusion->blocks->size(); ++i)
+    EXPECT_FALSE(t2h_net->diffusion->blocks->ptr<touch::DitBlockImpl>(i)->has_local) << i;
+  g.model_run = run / "text2hoi";
+  g.out_store = run / "text2hoi-gen";
+  g.refiner = false;
+  EXPECT_EQ(generate_store(g).written, 6u);
 }
 
 TEST_F(TouchTrain, BadSamplesAreSkippedWithTheirNames) {
