@@ -1029,12 +1029,18 @@ int main(int argc, char** argv) {
     }
     if (*generate_cmd) {
       const GenerateResult r = generate_store(gen);
-      std::printf(
-          "generate: %zu samples written (%zu failed) to %s; refiner %s, test-time "
-          "adaptation %s\n",
-          r.written, r.failed, gen.out_store.c_str(),
-          r.refined ? "applied" : (gen.refiner ? "not trained in this run" : "off"),
-          gen.tta ? "on" : "off");
+      if (gen.baseline == "contactgen")
+        std::printf(
+            "generate: %zu samples written (%zu failed) to %s; ContactGen-style baseline: the "
+            "contact maps, the hand placed on them and optimised (no diffusion, no refiner)\n",
+            r.written, r.failed, gen.out_store.c_str());
+      else
+        std::printf(
+            "generate: %zu samples written (%zu failed) to %s; refiner %s, test-time "
+            "adaptation %s\n",
+            r.written, r.failed, gen.out_store.c_str(),
+            r.refined ? "applied" : (gen.refiner ? "not trained in this run" : "off"),
+            gen.tta ? "on" : "off");
       return r.interrupted ? kExitInterrupted : 0;
     }
     if (*train_cmd) {
