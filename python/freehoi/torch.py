@@ -115,7 +115,7 @@ class HOIDataset(torch.utils.data.Dataset):
                 except BaseException:
                     self._slots.state[slot] = 0
                     raise
-                return _SlotBatch(slot, self._slots.layout_of(slot), {k: v for k, v in out.items() if k != "id"},
+                return _SlotBatch(slot, self._slots.layouts[slot], {k: v for k, v in out.items() if k != "id"},
                                   ["id"] + self.fields)
         shared = worker is not None
         out["id"] = torch.tensor(eids, dtype=torch.int64)
@@ -196,13 +196,10 @@ class BatchSlots:
                     return s
         return None
 
-    def layout_of(self, slot):
-        return self.layouts[slot]
-
-    def views(self, slot, layout=None):
-        """{field: numpy array} over the slot's bytes, as `layout` (default: its claimed one)."""
+    def views(self, slot):
+        """In a worker: {field: numpy array} over the slot's bytes, as claim() laid them out."""
         base = np.frombuffer(self.data, np.uint8, self.slot_bytes, slot * self.slot_bytes)
-        return _views(base, layout or self.layouts[slot])
+        return _views(base, self.layouts[slot])
 
     def tensors(self, slot, layout):
         """In the main process: {field: tensor} viewing the slot; the slot is released when the

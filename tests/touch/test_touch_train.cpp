@@ -64,6 +64,16 @@ class TouchTrain : public ::testing::Test {
     return dir;
   }
 
+  // Generation from RUN for every sample of the set (both splits), without progress.
+  static GenerateOptions every_sample(const std::string& run) {
+    GenerateOptions g;
+    g.model_run = run;
+    g.captions_store = set() / "hoi";
+    g.split = "all";
+    g.progress = false;
+    return g;
+  }
+
   static TouchTrainOptions tiny(const std::string& run) {
     TouchTrainOptions o;
     o.data_store = set() / "hoi";
@@ -98,6 +108,16 @@ double mean_last(const TouchTrainResult& r, const std::string& stage, int n) {
   for (auto it = r.curve.rbegin(); it != r.curve.rend() && k < n; ++it)
     if (it->stage == stage) s += it->loss, ++k;
   return s / k;
+}
+
+// The model of RUN's latest checkpoint, in a net of `config`.
+touch::TouchNet load_latest(const std::string& run, const TouchConfig& config) {
+  touch::TouchNet net(config);
+  std::ifstream latest(run + "/latest");
+  std::string name;
+  latest >> name;
+  torch::load(net, run + "/checkpoints/" + name + "/model.pt");
+  return net;
 }
 
 double first_of(const TouchTrainResult& r, const std::string& stage) {
@@ -513,11 +533,8 @@ TEST_F(TouchTrain, TextFeaturesFromOutsideTrainTheProjectionAndDriveGeneration) 
   auto c = tiny("").config;
   c.external_text_dim = 24;
   torch::manual_seed(o.seed);
-  touch::TouchNet init(c), trained(c);
-  std::ifstream latest(run / "run/latest");
-  std::string name;
-  latest >> name;
-  torch::load(trained, run / ("run/checkpoints/" + name + "/model.pt"));
+  touch::TouchNet init(c);
+  touch::TouchNet trained = load_latest(run / "run", c);
   ASSERT_TRUE(trained->text_projection);
   EXPECT_EQ(trained->text_projection->parameters().front().size(1), 24);
   EXPECT_GT(
@@ -527,12 +544,8 @@ TEST_F(TouchTrain, TextFeaturesFromOutsideTrainTheProjectionAndDriveGeneration) 
           .item<float>(),
       1e-4);
 
-  GenerateOptions g;
-  g.model_run = run / "run";
-  g.captions_store = set() / "hoi";
-  g.split = "all";
+  GenerateOptions g = every_sample(run / "run");
   g.tta = false;
-  g.progress = false;
   g.text_features = run / "text.h5";
   g.out_store = run / "gen";
   const GenerateResult with = generate_store(g);
@@ -599,11 +612,8 @@ TEST_F(TouchTrain, TokenFeaturesFromOutsideArePooledByAttention) {
   c.external_text_dim = 16;
   c.external_text_tokens = true;
   torch::manual_seed(o.seed);
-  touch::TouchNet init(c), trained(c);
-  std::ifstream latest(run / "run/latest");
-  std::string name;
-  latest >> name;
-  torch::load(trained, run / ("run/checkpoints/" + name + "/model.pt"));
+  touch::TouchNet init(c);
+  touch::TouchNet trained = load_latest(run / "run", c);
   ASSERT_TRUE(trained->text_pooling);
   EXPECT_GT((trained->text_pooling->attention->in_proj_weight -
              init->text_pooling->attention->in_proj_weight)
@@ -613,12 +623,8 @@ TEST_F(TouchTrain, TokenFeaturesFromOutsideArePooledByAttention) {
             1e-4)
       << "the pooling did not learn";
 
-  GenerateOptions g;
-  g.model_run = run / "run";
-  g.captions_store = set() / "hoi";
-  g.split = "all";
+  GenerateOptions g = every_sample(run / "run");
   g.tta = false;
-  g.progress = false;
   g.text_features = run / "tokens.h5";
   g.out_store = run / "gen";
   EXPECT_EQ(generate_store(g).written, 6u);
@@ -651,11 +657,7 @@ TEST_F(TouchTrain, TableOneBaselinesRunFromTheSameCode) {
   o.epochs = 2;
   ASSERT_TRUE(train_touch(o).finished);
 
-  GenerateOptions g;
-  g.model_run = run / "run";
-  g.captions_store = set() / "hoi";
-  g.split = "all";
-  g.progress = false;
+  GenerateOptions g = every_sample(run / "run");
   g.tta_iterations = 40;
   g.baseline = "contactgen";
   g.out_store = run / "contactgen";
@@ -713,18 +715,11 @@ TEST_F(TouchTrain, TableOneBaselinesRunFromTheSameCode) {
   const auto config = nlohmann::json::parse(cfg);
   EXPECT_EQ(config["baseline"], "text2hoi");
   EXPECT_EQ(config["model"]["first_local_block"], config["model"]["layers"]);
-  const auto load = [](const std::string& dir, TouchConfig c) {
-    touch::TouchNet net(c);
-    std::ifstream latest(dir + "/latest");
-    std::string name;
-    latest >> name;
-    torch::load(net, dir + "/checkpoints/" + name + "/model.pt");
-    return net;
-  };
   auto base_config =
       nlohmann::json::parse(std::ifstream(run / "run/config.json"))["model"].get<TouchConfig>();
   auto single = config["model"].get<TouchConfig>();
-  auto src_net = load(run / "run", base_config), t2h_net = load(run / "text2hoi", single);
+  auto src_net = load_latest(run / "run", base_config),
+       t2h_net = load_latest(run / "text2hoi", single);
   auto sp = src_net->named_parameters();
   int kept = 0;
   for (const auto& p : t2h_net->named_parameters())
