@@ -89,6 +89,17 @@ find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Ceres REQUIRED)
+# BLAS. Ceres links ATLAS's libf77blas and libtorch links libblas.so.3; in one process the
+# library loaded first provides sgemm_ to both. ATLAS is serial, so libtorch's matrix products
+# did not use --threads. OpenBLAS (libopenblas0-openmp, scripts/setup) named first in every
+# executable provides them instead, threaded through OpenMP as at::set_num_threads sets it.
+find_library(FREEHOI_OPENBLAS NAMES libopenblas.so.0 openblas)
+if(FREEHOI_OPENBLAS)
+  string(APPEND CMAKE_EXE_LINKER_FLAGS
+         " -Wl,--push-state,--no-as-needed ${FREEHOI_OPENBLAS} -Wl,--pop-state")
+else()
+  message(WARNING "OpenBLAS not found: libtorch's matrix products run on ATLAS, one thread")
+endif()
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
 
 find_package(PkgConfig REQUIRED)

@@ -38,3 +38,9 @@ target_link_libraries(freehoi_touch_bench PRIVATE freehoi_touch freehoi_systems 
 target_compile_options(freehoi_touch_bench PRIVATE ${TORCH_CXX_FLAGS})
 target_include_directories(freehoi_touch_bench SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 target_compile_definitions(freehoi_touch_bench PRIVATE FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Test-time adaptation alone (generation issue): seconds per sample for 500 iterations and the
+# time of each loss term.
+add_executable(freehoi_tta_bench tta_bench.cpp)
+target_link_libraries(freehoi_tta_bench PRIVATE freehoi_systems)
+target_compile_definitions(freehoi_tta_bench PRIVATE FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

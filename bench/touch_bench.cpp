@@ -8,6 +8,7 @@
 //     test-time adaptation (500 iterations) on the bunny, 15 cm across, with PD and PV before
 //     and after.
 // Usage: freehoi_touch_bench [BATCH] [STEPS] [generation]  ("generation": only the last part)
+#include <tbb/global_control.h>
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -103,6 +104,10 @@ int main(int argc, char** argv) {
   for (int threads : {1, 2}) {
     if (generation_only) break;
     at::set_num_threads(threads);
+    // The hand model's forward in d_map runs on oneTBB: the same limit, as `freehoi train
+    // --threads` sets it.
+    tbb::global_control tbb_threads(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<std::size_t>(threads));
     torch::manual_seed(0);
     touch::TouchNet net(c);
     net->train();
@@ -127,6 +132,7 @@ int main(int argc, char** argv) {
 
   // Generation on one thread, from an untrained model of the paper's sizes.
   at::set_num_threads(1);
+  tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
   const fs::path run = fs::temp_directory_path() / "freehoi-touch-bench-run";
   fs::remove_all(run);
   fs::create_directories(run / "checkpoints/step-00000000");

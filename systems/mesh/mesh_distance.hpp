@@ -1,10 +1,11 @@
 // Closest points and signed distances to a triangle mesh, for the physical losses and metrics.
 //
 // Closest triangle: a bounding-volume hierarchy over the triangles (Eigen's KdBVH, searched
-// best-first with BVMinimize). Sign: the angle-weighted pseudonormal of the closest feature
-// (face, edge or vertex; Baerentzen & Aanaes 2005), which is exact for closed, consistently
-// oriented (outward) meshes; vertices at identical positions are welded first so seams do not
-// break it. Negative inside.
+// best-first with BVMinimize), bounded from the start by a face of the nearest vertex (a
+// nanoflann k-d tree over the vertices). Sign: the angle-weighted pseudonormal of the closest
+// feature (face, edge or vertex; Baerentzen & Aanaes 2005), which is exact for closed,
+// consistently oriented (outward) meshes; vertices at identical positions are welded first so
+// seams do not break it. Negative inside.
 #pragma once
 
 #include <array>
@@ -30,12 +31,21 @@ class MeshDistance {
   MeshDistance(MeshDistance&&) noexcept;
   MeshDistance& operator=(MeshDistance&&) noexcept;
 
+  // The same mesh with its vertices at new positions (a posed hand; `vertices` (V, 3) metres,
+  // the same V): keeps the faces and the welding of this one (vertices welded here stay
+  // welded), recomputes normals and the hierarchy, without the nearest-vertex bound (for a few
+  // queries per pose; the answers are the same). Cheaper than constructing anew. Throws
+  // std::invalid_argument for another vertex count.
+  MeshDistance moved_to(const PointsXd& vertices) const;
+
   ClosestPoint closest(const Eigen::Vector3d& p) const;
   double signed_distance(const Eigen::Vector3d& p) const { return closest(p).signed_distance; }
   const FacesXi& faces() const;
 
+  struct Impl;  // defined in the .cpp
+
  private:
-  struct Impl;
+  explicit MeshDistance(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 

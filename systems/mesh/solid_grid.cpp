@@ -51,10 +51,12 @@ bool crossing_x(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen:
   return true;
 }
 
+// Faces per y-z cell, in face order, as one flat array: cell c's faces are
+// tris[start[c] .. start[c + 1]) (two passes, count then fill, instead of a vector per cell).
 struct Buckets {
   double y0, z0, cell;
   int ny, nz;
-  std::vector<std::vector<int>> tris;
+  std::vector<int> start, tris;
 };
 
 Buckets bucket_faces(const PointsXf& v, const FacesXi& f, const Box3& yz, double cell) {
@@ -64,8 +66,9 @@ Buckets bucket_faces(const PointsXf& v, const FacesXi& f, const Box3& yz, double
   b.cell = cell;
   b.ny = std::max(1, static_cast<int>(std::ceil((yz.hi.y() - yz.lo.y()) / cell)) + 1);
   b.nz = std::max(1, static_cast<int>(std::ceil((yz.hi.z() - yz.lo.z()) / cell)) + 1);
-  b.tris.resize(static_cast<std::size_t>(b.ny) * b.nz);
-  for (Eigen::Index t = 0; t < f.rows(); ++t) {
+  const std::size_t cells = static_cast<std::size_t>(b.ny) * b.nz;
+  // The cells of face t: [j0, j1] x [k0, k1].
+  auto span = [&](Eigen::Index t, int& j0, int& j1, int& k0, int& k1) {
     double ylo = 1e300, yhi = -1e300, zlo = 1e300, zhi = -1e300;
     for (int k = 0; k < 3; ++k) {
       ylo = std::min<double>(ylo, v(f(t, k), 1));
@@ -73,13 +76,27 @@ Buckets bucket_faces(const PointsXf& v, const FacesXi& f, const Box3& yz, double
       zlo = std::min<double>(zlo, v(f(t, k), 2));
       zhi = std::max<double>(zhi, v(f(t, k), 2));
     }
-    const int j0 = std::max(0, static_cast<int>((ylo - b.y0) / cell));
-    const int j1 = std::min(b.ny - 1, static_cast<int>((yhi - b.y0) / cell));
-    const int k0 = std::max(0, static_cast<int>((zlo - b.z0) / cell));
-    const int k1 = std::min(b.nz - 1, static_cast<int>((zhi - b.z0) / cell));
+    j0 = std::max(0, static_cast<int>((ylo - b.y0) / cell));
+    j1 = std::min(b.ny - 1, static_cast<int>((yhi - b.y0) / cell));
+    k0 = std::max(0, static_cast<int>((zlo - b.z0) / cell));
+    k1 = std::min(b.nz - 1, static_cast<int>((zhi - b.z0) / cell));
+  };
+  b.start.assign(cells + 1, 0);
+  int j0, j1, k0, k1;
+  for (Eigen::Index t = 0; t < f.rows(); ++t) {
+    span(t, j0, j1, k0, k1);
+    for (int j = j0; j <= j1; ++j)
+      for (int k = k0; k <= k1; ++k) ++b.start[static_cast<std::size_t>(j) * b.nz + k + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) b.start[c + 1] += b.start[c];
+  b.tris.resize(static_cast<std::size_t>(b.start[cells]));
+  std::vector<int> fill(b.start.begin(), b.start.end() - 1);
+  for (Eigen::Index t = 0; t < f.rows(); ++t) {
+    span(t, j0, j1, k0, k1);
     for (int j = j0; j <= j1; ++j)
       for (int k = k0; k <= k1; ++k)
-        b.tris[static_cast<std::size_t>(j) * b.nz + k].push_back(static_cast<int>(t));
+        b.tris[static_cast<std::size_t>(fill[static_cast<std::size_t>(j) * b.nz + k]++)] =
+            static_cast<int>(t);
   }
   return b;
 }
@@ -94,7 +111,9 @@ void crossings(const PointsXf& v, const FacesXi& f, const Buckets& b, double y, 
               k = static_cast<int>((zz - b.z0) / b.cell);
     if (j < 0 || k < 0 || j >= b.ny || k >= b.nz) return;
     bool degenerate = false;
-    for (int t : b.tris[static_cast<std::size_t>(j) * b.nz + k]) {
+    const std::size_t cell = static_cast<std::size_t>(j) * b.nz + k;
+    for (int n = b.start[cell]; n < b.start[cell + 1]; ++n) {
+      const int t = b.tris[static_cast<std::size_t>(n)];
       const Eigen::Vector3d a = v.row(f(t, 0)).transpose().cast<double>();
       const Eigen::Vector3d bb = v.row(f(t, 1)).transpose().cast<double>();
       const Eigen::Vector3d c = v.row(f(t, 2)).transpose().cast<double>();

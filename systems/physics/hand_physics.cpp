@@ -13,7 +13,8 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 // Distance from x to segment [a, b] and the segment parameter of the closest point.
-double segment_distance(const Eigen::Vector3d& x, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double* t_out = nullptr) {
+double segment_distance(const Eigen::Vector3d& x, const Eigen::Vector3d& a,
+                        const Eigen::Vector3d& b, double* t_out = nullptr) {
   const Eigen::Vector3d d = b - a;
   const double t = std::clamp((x - a).dot(d) / std::max(d.squaredNorm(), 1e-18), 0.0, 1.0);
   if (t_out) *t_out = t;
@@ -41,11 +42,16 @@ AnatomyLimits anatomy_limits(const HandModel& m) {
     a.frame[static_cast<std::size_t>(j)].col(2) = bend;
     Eigen::Matrix<double, 3, 2> L = Eigen::Matrix<double, 3, 2>::Zero();
     const bool mcp = j == 1 || j == 4 || j == 7 || j == 10;
-    if (j == 13) L << -45, 45, -15, 45, 0, 45;
-    else if (j == 14) L << 0, 0, -10, 10, 0, 90;
-    else if (j == 15) L << 0, 0, 0, 0, 0, 90;
-    else if (mcp) L << 0, 0, -5, 5, 0, 90;
-    else L << 0, 0, 0, 0, 0, 90;
+    if (j == 13)
+      L << -45, 45, -15, 45, 0, 45;
+    else if (j == 14)
+      L << 0, 0, -10, 10, 0, 90;
+    else if (j == 15)
+      L << 0, 0, 0, 0, 0, 90;
+    else if (mcp)
+      L << 0, 0, -5, 5, 0, 90;
+    else
+      L << 0, 0, 0, 0, 0, 90;
     a.limits[static_cast<std::size_t>(j)] = L * kDeg;
   }
   return a;
@@ -85,7 +91,8 @@ SelfCollisionProxy self_collision_proxy(const HandModel& m) {
     std::vector<double> d;
     for (Eigen::Index v = 0; v < nv; ++v)
       if (owner[static_cast<std::size_t>(v)] == static_cast<int>(c))
-        d.push_back(segment_distance(V.row(v).transpose(), point(s.capsules[c].a), point(s.capsules[c].b)));
+        d.push_back(
+            segment_distance(V.row(v).transpose(), point(s.capsules[c].a), point(s.capsules[c].b)));
     std::sort(d.begin(), d.end());
     s.capsules[c].radius = d.empty() ? 0.0 : 0.8 * d[d.size() / 4];
   }
@@ -109,6 +116,8 @@ HandPhysics make_hand_physics(const HandModel& model) {
   p.seal = seal_topology(model.v_template.cast<float>(), model.faces);
   p.anatomy = anatomy_limits(model);
   p.self = self_collision_proxy(model);
+  p.sealed_surface = std::make_shared<const MeshDistance>(
+      sealed_positions(p.seal, model.v_template.cast<double>()), p.seal.faces);
   return p;
 }
 

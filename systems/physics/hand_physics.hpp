@@ -4,9 +4,11 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "systems/hand/hand_model.hpp"
+#include "systems/mesh/mesh_distance.hpp"
 #include "systems/mesh/seal.hpp"
 
 namespace freehoi {
@@ -47,6 +49,9 @@ struct HandPhysics {
   SealTopology seal;
   AnatomyLimits anatomy;
   SelfCollisionProxy self;
+  // The sealed hand at rest: a posed hand's distances are sealed_surface->moved_to(its sealed
+  // positions), which keeps the rest pose's welding and skips rebuilding the topology.
+  std::shared_ptr<const MeshDistance> sealed_surface;
 };
 HandPhysics make_hand_physics(const HandModel& model);
 

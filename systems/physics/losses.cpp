@@ -115,6 +115,17 @@ Eigen::Vector3d sign(const Eigen::Vector3d& r) {
 
 }  // namespace
 
+struct PointIndex::Impl {
+  PointsXd points;
+  std::unique_ptr<PointTree> tree;
+};
+PointIndex::PointIndex(const PointsXd& points) : impl_(std::make_unique<Impl>()) {
+  impl_->points = points;
+  impl_->tree = std::make_unique<PointTree>(3, std::cref(impl_->points), 10);
+}
+PointIndex::~PointIndex() = default;
+const PointsXd& PointIndex::points() const { return impl_->points; }
+
 LossTerm penetration_loss(const PointsXd& V, const HandPhysics& hand, const MeshDistance& object,
                           const PointsXd& O, const InsideTest* object_inside) {
   LossTerm t = zero_term(V.rows());
@@ -138,9 +149,17 @@ LossTerm penetration_loss(const PointsXd& V, const HandPhysics& hand, const Mesh
     if ((O.row(i).array() >= lo.array()).all() && (O.row(i).array() <= hi.array()).all())
       near.push_back(i);
   if (near.empty()) return t;
-  const MeshDistance surface(S, hand.seal.faces);
+  // Ray parity first (cheap: most points in the box are outside), then the closest point on
+  // the posed hand's surface, built only when some point is inside.
+  const InsideTest in_hand(S.cast<float>(), hand.seal.faces);
+  std::vector<Eigen::Index> inside;
+  for (Eigen::Index i : near)
+    if (in_hand.inside(O.row(i).transpose())) inside.push_back(i);
+  if (inside.empty()) return t;
+  const MeshDistance surface =
+      hand.sealed_surface ? hand.sealed_surface->moved_to(S) : MeshDistance(S, hand.seal.faces);
   PointsXd grad_sealed = PointsXd::Zero(S.rows(), 3);
-  for (Eigen::Index i : near) {
+  for (Eigen::Index i : inside) {
     const Eigen::Vector3d o = O.row(i).transpose();
     const ClosestPoint cp = surface.closest(o);
     if (cp.signed_distance >= 0) continue;
@@ -202,14 +221,21 @@ LossTerm contact_loss(const PointsXd& V, const std::vector<std::uint8_t>& hand_c
 }
 
 LossTerm cycle_loss(const PointsXd& V, const std::vector<std::uint8_t>& hand_contact,
-                    const PointsXd& O, const std::vector<std::uint8_t>& object_contact,
-                    double tau) {
+                    const PointsXd& O, const std::vector<std::uint8_t>& object_contact, double tau,
+                    const PointIndex* object_index) {
   if (!(tau > 0)) throw std::invalid_argument("cycle loss: tau must be > 0");
   LossTerm t = zero_term(V.rows());
   const auto ch = selected(hand_contact, V.rows(), "hand contact map");
   const auto co = selected(object_contact, O.rows(), "object contact map");
   if (O.rows() == 0) return t;
-  const PointTree object_tree(3, std::cref(O), 10), hand_tree(3, std::cref(V), 10);
+  if (object_index && object_index->points().rows() != O.rows())
+    throw std::invalid_argument("cycle loss: the point index holds " +
+                                std::to_string(object_index->points().rows()) + " points for " +
+                                std::to_string(O.rows()) + " object points");
+  std::unique_ptr<PointTree> own;
+  if (!object_index) own = std::make_unique<PointTree>(3, std::cref(O), 10);
+  const PointTree& object_tree = object_index ? *object_index->impl().tree : *own;
+  const PointTree hand_tree(3, std::cref(V), 10);
   for (Eigen::Index a : ch) {  // h -> Phi(h) = y -> Psi(y), residual Psi(y) - h
     const Eigen::Vector3d h = V.row(a).transpose();
     const SoftNearest phi = soft_nearest(h, O, object_tree, tau);

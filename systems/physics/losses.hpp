@@ -7,6 +7,7 @@
 // pseudonormal sign), on the object's closed mesh and on the sealed hand.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "systems/mesh/mesh_distance.hpp"
@@ -25,7 +26,9 @@ struct LossTerm {
 };
 
 // Penetration, both ways: mean over hand vertices inside the object of their squared depth,
-// plus mean over object points inside the sealed hand of theirs.
+// plus mean over object points inside the sealed hand of theirs (inside: by the ray-parity test
+// on the hand's vertices rounded to float, and by the pseudonormal sign of the closest point;
+// the two differ only within rounding of the surface, where the depth is ~0).
 //   hand_vertices (V, 3) m; object: the object's closed surface; object_points (N, 3) m.
 // Which hand vertices are inside the object: the sign of `object`'s signed distance, or, when
 // `object_inside` is given, its ray-parity test (what the PD and PV metrics use; right also on
@@ -41,15 +44,30 @@ LossTerm contact_loss(const PointsXd& hand_vertices, const std::vector<std::uint
                       const MeshDistance& object, const PointsXd& object_points,
                       const std::vector<std::uint8_t>& object_contact);
 
+// A k-d tree (nanoflann) over fixed points, such as the object points, built once so an
+// optimisation does not rebuild it at every iteration. Copies the points (metres).
+class PointIndex {
+ public:
+  explicit PointIndex(const PointsXd& points);
+  ~PointIndex();
+  const PointsXd& points() const;
+  struct Impl;  // defined in the .cpp
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 // Cycle consistency L_cyc (paper Eq. for L_refiner): for hand contact points h,
 // |Psi(Phi(h)) - h|_1, and for object contact points o, |Phi(Psi(o)) - o|_1, each averaged.
 // Phi maps a point to the nearest object point, Psi to the nearest hand vertex. The nearest
 // neighbour is taken softly (softmin weights exp(-d^2 / tau), tau in m^2) so the loss has a
 // gradient: with hard nearest neighbours the second term is piecewise constant in the hand.
 // tau -> 0 gives the hard mapping.
+// object_index: optional, a PointIndex over object_points (else one is built per call).
 LossTerm cycle_loss(const PointsXd& hand_vertices, const std::vector<std::uint8_t>& hand_contact,
                     const PointsXd& object_points, const std::vector<std::uint8_t>& object_contact,
-                    double tau_m2 = 1e-6);
+                    double tau_m2 = 1e-6, const PointIndex* object_index = nullptr);
 
 // Anatomy: sum over joints and (twist, spread, bend) of the squared excess beyond the limits.
 LossTerm anatomy_loss(const AnatomyLimits& limits, const std::array<double, 45>& hand_pose);

@@ -36,6 +36,7 @@ RefineHandReport refine_hand(const HandModel& model, const HandPhysics& physics,
   scene.object_surface = &surface;
   scene.object_inside = &inside;
   scene.object_points = object_points;
+  scene.object_index = std::make_shared<const PointIndex>(object_points);
   if (targets) {
     if (targets->object.size() != static_cast<std::size_t>(object_points.rows()))
       throw std::invalid_argument("refine_hand: " + std::to_string(targets->object.size()) +

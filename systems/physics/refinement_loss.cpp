@@ -23,9 +23,10 @@ RefinementLoss refinement_loss(const HandModel& model, const HandPhysics& physic
   const LossTerm con = w.contact ? contact_loss(V, scene.hand_contact, *scene.object_surface,
                                                 scene.object_points, scene.object_contact)
                                  : none;
-  const LossTerm cyc = w.cycle ? cycle_loss(V, scene.hand_contact, scene.object_points,
-                                            scene.object_contact, w.cycle_tau_m2)
-                               : none;
+  const LossTerm cyc =
+      w.cycle ? cycle_loss(V, scene.hand_contact, scene.object_points, scene.object_contact,
+                           w.cycle_tau_m2, scene.object_index.get())
+              : none;
   const LossTerm self = w.self ? self_penetration_loss(physics.self, V, K) : none;
   const LossTerm anat = w.anatomy ? anatomy_loss(physics.anatomy, pose) : none;
   RefinementLoss r;

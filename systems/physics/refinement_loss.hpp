@@ -8,6 +8,7 @@
 // is 0 is not computed (its value is reported as 0).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "systems/hand/hand_jacobian.hpp"
@@ -26,11 +27,12 @@ struct PhysicsWeights {
 
 // The object side of a sample and the contact maps the hand should realize.
 struct HoiScene {
-  const MeshDistance* object_surface = nullptr;  // closed object mesh, metres; not owned
-  const InsideTest* object_inside = nullptr;     // optional parity inside test; not owned
-  PointsXd object_points;                        // (N_O, 3) metres
-  std::vector<std::uint8_t> object_contact;      // (N_O,), may be all 0
-  std::vector<std::uint8_t> hand_contact;        // (V,), may be all 0
+  const MeshDistance* object_surface = nullptr;    // closed object mesh, metres; not owned
+  const InsideTest* object_inside = nullptr;       // optional parity inside test; not owned
+  PointsXd object_points;                          // (N_O, 3) metres
+  std::shared_ptr<const PointIndex> object_index;  // optional, over object_points
+  std::vector<std::uint8_t> object_contact;        // (N_O,), may be all 0
+  std::vector<std::uint8_t> hand_contact;          // (V,), may be all 0
 };
 
 struct RefinementLoss {

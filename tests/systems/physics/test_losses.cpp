@@ -71,6 +71,18 @@ const Scene& scene() {
   return s;
 }
 
+// Distance to the nearest of all faces, by a pass over every face (the reference).
+double brute_distance(const PointsXd& v, const FacesXi& f, const Eigen::Vector3d& p) {
+  double best = 1e9;
+  for (Eigen::Index i = 0; i < f.rows(); ++i)
+    best = std::min(
+        best, (closest_point_on_triangle(p, v.row(f(i, 0)).transpose(), v.row(f(i, 1)).transpose(),
+                                         v.row(f(i, 2)).transpose()) -
+               p)
+                  .norm());
+  return best;
+}
+
 // Central differences of f over the coordinates of rows `rows` of X; returns the worst
 // absolute difference against `grad`, and the largest gradient magnitude seen (so a test
 // can check the gradient was not trivially zero).
@@ -100,6 +112,33 @@ std::vector<Eigen::Index> nonzero_rows(const PointsXd& g, std::size_t at_most) {
   return rows;
 }
 
+TEST(MeshDistance, MovedToAPosedHandEqualsOneBuiltForThatPose) {
+  // The sealed hand at rest, moved to the scene's pose, against a MeshDistance built from the
+  // posed positions and a pass over every face: the same closest points and signs, around and
+  // inside the hand.
+  const Scene& s = scene();
+  const PointsXd posed = sealed_positions(s.physics.seal, s.hand());
+  ASSERT_TRUE(s.physics.sealed_surface);
+  const MeshDistance moved = s.physics.sealed_surface->moved_to(posed);
+  const MeshDistance fresh(posed, s.physics.seal.faces);
+  const Eigen::RowVector3d lo = posed.colwise().minCoeff(), hi = posed.colwise().maxCoeff();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  int inside = 0;
+  for (int i = 0; i < 300; ++i) {
+    Eigen::Vector3d p;
+    for (int c = 0; c < 3; ++c) p[c] = lo[c] - 0.01 + u(rng) * (hi[c] - lo[c] + 0.02);
+    if (i % 3 == 0) p = posed.row(i % posed.rows()).transpose() + 1e-3 * Eigen::Vector3d::Random();
+    const ClosestPoint a = moved.closest(p), b = fresh.closest(p);
+    ASSERT_NEAR(a.distance, brute_distance(posed, s.physics.seal.faces, p), 1e-12) << i;
+    EXPECT_EQ(a.distance, b.distance) << i;
+    EXPECT_EQ(a.signed_distance, b.signed_distance) << i;
+    inside += a.signed_distance < 0;
+  }
+  EXPECT_GT(inside, 20);
+  EXPECT_THROW(s.physics.sealed_surface->moved_to(posed.topRows(10)), std::invalid_argument);
+}
+
 TEST(MeshDistance, MatchesBruteForceAndRayParityOnTheBunny) {
   const Scene& s = scene();
   std::mt19937 rng(3);
@@ -107,14 +146,7 @@ TEST(MeshDistance, MatchesBruteForceAndRayParityOnTheBunny) {
   int inside = 0;
   for (int i = 0; i < 150; ++i) {
     const Eigen::Vector3d p(u(rng), u(rng), u(rng));
-    double best = 1e9;
-    for (Eigen::Index f = 0; f < s.bunny_f.rows(); ++f)
-      best =
-          std::min(best, (closest_point_on_triangle(p, s.bunny_v.row(s.bunny_f(f, 0)).transpose(),
-                                                    s.bunny_v.row(s.bunny_f(f, 1)).transpose(),
-                                                    s.bunny_v.row(s.bunny_f(f, 2)).transpose()) -
-                          p)
-                             .norm());
+    const double best = brute_distance(s.bunny_v, s.bunny_f, p);
     const ClosestPoint cp = s.bunny->closest(p);
     ASSERT_NEAR(cp.distance, best, 1e-12) << i;
     // Ray parity along an irrational direction (Moller-Trumbore over all faces).
@@ -191,6 +223,14 @@ TEST(PhysicalLosses, ContactAndCycleGradientsMatchFiniteDifferences) {
   const double tau = 4e-6;
   const LossTerm cyc = cycle_loss(V, hc, s.object_points, oc, tau);
   ASSERT_GT(cyc.value, 0);
+  // A prebuilt index over the object points gives the same loss, bit for bit; one over other
+  // points is refused.
+  const PointIndex index(s.object_points);
+  const LossTerm indexed = cycle_loss(V, hc, s.object_points, oc, tau, &index);
+  EXPECT_EQ(indexed.value, cyc.value);
+  EXPECT_TRUE((indexed.grad_vertices.array() == cyc.grad_vertices.array()).all());
+  const PointIndex other(s.object_points.topRows(10));
+  EXPECT_THROW(cycle_loss(V, hc, s.object_points, oc, tau, &other), std::invalid_argument);
   auto fy = [&](const PointsXd& X) { return cycle_loss(X, hc, s.object_points, oc, tau).value; };
   std::tie(worst, largest) =
       check_gradient(fy, V, cyc.grad_vertices, nonzero_rows(cyc.grad_vertices, 30), 1e-8);
