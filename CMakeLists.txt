@@ -64,6 +64,7 @@ add_library(freehoi_core
   engine/field.cpp engine/schema.cpp engine/registry.cpp engine/scheduler.cpp
   engine/cancellation.cpp engine/progress.cpp engine/query.cpp engine/catalog.cpp
   engine/entity_json.cpp engine/failure.cpp engine/pipeline.cpp engine/part.cpp
+  engine/step_pipeline.cpp
   engine/store/hdf5.cpp engine/store/chunk_codec.cpp engine/store/dataset_writer.cpp
   engine/store/shard_buffer.cpp engine/store/shard_file.cpp engine/store/store_writer.cpp
   engine/store/store_reader.cpp engine/store/chunk_reader.cpp engine/store/index_table.cpp

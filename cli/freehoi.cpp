@@ -1048,6 +1048,12 @@ int main(int argc, char** argv) {
       std::printf("train: %lld/%lld steps on %zu samples (%zu skipped)%s\n",
                   static_cast<long long>(r.steps_done), static_cast<long long>(r.total_steps),
                   r.samples, r.skipped, r.finished ? "" : ", not finished");
+      std::string stages;  // "collate | train_step, checkpoint": stages apart run overlapped
+      for (const auto& stage : r.graph) {
+        stages += stages.empty() ? "" : " | ";
+        for (std::size_t i = 0; i < stage.size(); ++i) stages += (i ? ", " : "") + stage[i];
+      }
+      if (!stages.empty()) std::printf("train: graph %s\n", stages.c_str());
       if (!r.curve.empty())
         std::printf("train: first loss %.6g, last loss %.6g (%s); curve in %s/loss.png\n",
                     r.curve.front().loss, r.curve.back().loss, r.curve.back().stage.c_str(),

@@ -2,7 +2,6 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <tbb/global_control.h>
-#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -14,6 +13,7 @@
 
 #include "components/split.hpp"
 #include "engine/progress.hpp"
+#include "engine/step_pipeline.hpp"
 #include "engine/store/shard_file.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/physics/hand_physics.hpp"
@@ -337,78 +337,83 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     if (!resume_dir.empty() && ckpt_stage == sp.name && step > sp.first_step)
       torch::load(adam, (resume_dir / "optimizer.pt").string());
 
-    // The batches of one epoch: a permutation from (seed, stage, epoch).
-    std::int64_t cached_epoch = -1;
-    std::vector<std::size_t> order;
+    // The batch of step s: its epoch's permutation from (seed, stage, epoch), then its slice.
+    // A pure function of s, so the data system can collate several steps at once.
     const auto batch_at = [&](std::int64_t s) {
       const std::int64_t local = s - sp.first_step, epoch = local / per_epoch,
                          k = local % per_epoch;
-      if (epoch != cached_epoch) {
-        order.resize(data.samples.size());
-        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-        std::mt19937_64 rng(epoch_seed(opt.seed, si, epoch));
-        std::shuffle(order.begin(), order.end(), rng);
-        cached_epoch = epoch;
-      }
+      std::vector<std::size_t> order(data.samples.size());
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+      std::mt19937_64 rng(epoch_seed(opt.seed, si, epoch));
+      std::shuffle(order.begin(), order.end(), rng);
       std::vector<const TouchSample*> b;
       for (std::int64_t i = k * opt.batch; i < std::min<std::int64_t>(n, (k + 1) * opt.batch); ++i)
         b.push_back(&data.samples[order[static_cast<std::size_t>(i)]]);
       return b;
     };
 
-    // The data side: the next batch is collated on a oneTBB task while this step runs.
-    tbb::task_group prefetch;
-    touch::TouchBatch next;
-    auto start_prefetch = [&](std::int64_t s) {
-      if (s >= sp.first_step + sp.steps) return;
-      auto samples = batch_at(s);
-      const RefinerObjects* objs = sp.name == "refiner" ? objects.get() : nullptr;
-      prefetch.run([&next, samples, &hand, &opt, objs] {
-        next = touch::collate(samples, hand, opt.config, objs);
-      });
+    // The training graph of this stage (engine/step_pipeline.hpp): the data system shares no
+    // written state, so it collates step k + 1 while step k trains; the checkpoint reads what
+    // the step writes, so the two run one after the other, in step order.
+    struct TrainSlot {
+      touch::TouchBatch batch;
     };
-    start_prefetch(step);
-    while (step < sp.first_step + sp.steps) {
-      if (opt.stop_after >= 0 && done_here >= opt.stop_after) break;
-      prefetch.wait();
-      touch::TouchBatch batch = std::move(next);
-      start_prefetch(step + 1);
-
-      adam.zero_grad();
-      TouchTrainStep rec{step + 1, sp.name, 0, {}};
-      torch::Tensor loss;
-      if (sp.name == "cvae") {
-        auto l = touch::cvae_loss(*net, batch);
-        loss = l.total;
-        rec.terms = {l.focal.item<double>(), l.dice.item<double>(), l.kl.item<double>()};
-      } else if (sp.name == "refiner") {
-        auto l = touch::refiner_loss(*net, batch, schedule, hand, *physics);
-        loss = l.total;
-        rec.terms = {l.simple.item<double>(), l.global.item<double>(), l.physics.item<double>()};
-      } else {
-        auto l = touch::diffusion_loss(*net, batch, schedule, hand);
-        loss = l.total;
-        rec.terms = {l.diff.item<double>(), l.global.item<double>(), l.dmap.item<double>()};
+    StepPipeline<TrainSlot> graph;
+    const RefinerObjects* objs = sp.name == "refiner" ? objects.get() : nullptr;
+    graph.add("collate", {"dataset"}, {}, [&](std::int64_t s, TrainSlot& slot) {
+      // OpenMP's thread count (libtorch's, OpenBLAS's) is per calling thread: give this oneTBB
+      // worker the run's, once (libtorch does it itself only at its first parallel loop).
+      at::internal::lazy_init_num_threads();
+      slot.batch = touch::collate(batch_at(s), hand, opt.config, objs);
+    });
+    graph.add(
+        "train_step", {}, {"model", "optimizer", "curve"}, [&](std::int64_t s, TrainSlot& slot) {
+          at::internal::lazy_init_num_threads();
+          adam.zero_grad();
+          TouchTrainStep rec{s + 1, sp.name, 0, {}};
+          torch::Tensor loss;
+          if (sp.name == "cvae") {
+            auto l = touch::cvae_loss(*net, slot.batch);
+            loss = l.total;
+            rec.terms = {l.focal.item<double>(), l.dice.item<double>(), l.kl.item<double>()};
+          } else if (sp.name == "refiner") {
+            auto l = touch::refiner_loss(*net, slot.batch, schedule, hand, *physics);
+            loss = l.total;
+            rec.terms = {l.simple.item<double>(), l.global.item<double>(),
+                         l.physics.item<double>()};
+          } else {
+            auto l = touch::diffusion_loss(*net, slot.batch, schedule, hand);
+            loss = l.total;
+            rec.terms = {l.diff.item<double>(), l.global.item<double>(), l.dmap.item<double>()};
+          }
+          loss.backward();
+          adam.step();
+          rec.loss = loss.item<double>();
+          if (!std::isfinite(rec.loss))
+            throw std::runtime_error("train: the " + sp.name + " loss is not finite at step " +
+                                     std::to_string(rec.step) + " (lower --lr?)");
+          curve.push_back(rec);
+          progress.tick();
+        });
+    graph.add("checkpoint", {"model", "optimizer", "curve"}, {}, [&](std::int64_t s, TrainSlot&) {
+      const std::int64_t done = s + 1;
+      if (done % opt.checkpoint_every != 0 && done != sp.first_step + sp.steps) return;
+      write_checkpoint(run, net, adam, done, sp.name, curve);
+      if (opt.progress)
+        std::cerr << "\ntrain: step " << done << "/" << total << " " << sp.name << " loss "
+                  << curve.back().loss << " (checkpoint written)\n";
+    });
+    if (result.graph.empty())
+      for (const StepStage& stage : graph.stages()) {
+        result.graph.emplace_back();
+        for (std::size_t i : stage.systems) result.graph.back().push_back(graph.systems()[i].name);
       }
-      loss.backward();
-      adam.step();
-      rec.loss = loss.item<double>();
-      if (!std::isfinite(rec.loss))
-        throw std::runtime_error("train: the " + sp.name + " loss is not finite at step " +
-                                 std::to_string(rec.step) + " (lower --lr?)");
-      curve.push_back(rec);
-      ++step;
-      ++done_here;
-      progress.tick();
-      if (step % opt.checkpoint_every == 0 || step == sp.first_step + sp.steps) {
-        prefetch.wait();  // the prefetch reads nothing the checkpoint writes, but keep it simple
-        write_checkpoint(run, net, adam, step, sp.name, curve);
-        if (opt.progress)
-          std::cerr << "\ntrain: step " << step << "/" << total << " " << sp.name << " loss "
-                    << rec.loss << " (checkpoint written)\n";
-      }
-    }
-    prefetch.wait();
+    const std::int64_t from = step, begun = done_here;
+    const std::int64_t ran = graph.run(from, sp.first_step + sp.steps, 2, [&](std::int64_t s) {
+      return opt.stop_after >= 0 && begun + (s - from) >= opt.stop_after;
+    });
+    step += ran;
+    done_here += ran;
     if (opt.stop_after >= 0 && done_here >= opt.stop_after) break;
     resume_dir.clear();
   }

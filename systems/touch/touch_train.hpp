@@ -9,6 +9,12 @@
 // Each stage runs `epochs` epochs over the train split, in mini-batches of `batch` samples,
 // shuffled per epoch from the seed, with Adam at `lr`.
 //
+// Each stage is a graph of three step systems (engine/step_pipeline.hpp), derived from what they
+// declare: "collate" (reads the data set; makes step k's mini-batch), "train_step" (writes the
+// model, the optimizer and the loss curve) and "checkpoint" (reads those three; every K steps
+// and at the stage's end). The collate system shares no written state, so step k + 1's batch
+// is collated while step k trains; the checkpoint runs after its step, before the next.
+//
 // The run directory (docs/touch.md):
 //   RUN/config.json                    the TouchConfig and the options of the run
 //   RUN/checkpoints/step-NNNNNNNN/     model.pt (torch::save of the whole TouchNet, which
@@ -78,6 +84,8 @@ struct TouchTrainResult {
   std::size_t samples = 0, skipped = 0;
   std::vector<TouchTrainStep> curve;  // the whole run's, from step 1
   bool finished = false;
+  // The stages of the training graph the run used, each a list of system names.
+  std::vector<std::vector<std::string>> graph;
 };
 
 // Throws std::runtime_error naming the file or setting at fault (a missing or corrupt

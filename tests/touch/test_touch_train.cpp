@@ -268,6 +268,10 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   ASSERT_EQ(a.curve.size(), 18u);
   EXPECT_EQ(a.curve[17].stage, "refiner");
   EXPECT_EQ(a.curve[17].terms.size(), 3u);
+  // The training graph, from the systems' declarations: collate apart (it overlaps the step),
+  // the checkpoint with the step whose model it reads.
+  EXPECT_EQ(a.graph,
+            (std::vector<std::vector<std::string>>{{"collate"}, {"train_step", "checkpoint"}}));
 
   // Interrupted after 11 steps: the last checkpoint is at step 8, inside the diffusion stage
   // (checkpoints at 4, 6 = the end of the cvae stage, 8), so the optimizer's state is restored.
