@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,6 @@
 #include "systems/contact/contact_map.hpp"
 #include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_model.hpp"
-#include <random>
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/sample_points.hpp"
 
@@ -34,7 +34,8 @@ namespace {
 void scene(PointsXd& object, PointsXd& hand, ObjectPoints* points = nullptr) {
   const ObjectMesh bunny = load_mesh_file("data/open/meshes/bunny.obj", {});
   ObjectPoints p = sample_surface_points(bunny, 3000, 11);
-  const float s = 0.15f / (p.points.colwise().maxCoeff() - p.points.colwise().minCoeff()).maxCoeff();
+  const float s =
+      0.15f / (p.points.colwise().maxCoeff() - p.points.colwise().minCoeff()).maxCoeff();
   p.scale_m = s;
   p.centre_m.setZero();
   object = p.points.cast<double>() * s;
@@ -96,7 +97,8 @@ int hand_bench(int batch, int reps, const std::string& model_out) {
   std::normal_distribution<double> shape(0.0, 1.0);
   std::vector<std::array<double, 61>> params(static_cast<std::size_t>(batch));
   for (auto& p : params)
-    for (int i = 0; i < 61; ++i) p[static_cast<std::size_t>(i)] = i < 10 ? shape(rng) : u(rng) * (i >= 58 ? 0.2 : 1.0);
+    for (int i = 0; i < 61; ++i)
+      p[static_cast<std::size_t>(i)] = i < 10 ? shape(rng) : u(rng) * (i >= 58 ? 0.2 : 1.0);
   std::vector<double> vertices(static_cast<std::size_t>(3 * h.num_vertices() * batch)),
       keypoints(static_cast<std::size_t>(63 * batch));
   std::vector<double> us;
@@ -116,7 +118,9 @@ int hand_bench(int batch, int reps, const std::string& model_out) {
 int main(int argc, char** argv) {
   if (argc < 3) return 2;
   const std::string cmd = argv[1];
-  if (cmd == "hand") return hand_bench(std::stoi(argv[2]), argc > 3 ? std::stoi(argv[3]) : 5, argc > 4 ? argv[4] : "");
+  if (cmd == "hand")
+    return hand_bench(std::stoi(argv[2]), argc > 3 ? std::stoi(argv[3]) : 5,
+                      argc > 4 ? argv[4] : "");
   if (cmd == "pv") return pv_bench(argv[2], argc > 3 ? std::stoi(argv[3]) : 20);
   PointsXd object, hand;
   ObjectPoints points;
@@ -163,8 +167,10 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     const RunStats st = s.run_batch(reg, o);
     const double sec = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::printf("{\"bench\":\"contact-batch\",\"samples\":%d,\"threads\":%d,\"seconds\":%f,\"failed\":%zu}\n",
-                n, threads, sec, st.failed);
+    std::printf(
+        "{\"bench\":\"contact-batch\",\"samples\":%d,\"threads\":%d,\"seconds\":%f,\"failed\":%zu}"
+        "\n",
+        n, threads, sec, st.failed);
     return 0;
   }
   return 2;

@@ -38,9 +38,8 @@ void BM_BatchNoop(benchmark::State& state) {
   o.record_provenance = false;
   for (auto _ : state) s.run_batch(r, o);
   state.SetItemsProcessed(state.iterations() * n);
-  state.counters["ns_per_entity"] =
-      benchmark::Counter(state.iterations() * n, benchmark::Counter::kIsRate |
-                                                     benchmark::Counter::kInvert);
+  state.counters["ns_per_entity"] = benchmark::Counter(
+      state.iterations() * n, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_BatchNoop)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
@@ -92,11 +91,15 @@ void BM_StreamNoop(benchmark::State& state) {
     s.run_streaming(src, sink, o);
   }
   state.SetItemsProcessed(state.iterations() * n);
-  state.counters["ns_per_entity"] =
-      benchmark::Counter(state.iterations() * n, benchmark::Counter::kIsRate |
-                                                     benchmark::Counter::kInvert);
+  state.counters["ns_per_entity"] = benchmark::Counter(
+      state.iterations() * n, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_StreamNoop)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_StreamNoop)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace freehoi

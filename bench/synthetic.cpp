@@ -15,7 +15,7 @@ std::uint64_t mix(std::uint64_t x) {
   x *= 0xc4ceb9fe1a85ec53ull;
   return x ^ (x >> 33);
 }
-const char* kGroups[] = {"push",  "pull",   "grasp", "lift", "poke",  "rotate",
+const char* kGroups[] = {"push",  "pull",    "grasp", "lift", "poke",  "rotate",
                          "slide", "squeeze", "tilt",  "wipe", "place", "throw"};
 }  // namespace
 
@@ -47,7 +47,8 @@ void make_synthetic_entity(EntityRecord& e, std::uint64_t i, std::size_t bytes) 
   cam.image_size = {320, 240};
   e.emplace(cam);
   ManoParams mano;
-  for (int k = 0; k < 45; ++k) mano.hand_pose[k] = static_cast<float>((mix(i * 45 + k) % 1000) / 1000.0);
+  for (int k = 0; k < 45; ++k)
+    mano.hand_pose[k] = static_cast<float>((mix(i * 45 + k) % 1000) / 1000.0);
   e.emplace(mano);
   e.emplace(PartContacts{{}, static_cast<std::uint8_t>(mix(i + 2) % 128)});
   e.emplace(Split{static_cast<std::uint8_t>(1 + mix(i + 3) % 3)});

@@ -18,10 +18,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "bench_bunny.hpp"
 #include "systems/contact/contact_map.hpp"
 #include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_parts.hpp"
-#include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/seal.hpp"
 #include "systems/touch/touch_batch.hpp"
 #include "systems/touch/touch_config_json.hpp"
@@ -145,16 +145,10 @@ int main(int argc, char** argv) {
   }
   TouchGenerator gen(run.string());
   // The bunny, 15 cm across, centred at the origin; N_O of its vertices as the object points.
-  ObjectMesh bunny = seal_mesh(
-      load_mesh_file(std::string(FREEHOI_SOURCE_DIR) + "/data/open/meshes/bunny.obj", {}));
-  const Eigen::RowVector3f lo = bunny.vertices.colwise().minCoeff(),
-                           hi = bunny.vertices.colwise().maxCoeff();
-  bunny.vertices = (bunny.vertices.rowwise() - 0.5f * (lo + hi)) * (0.15f / (hi - lo).maxCoeff());
+  const ObjectMesh bunny = bench::bench_bunny();
   ObjectPoints pts;
-  pts.points.resize(c.object_points, 3);
+  pts.points = bench::bench_bunny_points(bunny, c.object_points) / 0.075f;
   pts.normals = PointsXf::Zero(c.object_points, 3);
-  for (int i = 0; i < c.object_points; ++i)
-    pts.points.row(i) = bunny.vertices.row(i * (bunny.vertices.rows() / c.object_points)) / 0.075f;
   pts.scale_m = 0.075f;
   std::array<bool, 17> parts{};
   parts[1] = true;

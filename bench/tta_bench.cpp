@@ -16,12 +16,12 @@
 #include <random>
 #include <string>
 
+#include "bench_bunny.hpp"
 #include "systems/contact/contact_map.hpp"
 #include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_jacobian.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/hand/scripted_placement.hpp"
-#include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/seal.hpp"
 #include "systems/physics/refine_hand.hpp"
 #include "systems/touch/tta_system.hpp"
@@ -49,16 +49,9 @@ int main(int argc, char** argv) {
   setvbuf(stdout, nullptr, _IOLBF, 0);
   const auto hand = labelled_hand("builtin-right");
   const HandModel& model = hand->model;
-  ObjectMesh bunny = seal_mesh(
-      load_mesh_file(std::string(FREEHOI_SOURCE_DIR) + "/data/open/meshes/bunny.obj", {}));
-  const Eigen::RowVector3f lo = bunny.vertices.colwise().minCoeff(),
-                           hi = bunny.vertices.colwise().maxCoeff();
-  bunny.vertices = (bunny.vertices.rowwise() - 0.5f * (lo + hi)) * (0.15f / (hi - lo).maxCoeff());
+  const ObjectMesh bunny = bench::bench_bunny();
   constexpr int kObjectPoints = 3000;
-  PointsXd object_m(kObjectPoints, 3);
-  for (int i = 0; i < kObjectPoints; ++i)
-    object_m.row(i) =
-        bunny.vertices.row(i * (bunny.vertices.rows() / kObjectPoints)).cast<double>();
+  const PointsXd object_m = bench::bench_bunny_points(bunny, kObjectPoints).cast<double>();
   const HandPhysics physics = make_hand_physics(model);
   std::printf(
       "TTA bench: bunny %ld triangles, %d object points, hand %ld vertices, %d iterations\n",

@@ -17,7 +17,6 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-
 #include <opencv2/imgcodecs.hpp>
 
 #include "graphs/construct.hpp"
@@ -30,7 +29,9 @@ using namespace freehoi;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-static double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+static double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 int main(int argc, char** argv) {
   if (argc < 3) return 2;
@@ -39,7 +40,8 @@ int main(int argc, char** argv) {
     SyntheticDatasetOptions o;
     o.out_dir = dir;
     o.mesh_files = {"data/open/meshes/bunny_viz.ply", "data/open/meshes/cat.3ds"};
-    o.background_files = {"data/open/images/building.jpg", "data/open/images/home.jpg", "data/open/images/board.jpg"};
+    o.background_files = {"data/open/images/building.jpg", "data/open/images/home.jpg",
+                          "data/open/images/board.jpg"};
     o.clips = argc > 3 ? std::stoi(argv[3]) : 12;
     if (argc > 4) o.clip.frames = std::stoi(argv[4]);
     write_synthetic_dataset(o);
@@ -61,7 +63,8 @@ int main(int argc, char** argv) {
       decode += since(t);
       ClipMasks m(grabcut, id, clip.frames, &b);
       const PairingResult r = pair_frames(id, clip.frames, m, sift);
-      masks += r.masks_s, period += r.period_s, matching += r.matching_s, selection += r.selection_s;
+      masks += r.masks_s, period += r.period_s, matching += r.matching_s,
+          selection += r.selection_s;
       computed += r.masks_computed, all += 2 * static_cast<int>(clip.frames.size());
       // Baseline in the same run: every frame's masks computed first, as a provider without
       // boxes to bound its masks (SAM2 run on the whole clip) would need.
@@ -73,12 +76,17 @@ int main(int argc, char** argv) {
       ++paired;
       char name[32];
       std::snprintf(name, sizeof name, "/%05d_object_amodal.png", r.hoi_frame);
-      iou += mask_iou(r.inpaint_mask > 0, cv::imread(dir + "/masks/" + id + name, cv::IMREAD_GRAYSCALE) > 0);
+      iou += mask_iou(r.inpaint_mask > 0,
+                      cv::imread(dir + "/masks/" + id + name, cv::IMREAD_GRAYSCALE) > 0);
     }
-    std::printf("{\"bench\":\"split\",\"clips\":%d,\"decode_s\":%f,\"masks_s\":%f,\"period_s\":%f,\"matching_s\":%f,"
-                "\"selection_s\":%f,\"total_s\":%f,\"masks_computed\":%d,\"masks_all_frames\":%d,\"every_mask_pairing_s\":%f,\"paired\":%d,\"mean_inpaint_iou\":%f}\n",
-                n, decode / n, masks / n, period / n, matching / n, selection / n,
-                (decode + masks + period + matching + selection) / n, computed, all, every_masks / n, paired, paired ? iou / paired : 0.0);
+    std::printf(
+        "{\"bench\":\"split\",\"clips\":%d,\"decode_s\":%f,\"masks_s\":%f,\"period_s\":%f,"
+        "\"matching_s\":%f,"
+        "\"selection_s\":%f,\"total_s\":%f,\"masks_computed\":%d,\"masks_all_frames\":%d,\"every_"
+        "mask_pairing_s\":%f,\"paired\":%d,\"mean_inpaint_iou\":%f}\n",
+        n, decode / n, masks / n, period / n, matching / n, selection / n,
+        (decode + masks + period + matching + selection) / n, computed, all, every_masks / n,
+        paired, paired ? iou / paired : 0.0);
     return 0;
   }
   if (cmd == "throughput" || cmd == "memory") {
@@ -103,8 +111,10 @@ int main(int argc, char** argv) {
       for (int i = 0; i < copies; ++i) {
         auto e = labels[static_cast<std::size_t>(i) % labels.size()];
         const std::string src = e["id"], id = "copy" + std::to_string(i);
-        fs::create_symlink(fs::absolute(dir + "/videos/" + src + ".webm"), input + "/videos/" + id + ".webm");
-        if (fs::exists(dir + "/masks/" + src)) fs::create_symlink(fs::absolute(dir + "/masks/" + src), input + "/masks/" + id);
+        fs::create_symlink(fs::absolute(dir + "/videos/" + src + ".webm"),
+                           input + "/videos/" + id + ".webm");
+        if (fs::exists(dir + "/masks/" + src))
+          fs::create_symlink(fs::absolute(dir + "/masks/" + src), input + "/masks/" + id);
         e["id"] = id;
         lout << (i ? "," : "") << e.dump();
         bout << (i ? "," : "") << nlohmann::json(id).dump() << ":" << source_boxes.at(src);
@@ -124,8 +134,10 @@ int main(int argc, char** argv) {
     const double s = since(t);
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
-    std::printf("{\"bench\":\"%s\",\"threads\":%d,\"clips\":%zu,\"paired\":%zu,\"seconds\":%f,\"clips_per_s\":%f,\"peak_rss_mb\":%f}\n", cmd.c_str(),
-                threads, r.written, r.paired, s, r.written / s, ru.ru_maxrss / 1024.0);
+    std::printf(
+        "{\"bench\":\"%s\",\"threads\":%d,\"clips\":%zu,\"paired\":%zu,\"seconds\":%f,\"clips_per_"
+        "s\":%f,\"peak_rss_mb\":%f}\n",
+        cmd.c_str(), threads, r.written, r.paired, s, r.written / s, ru.ru_maxrss / 1024.0);
     return 0;
   }
   return 2;

@@ -69,6 +69,9 @@ struct MeshDistance::Impl {
   Eigen::KdBVH<double, 3, int> tree;
   PointsXd surface_points;              // the rows of surface_vertex, for `nearest`
   std::unique_ptr<VertexTree> nearest;  // null after moved_to
+
+  // Normals, the hierarchy and, with `vertex_tree`, `nearest`, for `vertices` on `topology`.
+  void build_geometry(bool vertex_tree);
 };
 
 namespace {
@@ -149,8 +152,9 @@ std::shared_ptr<const MeshTopology> make_topology(const PointsXd& vertices, cons
 }  // namespace
 
 // Normals (angle-weighted at vertices, summed at edges; Baerentzen & Aanaes), the hierarchy and,
-// with `vertex_tree`, the k-d tree over the vertices, for the vertices of `m` on its topology.
-static void build_geometry(MeshDistance::Impl& m, bool vertex_tree) {
+// with `vertex_tree`, the k-d tree over the vertices (Impl::build_geometry).
+void MeshDistance::Impl::build_geometry(bool vertex_tree) {
+  Impl& m = *this;
   const MeshTopology& t = *m.topology;
   const PointsXd& vertices = m.vertices;
   const FacesXi& faces = t.faces;
@@ -201,7 +205,7 @@ MeshDistance::MeshDistance(const PointsXd& vertices, const FacesXi& faces)
     throw std::invalid_argument("MeshDistance: face index out of range");
   impl_->topology = make_topology(vertices, faces);
   impl_->vertices = vertices;
-  build_geometry(*impl_, true);
+  impl_->build_geometry(true);
 }
 
 MeshDistance::MeshDistance(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -214,7 +218,7 @@ MeshDistance MeshDistance::moved_to(const PointsXd& vertices) const {
   auto m = std::make_unique<Impl>();
   m->topology = impl_->topology;
   m->vertices = vertices;
-  build_geometry(*m, false);
+  m->build_geometry(false);
   return MeshDistance(std::move(m));
 }
 

@@ -42,9 +42,8 @@ class MeshDistance {
   double signed_distance(const Eigen::Vector3d& p) const { return closest(p).signed_distance; }
   const FacesXi& faces() const;
 
-  struct Impl;  // defined in the .cpp
-
  private:
+  struct Impl;
   explicit MeshDistance(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
