@@ -101,6 +101,21 @@ if(FREEHOI_OPENBLAS)
 else()
   message(WARNING "OpenBLAS not found: libtorch's matrix products run on ATLAS, one thread")
 endif()
+# The allocator. libtorch has no caching allocator on the CPU: every op's result is a fresh
+# malloc. glibc serves the large ones (a batch's activations, tens of MB) with mmap and unmaps
+# them at free, so each training step page-faulted and zeroed its activations anew: half or
+# more of a step's time at the paper's sizes (bench/touch_bench.cpp, 2026-12-18). tcmalloc
+# (libtcmalloc-minimal4, scripts/setup), named first in every executable, keeps freed spans
+# for reuse. Not in the sanitizer builds, which bring their own allocator.
+if(FREEHOI_SANITIZE STREQUAL "")
+  find_library(FREEHOI_TCMALLOC NAMES libtcmalloc_minimal.so.4 tcmalloc_minimal)
+  if(FREEHOI_TCMALLOC)
+    string(APPEND CMAKE_EXE_LINKER_FLAGS
+           " -Wl,--push-state,--no-as-needed ${FREEHOI_TCMALLOC} -Wl,--pop-state")
+  else()
+    message(WARNING "tcmalloc not found: glibc's malloc, training steps run about 2x slower")
+  endif()
+endif()
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
 
 find_package(PkgConfig REQUIRED)
@@ -167,8 +182,12 @@ add_library(freehoi_touch
   systems/touch/touch_losses.cpp systems/touch/touch_data.cpp systems/touch/touch_batch.cpp
   systems/touch/loss_curve.cpp systems/touch/touch_train.cpp systems/touch/touch_generator.cpp
   systems/touch/generate_system.cpp systems/touch/physics_autograd.cpp
-  systems/touch/refiner_scene.cpp graphs/generate.cpp)
-target_link_libraries(freehoi_touch PUBLIC freehoi_systems PRIVATE ${TORCH_LIBRARIES})
+  systems/touch/refiner_scene.cpp systems/touch/random_draws.cpp systems/touch/micro_batch.cpp
+  systems/touch/intra_op_threads.cpp graphs/generate.cpp)
+# OpenMP: intra_op_threads.cpp sets libtorch's and OpenBLAS's OpenMP threads per thread.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+target_link_libraries(freehoi_touch PUBLIC freehoi_systems PRIVATE ${TORCH_LIBRARIES}
+  OpenMP::OpenMP_CXX)
 target_compile_options(freehoi_touch PRIVATE ${TORCH_CXX_FLAGS})
 target_include_directories(freehoi_touch SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 

@@ -37,7 +37,9 @@ target_link_libraries(freehoi_touch_bench PRIVATE freehoi_touch freehoi_systems 
   nlohmann_json::nlohmann_json)
 target_compile_options(freehoi_touch_bench PRIVATE ${TORCH_CXX_FLAGS})
 target_include_directories(freehoi_touch_bench SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_compile_definitions(freehoi_touch_bench PRIVATE FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The Python step runs on the allocator the C++ one has (LD_PRELOAD), so the two compare code.
+target_compile_definitions(freehoi_touch_bench PRIVATE FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FREEHOI_PRELOAD="${FREEHOI_TCMALLOC}")
 
 # Test-time adaptation alone (generation issue): seconds per sample for 500 iterations and the
 # time of each loss term.

@@ -1,13 +1,16 @@
 // TOUCH figures (issue 11), in one run beside their baselines:
 //   - one training step at batch B (default 32), the paper's sizes, against the same networks
 //     in Python PyTorch (bench/python/touch_step.py, Debian's python3-torch 1.13, the same
-//     libtorch and threads): the CVAE stage and the diffusion stage without d_map (the Python
-//     model has no hand model), then the C++ diffusion step with d_map;
-//   - training 1 -> 2 threads;
+//     libtorch, BLAS, allocator (tcmalloc, preloaded) and threads): the CVAE stage and the
+//     diffusion stage without d_map (the Python model has no hand model), then the C++ diffusion
+//     step with d_map;
+//   - each C++ step also with its batch cut into 2 micro-batches side by side (micro_batch.hpp,
+//     `freehoi train`'s default), and training 1 -> 2 threads both ways;
 //   - generation per sample on one thread (the diffusion steps of the config), and its
 //     test-time adaptation (500 iterations) on the bunny, 15 cm across, with PD and PV before
 //     and after.
-// Usage: freehoi_touch_bench [BATCH] [STEPS] [generation]  ("generation": only the last part)
+// Usage: freehoi_touch_bench [BATCH] [STEPS] [generation|training|training-cpp]  (only that
+// part; training-cpp: without the Python rows)
 #include <tbb/global_control.h>
 #include <torch/torch.h>
 
@@ -23,6 +26,7 @@
 #include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/seal.hpp"
+#include "systems/touch/micro_batch.hpp"
 #include "systems/touch/touch_batch.hpp"
 #include "systems/touch/touch_config_json.hpp"
 #include "systems/touch/touch_generator.hpp"
@@ -55,28 +59,32 @@ touch::TouchBatch random_batch(int b, const TouchConfig& c) {
   return x;
 }
 
-// Seconds per step of one stage, after a warm-up step.
+// Seconds per step of one stage, after a warm-up step, its batch cut into `parts`
+// micro-batches as `freehoi train --micro-batches` cuts it (1: one forward and backward).
 double time_steps(touch::TouchNet& net, const std::string& stage, const touch::TouchBatch& batch,
-                  const HandModel& hand, int steps) {
-  torch::optim::Adam adam(touch::stage_parameters(*net, stage), torch::optim::AdamOptions(1e-4));
+                  const HandModel& hand, int steps, int parts) {
+  const auto params = touch::stage_parameters(*net, stage);
+  torch::optim::Adam adam(params, torch::optim::AdamOptions(1e-4));
   touch::NoiseSchedule schedule(net->config.diffusion_steps);
+  const auto loss = [&](const touch::TouchBatch& b) -> touch::MicroBatchLoss {
+    if (stage == "cvae") return {touch::cvae_loss(*net, b).total, {}};
+    return {touch::diffusion_loss(*net, b, schedule, hand).total, {}};
+  };
   auto start = std::chrono::steady_clock::now();
   for (int i = 0; i <= steps; ++i) {
     if (i == 1) start = std::chrono::steady_clock::now();
-    adam.zero_grad();
-    auto loss = stage == "cvae" ? touch::cvae_loss(*net, batch).total
-                                : touch::diffusion_loss(*net, batch, schedule, hand).total;
-    loss.backward();
+    touch::micro_batch_step(batch, parts, params, loss);
     adam.step();
   }
   return seconds_since(start) / steps;
 }
 
 nlohmann::json python_steps(int batch, int steps, int threads, int n_hand) {
-  const std::string cmd = std::string("/usr/bin/python3 ") + FREEHOI_SOURCE_DIR +
-                          "/bench/python/touch_step.py " + std::to_string(batch) + " " +
-                          std::to_string(steps) + " " + std::to_string(threads) + " " +
-                          std::to_string(n_hand);
+  const std::string preload = FREEHOI_PRELOAD;  // tcmalloc, as the C++ binary has it linked
+  const std::string cmd =
+      (preload.empty() ? "" : "LD_PRELOAD=" + preload + " ") + std::string("/usr/bin/python3 ") +
+      FREEHOI_SOURCE_DIR + "/bench/python/touch_step.py " + std::to_string(batch) + " " +
+      std::to_string(steps) + " " + std::to_string(threads) + " " + std::to_string(n_hand);
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -91,6 +99,8 @@ int main(int argc, char** argv) {
   const int batch = argc > 1 ? std::atoi(argv[1]) : 32;
   const int steps = argc > 2 ? std::atoi(argv[2]) : 3;
   const bool generation_only = argc > 3 && std::string(argv[3]) == "generation";
+  const bool cpp_only = argc > 3 && std::string(argv[3]) == "training-cpp";  // no Python rows
+  const bool training_only = cpp_only || (argc > 3 && std::string(argv[3]) == "training");
   setvbuf(stdout, nullptr, _IOLBF, 0);  // rows as they come
   auto hand = labelled_hand("builtin-right");
   TouchConfig c;  // the paper's sizes
@@ -100,7 +110,8 @@ int main(int argc, char** argv) {
   std::printf(
       "| threads | stage | C++ s/step | Python s/step | C++ / Python "
       "|\n|---:|---|---:|---:|---:|\n");
-  std::map<int, double> full;
+  // full[parts][threads]: the diffusion step with d_map.
+  std::map<int, std::map<int, double>> full;
   for (int threads : {1, 2}) {
     if (generation_only) break;
     at::set_num_threads(threads);
@@ -112,23 +123,40 @@ int main(int argc, char** argv) {
     touch::TouchNet net(c);
     net->train();
     const auto b = random_batch(batch, c);
-    const nlohmann::json py = python_steps(batch, steps, threads, c.hand_vertices);
-    const double cv = time_steps(net, "cvae", b, hand->model, steps);
-    std::printf("| %d | cvae | %.3f | %.3f | %.2f |\n", threads, cv, py["cvae"].get<double>(),
-                cv / py["cvae"].get<double>());
-    TouchConfig no_dmap = c;
-    no_dmap.lambda_dmap = 0;
-    net->config = no_dmap;
-    const double df = time_steps(net, "diffusion", b, hand->model, steps);
-    std::printf("| %d | diffusion (no d_map) | %.3f | %.3f | %.2f |\n", threads, df,
-                py["diffusion"].get<double>(), df / py["diffusion"].get<double>());
-    net->config = c;
-    full[threads] = time_steps(net, "diffusion", b, hand->model, steps);
-    std::printf("| %d | diffusion with d_map (C++ only) | %.3f | | |\n", threads, full[threads]);
+    const nlohmann::json py = cpp_only ? nlohmann::json{{"cvae", NAN}, {"diffusion", NAN}}
+                                       : python_steps(batch, steps, threads, c.hand_vertices);
+    const double py_cvae = py["cvae"].get<double>(), py_diff = py["diffusion"].get<double>();
+    // 1: the whole batch at once, as the Python step; 2: `freehoi train`'s default.
+    for (int parts : {1, 2}) {
+      const std::string how = parts == 1 ? "" : ", 2 micro-batches";
+      net->config = c;
+      const double cv = time_steps(net, "cvae", b, hand->model, steps, parts);
+      std::printf("| %d | cvae%s | %.3f | %.3f | %.2f |\n", threads, how.c_str(), cv, py_cvae,
+                  cv / py_cvae);
+      TouchConfig no_dmap = c;
+      no_dmap.lambda_dmap = 0;
+      net->config = no_dmap;
+      const double df = time_steps(net, "diffusion", b, hand->model, steps, parts);
+      std::printf("| %d | diffusion (no d_map)%s | %.3f | %.3f | %.2f |\n", threads, how.c_str(),
+                  df, py_diff, df / py_diff);
+      net->config = c;
+      full[parts][threads] = time_steps(net, "diffusion", b, hand->model, steps, parts);
+      std::printf("| %d | diffusion with d_map (C++ only)%s | %.3f | | |\n", threads, how.c_str(),
+                  full[parts][threads]);
+    }
   }
-  if (!generation_only)
-    std::printf("\ntraining 1 -> 2 threads (diffusion step with d_map): %.2fx\n",
-                full[1] / full[2]);
+  if (!generation_only) {
+    std::printf(
+        "\ntraining 1 -> 2 threads (diffusion step with d_map): whole batch %.2fx, "
+        "2 micro-batches (freehoi train's default) %.2fx\n",
+        full[1][1] / full[1][2], full[2][1] / full[2][2]);
+    std::printf(
+        "2 micro-batches against the whole batch, diffusion with d_map: 1 thread %.2f, "
+        "2 threads %.2f (time ratio)\n",
+        full[2][1] / full[1][1], full[2][2] / full[1][2]);
+  }
+
+  if (training_only) return 0;
 
   // Generation on one thread, from an untrained model of the paper's sizes.
   at::set_num_threads(1);

@@ -842,6 +842,13 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"text2hoi"}));
   train_cmd->add_option("--epochs", tr.epochs, "epochs per stage (default 10)");
   train_cmd->add_option("--batch", tr.batch, "samples per step (default 32)");
+  train_cmd
+      ->add_option(
+          "--micro-batches", tr.micro_batches,
+          "each step's batch cut into this many micro-batches computed side by side, one core "
+          "each (default 2; best equal to --threads); above 1, the results follow from "
+          "it and the seed, not from --threads")
+      ->check(CLI::PositiveNumber);
   train_cmd->add_option("--lr", tr.lr, "Adam learning rate (default 1e-4)");
   train_cmd->add_option("--refiner-lr", tr.refiner_lr,
                         "the refiner stage's learning rate (default: --lr); it starts from the "

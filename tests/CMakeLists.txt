@@ -106,7 +106,8 @@ endif()
 # TOUCH on libtorch (systems/touch): an executable of its own, so torch's headers and
 # libraries stay out of freehoi_tests.
 add_executable(freehoi_touch_tests test_util.cpp product_util.cpp
-  touch/test_touch_model.cpp touch/test_touch_losses.cpp touch/test_touch_train.cpp)
+  touch/test_touch_model.cpp touch/test_touch_losses.cpp touch/test_touch_train.cpp
+  touch/test_micro_batch.cpp)
 target_link_libraries(freehoi_touch_tests PRIVATE freehoi_touch freehoi_systems ${TORCH_LIBRARIES}
   GTest::gtest_main)
 target_compile_options(freehoi_touch_tests PRIVATE ${TORCH_CXX_FLAGS})

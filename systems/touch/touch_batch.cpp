@@ -4,6 +4,7 @@
 
 #include "systems/touch/hand_autograd.hpp"
 #include "systems/touch/physics_autograd.hpp"
+#include "systems/touch/random_draws.hpp"
 #include "systems/touch/text_hash.hpp"
 
 namespace freehoi::touch {
@@ -224,14 +225,13 @@ RefinerLoss refiner_loss(TouchNetImpl& net, const TouchBatch& batch, const Noise
     throw std::invalid_argument("refiner_loss: the batch has no object scenes");
   DenoiserInputs in = denoiser_inputs(net, batch, batch.object_contact, batch.hand_contact);
   torch::Tensor x_in;
+  if (net.diffusion->is_training())
+    throw std::logic_error("refiner_loss: the frozen diffusion transformer must be in eval mode");
   {
     torch::NoGradGuard no_grad;
-    const bool was_training = net.diffusion->is_training();
-    net.diffusion->eval();
-    in.step = torch::randint(0, schedule.steps, {b}, torch::kInt64);
-    in.x_t = schedule.add_noise(batch.x0, in.step, torch::randn_like(batch.x0));
+    in.step = draw_integers(0, schedule.steps, {b});
+    in.x_t = schedule.add_noise(batch.x0, in.step, draw_normal_like(batch.x0));
     x_in = net.diffusion(in);
-    net.diffusion->train(was_training);
   }
   auto x_ref = refine_tokens(net, in, x_in);
 
@@ -273,9 +273,9 @@ DiffusionLoss diffusion_loss(TouchNetImpl& net, const TouchBatch& batch,
   const auto b = batch.x0.size(0);
   const auto& c = net.config;
   DenoiserInputs in = denoiser_inputs(net, batch, batch.object_contact, batch.hand_contact);
-  in.keep = (torch::rand({b, 5}) >= c.condition_drop).to(torch::kFloat32);
-  in.step = torch::randint(0, schedule.steps, {b}, torch::kInt64);
-  in.x_t = schedule.add_noise(batch.x0, in.step, torch::randn_like(batch.x0));
+  in.keep = (draw_uniform({b, 5}) >= c.condition_drop).to(torch::kFloat32);
+  in.step = draw_integers(0, schedule.steps, {b});
+  in.x_t = schedule.add_noise(batch.x0, in.step, draw_normal_like(batch.x0));
   auto x0_hat = net.diffusion(in);
 
   DiffusionLoss l;

@@ -86,9 +86,10 @@ struct RefinerLoss {
 };
 // The refiner (paper "Physical Constraints Refinement" and appendix), trained with the
 // diffusion transformer frozen. Its input is what the frozen diffusion makes: the x^0 it
-// predicts from x_t, x0 noised at a uniform random step (one denoising pass, no gradient, the
-// diffusion in eval mode); the refiner, the same architecture called at step 0 with all
-// conditions kept, returns the corrected tokens x_ref. With the config's refiner weights:
+// predicts from x_t, x0 noised at a uniform random step (one denoising pass, no gradient; the
+// caller puts the diffusion in eval mode, else std::logic_error); the refiner, the same
+// architecture called at step 0 with all conditions kept, returns the corrected tokens x_ref. With
+// the config's refiner weights:
 //   L = refiner_simple mean|x_ref - x0|^2 + refiner_global (|r^ - r| + |T^ - T|)
 //       + refiner_physics mean_b L_refiner(hand(x_ref)_b; scene_b)
 // L_refiner through physics_autograd.hpp, against the samples' own contact maps, the hands in

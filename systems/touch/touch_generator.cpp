@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "systems/hand/hand_parts.hpp"
+#include "systems/touch/intra_op_threads.hpp"
 #include "systems/touch/text_hash.hpp"
 #include "systems/touch/touch_batch.hpp"
 #include "systems/touch/touch_config_json.hpp"
@@ -106,6 +107,9 @@ TouchGenerated TouchGenerator::run(const ObjectPoints& pts, const std::string& s
     throw std::invalid_argument("ObjectPoints has " + std::to_string(pts.points.rows()) +
                                 " points, the model was trained on " + std::to_string(n));
   torch::NoGradGuard no_grad;
+  // One sample is one task of the run's oneTBB workers; its ops on one thread, so that their
+  // numbers do not depend on the run's thread count (intra_op_threads.hpp).
+  touch::IntraOpThreads one_thread(1);
   auto gen = at::make_generator<at::CPUGeneratorImpl>(seed);
   if ((c.external_text_dim > 0) != (features != nullptr))
     throw TextFeaturesError(

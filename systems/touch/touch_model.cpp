@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "systems/touch/random_draws.hpp"
+
 namespace freehoi::touch {
 namespace F = torch::nn::functional;
 using torch::nn::Linear;
@@ -11,24 +13,48 @@ using torch::nn::LinearOptions;
 
 namespace {
 
-torch::nn::MultiheadAttention attention(const TouchConfig& c) {
-  return torch::nn::MultiheadAttention(
-      torch::nn::MultiheadAttentionOptions(c.latent, c.heads).dropout(c.dropout));
-}
+Attention attention(const TouchConfig& c) { return Attention(c.latent, c.heads, c.dropout); }
 
 torch::nn::LayerNorm layer_norm(int width) {
   return torch::nn::LayerNorm(torch::nn::LayerNormOptions({width}));
 }
 
-// libtorch 1.13's MultiheadAttention takes (L, B, E); the model keeps (B, L, E).
-torch::Tensor attend(torch::nn::MultiheadAttention& mha, const torch::Tensor& q,
-                     const torch::Tensor& kv) {
-  const auto kv_t = kv.transpose(0, 1);
-  return std::get<0>(mha->forward(q.transpose(0, 1), kv_t, kv_t, {}, /*need_weights=*/false))
-      .transpose(0, 1);
+}  // namespace
+
+AttentionImpl::AttentionImpl(int embed, int h, double p) : heads(h), dropout(p) {
+  if (h < 1 || embed % h != 0)
+    throw std::invalid_argument("Attention: " + std::to_string(h) + " heads do not divide " +
+                                std::to_string(embed) + " features");
+  // libtorch's order: the output projection's default initialisation, then the input's.
+  in_proj_weight = register_parameter("in_proj_weight", torch::empty({3 * embed, embed}));
+  in_proj_bias = register_parameter("in_proj_bias", torch::empty({3 * embed}));
+  out_proj = register_module("out_proj", Linear(embed, embed));
+  torch::NoGradGuard no_grad;
+  torch::nn::init::xavier_uniform_(in_proj_weight);
+  in_proj_bias.zero_();
+  out_proj->bias.zero_();
 }
 
-}  // namespace
+torch::Tensor AttentionImpl::forward(const torch::Tensor& q, const torch::Tensor& kv) {
+  const auto b = q.size(0), lq = q.size(1), lk = kv.size(1), e = q.size(2), d = e / heads;
+  torch::Tensor qp, kp, vp;
+  if (q.is_same(kv)) {
+    auto qkv = F::linear(q, in_proj_weight, in_proj_bias).chunk(3, -1);
+    qp = qkv[0], kp = qkv[1], vp = qkv[2];
+  } else {
+    qp = F::linear(q, in_proj_weight.slice(0, 0, e), in_proj_bias.slice(0, 0, e));
+    auto kv2 = F::linear(kv, in_proj_weight.slice(0, e), in_proj_bias.slice(0, e)).chunk(2, -1);
+    kp = kv2[0], vp = kv2[1];
+  }
+  const auto heads_of = [&](const torch::Tensor& x, std::int64_t l) {
+    return x.reshape({b, l, heads, d}).transpose(1, 2);  // (B, H, L, d)
+  };
+  auto a = torch::softmax(torch::matmul(heads_of(qp * (1 / std::sqrt(static_cast<double>(d))), lq),
+                                        heads_of(kp, lk).transpose(-2, -1)),
+                          -1);
+  a = draw_dropout(a, dropout, is_training());
+  return out_proj(torch::matmul(a, heads_of(vp, lk)).transpose(1, 2).reshape({b, lq, e}));
+}
 
 TextEncoderImpl::TextEncoderImpl(const TouchConfig& c) {
   table = register_module(
@@ -126,7 +152,7 @@ std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> ContactCvaeImpl::forward
     const torch::Tensor& contact) {
   auto [local, cond] = condition(points, scale, text);
   auto [mu, logvar] = encode(local, cond, contact);
-  auto z = mu + torch::randn_like(mu) * torch::exp(0.5 * logvar);
+  auto z = mu + draw_normal_like(mu) * torch::exp(0.5 * logvar);
   return {decode(local, cond, z), mu, logvar};
 }
 
@@ -140,7 +166,7 @@ torch::Tensor FeatureSelectorImpl::forward(const torch::Tensor& local,
                                            const torch::Tensor& contact) {
   auto kv = proj(torch::cat({local, contact.unsqueeze(-1)}, -1));
   auto q = queries.unsqueeze(0).expand({local.size(0), -1, -1});
-  return attend(attention, q, kv);
+  return attention(q, kv);
 }
 
 DitBlockImpl::DitBlockImpl(int cond_dim, bool local, const TouchConfig& c) : has_local(local) {
@@ -155,17 +181,18 @@ DitBlockImpl::DitBlockImpl(int cond_dim, bool local, const TouchConfig& c) : has
   ln4 = register_module("ln4", layer_norm(c.latent));
   ff1 = register_module("ff1", Linear(c.latent, c.feed_forward));
   ff2 = register_module("ff2", Linear(c.feed_forward, c.latent));
-  dropout = register_module("dropout", torch::nn::Dropout(c.dropout));
+  dropout = c.dropout;
 }
 
 torch::Tensor DitBlockImpl::forward(torch::Tensor x, const torch::Tensor& y_glb,
                                     const torch::Tensor& y_loc) {
   auto gb = film(y_glb).unsqueeze(1).chunk(2, -1);
   x = ln1(x) * (1 + gb[0]) + gb[1];
-  if (has_local) x = x + dropout(attend(cross, ln2(x), y_loc));
+  const bool t = is_training();
+  if (has_local) x = x + draw_dropout(cross(ln2(x), y_loc), dropout, t);
   auto h = ln3(x);
-  x = x + dropout(attend(self, h, h));
-  return x + dropout(ff2(dropout(F::gelu(ff1(ln4(x))))));
+  x = x + draw_dropout(self(h, h), dropout, t);
+  return x + draw_dropout(ff2(draw_dropout(F::gelu(ff1(ln4(x))), dropout, t)), dropout, t);
 }
 
 DiffusionTransformerImpl::DiffusionTransformerImpl(const TouchConfig& c) : config(c) {

@@ -96,13 +96,32 @@ struct ContactCvaeImpl : torch::nn::Module {
 };
 TORCH_MODULE(ContactCvae);
 
+// Multi-head attention over batch-first tokens, with the parameters of libtorch's
+// MultiheadAttention (in_proj_weight (3E, E), in_proj_bias (3E), out_proj: E -> E) and its
+// initialisation (Xavier-uniform in_proj_weight, zero biases):
+//   Q = x_q W_q + b_q, K = x_kv W_k + b_k, V = x_kv W_v + b_v, each split into H heads of E / H,
+//   A = Dropout(softmax(Q K^T / sqrt(E / H))), out = concat_h(A V) W_o + b_o.
+// Written here rather than taken from torch::nn::MultiheadAttention because that draws its
+// attention dropout from the process-wide generator with no way to pass another, and the
+// micro-batches of a training step (micro_batch.hpp) need their own (random_draws.hpp).
+struct AttentionImpl : torch::nn::Module {
+  AttentionImpl(int embed, int heads, double dropout);
+  // q (B, L_q, E), kv (B, L_kv, E) -> (B, L_q, E); self-attention when q and kv are one tensor.
+  torch::Tensor forward(const torch::Tensor& q, const torch::Tensor& kv);
+  int heads;
+  double dropout;
+  torch::Tensor in_proj_weight, in_proj_bias;
+  torch::nn::Linear out_proj{nullptr};
+};
+TORCH_MODULE(Attention);
+
 // Learned queries attending over per-point features and their contact value.
 struct FeatureSelectorImpl : torch::nn::Module {
   FeatureSelectorImpl(int in_width, int count, const TouchConfig& config);
   torch::Tensor forward(const torch::Tensor& local, const torch::Tensor& contact);  // (B, count, D)
   torch::nn::Linear proj{nullptr};
   torch::Tensor queries;
-  torch::nn::MultiheadAttention attention{nullptr};
+  Attention attention{nullptr};
 };
 TORCH_MODULE(FeatureSelector);
 
@@ -112,9 +131,9 @@ struct DitBlockImpl : torch::nn::Module {
   bool has_local;
   torch::nn::Linear film{nullptr};
   torch::nn::LayerNorm ln1{nullptr}, ln2{nullptr}, ln3{nullptr}, ln4{nullptr};
-  torch::nn::MultiheadAttention cross{nullptr}, self{nullptr};
+  Attention cross{nullptr}, self{nullptr};
   torch::nn::Linear ff1{nullptr}, ff2{nullptr};
-  torch::nn::Dropout dropout{nullptr};
+  double dropout;  // drawn through random_draws.hpp
 };
 TORCH_MODULE(DitBlock);
 

@@ -18,6 +18,7 @@
 #include "systems/hand/hand_parts.hpp"
 #include "systems/physics/hand_physics.hpp"
 #include "systems/touch/loss_curve.hpp"
+#include "systems/touch/micro_batch.hpp"
 #include "systems/touch/refiner_scene.hpp"
 #include "systems/touch/touch_batch.hpp"
 #include "systems/touch/touch_config_json.hpp"
@@ -189,6 +190,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     opt.stage = c.at("stage").get<std::string>();
     opt.epochs = c.at("epochs").get<int>();
     opt.batch = c.at("batch").get<int>();
+    opt.micro_batches = c.value("micro_batches", 1);  // runs from before micro-batches: 1
     opt.lr = c.at("lr").get<double>();
     opt.refiner_lr = c.value("refiner_lr", 0.0);
     opt.seed = c.at("seed").get<std::uint64_t>();
@@ -301,6 +303,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
            {"stage", opt.stage},
            {"epochs", opt.epochs},
            {"batch", opt.batch},
+           {"micro_batches", opt.micro_batches},
            {"lr", opt.lr},
            {"refiner_lr", opt.refiner_lr},
            {"seed", opt.seed},
@@ -331,9 +334,11 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     const StagePlan& sp = plan[si];
     if (step >= sp.first_step + sp.steps) continue;
     net->train();
+    if (sp.name == "refiner") net->diffusion->eval();  // frozen: no dropout in what it makes
     if (sp.name == "refiner" && step == sp.first_step) touch::init_refiner_from_diffusion(*net);
     const double lr = sp.name == "refiner" && opt.refiner_lr > 0 ? opt.refiner_lr : opt.lr;
-    torch::optim::Adam adam(touch::stage_parameters(*net, sp.name), torch::optim::AdamOptions(lr));
+    const std::vector<torch::Tensor> trained = touch::stage_parameters(*net, sp.name);
+    torch::optim::Adam adam(trained, torch::optim::AdamOptions(lr));
     if (!resume_dir.empty() && ckpt_stage == sp.name && step > sp.first_step)
       torch::load(adam, (resume_dir / "optimizer.pt").string());
 
@@ -369,26 +374,24 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     graph.add(
         "train_step", {}, {"model", "optimizer", "curve"}, [&](std::int64_t s, TrainSlot& slot) {
           at::internal::lazy_init_num_threads();
-          adam.zero_grad();
           TouchTrainStep rec{s + 1, sp.name, 0, {}};
-          torch::Tensor loss;
-          if (sp.name == "cvae") {
-            auto l = touch::cvae_loss(*net, slot.batch);
-            loss = l.total;
-            rec.terms = {l.focal.item<double>(), l.dice.item<double>(), l.kl.item<double>()};
-          } else if (sp.name == "refiner") {
-            auto l = touch::refiner_loss(*net, slot.batch, schedule, hand, *physics);
-            loss = l.total;
-            rec.terms = {l.simple.item<double>(), l.global.item<double>(),
-                         l.physics.item<double>()};
-          } else {
-            auto l = touch::diffusion_loss(*net, slot.batch, schedule, hand);
-            loss = l.total;
-            rec.terms = {l.diff.item<double>(), l.global.item<double>(), l.dmap.item<double>()};
-          }
-          loss.backward();
+          const auto loss = [&](const touch::TouchBatch& b) -> touch::MicroBatchLoss {
+            if (sp.name == "cvae") {
+              auto l = touch::cvae_loss(*net, b);
+              return {l.total, {l.focal, l.dice, l.kl}};
+            }
+            if (sp.name == "refiner") {
+              auto l = touch::refiner_loss(*net, b, schedule, hand, *physics);
+              return {l.total, {l.simple, l.global, l.physics}};
+            }
+            auto l = touch::diffusion_loss(*net, b, schedule, hand);
+            return {l.total, {l.diff, l.global, l.dmap}};
+          };
+          const touch::StepLoss l =
+              touch::micro_batch_step(slot.batch, opt.micro_batches, trained, loss);
           adam.step();
-          rec.loss = loss.item<double>();
+          rec.loss = l.total;
+          rec.terms = l.terms;
           if (!std::isfinite(rec.loss))
             throw std::runtime_error("train: the " + sp.name + " loss is not finite at step " +
                                      std::to_string(rec.step) + " (lower --lr?)");

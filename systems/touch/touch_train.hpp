@@ -24,8 +24,8 @@
 //   RUN/loss.csv, RUN/loss.png         the loss curve
 // A checkpoint is written into a temporary folder, flushed, and renamed; `latest` is replaced
 // by rename after it, so a run killed at any point resumes from a complete checkpoint.
-// `resume` continues from `latest` with the run's own config.json; with the same seed and
-// threads it reproduces the loss curve of an uninterrupted run.
+// `resume` continues from `latest` with the run's own config.json; with the same seed it
+// reproduces the loss curve of an uninterrupted run, whatever the threads of either.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +42,11 @@ struct TouchTrainOptions {
   std::string stage = "all";  // cvae | diffusion | refiner | all
   int epochs = 10;            // per stage
   int batch = 32;
+  // Each step's mini-batch is cut into this many micro-batches, whose losses and gradients are
+  // computed side by side, one core each (micro_batch.hpp): how a step keeps more than one
+  // core busy, so best equal to `threads`. When > 1, the run's numbers follow from the seed and
+  // this count, not from `threads`. Kept in config.json.
+  int micro_batches = 2;
   double lr = 1e-4;
   // The refiner stage's Adam learning rate; 0: `lr` (the paper trains every stage at 1e-4). The
   // refiner starts from the trained diffusion's weights, and a rate that trains a fresh model

@@ -53,10 +53,11 @@ TEST(TouchModel, PaperSizes) {
   for (std::size_t i = 0; i < 8; ++i) {
     auto b = dit.blocks->ptr<DitBlockImpl>(i);
     EXPECT_EQ(b->has_local, i >= 4) << "block " << i;
-    EXPECT_EQ(b->self->options.num_heads(), 4);
-    EXPECT_EQ(b->self->options.embed_dim(), 512);
+    EXPECT_EQ(b->self->heads, 4);
+    EXPECT_EQ(b->self->in_proj_weight.sizes(), (std::vector<std::int64_t>{3 * 512, 512}));
     EXPECT_EQ(b->ff1->weight.sizes(), (std::vector<std::int64_t>{1024, 512}));
-    EXPECT_NEAR(b->dropout->options.p(), 0.1, 1e-12);
+    EXPECT_NEAR(b->dropout, 0.1, 1e-12);
+    EXPECT_NEAR(b->self->dropout, 0.1, 1e-12);
   }
   EXPECT_EQ(dit.select_object->queries.sizes(), (std::vector<std::int64_t>{128, 512}));
   EXPECT_EQ(dit.select_hand->queries.sizes(), (std::vector<std::int64_t>{64, 512}));

@@ -277,10 +277,13 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   // (checkpoints at 4, 6 = the end of the cvae stage, 8), so the optimizer's state is restored.
   // Resumed, then interrupted again after step 17: the checkpoint at 16 is inside the refiner
   // stage (started at 12), which must not start over from the diffusion's weights.
+  // On two threads where the whole run had one: each step's two micro-batches side by side,
+  // drawing from their own generators, give the same numbers.
   auto cut = tiny(run / "cut");
   cut.epochs = 3;
   cut.checkpoint_every = 4;
   cut.stop_after = 11;
+  cut.threads = 2;
   const TouchTrainResult b1 = train_touch(cut);
   EXPECT_FALSE(b1.finished);
   cut.resume = true;
