@@ -94,13 +94,20 @@ find_package(Ceres REQUIRED)
 # library loaded first provides sgemm_ to both. ATLAS is serial, so libtorch's matrix products
 # did not use --threads. OpenBLAS (libopenblas0-openmp, scripts/setup) named first in every
 # executable provides them instead, threaded through OpenMP as at::set_num_threads sets it.
-find_library(FREEHOI_OPENBLAS NAMES libopenblas.so.0 openblas)
-if(FREEHOI_OPENBLAS)
-  string(APPEND CMAKE_EXE_LINKER_FLAGS
-         " -Wl,--push-state,--no-as-needed ${FREEHOI_OPENBLAS} -Wl,--pop-state")
-else()
-  message(WARNING "OpenBLAS not found: libtorch's matrix products run on ATLAS, one thread")
-endif()
+# Names library VAR (found by NAMES) first in every executable, needed whether or not the
+# executable calls it, so its symbols come before those of later libraries; WARNING if missing.
+function(freehoi_link_first var names warning)
+  find_library(${var} NAMES ${names})
+  if(${var})
+    string(APPEND CMAKE_EXE_LINKER_FLAGS
+           " -Wl,--push-state,--no-as-needed ${${var}} -Wl,--pop-state")
+    set(CMAKE_EXE_LINKER_FLAGS "${CMAKE_EXE_LINKER_FLAGS}" PARENT_SCOPE)
+  else()
+    message(WARNING "${warning}")
+  endif()
+endfunction()
+freehoi_link_first(FREEHOI_OPENBLAS "libopenblas.so.0;openblas"
+  "OpenBLAS not found: libtorch's matrix products run on ATLAS, one thread")
 # The allocator. libtorch has no caching allocator on the CPU: every op's result is a fresh
 # malloc. glibc serves the large ones (a batch's activations, tens of MB) with mmap and unmaps
 # them at free, so each training step page-faulted and zeroed its activations anew: half or
@@ -108,13 +115,8 @@ endif()
 # (libtcmalloc-minimal4, scripts/setup), named first in every executable, keeps freed spans
 # for reuse. Not in the sanitizer builds, which bring their own allocator.
 if(FREEHOI_SANITIZE STREQUAL "")
-  find_library(FREEHOI_TCMALLOC NAMES libtcmalloc_minimal.so.4 tcmalloc_minimal)
-  if(FREEHOI_TCMALLOC)
-    string(APPEND CMAKE_EXE_LINKER_FLAGS
-           " -Wl,--push-state,--no-as-needed ${FREEHOI_TCMALLOC} -Wl,--pop-state")
-  else()
-    message(WARNING "tcmalloc not found: glibc's malloc, training steps run about 2x slower")
-  endif()
+  freehoi_link_first(FREEHOI_TCMALLOC "libtcmalloc_minimal.so.4;tcmalloc_minimal"
+    "tcmalloc not found: glibc's malloc, training steps run about 2x slower")
 endif()
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
 

@@ -78,8 +78,7 @@ StepLoss micro_batch_step(const TouchBatch& batch, int parts,
     std::vector<double> terms;
   };
   std::vector<Part> out(static_cast<std::size_t>(m));
-  const auto run_part = [&](int k) {
-    const TouchBatch slice = m == 1 ? batch : slice_batch(batch, begin[k], begin[k + 1]);
+  const auto run_part = [&](int k, const TouchBatch& slice) {
     const double w = static_cast<double>(begin[k + 1] - begin[k]) / static_cast<double>(b);
     MicroBatchLoss l = loss(slice);
     Part& p = out[static_cast<std::size_t>(k)];
@@ -89,7 +88,7 @@ StepLoss micro_batch_step(const TouchBatch& batch, int parts,
     for (const torch::Tensor& t : l.terms) p.terms.push_back(w * t.item<double>());
   };
   if (m == 1) {
-    run_part(0);
+    run_part(0, batch);  // the batch itself: no copy
   } else {
     const auto seeds = draw_integers(0, std::numeric_limits<std::int64_t>::max(), {m});
     tbb::parallel_for(
@@ -98,7 +97,7 @@ StepLoss micro_batch_step(const TouchBatch& batch, int parts,
           IntraOpThreads one_thread(1);
           DrawScope draws(at::detail::createCPUGenerator(
               static_cast<std::uint64_t>(seeds[k].item<std::int64_t>())));
-          run_part(k);
+          run_part(k, slice_batch(batch, begin[k], begin[k + 1]));
         },
         tbb::simple_partitioner());
   }
