@@ -24,15 +24,12 @@ PointsXd points_m(const TouchSample& s) {
 
 }  // namespace
 
-RefinerObjects::RefinerObjects(const std::vector<TouchSample>& samples, const HandModel& hand,
-                               double touch_m) {
+RefinerObjects::RefinerObjects(const std::vector<std::shared_ptr<const ObjectMesh>>& meshes,
+                               const HandModel& hand, double touch_m)
+    : hand_(hand), touch_m_(touch_m) {
   std::vector<const ObjectMesh*> distinct;
-  for (const TouchSample& s : samples) {
-    if (!s.mesh)
-      throw std::invalid_argument("entity " + std::to_string(s.id) + " (" + s.key +
-                                  "): ObjectMesh not loaded for the refiner's physical losses");
-    if (objects_.emplace(s.mesh.get(), nullptr).second) distinct.push_back(s.mesh.get());
-  }
+  for (const auto& m : meshes)
+    if (m && objects_.emplace(m.get(), nullptr).second) distinct.push_back(m.get());
   std::vector<std::unique_ptr<Object>> built(distinct.size());
   tbb::parallel_for(std::size_t{0}, distinct.size(), [&](std::size_t i) {
     const ObjectMesh sealed = seal_mesh(*distinct[i]);
@@ -41,50 +38,37 @@ RefinerObjects::RefinerObjects(const std::vector<TouchSample>& samples, const Ha
                    InsideTest(sealed.vertices, sealed.faces)});
   });
   for (std::size_t i = 0; i < distinct.size(); ++i) objects_[distinct[i]] = std::move(built[i]);
-
-  // The contact targets that touch in the ground truth.
-  std::vector<Targets> targets(samples.size());
-  tbb::parallel_for(std::size_t{0}, samples.size(), [&](std::size_t i) {
-    const TouchSample& s = samples[i];
-    const MeshDistance& surface = objects_.at(s.mesh.get())->surface;
-    const HandParameterVector x =
-        Eigen::Map<const Eigen::Matrix<float, kHandParameters, 1>>(s.hand.data()).cast<double>();
-    const PointsXd verts =
-        pose_hand(hand, unpack_hand_parameters(x, hand.side)).vertices.cast<double>();
-    const PointsXd obj = points_m(s);
-    Targets& t = targets[i];
-    t.hand.assign(s.hand_contact.size(), 0);
-    for (std::size_t v = 0; v < s.hand_contact.size() && v < std::size_t(verts.rows()); ++v)
-      if (s.hand_contact[v] &&
-          surface.closest(verts.row(static_cast<Eigen::Index>(v)).transpose()).distance <= touch_m)
-        t.hand[v] = 1;
-    t.object.assign(s.object_contact.size(), 0);
-    for (std::size_t o = 0; o < s.object_contact.size() && o < std::size_t(obj.rows()); ++o)
-      if (s.object_contact[o] &&
-          ((verts.rowwise() - obj.row(static_cast<Eigen::Index>(o))).rowwise().squaredNorm())
-                  .minCoeff() <= touch_m * touch_m)
-        t.object[o] = 1;
-  });
-  for (std::size_t i = 0; i < samples.size(); ++i) targets_[samples[i].id] = std::move(targets[i]);
 }
 
 RefinerObjects::~RefinerObjects() = default;
 
 HoiScene RefinerObjects::scene(const TouchSample& s) const {
-  const auto it = objects_.find(s.mesh.get());
+  const auto it = s.mesh ? objects_.find(s.mesh.get()) : objects_.end();
   if (it == objects_.end() || !it->second)
-    throw std::invalid_argument("entity " + std::to_string(s.id) +
-                                ": its mesh is not among the refiner's objects");
-  const auto t = targets_.find(s.id);
-  if (t == targets_.end())
-    throw std::invalid_argument("entity " + std::to_string(s.id) +
-                                ": not among the refiner's samples");
+    throw std::invalid_argument("entity " + std::to_string(s.id) + " (" + s.key +
+                                "): its ObjectMesh is not among the refiner's objects");
+  const MeshDistance& surface = it->second->surface;
   HoiScene scene;
-  scene.object_surface = &it->second->surface;
+  scene.object_surface = &surface;
   scene.object_inside = &it->second->inside;
   scene.object_points = points_m(s);
-  scene.object_contact = t->second.object;
-  scene.hand_contact = t->second.hand;
+  // The contact targets that touch in the ground truth.
+  const HandParameterVector x =
+      Eigen::Map<const Eigen::Matrix<float, kHandParameters, 1>>(s.hand.data()).cast<double>();
+  const PointsXd verts =
+      pose_hand(hand_, unpack_hand_parameters(x, hand_.side)).vertices.cast<double>();
+  const PointsXd& obj = scene.object_points;
+  scene.hand_contact.assign(s.hand_contact.size(), 0);
+  for (std::size_t v = 0; v < s.hand_contact.size() && v < std::size_t(verts.rows()); ++v)
+    if (s.hand_contact[v] &&
+        surface.closest(verts.row(static_cast<Eigen::Index>(v)).transpose()).distance <= touch_m_)
+      scene.hand_contact[v] = 1;
+  scene.object_contact.assign(s.object_contact.size(), 0);
+  for (std::size_t o = 0; o < s.object_contact.size() && o < std::size_t(obj.rows()); ++o)
+    if (s.object_contact[o] &&
+        ((verts.rowwise() - obj.row(static_cast<Eigen::Index>(o))).rowwise().squaredNorm())
+                .minCoeff() <= touch_m_ * touch_m_)
+      scene.object_contact[o] = 1;
   return scene;
 }
 

@@ -27,15 +27,17 @@ namespace freehoi {
 
 class RefinerObjects {
  public:
-  // Builds the structures for the meshes of `samples` (TouchSample::mesh, loaded with
-  // load_touch_samples(..., with_meshes = true)) in parallel. Throws std::invalid_argument
-  // naming the entity whose sample has no mesh.
+  // Builds the structures for these meshes (TouchSampleSource::meshes()) in parallel.
   // touch_m: the contact-map algorithm's epsilon as a distance (sqrt(2e-5 m^2), 4.5 mm).
-  RefinerObjects(const std::vector<TouchSample>& samples, const HandModel& hand,
-                 double touch_m = 4.47e-3);
+  // `hand` must outlive this object.
+  RefinerObjects(const std::vector<std::shared_ptr<const ObjectMesh>>& meshes,
+                 const HandModel& hand, double touch_m = 4.47e-3);
   ~RefinerObjects();
 
-  // The sample's scene; it points into this object, which must outlive it. Throws
+  // The sample's scene, its contact targets computed now (the ground-truth hand posed, its
+  // contact vertices' distances to the surface, the object contact points' to the hand: a few
+  // milliseconds; nothing per sample is kept here, so memory does not grow with the data set).
+  // The scene points into this object, which must outlive it. Thread-safe. Throws
   // std::invalid_argument for a sample whose mesh was not given to the constructor.
   HoiScene scene(const TouchSample& sample) const;
   std::size_t meshes() const { return objects_.size(); }
@@ -45,11 +47,9 @@ class RefinerObjects {
     MeshDistance surface;
     InsideTest inside;
   };
-  struct Targets {
-    std::vector<std::uint8_t> object, hand;
-  };
+  const HandModel& hand_;
+  double touch_m_;
   std::unordered_map<const ObjectMesh*, std::unique_ptr<Object>> objects_;
-  std::unordered_map<EntityId, Targets> targets_;
 };
 
 }  // namespace freehoi

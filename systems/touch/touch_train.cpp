@@ -12,7 +12,9 @@
 #include <stdexcept>
 
 #include "components/split.hpp"
+#include "engine/entity_record.hpp"
 #include "engine/progress.hpp"
+#include "engine/registry.hpp"
 #include "engine/step_pipeline.hpp"
 #include "engine/store/shard_file.hpp"
 #include "systems/hand/hand_parts.hpp"
@@ -232,10 +234,12 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
                              " hand vertices, hand model " + hand.name + " has " +
                              std::to_string(hand.num_vertices()));
 
-  TouchData data = load_touch_samples(opt.data_store, opt.config.object_points, labelled->labels,
-                                      static_cast<std::uint8_t>(SplitKind::kTrain), with_refiner);
+  // The training set, streamed (touch_data.hpp): the index pass here, the samples read from
+  // the store again by the data system each step.
+  TouchSampleSource data(opt.data_store, opt.config.object_points, labelled->labels,
+                         static_cast<std::uint8_t>(SplitKind::kTrain), with_refiner);
   if (!opt.text_features.empty()) {
-    const OutsideText text = attach_text_features(data, opt.text_features);
+    const OutsideText text = data.use_text_features(opt.text_features);
     auto kind = [](int dim, bool tokens) {
       return std::to_string(dim) + (tokens ? "-d token" : "-d") + " text features";
     };
@@ -248,15 +252,15 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     opt.config.external_text_dim = text.dim;
     opt.config.external_text_tokens = text.tokens;
   }
-  for (const auto& p : data.skipped)
+  for (const auto& p : data.skipped())
     std::cerr << "train: skipped entity " << p.id << " (" << p.key << "): " << p.component << " "
               << p.what << "\n";
-  if (data.samples.empty())
+  if (data.size() == 0)
     throw std::runtime_error("train: no usable training sample in " + opt.data_store + " (" +
-                             std::to_string(data.skipped.size()) + " skipped)");
+                             std::to_string(data.skipped().size()) + " skipped)");
 
   std::vector<StagePlan> plan;
-  const auto n = static_cast<std::int64_t>(data.samples.size());
+  const auto n = static_cast<std::int64_t>(data.size());
   const std::int64_t per_epoch = (n + opt.batch - 1) / opt.batch;
   std::int64_t first = 0;
   for (const char* s : {"cvae", "diffusion", "refiner"})
@@ -320,12 +324,12 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
   std::unique_ptr<RefinerObjects> objects;
   std::unique_ptr<HandPhysics> physics;
   if (with_refiner) {
-    objects = std::make_unique<RefinerObjects>(data.samples, hand);
+    objects = std::make_unique<RefinerObjects>(data.meshes(), hand);
     physics = std::make_unique<HandPhysics>(make_hand_physics(hand));
   }
   TouchTrainResult result;
-  result.samples = data.samples.size();
-  result.skipped = data.skipped.size();
+  result.samples = data.size();
+  result.skipped = data.skipped().size();
   result.total_steps = total;
   Progress progress("train", total - step, 1.0, opt.progress);
   std::int64_t done_here = 0;
@@ -342,34 +346,46 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     if (!resume_dir.empty() && ckpt_stage == sp.name && step > sp.first_step)
       torch::load(adam, (resume_dir / "optimizer.pt").string());
 
-    // The batch of step s: its epoch's permutation from (seed, stage, epoch), then its slice.
-    // A pure function of s, so the data system can collate several steps at once.
+    // The positions of step s's batch: its epoch's permutation from (seed, stage, epoch), then
+    // its slice. A pure function of s, so steps can be read ahead.
     const auto batch_at = [&](std::int64_t s) {
       const std::int64_t local = s - sp.first_step, epoch = local / per_epoch,
                          k = local % per_epoch;
-      std::vector<std::size_t> order(data.samples.size());
+      std::vector<std::size_t> order(data.size());
       for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
       std::mt19937_64 rng(epoch_seed(opt.seed, si, epoch));
       std::shuffle(order.begin(), order.end(), rng);
-      std::vector<const TouchSample*> b;
-      for (std::int64_t i = k * opt.batch; i < std::min<std::int64_t>(n, (k + 1) * opt.batch); ++i)
-        b.push_back(&data.samples[order[static_cast<std::size_t>(i)]]);
-      return b;
+      return std::vector<std::size_t>(
+          order.begin() + k * opt.batch,
+          order.begin() + std::min<std::int64_t>(n, (k + 1) * opt.batch));
     };
 
-    // The training graph of this stage (engine/step_pipeline.hpp): the data system shares no
-    // written state, so it collates step k + 1 while step k trains; the checkpoint reads what
-    // the step writes, so the two run one after the other, in step order.
+    // The training graph of this stage (engine/step_pipeline.hpp). "read_batch" reads step k's
+    // samples from the store (it writes the reader's state, so it is serial); "collate" makes
+    // them tensors and shares no written state, so it runs beside the others; both work on
+    // step k + 1 while step k trains. The checkpoint reads what the step writes, so the two
+    // run one after the other, in step order.
     struct TrainSlot {
+      Registry entities;  // the batch's entities, read from the store
+      std::vector<EntityId> ids;
       touch::TouchBatch batch;
     };
     StepPipeline<TrainSlot> graph;
     const RefinerObjects* objs = sp.name == "refiner" ? objects.get() : nullptr;
-    graph.add("collate", {"dataset"}, {}, [&](std::int64_t s, TrainSlot& slot) {
+    graph.add("read_batch", {"store"}, {"store_reader"}, [&](std::int64_t s, TrainSlot& slot) {
+      slot.ids = data.read(batch_at(s), slot.entities);
+    });
+    graph.add("collate", {"refiner_objects"}, {}, [&](std::int64_t, TrainSlot& slot) {
       // OpenMP's thread count (libtorch's, OpenBLAS's) is per calling thread: give this oneTBB
       // worker the run's, once (libtorch does it itself only at its first parallel loop).
       at::internal::lazy_init_num_threads();
-      slot.batch = touch::collate(batch_at(s), hand, opt.config, objs);
+      std::vector<TouchSample> samples;
+      for (EntityId id : slot.ids)
+        samples.push_back(data.sample(RegistryAccess(slot.entities, slot.entities.slot(id))));
+      std::vector<const TouchSample*> b;
+      for (const TouchSample& t : samples) b.push_back(&t);
+      slot.batch = touch::collate(b, hand, opt.config, objs);
+      slot.entities.clear();  // the tensors hold the batch now
     });
     graph.add(
         "train_step", {}, {"model", "optimizer", "curve"}, [&](std::int64_t s, TrainSlot& slot) {

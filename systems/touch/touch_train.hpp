@@ -9,11 +9,14 @@
 // Each stage runs `epochs` epochs over the train split, in mini-batches of `batch` samples,
 // shuffled per epoch from the seed, with Adam at `lr`.
 //
-// Each stage is a graph of three step systems (engine/step_pipeline.hpp), derived from what they
-// declare: "collate" (reads the data set; makes step k's mini-batch), "train_step" (writes the
-// model, the optimizer and the loss curve) and "checkpoint" (reads those three; every K steps
-// and at the stage's end). The collate system shares no written state, so step k + 1's batch
-// is collated while step k trains; the checkpoint runs after its step, before the next.
+// Each stage is a graph of four step systems (engine/step_pipeline.hpp), derived from what they
+// declare: "read_batch" (reads step k's samples from the store: the data set is streamed, its
+// index pass keeping only ids, touch_data.hpp), "collate" (makes them a mini-batch of
+// tensors), "train_step" (writes the model, the optimizer and the loss curve) and "checkpoint"
+// (reads those three; every K steps and at the stage's end). The reader and the collate system
+// share no state with the step, so step k + 1's batch is read and collated while step k trains;
+// the checkpoint runs after its step, before the next. At most two steps' batches are in
+// memory.
 //
 // The run directory (docs/touch.md):
 //   RUN/config.json                    the TouchConfig and the options of the run

@@ -10,13 +10,18 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "components/captions.hpp"
 #include "components/catalog.hpp"
+#include "components/contact_maps.hpp"
 #include "components/hand_vertices.hpp"
+#include "components/mano_params.hpp"
 #include "components/object_points.hpp"
 #include "components/predicted_contacts.hpp"
+#include "components/split.hpp"
 #include "engine/entity_record.hpp"
 #include "engine/failure.hpp"
 #include "engine/provenance.hpp"
+#include "engine/registry.hpp"
 #include "engine/store/store_reader.hpp"
 #include "engine/store/store_writer.hpp"
 #include "graphs/generate.hpp"
@@ -26,8 +31,10 @@
 #include "systems/data/feature_file.hpp"
 #include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_model.hpp"
+#include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/seal.hpp"
 #include "systems/touch/touch_config_json.hpp"
+#include "systems/touch/touch_data.hpp"
 #include "systems/touch/touch_model.hpp"
 #include "systems/touch/touch_train.hpp"
 
@@ -258,6 +265,84 @@ TEST_F(TouchTrain, TinySetIsLearned) {
   EXPECT_LT(tta_mm, 12.0);  // 8.6 mm here
 }
 
+// The training set is streamed: the index pass keeps ids (and one mesh per distinct object);
+// read() gives the samples at the positions asked, as the store holds them.
+TEST_F(TouchTrain, SampleSourceReadsTheBatchesSamplesFromTheStore) {
+  const auto labelled = labelled_hand("builtin-right");
+  const std::vector<int>& labels = labelled->labels;
+  TouchSampleSource all((set() / "hoi").string(), kPoints, labels, 0, true);
+  ASSERT_EQ(all.size(), 6u);
+  EXPECT_TRUE(all.skipped().empty());
+  EXPECT_EQ(all.meshes().size(), 2u);  // six interactions, two spheres
+
+  StoreReader store(set() / "hoi", component_catalog());
+  std::size_t train = 0;
+  for (EntityId id : store.ids()) {
+    EntityRecord r(id);
+    store.read(id, r);
+    const auto* sp = r.find<Split>();
+    if (!sp || sp->split == static_cast<std::uint8_t>(SplitKind::kTrain)) ++train;
+  }
+  TouchSampleSource train_only((set() / "hoi").string(), kPoints, labels,
+                               static_cast<std::uint8_t>(SplitKind::kTrain));
+  EXPECT_EQ(train_only.size(), train);
+  EXPECT_TRUE(train_only.meshes().empty());  // not asked for
+
+  Registry batch;
+  const std::vector<EntityId> ids = all.read({4, 1, 4}, batch);
+  ASSERT_EQ(ids, (std::vector<EntityId>{all.id(4), all.id(1), all.id(4)}));
+  EXPECT_EQ(batch.size(), 2u);
+  std::vector<TouchSample> got;
+  for (EntityId id : ids) got.push_back(all.sample(RegistryAccess(batch, batch.slot(id))));
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    const TouchSample& s = got[k];
+    EXPECT_EQ(s.id, all.id(k == 1 ? 1 : 4));
+    EntityRecord r(s.id);
+    store.read(s.id, r);
+    ASSERT_TRUE(r.find<ObjectPoints>() && r.find<ManoParams>() && r.find<ContactMaps>() &&
+                r.find<Captions>() && r.find<ObjectMesh>());
+    const auto& pts = *r.find<ObjectPoints>();
+    const auto& mano = *r.find<ManoParams>();
+    const auto& maps = *r.find<ContactMaps>();
+    ASSERT_EQ(s.points.size(), 3u * kPoints);
+    for (int i = 0; i < kPoints; ++i)
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_EQ(s.points[3 * i + c], pts.points(i, c));
+        EXPECT_EQ(s.normals[3 * i + c], pts.normals(i, c));
+      }
+    EXPECT_EQ(s.scale_m, pts.scale_m);
+    EXPECT_EQ(s.object_contact, maps.object);
+    EXPECT_EQ(s.hand_contact, maps.hand);
+    for (int i = 0; i < 10; ++i) EXPECT_EQ(s.hand[i], mano.beta[i]);
+    for (int i = 0; i < 45; ++i) EXPECT_EQ(s.hand[10 + i], mano.hand_pose[i]);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(s.hand[58 + i], mano.transl[i]);
+    // The part mask: the vertices of the parts the DSC names.
+    const auto& caps = *r.find<Captions>();
+    EXPECT_EQ(s.ssc, caps.ssc);
+    const std::array<bool, kHandParts> named = hand_parts_named(caps.dsc_hand_contact);
+    std::size_t on = 0;
+    for (std::size_t v = 0; v < labels.size(); ++v) {
+      EXPECT_EQ(s.hand_part_mask[v], named[static_cast<std::size_t>(labels[v])] ? 1 : 0);
+      on += s.hand_part_mask[v];
+    }
+    EXPECT_GT(on, 0u);
+    ASSERT_TRUE(s.mesh);
+    EXPECT_EQ(s.mesh->vertices.rows(), r.find<ObjectMesh>()->vertices.rows());
+  }
+  EXPECT_EQ(got[0].mesh, got[2].mesh);  // the same sample, the same pooled mesh
+  EXPECT_THROW(all.read({6}, batch), std::out_of_range);
+  // An entity that is not the sample the index pass found (here: its contact maps gone) is a
+  // clear error naming it, not a crash.
+  batch.remove<ContactMaps>(ids[1]);
+  try {
+    all.sample(RegistryAccess(batch, batch.slot(ids[1])));
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("entity " + std::to_string(ids[1])), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("ContactMaps missing"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   test::TempDir run;
   auto whole = tiny(run / "whole");
@@ -268,10 +353,10 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   ASSERT_EQ(a.curve.size(), 18u);
   EXPECT_EQ(a.curve[17].stage, "refiner");
   EXPECT_EQ(a.curve[17].terms.size(), 3u);
-  // The training graph, from the systems' declarations: collate apart (it overlaps the step),
-  // the checkpoint with the step whose model it reads.
-  EXPECT_EQ(a.graph,
-            (std::vector<std::vector<std::string>>{{"collate"}, {"train_step", "checkpoint"}}));
+  // The training graph, from the systems' declarations: the store's reader serial and apart,
+  // collate apart (both overlap the step), the checkpoint with the step whose model it reads.
+  EXPECT_EQ(a.graph, (std::vector<std::vector<std::string>>{
+                         {"read_batch"}, {"collate"}, {"train_step", "checkpoint"}}));
 
   // Interrupted after 11 steps: the last checkpoint is at step 8, inside the diffusion stage
   // (checkpoints at 4, 6 = the end of the cvae stage, 8), so the optimizer's state is restored.
