@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <string>
 
 namespace freehoi {
 
@@ -18,17 +19,22 @@ Progress::Progress(std::string label, std::int64_t total, double interval_s, boo
 std::string Progress::line() const {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = s > 0 ? count_ / s : 0.0;
-  char buf[160];
+  char speed[48];
+  if (rate > 0 && rate < 1)
+    std::snprintf(speed, sizeof speed, "%.1f s each", 1.0 / rate);
+  else
+    std::snprintf(speed, sizeof speed, "%.1f/s", rate);
+  char buf[200];
   if (total_ > 0 && rate > 0) {
     const long eta = static_cast<long>((total_ - count_) / rate);
-    std::snprintf(buf, sizeof buf, "%s %lld/%lld %.1f/s ETA %ld:%02ld", label_.c_str(),
-                  static_cast<long long>(count_), static_cast<long long>(total_), rate, eta / 60,
+    std::snprintf(buf, sizeof buf, "%s %lld/%lld %s ETA %ld:%02ld", label_.c_str(),
+                  static_cast<long long>(count_), static_cast<long long>(total_), speed, eta / 60,
                   eta % 60);
   } else {
-    std::snprintf(buf, sizeof buf, "%s %lld %.1f/s", label_.c_str(),
-                  static_cast<long long>(count_), rate);
+    std::snprintf(buf, sizeof buf, "%s %lld %s", label_.c_str(), static_cast<long long>(count_),
+                  speed);
   }
-  return buf;
+  return note_.empty() ? std::string(buf) : std::string(buf) + " " + note_;
 }
 
 void Progress::tick(std::int64_t n) {

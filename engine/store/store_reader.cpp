@@ -378,6 +378,11 @@ void StoreReader::read(EntityId id, EntityRecord& out, const std::vector<std::st
   }
 }
 
+void StoreReader::close_datasets() {
+  for (auto& shard : shards_)
+    for (ComponentReader& cr : shard->comps) cr = ComponentReader{};
+}
+
 IndexTable StoreReader::load_index(IndexSelection selection) const {
   IndexTable t;
   // One allocation per column (page faults and regrowth cost more than the reads).

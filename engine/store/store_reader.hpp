@@ -58,6 +58,13 @@ class StoreReader {
   // Throws h5::StoreError naming the entity, component and problem.
   void read(EntityId id, EntityRecord& out, const std::vector<std::string>* only = nullptr);
 
+  // Closes every component dataset read() opened, and with them their chunk caches (up to
+  // 4 MiB of decompressed chunks each, per shard): the next read() opens what it needs again.
+  // A reader left open keeps the caches of every shard it has read from, so a long run that
+  // reads a large store piecemeal (training's mini-batches) calls this between pieces to keep
+  // its memory to a piece's, not the store's.
+  void close_datasets();
+
   // Loads the parts of the index in `selection` from every shard. A catalog index column that
   // a shard lacks is a StoreError naming both.
   IndexTable load_index(IndexSelection selection = kIndexAll) const;

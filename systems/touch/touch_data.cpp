@@ -76,6 +76,9 @@ std::vector<std::string> sample_components(bool with_mesh) {
   return c;
 }
 
+// The index pass lets go of the reader's chunk caches this often (entities).
+constexpr std::size_t kReadsBetweenCloses = 64;
+
 enum class Verdict { kUsable, kUnusable, kOtherSplit };
 
 // Checks one entity's record as a training sample and, when usable, fills `s` (all but mesh
@@ -169,7 +172,14 @@ TouchSampleSource::TouchSampleSource(const std::string& store_dir, int object_po
   reader.for_each_index_row([&](EntityId id, const std::string& key) { keys[id] = key; });
   MeshPool meshes;
   const std::vector<std::string> only = sample_components(with_meshes);
+  std::size_t read_since_close = 0;
   for (EntityId id : reader.ids()) {
+    // The reader keeps the chunk caches of every shard it has read: let go of them as it goes,
+    // or this pass would end holding the whole store, decompressed.
+    if (++read_since_close == kReadsBetweenCloses) {
+      reader.close_datasets();
+      read_since_close = 0;
+    }
     EntityRecord rec(id);
     reader.read(id, rec, &only);
     const auto k = keys.find(id);
@@ -183,6 +193,7 @@ TouchSampleSource::TouchSampleSource(const std::string& store_dir, int object_po
     entries_.push_back(
         {id, problem.key, with_meshes ? meshes.get(*rec.find<ObjectMesh>()) : nullptr});
   }
+  reader.close_datasets();
 }
 
 TouchSampleSource::~TouchSampleSource() = default;
@@ -240,6 +251,9 @@ std::vector<EntityId> TouchSampleSource::read(const std::vector<std::size_t>& po
     impl_->reader.read(id, rec, &only);
     batch.adopt(rec);
   }
+  // A batch's samples come from anywhere in the store; keeping what their shards' datasets
+  // cached would, over an epoch, keep the whole store (decompressed) in memory.
+  impl_->reader.close_datasets();
   return ids;
 }
 

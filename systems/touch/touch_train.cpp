@@ -412,6 +412,9 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
             throw std::runtime_error("train: the " + sp.name + " loss is not finite at step " +
                                      std::to_string(rec.step) + " (lower --lr?)");
           curve.push_back(rec);
+          char note[64];
+          std::snprintf(note, sizeof note, "loss %.4g (%s)", rec.loss, sp.name.c_str());
+          progress.set_note(note);
           progress.tick();
         });
     graph.add("checkpoint", {"model", "optimizer", "curve"}, {}, [&](std::int64_t s, TrainSlot&) {

@@ -52,6 +52,13 @@ TEST_P(StoreRoundTrip, EveryComponentComesBackUnchanged) {
     EXPECT_EQ(as_json(back), as_json(e)) << "entity " << e.id();
   }
   EXPECT_FALSE(r.contains(12345));
+  // With the datasets closed between reads (their caches let go), the same values, in another
+  // order, each dataset opened again.
+  for (std::size_t k = entities.size(); k-- > 0;) {
+    r.close_datasets();
+    r.read(entities[k].id(), back);
+    EXPECT_EQ(as_json(back), as_json(entities[k])) << "entity " << entities[k].id();
+  }
   // Only some components.
   const std::vector<std::string> only{"Pose", "Tier"};
   r.read(entities[3].id(), back, &only);
