@@ -2,10 +2,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unordered_map>
 
 #include "engine/entity_json.hpp"
 #include "engine/store/hdf5.hpp"
 #include "engine/store/store_reader.hpp"
+#include "engine/store/store_source.hpp"
 #include "engine/store/store_writer.hpp"
 #include "engine/test_catalog.hpp"
 #include "test_util.hpp"
@@ -67,6 +69,36 @@ TEST_P(StoreRoundTrip, EveryComponentComesBackUnchanged) {
   EXPECT_THROW(r.read(12345, back), h5::StoreError);
 }
 INSTANTIATE_TEST_SUITE_P(Compression, StoreRoundTrip, ::testing::Values(0, 1, 6));
+
+// A streaming pass over a store larger than the source's close interval: every entity, in store
+// order, unchanged, across the points where the source lets go of the reader's datasets.
+TEST(Store, SourceStreamsEveryEntityInStoreOrder) {
+  test::TempDir dir;
+  const int n = static_cast<int>(2 * StoreSource::kReadsBetweenCloses + 37);
+  auto entities = make_entities(n);
+  WriteOptions wo;
+  wo.shard_entities = 100;
+  {
+    StoreWriter w(dir / "s", test_catalog(), OpenMode::kCreate, wo);
+    for (auto& e : entities) w.add(e);
+    w.close();
+  }
+  StoreReader r(dir / "s", test_catalog());
+  const std::vector<EntityId> order = r.ids();
+  std::unordered_map<EntityId, const EntityRecord*> written;
+  for (const auto& e : entities) written[e.id()] = &e;
+  StoreSource source(r);
+  EXPECT_EQ(source.size_hint(), n);
+  EntityRecord back;
+  std::size_t k = 0;
+  while (source.next(back)) {
+    ASSERT_LT(k, order.size());
+    EXPECT_EQ(back.id(), order[k]);
+    EXPECT_EQ(as_json(back), as_json(*written.at(back.id()))) << "entity " << back.id();
+    ++k;
+  }
+  EXPECT_EQ(k, static_cast<std::size_t>(n));
+}
 
 TEST(Store, IndexTableHoldsDeclaredColumns) {
   test::TempDir dir;
