@@ -13,6 +13,10 @@ namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
+// TransformationEstimationLM refuses fewer correspondences than this (whatever the warp's
+// degrees of freedom), with a message on stderr.
+constexpr int kLmMinCorrespondences = 4;
+
 // PCL ships 3- and 6-DOF rigid warps; the hand's depth needs one degree of freedom: a
 // translation by p[0] along a fixed unit vector u.
 class WarpAlongRay
@@ -69,7 +73,8 @@ ContactZoneIcpResult icp_contact_zone(const PointsXd& hand_vertices, const Point
                                       const ContactZoneIcpSettings& s) {
   ContactZoneIcpResult r;
   r.zone_points = static_cast<int>(zone.rows());
-  if (zone.rows() < 3 || hand_vertices.rows() < 3) return r;
+  if (zone.rows() < kLmMinCorrespondences || hand_vertices.rows() < kLmMinCorrespondences)
+    return r;
   const Eigen::Vector3d mean = hand_vertices.colwise().mean().transpose();
   if (mean.norm() <= 0) return r;
   r.ray = mean.normalized();
@@ -79,7 +84,7 @@ ContactZoneIcpResult icp_contact_zone(const PointsXd& hand_vertices, const Point
   tree.setInputCloud(target);
   int pairs = 0;
   r.rms_before_m = rms(tree, zone, Eigen::Vector3d::Zero(), s.max_correspondence_m, &pairs);
-  if (pairs < 3) return r;  // nothing to align (and PCL would complain on stderr)
+  if (pairs < kLmMinCorrespondences) return r;  // too little to align (PCL would complain)
 
   using Estimation =
       pcl::registration::TransformationEstimationLM<pcl::PointXYZ, pcl::PointXYZ, double>;

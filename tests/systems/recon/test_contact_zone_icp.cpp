@@ -55,6 +55,17 @@ TEST(ContactZoneIcp, RefusesWhatItCannotTrust) {
   // A zone farther than d_max everywhere has no pairs: not applied.
   const PointsXd far = cap(c, 0.04, 20, 0.5).rowwise() + (0.2 * u).transpose();
   EXPECT_FALSE(icp_contact_zone(hand, far).applied);
+  // Three pairs (three zone points by the hand, the rest far): fewer than PCL's LM estimation
+  // takes. Not applied, and nothing on stderr (PCL printed "Need at least 4 points" for each
+  // such clip of a run).
+  PointsXd few = far;
+  for (int i = 0; i < 3; ++i) few.row(i) = hand.row(100 * i) + 0.002 * u.transpose();
+  testing::internal::CaptureStderr();
+  const ContactZoneIcpResult three = icp_contact_zone(hand, few);
+  const std::string printed = testing::internal::GetCapturedStderr();
+  EXPECT_FALSE(three.applied);
+  EXPECT_EQ(printed, "");
+  EXPECT_GT(three.rms_before_m, 0.0);
 }
 
 }  // namespace
