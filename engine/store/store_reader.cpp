@@ -378,6 +378,12 @@ void StoreReader::read(EntityId id, EntityRecord& out, const std::vector<std::st
   }
 }
 
+int StoreReader::shard_of(EntityId id) const {
+  const auto& w = where();
+  const auto it = w.find(id);
+  return it == w.end() ? -1 : static_cast<int>(it->second.shard);
+}
+
 void StoreReader::close_datasets() {
   for (auto& shard : shards_)
     for (ComponentReader& cr : shard->comps) cr = ComponentReader{};

@@ -49,6 +49,9 @@ class StoreReader {
   int next_shard_number() const;
   // O(1) after the first call (which loads every shard's ids).
   bool contains(EntityId id) const;
+  // The position of the shard that holds `id` (0 .. shards() - 1, in name order); -1 when
+  // the store has no such entity. O(1) after the first call, as contains().
+  int shard_of(EntityId id) const;
   // Every entity's id, in store order.
   std::vector<EntityId> ids() const;
   // fn(id, source key) for every entity.

@@ -3,9 +3,10 @@
 // store's samples and write them to a new store. Keeps a reference to the reader, which must
 // outlive it.
 //
-// Memory: a reader keeps the chunk caches of every shard it has read from; a pass in store
-// order never comes back to a shard, so the source lets go of them (close_datasets) every
-// kReadsBetweenCloses entities, and a pass over a store of any size holds a few shards' caches.
+// Memory: a reader keeps the chunk caches of every shard it has read from (up to 4 MiB a
+// dataset); a pass in store order never comes back to a shard, so the source lets go of them
+// (close_datasets) each time it moves on to the next shard, and a pass over a store of any
+// size holds one shard's caches.
 #pragma once
 
 #include <string>
@@ -20,12 +21,15 @@ class StoreSource final : public EntitySource {
  public:
   explicit StoreSource(StoreReader& reader, std::vector<std::string> only = {})
       : reader_(reader), ids_(reader.ids()), only_(std::move(only)) {}
-  static constexpr std::size_t kReadsBetweenCloses = 256;
-
   bool next(EntityRecord& out) override {
     if (next_ == ids_.size()) return false;
-    if (next_ % kReadsBetweenCloses == 0 && next_ > 0) reader_.close_datasets();
-    reader_.read(ids_[next_++], out, only_.empty() ? nullptr : &only_);
+    const EntityId id = ids_[next_++];
+    const int shard = reader_.shard_of(id);
+    if (shard != shard_) {
+      if (shard_ >= 0) reader_.close_datasets();
+      shard_ = shard;
+    }
+    reader_.read(id, out, only_.empty() ? nullptr : &only_);
     return true;
   }
   std::int64_t size_hint() const override { return static_cast<std::int64_t>(ids_.size()); }
@@ -35,6 +39,7 @@ class StoreSource final : public EntitySource {
   std::vector<EntityId> ids_;
   std::vector<std::string> only_;
   std::size_t next_ = 0;
+  int shard_ = -1;  // the shard of the last entity read
 };
 
 }  // namespace freehoi

@@ -70,11 +70,11 @@ TEST_P(StoreRoundTrip, EveryComponentComesBackUnchanged) {
 }
 INSTANTIATE_TEST_SUITE_P(Compression, StoreRoundTrip, ::testing::Values(0, 1, 6));
 
-// A streaming pass over a store larger than the source's close interval: every entity, in store
-// order, unchanged, across the points where the source lets go of the reader's datasets.
+// A streaming pass over a store of several shards: every entity, in store order, unchanged,
+// across the shard changes where the source lets go of the reader's datasets.
 TEST(Store, SourceStreamsEveryEntityInStoreOrder) {
   test::TempDir dir;
-  const int n = static_cast<int>(2 * StoreSource::kReadsBetweenCloses + 37);
+  const int n = 549;
   auto entities = make_entities(n);
   WriteOptions wo;
   wo.shard_entities = 100;
@@ -87,6 +87,11 @@ TEST(Store, SourceStreamsEveryEntityInStoreOrder) {
   const std::vector<EntityId> order = r.ids();
   std::unordered_map<EntityId, const EntityRecord*> written;
   for (const auto& e : entities) written[e.id()] = &e;
+  EXPECT_EQ(r.shards(), 6u);
+  EXPECT_EQ(r.shard_of(order.front()), 0);
+  EXPECT_EQ(r.shard_of(order.back()), 5);
+  EXPECT_EQ(r.shard_of(order[100]), 1);  // 100 entities a shard, in store order
+  EXPECT_EQ(r.shard_of(12345), -1);
   StoreSource source(r);
   EXPECT_EQ(source.size_hint(), n);
   EntityRecord back;
