@@ -1055,7 +1055,7 @@ int main(int argc, char** argv) {
       std::printf("train: %lld/%lld steps on %zu samples (%zu skipped)%s\n",
                   static_cast<long long>(r.steps_done), static_cast<long long>(r.total_steps),
                   r.samples, r.skipped, r.finished ? "" : ", not finished");
-      std::string stages;  // "collate | train_step, checkpoint": stages apart run overlapped
+      std::string stages;  // "read_batch | collate | train_step, checkpoint": stages apart overlap
       for (const auto& stage : r.graph) {
         stages += stages.empty() ? "" : " | ";
         for (std::size_t i = 0; i < stage.size(); ++i) stages += (i ? ", " : "") + stage[i];
