@@ -16,6 +16,7 @@
 #include "engine/entity_record.hpp"
 #include "engine/registry.hpp"
 #include "engine/store/store_reader.hpp"
+#include "engine/store/store_source.hpp"
 #include "systems/data/feature_file.hpp"
 #include "systems/hand/hand_parts.hpp"
 
@@ -76,15 +77,13 @@ std::vector<std::string> sample_components(bool with_mesh) {
   return c;
 }
 
-// The index pass lets go of the reader's chunk caches this often (entities).
-constexpr std::size_t kReadsBetweenCloses = 64;
-
 enum class Verdict { kUsable, kUnusable, kOtherSplit };
 
-// Checks one entity's record as a training sample and, when usable, fills `s` (all but mesh
-// and text features). `problem` gets the component and what is wrong when unusable.
+// Checks one entity's record as a training sample and, when usable and `out` is given, fills
+// it (all but mesh and text features). `problem` gets the component and what is wrong when
+// unusable.
 Verdict make_sample(const ComponentAccess& rec, int object_points, const std::vector<int>& labels,
-                    std::uint8_t split, bool need_mesh, TouchSample& s,
+                    std::uint8_t split, bool need_mesh, TouchSample* out,
                     TouchSampleProblem& problem) {
   auto unusable = [&](const char* component, std::string what) {
     problem.component = component;
@@ -121,7 +120,9 @@ Verdict make_sample(const ComponentAccess& rec, int object_points, const std::ve
   const auto* split_c = rec.find<Split>();
   const std::uint8_t kind = split_c ? split_c->split : 1;
   if (split != 0 && kind != split) return Verdict::kOtherSplit;
+  if (!out) return Verdict::kUsable;
 
+  TouchSample& s = *out;
   s.id = rec.id();
   s.points.assign(pts->points.data(), pts->points.data() + 3 * object_points);
   s.normals.assign(pts->normals.data(), pts->normals.data() + 3 * object_points);
@@ -154,7 +155,6 @@ struct TouchSampleSource::Impl {
   int object_points = 0;
   std::vector<int> labels;
   std::uint8_t split = 0;
-  bool with_meshes = false;
   bool outside_text = false;
   FeatureSequences ssc, dsc;  // from use_text_features: only the kept samples' rows
 };
@@ -166,27 +166,20 @@ TouchSampleSource::TouchSampleSource(const std::string& store_dir, int object_po
   impl_->object_points = object_points;
   impl_->labels = std::move(hand_labels);
   impl_->split = split;
-  impl_->with_meshes = with_meshes;
   StoreReader& reader = impl_->reader;
   std::unordered_map<EntityId, std::string> keys;
   reader.for_each_index_row([&](EntityId id, const std::string& key) { keys[id] = key; });
   MeshPool meshes;
   const std::vector<std::string> only = sample_components(with_meshes);
-  std::size_t read_since_close = 0;
-  for (EntityId id : reader.ids()) {
-    // The reader keeps the chunk caches of every shard it has read: let go of them as it goes,
-    // or this pass would end holding the whole store, decompressed.
-    if (++read_since_close == kReadsBetweenCloses) {
-      reader.close_datasets();
-      read_since_close = 0;
-    }
-    EntityRecord rec(id);
-    reader.read(id, rec, &only);
+  // In store order; the source lets go of each shard's chunk caches as it moves on.
+  StoreSource pass(reader, only);
+  EntityRecord rec;
+  while (pass.next(rec)) {
+    const EntityId id = rec.id();
     const auto k = keys.find(id);
     TouchSampleProblem problem{id, k == keys.end() ? "" : k->second, "", ""};
-    TouchSample s;
     const Verdict v =
-        make_sample(rec, object_points, impl_->labels, split, with_meshes, s, problem);
+        make_sample(rec, object_points, impl_->labels, split, with_meshes, nullptr, problem);
     if (v == Verdict::kUnusable) skipped_.push_back(std::move(problem));
     if (v != Verdict::kUsable) continue;
     position_[id] = entries_.size();
@@ -266,7 +259,7 @@ TouchSample TouchSampleSource::sample(const ComponentAccess& entity) const {
   TouchSampleProblem problem{e.id, e.key, "", ""};
   TouchSample s;
   const Verdict v =
-      make_sample(entity, impl_->object_points, impl_->labels, impl_->split, false, s, problem);
+      make_sample(entity, impl_->object_points, impl_->labels, impl_->split, false, &s, problem);
   if (v != Verdict::kUsable)
     throw std::runtime_error(
         "train: entity " + std::to_string(e.id) + " (" + e.key + "): " +
