@@ -64,14 +64,14 @@ add_library(freehoi_core
   engine/field.cpp engine/schema.cpp engine/registry.cpp engine/scheduler.cpp
   engine/cancellation.cpp engine/progress.cpp engine/query.cpp engine/catalog.cpp
   engine/entity_json.cpp engine/failure.cpp engine/pipeline.cpp engine/part.cpp
-  engine/step_pipeline.cpp
+  engine/step_pipeline.cpp engine/process_memory.cpp
   engine/store/hdf5.cpp engine/store/chunk_codec.cpp engine/store/dataset_writer.cpp
   engine/store/shard_buffer.cpp engine/store/shard_file.cpp engine/store/store_writer.cpp
   engine/store/store_reader.cpp engine/store/chunk_reader.cpp engine/store/index_table.cpp
   engine/store/merge_stores.cpp engine/store/review_shards.cpp)
 target_include_directories(freehoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(freehoi_core PUBLIC Eigen3::Eigen TBB::tbb ${HDF5_C_LIBRARIES}
-  nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+  nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS})
 
 if(FREEHOI_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -1016,6 +1016,10 @@ int main(int argc, char** argv) {
       if (r.construct.interrupted) return kExitInterrupted;
       std::printf("\nsplit into %s: %zu train, %zu test\n", bld.store_dir.c_str(), r.split.train,
                   r.split.test);
+      std::printf(
+          "peak resident memory: %.0f MiB after the streaming graph, %.0f MiB with the "
+          "split\n",
+          r.streaming_peak_bytes / 1048576.0, r.peak_bytes / 1048576.0);
       report_duplicates(r.construct.duplicates);
       return 0;
     }

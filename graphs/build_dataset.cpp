@@ -1,5 +1,7 @@
 #include "graphs/build_dataset.hpp"
 
+#include "engine/process_memory.hpp"
+
 namespace freehoi {
 
 BuildDatasetResult build_dataset(const BuildDatasetOptions& o) {
@@ -22,6 +24,7 @@ BuildDatasetResult build_dataset(const BuildDatasetOptions& o) {
   };
   more.on_summary = [&](const PipelineSummary& s) { r.reconstruct.finish(s, con.store_dir); };
   r.construct = construct(con, &more);
+  r.streaming_peak_bytes = r.peak_bytes = peak_resident_bytes();
   if (r.construct.interrupted || !o.part.whole()) return r;  // a part: merge, then split
   SplitStoreOptions split;
   split.replace_output = o.resume;  // the split is made again from every sample
@@ -31,6 +34,7 @@ BuildDatasetResult build_dataset(const BuildDatasetOptions& o) {
   split.threads = o.threads;
   split.progress = o.progress;
   r.split = split_store(split);
+  r.peak_bytes = peak_resident_bytes();
   return r;
 }
 

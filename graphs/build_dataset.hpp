@@ -31,6 +31,10 @@ struct BuildDatasetResult {
   ConstructResult construct;
   ReconstructResult reconstruct;
   SplitStoreResult split;
+  // The process's peak resident memory (engine/process_memory.hpp) in bytes, at the end of the
+  // streaming graph and at the end of the run (after the split): what a run needs, for sizing
+  // a scheduler's memory request (e.g. Slurm's --mem).
+  std::uint64_t streaming_peak_bytes = 0, peak_bytes = 0;
 };
 
 BuildDatasetResult build_dataset(const BuildDatasetOptions& options);

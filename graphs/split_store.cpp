@@ -22,11 +22,9 @@ SplitStoreResult split_store(const SplitStoreOptions& o) {
   }
   StoreReader input(o.input_store, component_catalog());
   std::vector<SplitSample> samples;
-  std::vector<std::string> keys_only = {"ClipMeta", "PartContacts", "Failure"};
   SplitStoreResult r;
-  for (EntityId id : input.ids()) {
-    EntityRecord e(id);
-    input.read(id, e, &keys_only);
+  StoreSource first_pass(input, {"ClipMeta", "PartContacts", "Failure"});
+  for (EntityRecord e(0); first_pass.next(e);) {
     const ClipMeta* meta = e.find<ClipMeta>();
     const PartContacts* contacts = e.find<PartContacts>();
     if (e.find<Failure>() || !meta || !contacts) continue;

@@ -99,14 +99,22 @@ void check_offsets(const std::vector<std::uint64_t>& o, std::uint64_t rows, std:
 struct StoreReader::Shard {
   std::string path;
   int number = 0;
-  Handle file;
+  // The shard's HDF5 file, open while it is read from. close_datasets() closes it with its
+  // datasets, for an open file keeps a metadata cache (about 1 MiB) of its own.
+  Handle file_handle;
+  hid_t file() {
+    if (!file_handle.valid())
+      file_handle =
+          Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path + ": open again"));
+    return file_handle;
+  }
   std::uint64_t rows = 0;
   // Entity ids in row order; loaded on first use (a query reads them into its own table).
   std::vector<EntityId> ids;
   bool ids_loaded = false;
   const std::vector<EntityId>& get_ids() {
     if (!ids_loaded) {
-      Handle index(check(H5Gopen2(file, "index", H5P_DEFAULT), path + ": open /index"));
+      Handle index(check(H5Gopen2(file(), "index", H5P_DEFAULT), path + ": open /index"));
       ids = read_column<std::uint64_t>(index, "entity_id", DType::kU64, rows, path);
       ids_loaded = true;
     }
@@ -117,7 +125,7 @@ struct StoreReader::Shard {
   bool presence_loaded = false;
   const std::vector<std::uint64_t>& get_presence() {
     if (!presence_loaded) {
-      Handle index(check(H5Gopen2(file, "index", H5P_DEFAULT), path + ": open /index"));
+      Handle index(check(H5Gopen2(file(), "index", H5P_DEFAULT), path + ": open /index"));
       presence = read_column<std::uint64_t>(index, "presence", DType::kU64, rows, path);
       presence_loaded = true;
     }
@@ -160,21 +168,21 @@ StoreReader::StoreReader(std::string dir, const ComponentCatalog& catalog)
     const std::string what = path;
     if (H5Fis_hdf5(path.c_str()) <= 0)
       throw StoreError(what + ": not an HDF5 file, or truncated or corrupt");
-    s->file = Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
-                           what + ": cannot open (truncated or corrupt?)"));
-    if (!h5::has_attr(s->file, "freehoi_format") ||
-        h5::read_attr_string(s->file, "freehoi_format") != store_format::kFormatName)
+    s->file_handle = Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
+                                  what + ": cannot open (truncated or corrupt?)"));
+    if (!h5::has_attr(s->file(), "freehoi_format") ||
+        h5::read_attr_string(s->file(), "freehoi_format") != store_format::kFormatName)
       throw StoreError(what + ": an HDF5 file but not a freehoi store shard");
-    const auto version = h5::read_attr_i64(s->file, "format_version");
+    const auto version = h5::read_attr_i64(s->file(), "format_version");
     if (version < 1 || version > store_format::kFormatVersion)
       throw StoreError(what + ": store format version " + std::to_string(version) +
                        ", this freehoi reads up to " +
                        std::to_string(store_format::kFormatVersion));
-    const auto rows = h5::read_attr_i64(s->file, "entities");
+    const auto rows = h5::read_attr_i64(s->file(), "entities");
     if (rows < 0) throw StoreError(what + ": negative entity count");
     s->rows = static_cast<std::uint64_t>(rows);
-    if (!h5::exists(s->file, "index")) throw StoreError(what + ": no /index group");
-    Handle index(check(H5Gopen2(s->file, "index", H5P_DEFAULT), what + ": open /index"));
+    if (!h5::exists(s->file(), "index")) throw StoreError(what + ": no /index group");
+    Handle index(check(H5Gopen2(s->file(), "index", H5P_DEFAULT), what + ": open /index"));
     // The engine's index columns exist (read later, when needed; product columns are checked
     // when a query loads them).
     for (const char* column : {"entity_id", "presence", "status", "source_key"}) {
@@ -191,12 +199,12 @@ StoreReader::StoreReader(std::string dir, const ComponentCatalog& catalog)
     s->comps.resize(catalog.size());
     // Check the schema version of every component group now: a newer file must be refused
     // before anything is misread.
-    if (h5::exists(s->file, "components")) {
+    if (h5::exists(s->file(), "components")) {
       for (std::size_t c = 0; c < catalog.size(); ++c) {
         const ComponentSchema& schema = catalog.at(c).schema;
         const std::string gpath = "components/" + schema.name;
-        if (!h5::exists(s->file, gpath)) continue;
-        Handle g(check(H5Gopen2(s->file, gpath.c_str(), H5P_DEFAULT), what + ": open " + gpath));
+        if (!h5::exists(s->file(), gpath)) continue;
+        Handle g(check(H5Gopen2(s->file(), gpath.c_str(), H5P_DEFAULT), what + ": open " + gpath));
         const auto v = h5::read_attr_i64(g, "schema_version");
         if (v != schema.version)
           throw StoreError(what + ": component " + schema.name + " has schema version " +
@@ -248,7 +256,7 @@ std::vector<EntityId> StoreReader::ids() const {
 void StoreReader::for_each_index_row(
     const std::function<void(EntityId, const std::string&)>& fn) const {
   for (auto& s : shards_) {
-    Handle g(check(H5Gopen2(s->file, "index/source_key", H5P_DEFAULT),
+    Handle g(check(H5Gopen2(s->file(), "index/source_key", H5P_DEFAULT),
                    s->path + ": missing /index/source_key"));
     Handle values(check(H5Dopen2(g, "values", H5P_DEFAULT), s->path + ": source_key/values"));
     const auto shape = h5::dataset_shape(values);
@@ -357,7 +365,7 @@ void StoreReader::read(EntityId id, EntityRecord& out, const std::vector<std::st
     const std::string what =
         s.path + ": entity " + std::to_string(id) + ", component " + info.schema.name;
     ComponentReader& cr = s.comps[static_cast<std::size_t>(c)];
-    if (!cr.opened) open_component(s.path, s.file, info.schema, cr);
+    if (!cr.opened) open_component(s.path, s.file(), info.schema, cr);
     auto row_it = cr.row_of.find(id);
     if (row_it == cr.row_of.end()) throw StoreError(what + ": marked present but has no row");
     data.resize(info.schema.fields.size());
@@ -385,8 +393,10 @@ int StoreReader::shard_of(EntityId id) const {
 }
 
 void StoreReader::close_datasets() {
-  for (auto& shard : shards_)
+  for (auto& shard : shards_) {
     for (ComponentReader& cr : shard->comps) cr = ComponentReader{};
+    shard->file_handle.reset();  // after its datasets: the file closes when nothing in it is open
+  }
 }
 
 IndexTable StoreReader::load_index(IndexSelection selection) const {
@@ -415,7 +425,7 @@ IndexTable StoreReader::load_index(IndexSelection selection) const {
   for (auto& sp : shards_) {
     Shard& s = *sp;
     const std::string what = s.path;
-    Handle index(check(H5Gopen2(s.file, "index", H5P_DEFAULT), what + ": open /index"));
+    Handle index(check(H5Gopen2(s.file(), "index", H5P_DEFAULT), what + ": open /index"));
     if (s.ids_loaded)
       t.entity_id.insert(t.entity_id.end(), s.ids.begin(), s.ids.end());
     else
@@ -513,11 +523,11 @@ StoreInfo StoreReader::info() const {
     // Sizes on disk: walk the component groups' datasets.
     for (std::size_t c = 0; c < catalog_->size(); ++c) {
       const std::string gpath = "components/" + catalog_->at(c).schema.name;
-      if (!h5::exists(s.file, gpath)) continue;
+      if (!h5::exists(s.file(), gpath)) continue;
       struct Acc {
         std::uint64_t stored = 0, raw = 0;
       } acc;
-      Handle g(check(H5Gopen2(s.file, gpath.c_str(), H5P_DEFAULT), gpath));
+      Handle g(check(H5Gopen2(s.file(), gpath.c_str(), H5P_DEFAULT), gpath));
       H5Lvisit(
           g, H5_INDEX_NAME, H5_ITER_NATIVE,
           [](hid_t grp, const char* name, const H5L_info_t*, void* p) -> herr_t {

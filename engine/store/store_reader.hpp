@@ -62,7 +62,9 @@ class StoreReader {
   void read(EntityId id, EntityRecord& out, const std::vector<std::string>* only = nullptr);
 
   // Closes every component dataset read() opened, and with them their chunk caches (up to
-  // 4 MiB of decompressed chunks each, per shard): the next read() opens what it needs again.
+  // 4 MiB of decompressed chunks each, per shard), and the shards' files, and with them their
+  // metadata caches (about 1 MiB each once read from): the next read() opens what it needs
+  // again.
   // A reader left open keeps the caches of every shard it has read from, so a long run that
   // reads a large store piecemeal (training's mini-batches) calls this between pieces to keep
   // its memory to a piece's, not the store's.

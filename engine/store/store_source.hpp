@@ -5,13 +5,14 @@
 //
 // Memory: a reader keeps the chunk caches of every shard it has read from (up to 4 MiB a
 // dataset); a pass in store order never comes back to a shard, so the source lets go of them
-// (close_datasets) each time it moves on to the next shard, and a pass over a store of any
-// size holds one shard's caches.
+// (close_datasets) each time it moves on to the next shard, and of the allocator's free pages
+// (release_free_memory), and a pass over a store of any size holds one shard's caches.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "engine/process_memory.hpp"
 #include "engine/scheduler.hpp"
 #include "engine/store/store_reader.hpp"
 
@@ -26,7 +27,10 @@ class StoreSource final : public EntitySource {
     const EntityId id = ids_[next_++];
     const int shard = reader_.shard_of(id);
     if (shard != shard_) {
-      if (shard_ >= 0) reader_.close_datasets();
+      if (shard_ >= 0) {
+        reader_.close_datasets();
+        release_free_memory();
+      }
       shard_ = shard;
     }
     reader_.read(id, out, only_.empty() ? nullptr : &only_);

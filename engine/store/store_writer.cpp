@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "engine/process_memory.hpp"
 #include "engine/source_file.hpp"
 #include "engine/store/hdf5.hpp"
 #include "engine/store/shard_file.hpp"
@@ -147,6 +148,7 @@ void StoreWriter::settle_commit() {
   }
   ++shards_written_;
   written_ += in_flight_.entities();
+  release_free_memory();  // the shard's compression and HDF5 buffers (engine/process_memory.hpp)
 }
 
 void StoreWriter::flush() {

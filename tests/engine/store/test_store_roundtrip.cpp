@@ -28,6 +28,20 @@ std::vector<EntityRecord> make_entities(int n, std::uint64_t first_seed = 0) {
 
 nlohmann::json as_json(const EntityRecord& e) { return entity_to_json(e, test_catalog()); }
 
+// How many HDF5 files this process has open under `dir` (HDF5's own count of open files).
+int open_files_under(const std::filesystem::path& dir) {
+  const ssize_t n = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE);
+  std::vector<hid_t> ids(static_cast<std::size_t>(std::max<ssize_t>(n, 0)));
+  if (n > 0) H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_FILE, ids.size(), ids.data());
+  int under = 0;
+  for (hid_t id : ids) {
+    char name[4096];
+    if (H5Fget_name(id, name, sizeof name) > 0 && std::string(name).rfind(dir.string(), 0) == 0)
+      ++under;
+  }
+  return under;
+}
+
 class StoreRoundTrip : public ::testing::TestWithParam<int> {};
 
 TEST_P(StoreRoundTrip, EveryComponentComesBackUnchanged) {
@@ -54,11 +68,14 @@ TEST_P(StoreRoundTrip, EveryComponentComesBackUnchanged) {
     EXPECT_EQ(as_json(back), as_json(e)) << "entity " << e.id();
   }
   EXPECT_FALSE(r.contains(12345));
-  // With the datasets closed between reads (their caches let go), the same values, in another
-  // order, each dataset opened again.
+  EXPECT_EQ(open_files_under(dir / "s"), 6);
+  // With the datasets and files closed between reads (their caches let go), the same values,
+  // in another order, each file and dataset opened again.
   for (std::size_t k = entities.size(); k-- > 0;) {
     r.close_datasets();
+    EXPECT_EQ(open_files_under(dir / "s"), 0);
     r.read(entities[k].id(), back);
+    EXPECT_EQ(open_files_under(dir / "s"), 1);
     EXPECT_EQ(as_json(back), as_json(entities[k])) << "entity " << entities[k].id();
   }
   // Only some components.
