@@ -36,6 +36,7 @@ set(FREEHOI_PRODUCT_TESTS
   systems/recon/test_contact_zone_icp.cpp
   systems/caption/test_dsc.cpp
   systems/split/test_split.cpp
+  systems/synth/test_recovery.cpp
   systems/touch/test_contact_fit.cpp)
 
 add_executable(freehoi_tests test_util.cpp product_util.cpp ${FREEHOI_PRODUCT_TESTS})

@@ -59,6 +59,22 @@ ManoParams hand_of(const nlohmann::json& f) {
 
 }  // namespace
 
+HandErrors hand_errors(const PointsXf& estimate_m, const PointsXf& truth_m,
+                       const Eigen::Matrix3d& R_estimate, const Eigen::Vector3d& t_estimate,
+                       const Eigen::Matrix3d& R_truth, const Eigen::Vector3d& t_truth) {
+  HandErrors e;
+  e.camera_mm = mpvpe_mm(estimate_m, truth_m);
+  const PointsXd ve = estimate_m.cast<double>(), vt = truth_m.cast<double>();
+  // Object frames: x_object = R^T (x_camera - t), for rows (x - t)^T R.
+  const PointsXd oe = (ve.rowwise() - t_estimate.transpose()) * R_estimate;
+  const PointsXd ot = (vt.rowwise() - t_truth.transpose()) * R_truth;
+  e.object_mm = mpvpe_mm(oe.cast<float>(), ot.cast<float>());
+  const PointsXd ce = ve.rowwise() - ve.colwise().mean();
+  const PointsXd ct = vt.rowwise() - vt.colwise().mean();
+  e.centred_mm = mpvpe_mm(ce.cast<float>(), ct.cast<float>());
+  return e;
+}
+
 Recovery recovery_of(const EntityRecord& e, const std::string& dir, const HandModel& model) {
   const auto* meta = e.find<ClipMeta>();
   const auto* fp = e.find<FramePair>();
@@ -93,7 +109,11 @@ Recovery recovery_of(const EntityRecord& e, const std::string& dir, const HandMo
   const HandPose truth =
       pose_hand(model, transform_hand(model, hand_of(gt["per_frame"][t]), Rc, tc));
   const HandPose est = pose_hand(model, transform_hand(model, *mano, R, cam->t.cast<double>()));
-  r.mpvpe_mm = mpvpe_mm(est.vertices, truth.vertices);
+  const HandErrors errors =
+      hand_errors(est.vertices, truth.vertices, R, cam->t.cast<double>(), R_true, t_true);
+  r.mpvpe_mm = errors.camera_mm;
+  r.mpvpe_object_mm = errors.object_mm;
+  r.mpvpe_centred_mm = errors.centred_mm;
   const HandObservation init =
       read_hamer_file(dir + "/hamer/" + meta->video_id + ".json", fp->hoi_frame);
   r.mpvpe_init_mm = mpvpe_mm(pose_hand(model, init.hand).vertices, truth.vertices);
@@ -146,6 +166,8 @@ RecoveryTable recovery_table(const std::string& store_dir, const std::string& cl
       {"scale_err", &Recovery::scale_err},
       {"mpvpe_mm", &Recovery::mpvpe_mm},
       {"mpvpe_init_mm", &Recovery::mpvpe_init_mm},
+      {"mpvpe_object_mm", &Recovery::mpvpe_object_mm},
+      {"mpvpe_centred_mm", &Recovery::mpvpe_centred_mm},
       {"contact_iou", &Recovery::contact_iou},
       {"pd_cm", &Recovery::pd_cm},
       {"pv_cm3", &Recovery::pv_cm3}};
@@ -189,6 +211,8 @@ nlohmann::json RecoveryTable::json() const {
                             {"scale_err", r.scale_err},
                             {"mpvpe_mm", r.mpvpe_mm},
                             {"mpvpe_init_mm", r.mpvpe_init_mm},
+                            {"mpvpe_object_mm", r.mpvpe_object_mm},
+                            {"mpvpe_centred_mm", r.mpvpe_centred_mm},
                             {"contact_iou", r.contact_iou},
                             {"pd_cm", r.pd_cm},
                             {"pv_cm3", r.pv_cm3}});

@@ -7,6 +7,12 @@
 //   scale_err           |lambda_est / lambda_true - 1| (metres per canonical unit)
 //   mpvpe_mm, mpvpe_init_mm   the refined and the initial (HaMeR-file) hand against the true
 //                       hand, camera frame
+//   mpvpe_object_mm     the refined hand against the true one, each in its object's frame
+//                       (metres): the estimate through the estimated camera, the truth through
+//                       the true one. The hand-object relation a sample stores: an error of the
+//                       camera that moves hand and object together does not enter it
+//   mpvpe_centred_mm    the refined hand against the true one with their mean vertices made to
+//                       coincide (camera frame): articulation and rotation, no placement
 //   contact_iou         IoU of the hand-side contact maps: the estimate's (ContactMaps) against
 //                       the true hand with the true object's points (compute_contact_maps)
 //   pd_cm, pv_cm3       penetration of the estimate (metrics.hpp)
@@ -24,8 +30,18 @@ namespace freehoi {
 
 struct Recovery {
   double elevation_err_deg = 0, rotation_err_deg = 0, translation_err = 0, scale_err = 0;
-  double mpvpe_mm = 0, mpvpe_init_mm = 0, contact_iou = 0, pd_cm = 0, pv_cm3 = 0;
+  double mpvpe_mm = 0, mpvpe_init_mm = 0, mpvpe_object_mm = 0, mpvpe_centred_mm = 0;
+  double contact_iou = 0, pd_cm = 0, pv_cm3 = 0;
 };
+
+// The three hand figures above for a hand estimate and the truth, both (V, 3) in the camera
+// frame (metres), with each one's object pose (canonical -> camera: x = R x_o + t, metres).
+struct HandErrors {
+  double camera_mm = 0, object_mm = 0, centred_mm = 0;
+};
+HandErrors hand_errors(const PointsXf& estimate_m, const PointsXf& truth_m,
+                       const Eigen::Matrix3d& R_estimate, const Eigen::Vector3d& t_estimate,
+                       const Eigen::Matrix3d& R_truth, const Eigen::Vector3d& t_truth);
 
 // sample: the reconstructed entity; clips_dir: the synth-clips directory (gt/, hamer/, meshes/);
 // model: the clips' hand model. Throws std::runtime_error when the sample lacks a result.
