@@ -301,31 +301,39 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     first.physics.penetration = 0;
     first.icp_weight = 0;
     const HandRefinementReport r1 = refine_hand_in_image(in, hand, first);
-    // The object's scale: just behind the hand where the hand covers it.
+    // The object's scale: just behind the hand where the hand covers it. Depths come from the
+    // mesh as it is, the surface a camera sees; the sealed mesh (its boundary loops capped) is
+    // for inside tests only: a cap over an open side would stand in front of the surface seen
+    // through it (the bundled cat's open base put its objects 6 % too far).
     const ObjectMesh closed = seal_mesh(obj.mesh);
     const HandPose posed = pose_hand(*model, hand);
     // With metric depth, from the object's own depth instead.
     ObjectScaleResult scale;
     if (metric_depth)
-      scale = object_scale_from_depth(closed, pose, cam, pair.depth, pair.hoi_hand_mask,
+      scale = object_scale_from_depth(obj.mesh, pose, cam, pair.depth, pair.hoi_hand_mask,
                                       pair.inpaint_mask);
     if (scale.lambda <= 0) try {
-        scale = object_scale(closed, pose, ObjectMesh{posed.vertices, model->faces, {}}, cam,
+        scale = object_scale(obj.mesh, pose, ObjectMesh{posed.vertices, model->faces, {}}, cam,
                              pair.hoi_hand_mask, pair.inpaint_mask, set.scale);
       } catch (const std::exception& ex) {
         throw ComponentError("ManoParams", std::string("no contact with the object: ") + ex.what(),
                              {}, kNonInteractive);
       }
     const double lambda = scale.lambda;
-    // The object in the camera frame, metres, and its depth render (for occlusion, contact zone).
-    ObjectMesh in_camera = closed;
-    in_camera.vertices =
-        ((closed.vertices.cast<double>() * pose.R.transpose()).rowwise() + pose.t.transpose())
-            .cast<float>() *
-        static_cast<float>(lambda);
+    // The object in the camera frame, metres: sealed for the inside tests, as it is for its
+    // depth render (occlusion, contact zone).
+    auto to_camera = [&](const ObjectMesh& m) {
+      ObjectMesh c = m;
+      c.vertices =
+          ((m.vertices.cast<double>() * pose.R.transpose()).rowwise() + pose.t.transpose())
+              .cast<float>() *
+          static_cast<float>(lambda);
+      return c;
+    };
+    const ObjectMesh in_camera = to_camera(closed), seen = to_camera(obj.mesh);
     RenderMesh rm;
-    rm.vertices = &in_camera.vertices;
-    rm.faces = &in_camera.faces;
+    rm.vertices = &seen.vertices;
+    rm.faces = &seen.faces;
     const RenderImages depth = render(cam, {rm});
     in.object_depth = &depth.depth;
     in.object = &in_camera;

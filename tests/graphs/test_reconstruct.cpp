@@ -189,5 +189,42 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   EXPECT_EQ(sr.train + sr.test, static_cast<std::size_t>(recovered));
 }
 
+// The bundled cat's mesh is open (its base is a 226-edge boundary loop). Its depths must come
+// from the mesh as it is, the surface the depth map saw: with the loop capped (the sealed mesh
+// the inside tests use) the cap stood in front of it and the scale from metric depth put the
+// cat 6 % too far (translation error 6.1 %, scale 7 %, before the fix).
+TEST(Reconstruct, AnOpenMeshIsPlacedByTheSurfaceItShows) {
+  test::TempDir dir;
+  SyntheticDatasetOptions syn;
+  syn.out_dir = dir / "clips";
+  syn.clips = 1;  // a push
+  syn.mesh_files = {data_path("open/meshes/cat.3ds")};
+  syn.background_files = {data_path("open/images/building.jpg")};
+  write_synthetic_dataset(syn);
+  ConstructOptions con;
+  con.input_dir = syn.out_dir;
+  con.store_dir = dir / "con";
+  con.masks = "files";
+  con.progress = false;
+  ASSERT_EQ(construct(con).paired, 1u);
+  ReconstructOptions o;
+  o.construct_store = con.store_dir;
+  use_synthetic_clip_adapters(o, syn.out_dir);
+  o.progress = false;
+  o.store_dir = dir / "rec";
+  if (FREEHOI_SANITIZED) {
+    o.alignment.alignment.iterations = 60;
+    o.hand_object.refinement.iterations = 30;
+  }
+  ASSERT_EQ(reconstruct(o).written, 1u);
+  StoreReader r(dir / "rec", component_catalog());
+  EntityRecord e;
+  r.read(r.ids().at(0), e);
+  if (const auto* f = e.find<Failure>()) FAIL() << f->system << ": " << f->message;
+  const Recovery x = recovery_of(e, syn.out_dir, load_hand_model("builtin-right"));
+  EXPECT_LT(x.translation_err, 0.03);  // the bound: 3 % of the object's distance
+  EXPECT_LT(x.scale_err, 0.05);
+}
+
 }  // namespace
 }  // namespace freehoi
