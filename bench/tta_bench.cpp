@@ -9,7 +9,12 @@
 //     that agrees with the intended hand gives);
 //   - the time of each loss term at the start pose, so what dominates is visible.
 // Prints seconds per sample, PD and PV before and after, and the term table.
-// Usage: freehoi_tta_bench [SAMPLES_PER_ACTION] [ITERATIONS]
+//
+// With --broad the targets are as broad as an untrained model's maps (what `generate` gives
+// before the CVAEs have learnt; bench/touch_bench.cpp measured 2511 / 453 contact points):
+// every object point within 8 cm of the undisturbed hand, every hand vertex within 3 cm of
+// the object points. The cost of L_contact and L_cyc grows with the contact points.
+// Usage: freehoi_tta_bench [SAMPLES_PER_ACTION] [ITERATIONS] [--broad]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -41,11 +46,21 @@ double mean_seconds(int repeats, F&& f) {
   return seconds_since(t0) / repeats;
 }
 
+// 1 for each point of `a` within `radius_m` of a point of `b` (exhaustive; the bench's setup).
+std::vector<std::uint8_t> within(const PointsXd& a, const PointsXd& b, double radius_m) {
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(a.rows()), 0);
+  for (Eigen::Index i = 0; i < a.rows(); ++i)
+    out[static_cast<std::size_t>(i)] =
+        (b.rowwise() - a.row(i)).rowwise().squaredNorm().minCoeff() < radius_m * radius_m;
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const int per_action = argc > 1 ? std::atoi(argv[1]) : 2;
   const int iterations = argc > 2 ? std::atoi(argv[2]) : 500;
+  const bool broad = argc > 3 && std::string(argv[3]) == "--broad";
   setvbuf(stdout, nullptr, _IOLBF, 0);
   const auto hand = labelled_hand("builtin-right");
   const HandModel& model = hand->model;
@@ -73,8 +88,12 @@ int main(int argc, char** argv) {
       ContactMaps targets;
       targets.object = maps.object;
       targets.hand = maps.hand;
-      contacts[0] += std::count(maps.object.begin(), maps.object.end(), 1);
-      contacts[1] += std::count(maps.hand.begin(), maps.hand.end(), 1);
+      if (broad) {
+        targets.object = within(object_m, v, 0.08);
+        targets.hand = within(v, object_m, 0.03);
+      }
+      contacts[0] += std::count(targets.object.begin(), targets.object.end(), 1);
+      contacts[1] += std::count(targets.hand.begin(), targets.hand.end(), 1);
       ManoParams start = placed;
       for (auto& a : start.hand_pose) a += static_cast<float>(joint(rng));
       // 4 mm towards the object's centre (the origin), as a generated hand overshoots.
