@@ -457,10 +457,13 @@ void add_reconstruct_inputs(CLI::App* cmd, ReconstructOptions& rec) {
                   "OpenPose JSON: DIR/<video_id>/*_<frame>_keypoints.json");
   cmd->add_option("--depth", rec.depth_dir,
                   "optional metric depth maps: DIR/<video_id>/<frame>.png (16-bit mm) or .npy "
-                  "(metres); they fix the object's metric scale");
+                  "(metres); they fix the object's metric scale and the hand's distance");
   cmd->add_flag("!--depth-relative", rec.hand_object.depth_metric,
                 "the depth maps are relative (a monocular estimator): use them only in the "
                 "scale-invariant L_depth of camera alignment");
+  cmd->add_flag("!--no-hand-depth", rec.hand_object.hand_depth,
+                "with metric depth, leave the hand's distance to the contact zone (L_icp), as "
+                "the paper's stage 3 does, instead of the depth map (freehoi's addition)");
   cmd->add_option("--object-scores", rec.object_scores,
                   "JSON {video_id: score} (e.g. CLIP) instead of the stand-in score");
   cmd->add_option(

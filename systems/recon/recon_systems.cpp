@@ -24,6 +24,7 @@
 #include "systems/mesh/seal.hpp"
 #include "systems/physics/hand_physics.hpp"
 #include "systems/physics/refine_hand.hpp"
+#include "systems/recon/hand_depth.hpp"
 #include "systems/recon/instantmesh_frame.hpp"
 #include "systems/recon/object_scale.hpp"
 #include "systems/recon/recon_state.hpp"
@@ -257,6 +258,7 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
   s.settings = {{"refinement", set.refinement.to_json()},
                 {"contact_m", set.contact_m},
                 {"depth_metric", set.depth_metric},
+                {"hand_depth", set.hand_depth},
                 {"hand_thickness_m", set.scale.hand_thickness_m},
                 {"object_points", set.object_points},
                 {"model", model->name},
@@ -324,10 +326,9 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     // depth render (occlusion, contact zone).
     auto to_camera = [&](const ObjectMesh& m) {
       ObjectMesh c = m;
-      c.vertices =
-          ((m.vertices.cast<double>() * pose.R.transpose()).rowwise() + pose.t.transpose())
-              .cast<float>() *
-          static_cast<float>(lambda);
+      c.vertices = ((m.vertices.cast<double>() * pose.R.transpose()).rowwise() + pose.t.transpose())
+                       .cast<float>() *
+                   static_cast<float>(lambda);
       return c;
     };
     const ObjectMesh in_camera = to_camera(closed), seen = to_camera(obj.mesh);
@@ -355,8 +356,19 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
       if (icp.applied)
         for (int k = 0; k < 3; ++k) hand.transl[k] -= static_cast<float>(icp.shift_m * icp.ray[k]);
     }
-    // 3b: everything; then, as in the demo, the hand pushed out of whatever it still penetrates.
-    const HandRefinementReport r2 = refine_hand_in_image(in, hand, set.refinement);
+    // 3b: everything (with metric depth, no L_icp: the depth places the hand instead); then,
+    // as in the demo, the hand pushed out of whatever it still penetrates.
+    const bool use_hand_depth = metric_depth && set.hand_depth;
+    HandRefinementSettings full = set.refinement;
+    if (use_hand_depth) full.icp_weight = 0;
+    const HandRefinementReport r2 = refine_hand_in_image(in, hand, full);
+    HandDepthShift hand_shift;
+    if (use_hand_depth) {
+      hand_shift = hand_depth_shift(cam, pose_hand(*model, hand).vertices, model->faces,
+                                    pair.hoi_hand_mask, pair.depth);
+      if (hand_shift.applied)
+        for (int k = 0; k < 3; ++k) hand.transl[k] += static_cast<float>(hand_shift.move_m[k]);
+    }
     refine_hand(*model, *physics, in_camera, in.object_points, hand);
     const HandPose final_pose = pose_hand(*model, hand);
     const MeshDistance surface(in_camera.vertices.cast<double>(), in_camera.faces);
@@ -410,6 +422,9 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     q.set("contact_zone_icp_shift_mm", icp.applied ? icp.shift_m * 1e3 : 0.0);
     q.set("contact_zone_rms_before_mm", icp.rms_before_m * 1e3);
     q.set("contact_zone_rms_after_mm", icp.rms_after_m * 1e3);
+    q.set("hand_depth_applied", hand_shift.applied ? 1.0 : 0.0);
+    q.set("hand_depth_shift_mm", hand_shift.shift_m * 1e3);
+    q.set("hand_depth_pixels", hand_shift.pixels);
   };
   return s;
 }

@@ -69,11 +69,19 @@ struct HandObjectSettings {
   ObjectScaleSettings scale;
   double contact_m = 0.01;  // a hand farther than this from the object: Non-Interactive
   // The depth adapter's maps are metric (16-bit PNG in millimetres, .npy in metres): they then
-  // give the object's scale (object_scale_from_depth). False for relative depth (a monocular
-  // estimator): only camera alignment's scale-invariant L_depth uses it. (A hand depth term
-  // against metric depth was tried: on the synthetic clips it made MPVPE worse, so it is not
-  // here.)
+  // give the object's scale (object_scale_from_depth) and, with hand_depth, the hand's
+  // distance. False for relative depth (a monocular estimator): only camera alignment's
+  // scale-invariant L_depth uses it.
   bool depth_metric = true;
+  // With metric depth: the full refinement (3b) runs without L_icp, and after it the hand moves
+  // along its ray to the depth the map sees (hand_depth.hpp), before the push out of the
+  // object. The depth then fixes the hand's distance, which L_icp only guessed: the contact
+  // zone is the surface behind the visible hand, which a hand touching with its fingertips
+  // does not lie on. On 24 synthetic clips (2026-12-18): MPVPE 15.5 -> 8.8 mm mean, 13.9 -> 9.1
+  // median; 13 -> 17 reconstructed. With 3b's L_icp kept, 12.9 / 10.2; with the hand moved
+  // before 3b, 15.0 / 16.8 (3b pulls it back). freehoi's addition: the paper's stage 3 has no
+  // depth term.
+  bool hand_depth = true;
   int object_points = 3000;
   // Before the full refinement, PCL's ICP moves the hand along its ray to the contact zone
   // (contact_zone_icp.hpp).

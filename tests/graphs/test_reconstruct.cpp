@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "components/catalog.hpp"
+#include "components/quality.hpp"
 #include "engine/entity_json.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/construct.hpp"
@@ -140,6 +141,7 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
     mpvpe_sum += x.mpvpe_mm;
     mpvpe_init_sum += x.mpvpe_init_mm;
     EXPECT_LT(x.pd_cm, 0.5);
+    EXPECT_EQ(e.find<Quality>()->get("hand_depth_applied"), 1.0);
     // The stored sample is a WildO2 one: contact maps, part contacts, an object-centric world.
     EXPECT_NE(e.find<ContactMaps>(), nullptr);
     EXPECT_NE(e.find<PartContacts>(), nullptr);
@@ -169,6 +171,10 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   }
   EXPECT_GE(2 * elevation_ok, recovered);
   EXPECT_LT(mpvpe_sum, mpvpe_init_sum) << "mean MPVPE over " << recovered << " clips";
+  // With the metric depth maps placing the hand (hand_depth): 8.2 mm over these 4 clips
+  // (2026-12-18; before it, 3 of them were reconstructed, at 8.0 mm). Under the sanitizers the
+  // refinement is cut short, so only the ordering above is asserted there.
+  if (!FREEHOI_SANITIZED) EXPECT_LT(mpvpe_sum / recovered, 10.0);
   // The DSC prompts for a VLM, one per reconstructed sample, and the split.
   const DscPromptsResult p = write_dsc_prompts(dir / "rec2", dir / "prompts");
   EXPECT_EQ(p.written, static_cast<std::size_t>(recovered));
