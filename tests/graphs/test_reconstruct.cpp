@@ -200,6 +200,9 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
 // the inside tests use) the cap stood in front of it and the scale from metric depth put the
 // cat 6 % too far (translation error 6.1 %, scale 7 %, before the fix).
 TEST(Reconstruct, AnOpenMeshIsPlacedByTheSurfaceItShows) {
+  // Figures of a full-length refinement: the sanitizer builds cut it short (the test above
+  // runs this code under them).
+  if (FREEHOI_SANITIZED) GTEST_SKIP() << "release builds only";
   test::TempDir dir;
   SyntheticDatasetOptions syn;
   syn.out_dir = dir / "clips";
@@ -218,10 +221,6 @@ TEST(Reconstruct, AnOpenMeshIsPlacedByTheSurfaceItShows) {
   use_synthetic_clip_adapters(o, syn.out_dir);
   o.progress = false;
   o.store_dir = dir / "rec";
-  if (FREEHOI_SANITIZED) {
-    o.alignment.alignment.iterations = 60;
-    o.hand_object.refinement.iterations = 30;
-  }
   ASSERT_EQ(reconstruct(o).written, 1u);
   StoreReader r(dir / "rec", component_catalog());
   EntityRecord e;
