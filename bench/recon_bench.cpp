@@ -1,8 +1,9 @@
 // Reconstruction figures (reconstruction issue): N synthetic clips (synth-clips with its
 // adapter files) through construct, then reconstruct on 1 and on 2 threads, timed; the
 // recovery table (mean and median of each figure of recovery.hpp) of the reconstructed clips;
-// the process's peak resident memory; and, in the same run, the recovery without the contact
-// zone's ICP initialisation (2 threads, icp_init off) as its baseline. Usage:
+// the process's peak resident memory; and, in the same run, the recovery of the paper's stage 3
+// (2 threads, hand_depth off: L_icp and the contact zone's ICP initialisation place the hand,
+// not the depth map) as its baseline. Usage:
 //   freehoi_recon_bench DIR N     prints one JSON object (and the table on stderr)
 // The timings exclude synth-clips and construct; "per_sample_s" is reconstruct's wall time on
 // one thread over the clips that reached it (construct's pairs).
@@ -59,14 +60,15 @@ int main(int argc, char** argv) {
     reconstructed = reconstruct(o).reconstructed;
     seconds[threads] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  o.hand_object.icp_init = false;
-  o.store_dir = dir + "/rec_no_icp";
-  const std::size_t reconstructed_no_icp = reconstruct(o).reconstructed;
+  o.hand_object.hand_depth = false;
+  o.store_dir = dir + "/rec_paper_stage3";
+  const std::size_t reconstructed_paper = reconstruct(o).reconstructed;
   const auto model = load_hand_model("builtin-right");
   const RecoveryTable table = recovery_table(dir + "/rec1", syn.out_dir, model);
-  const RecoveryTable no_icp = recovery_table(o.store_dir, syn.out_dir, model);
-  std::fprintf(stderr, "%s\nwithout the contact zone's ICP initialisation:\n%s",
-               table.markdown().c_str(), no_icp.markdown().c_str());
+  const RecoveryTable paper = recovery_table(o.store_dir, syn.out_dir, model);
+  std::fprintf(stderr,
+               "%s\nthe paper's stage 3 (no hand depth: L_icp and the contact zone's ICP):\n%s",
+               table.markdown().c_str(), paper.markdown().c_str());
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   const nlohmann::json out{
@@ -79,8 +81,8 @@ int main(int argc, char** argv) {
       {"speedup_1_to_2", seconds[1] / seconds[2]},
       {"peak_rss_mb", static_cast<double>(ru.ru_maxrss) / 1024.0},
       {"recovery", table.json()},
-      {"reconstructed_without_icp", reconstructed_no_icp},
-      {"recovery_without_icp", no_icp.json()}};
+      {"reconstructed_paper_stage3", reconstructed_paper},
+      {"recovery_paper_stage3", paper.json()}};
   std::printf("%s\n", out.dump().c_str());
   return 0;
 }

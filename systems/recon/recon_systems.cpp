@@ -349,8 +349,11 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
               cv::MORPH_ELLIPSE, cv::Size(2 * set.zone_dilate_px + 1, 2 * set.zone_dilate_px + 1)));
     in.contact_zone = contact_zone(cam, zone_hand, pair.inpaint_mask, depth.depth, 2);
     // The contact zone's ICP initialisation: the hand moved along its ray to meet the zone.
+    // Not with the hand's depth from the map, which places it after 3b (measured without the
+    // ICP: MPVPE 8.2 against 8.8 mm, PD 0 against 0.07 cm on the 24 clips of the bench).
+    const bool use_hand_depth = metric_depth && set.hand_depth;
     ContactZoneIcpResult icp;
-    if (set.icp_init) {
+    if (set.icp_init && !use_hand_depth) {
       icp = icp_contact_zone(pose_hand(*model, hand).vertices.cast<double>(), in.contact_zone,
                              set.icp);
       if (icp.applied)
@@ -358,7 +361,6 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     }
     // 3b: everything (with metric depth, no L_icp: the depth places the hand instead); then,
     // as in the demo, the hand pushed out of whatever it still penetrates.
-    const bool use_hand_depth = metric_depth && set.hand_depth;
     HandRefinementSettings full = set.refinement;
     if (use_hand_depth) full.icp_weight = 0;
     const HandRefinementReport r2 = refine_hand_in_image(in, hand, full);

@@ -77,14 +77,15 @@ struct HandObjectSettings {
   // along its ray to the depth the map sees (hand_depth.hpp), before the push out of the
   // object. The depth then fixes the hand's distance, which L_icp only guessed: the contact
   // zone is the surface behind the visible hand, which a hand touching with its fingertips
-  // does not lie on. On 24 synthetic clips (2026-12-18): MPVPE 15.5 -> 8.8 mm mean, 13.9 -> 9.1
-  // median; 13 -> 17 reconstructed. With 3b's L_icp kept, 12.9 / 10.2; with the hand moved
-  // before 3b, 15.0 / 16.8 (3b pulls it back). freehoi's addition: the paper's stage 3 has no
-  // depth term.
+  // does not lie on. On 24 synthetic clips (2026-12-18, with the ICP initialisation still on):
+  // MPVPE 15.5 -> 8.8 mm mean, 13.9 -> 9.1 median; 13 -> 17 reconstructed. With 3b's L_icp
+  // kept, 12.9 / 10.2; with the hand moved before 3b, 15.0 / 16.8 (3b pulls it back). Without
+  // the ICP initialisation, 8.2 / 8.1 (bench/recon_bench.cpp). freehoi's addition: the
+  // paper's stage 3 has no depth term.
   bool hand_depth = true;
   int object_points = 3000;
   // Before the full refinement, PCL's ICP moves the hand along its ray to the contact zone
-  // (contact_zone_icp.hpp).
+  // (contact_zone_icp.hpp). Not when hand_depth places the hand.
   bool icp_init = true;
   ContactZoneIcpSettings icp;
   // The contact zone's pixels: the hand mask grown by this many pixels, within M_inpaint. 0 is

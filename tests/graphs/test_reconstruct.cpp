@@ -171,7 +171,7 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   }
   EXPECT_GE(2 * elevation_ok, recovered);
   EXPECT_LT(mpvpe_sum, mpvpe_init_sum) << "mean MPVPE over " << recovered << " clips";
-  // With the metric depth maps placing the hand (hand_depth): 8.2 mm over these 4 clips
+  // With the metric depth maps placing the hand (hand_depth): 8.1 mm over these 4 clips
   // (2026-12-18; before it, 3 of them were reconstructed, at 8.0 mm). Under the sanitizers the
   // refinement is cut short, so only the ordering above is asserted there.
   if (!FREEHOI_SANITIZED) EXPECT_LT(mpvpe_sum / recovered, 10.0);
