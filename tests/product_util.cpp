@@ -7,6 +7,7 @@
 #include <map>
 
 #include "components/catalog.hpp"
+#include "graphs/construct.hpp"
 #include "graphs/import_meshes.hpp"
 
 namespace freehoi::test {
@@ -175,6 +176,17 @@ std::size_t import_ball_store(const TempDir& dir, double radius_m, int levels, i
   imp.progress = false;
   imp.sample.num_points = points;
   return import_meshes(imp).failed;
+}
+
+std::size_t construct_synthetic_clips(const TempDir& dir, SyntheticDatasetOptions& syn) {
+  syn.out_dir = dir / "clips";
+  write_synthetic_dataset(syn);
+  ConstructOptions con;
+  con.input_dir = syn.out_dir;
+  con.store_dir = dir / "con";
+  con.masks = "files";
+  con.progress = false;
+  return construct(con).paired;
 }
 
 }  // namespace freehoi::test

@@ -6,6 +6,7 @@
 
 #include "components/object_mesh.hpp"
 #include "engine/entity_record.hpp"
+#include "systems/synth/synthetic_clip.hpp"
 #include "test_util.hpp"
 
 namespace freehoi::test {
@@ -24,5 +25,10 @@ void write_sphere_obj(const std::string& path, double radius_m, int levels);
 // An object store as import-meshes makes it, at dir/objects, from dir/meshes/ball.obj (a sphere
 // of `radius_m` and `levels`) sampled at `points` points. Returns the import's failure count.
 std::size_t import_ball_store(const TempDir& dir, double radius_m, int levels, int points);
+
+// Synthetic clips through construct, as the reconstruction tests start: `syn` (its out_dir
+// set to dir/clips) written with synth-clips' adapter files, then construct with mask files
+// into dir/con. Returns the number of clips construct paired.
+std::size_t construct_synthetic_clips(const TempDir& dir, SyntheticDatasetOptions& syn);
 
 }  // namespace freehoi::test

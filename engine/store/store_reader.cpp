@@ -99,13 +99,14 @@ void check_offsets(const std::vector<std::uint64_t>& o, std::uint64_t rows, std:
 struct StoreReader::Shard {
   std::string path;
   int number = 0;
-  // The shard's HDF5 file, open while it is read from. close_datasets() closes it with its
-  // datasets, for an open file keeps a metadata cache (about 1 MiB) of its own.
+  // The shard's HDF5 file, opened on first use (the reader's constructor, to check it) and
+  // again after close_datasets(), which closes it with its datasets: an open file keeps a
+  // metadata cache (about 1 MiB) of its own.
   Handle file_handle;
   hid_t file() {
     if (!file_handle.valid())
-      file_handle =
-          Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path + ": open again"));
+      file_handle = Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
+                                 path + ": cannot open (truncated or corrupt?)"));
     return file_handle;
   }
   std::uint64_t rows = 0;
@@ -168,8 +169,6 @@ StoreReader::StoreReader(std::string dir, const ComponentCatalog& catalog)
     const std::string what = path;
     if (H5Fis_hdf5(path.c_str()) <= 0)
       throw StoreError(what + ": not an HDF5 file, or truncated or corrupt");
-    s->file_handle = Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
-                                  what + ": cannot open (truncated or corrupt?)"));
     if (!h5::has_attr(s->file(), "freehoi_format") ||
         h5::read_attr_string(s->file(), "freehoi_format") != store_format::kFormatName)
       throw StoreError(what + ": an HDF5 file but not a freehoi store shard");

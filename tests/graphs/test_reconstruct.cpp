@@ -20,6 +20,7 @@
 #include "graphs/dsc_prompts.hpp"
 #include "graphs/reconstruct.hpp"
 #include "graphs/split_store.hpp"
+#include "product_util.hpp"
 #include "systems/caption/dsc.hpp"
 #include "systems/data/data_dir.hpp"
 #include "systems/mesh/mesh_distance.hpp"
@@ -34,20 +35,13 @@ namespace {
 TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   test::TempDir dir;
   SyntheticDatasetOptions syn;
-  syn.out_dir = dir / "clips";
   syn.clips = FREEHOI_SANITIZED ? 1 : 4;  // push (and poke, lift, spin)
   syn.mesh_files = open_clip_meshes();
   syn.background_files = {data_path("open/images/building.jpg"), data_path("open/images/home.jpg")};
-  write_synthetic_dataset(syn);
-  ConstructOptions con;
-  con.input_dir = syn.out_dir;
-  con.store_dir = dir / "con";
-  con.masks = "files";
-  con.progress = false;
-  ASSERT_EQ(construct(con).paired, static_cast<std::size_t>(syn.clips));
+  ASSERT_EQ(test::construct_synthetic_clips(dir, syn), static_cast<std::size_t>(syn.clips));
   setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
   ReconstructOptions o;
-  o.construct_store = con.store_dir;
+  o.construct_store = dir / "con";
   use_synthetic_clip_adapters(o, syn.out_dir);
   o.progress = false;
   if (FREEHOI_SANITIZED) {
@@ -76,7 +70,7 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
     // machine the writer could otherwise get its turn only after the last clip.)
     const std::string killed = dir / "killed";
     std::vector<std::string> args = {
-        FREEHOI_BIN,        "reconstruct", con.store_dir,   "--out",           killed,
+        FREEHOI_BIN,        "reconstruct", dir / "con",     "--out",           killed,
         "--meshes",         o.meshes_dir,  "--hands",       o.hands_dir,       "--keypoints",
         o.keypoints_dir,    "--depth",     o.depth_dir,     "--threads",       "2",
         "--shard-entities", "1",           "--no-progress", "--max-in-flight", "2"};
@@ -205,19 +199,12 @@ TEST(Reconstruct, AnOpenMeshIsPlacedByTheSurfaceItShows) {
   if (FREEHOI_SANITIZED) GTEST_SKIP() << "release builds only";
   test::TempDir dir;
   SyntheticDatasetOptions syn;
-  syn.out_dir = dir / "clips";
   syn.clips = 1;  // a push
   syn.mesh_files = {data_path("open/meshes/cat.3ds")};
   syn.background_files = {data_path("open/images/building.jpg")};
-  write_synthetic_dataset(syn);
-  ConstructOptions con;
-  con.input_dir = syn.out_dir;
-  con.store_dir = dir / "con";
-  con.masks = "files";
-  con.progress = false;
-  ASSERT_EQ(construct(con).paired, 1u);
+  ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
   ReconstructOptions o;
-  o.construct_store = con.store_dir;
+  o.construct_store = dir / "con";
   use_synthetic_clip_adapters(o, syn.out_dir);
   o.progress = false;
   o.store_dir = dir / "rec";

@@ -15,6 +15,7 @@
 #include "engine/store/store_reader.hpp"
 #include "graphs/construct.hpp"
 #include "graphs/reconstruct.hpp"
+#include "product_util.hpp"
 #include "systems/data/data_dir.hpp"
 #include "systems/scale/slurm_script.hpp"
 #include "systems/synth/synthetic_clip.hpp"
@@ -117,20 +118,13 @@ TEST(Slurm, ArrayWithARequeuedTaskMergesToTheOneMachineStore) {
 
   // 6 synthetic clips through construct; reconstruct is what the array runs, in 3 parts.
   SyntheticDatasetOptions syn;
-  syn.out_dir = dir / "clips";
   syn.clips = 6;
   syn.mesh_files = open_clip_meshes();
   syn.background_files = {data_path("open/images/building.jpg")};
-  write_synthetic_dataset(syn);
-  ConstructOptions con;
-  con.input_dir = syn.out_dir;
-  con.store_dir = dir / "con";
-  con.masks = "files";
-  con.progress = false;
-  ASSERT_EQ(construct(con).paired, 6u);
+  ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 6u);
   setenv("SOURCE_DATE_EPOCH", "1700000000", 1);  // sbatch passes the environment on
   ReconstructOptions one;
-  one.construct_store = con.store_dir;
+  one.construct_store = dir / "con";
   use_synthetic_clip_adapters(one, syn.out_dir);
   one.store_dir = dir / "one";
   one.threads = 2;
@@ -139,7 +133,7 @@ TEST(Slurm, ArrayWithARequeuedTaskMergesToTheOneMachineStore) {
 
   SlurmScriptOptions so;
   so.freehoi = FREEHOI_BIN;
-  so.command = {"reconstruct", con.store_dir, "--meshes",         one.meshes_dir,
+  so.command = {"reconstruct", dir / "con",   "--meshes",         one.meshes_dir,
                 "--hands",     one.hands_dir, "--keypoints",      one.keypoints_dir,
                 "--depth",     one.depth_dir, "--shard-entities", "1"};
   so.out = dir / "merged";
