@@ -442,6 +442,14 @@ void add_construct_inputs(CLI::App* cmd, ConstructOptions& con) {
   cmd->add_option("--max-object-frac", con.filter.max_object_area_frac,
                   "filter step 5: box area / image area (default 0.5)");
   cmd->add_option("--dt-iou", con.pairing.dt_iou_thres, "DT_IOU_THRES (default 0.02)");
+  cmd->add_option("--period-relative", con.pairing.period_relative,
+                  "interaction period: frames whose dilated hand-object mask IoU exceeds this "
+                  "fraction of the clip's largest (default 0.5; 0 = the absolute 0.01 alone, "
+                  "which takes in the frame before the hand touches)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_flag("!--reference-closest", con.pairing.reference_before,
+                "the reference frame is the object-only frame closest to the period on either "
+                "side (the paper's words), not the closest one before it (default)");
 }
 
 void add_reconstruct_inputs(CLI::App* cmd, ReconstructOptions& rec) {

@@ -13,6 +13,8 @@ namespace freehoi {
 nlohmann::json PairingSettings::to_json() const {
   return nlohmann::json{{"dilate_px", dilate_px},
                         {"period_iou", period_iou},
+                        {"period_relative", period_relative},
+                        {"reference_before", reference_before},
                         {"max_min_angle_deg", max_min_angle_deg},
                         {"min_max_angle_deg", min_max_angle_deg},
                         {"dt_iou_thres", dt_iou_thres},
@@ -166,23 +168,26 @@ PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat
       cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * s.dilate_px + 1, 2 * s.dilate_px + 1});
   // object_only: 1 yes, 0 no, -1 not known yet (the masks cannot touch; whether the object is
   // there is asked only if the frame could be the reference).
-  std::vector<signed char> interacting(static_cast<std::size_t>(n), 0),
+  std::vector<signed char> has_object(static_cast<std::size_t>(n), 0),
       object_only(static_cast<std::size_t>(n), -1);
   r.period_iou.assign(static_cast<std::size_t>(n), 0.0);
+  double peak = 0;
   for (int t = 0; t < n; ++t) {
     if (!masks.may_touch(t, s.dilate_px)) continue;  // IoU 0: not interacting
-    const bool has_object = cv::countNonZero(masks.object(t)) > 0;
+    const auto i = static_cast<std::size_t>(t);
+    has_object[i] = cv::countNonZero(masks.object(t)) > 0;
     cv::Mat h, o;
     cv::dilate(masks.hand(t), h, kernel);
     cv::dilate(masks.object(t), o, kernel);
-    const double iou = mask_iou(h, o);
-    r.period_iou[static_cast<std::size_t>(t)] = iou;
-    interacting[static_cast<std::size_t>(t)] = has_object && iou > s.period_iou;
-    object_only[static_cast<std::size_t>(t)] = has_object && cv::countNonZero(h & o) == 0;
+    r.period_iou[i] = mask_iou(h, o);
+    if (has_object[i]) peak = std::max(peak, r.period_iou[i]);
+    object_only[i] = has_object[i] && cv::countNonZero(h & o) == 0;
   }
+  r.period_threshold = std::max(s.period_iou, s.period_relative * peak);
   int best_len = 0;
   for (int t = 0, run = 0; t < n; ++t) {
-    run = interacting[static_cast<std::size_t>(t)] ? run + 1 : 0;
+    const auto i = static_cast<std::size_t>(t);
+    run = has_object[i] && r.period_iou[i] > r.period_threshold ? run + 1 : 0;
     if (run > best_len) best_len = run, r.period_last = t, r.period_first = t - run + 1;
   }
   auto finish_masks = [&] {
@@ -194,20 +199,25 @@ PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat
     finish_masks();
     return r;
   }
-  // The reference: the object-only frame closest to the period, the earlier one on a tie.
+  // The reference: the object-only frame closest to the period, the earlier one on a tie; with
+  // reference_before, the closest one before the period, and after it only if there is none.
+  auto is_object_only = [&](int t) {
+    auto& known = object_only[static_cast<std::size_t>(t)];
+    if (known < 0) {
+      const std::optional<bool> box = masks.has_box(t, MaskKind::kObject);
+      known = box == false ? 0 : cv::countNonZero(masks.object(t)) > 0;
+    }
+    return known > 0;
+  };
+  if (s.reference_before)
+    for (int t = r.period_first - 1; r.ref_frame < 0 && t >= 0; --t)
+      if (is_object_only(t)) r.ref_frame = t;
   for (int gap = 1; r.ref_frame < 0 && gap < n; ++gap)
-    for (const int t : {r.period_first - gap, r.period_last + gap}) {
-      if (t < 0 || t >= n) continue;
-      auto& known = object_only[static_cast<std::size_t>(t)];
-      if (known < 0) {
-        const std::optional<bool> box = masks.has_box(t, MaskKind::kObject);
-        known = box == false ? 0 : cv::countNonZero(masks.object(t)) > 0;
-      }
-      if (known > 0) {
+    for (const int t : {r.period_first - gap, r.period_last + gap})
+      if (t >= 0 && t < n && is_object_only(t)) {
         r.ref_frame = t;
         break;
       }
-    }
   if (r.ref_frame < 0) {
     r.reason = "no object-only frame outside the interaction period";
     finish_masks();

@@ -1,8 +1,19 @@
 // O2HOI frame pairing (appendix, "Acquisition of O2HOI Frame Pairs"), as the paper states it:
 //   1. interaction period T_HOI: the longest run of consecutive frames where the IoU of the hand
-//      and object masks, each dilated by dilate_px, exceeds period_iou;
+//      and object masks, each dilated by dilate_px, exceeds the threshold
+//        max(period_iou, period_relative * the clip's largest such IoU).
+//      The paper's "predefined threshold" has no value. An absolute one alone admits the
+//      approach: the dilated masks touch a frame before the hand does (IoU 0.02-0.04 against
+//      0.08-0.22 in contact on the synthetic clips, 0.02 for a fingertip poke), and the
+//      selection below then often picks that frame, a hand not yet on the object. Half the
+//      clip's peak overlap keeps the frames in contact;
 //      reference frame: the object-only frame (object mask present, dilated masks disjoint)
-//      closest in time to T_HOI (the earlier one on a tie).
+//      closest in time to T_HOI (the earlier one on a tie). With reference_before (default)
+//      the closest one before T_HOI is taken, and one after only when there is none before:
+//      before the hand arrives the object stands as the interaction finds it, while after it
+//      has been pushed, turned or set down elsewhere, and the selection wants the least
+//      change between I_ref and I_hoi. (An object-centred mesh made from I_ref, as InstantMesh
+//      makes it, also faces the way the object faced there.)
 //   2. for each t in T_HOI: correspondences between I_ref and I_t inside the object masks, a
 //      RANSAC affine A_t (cv::estimateAffine2D), the rotation theta_t of the polar part
 //      (SVD: R = U V^T of A_t[0:2, 0:2]), IoU_t = IoU(warpAffine(M_ref, A_t), M_t) and its
@@ -35,6 +46,11 @@ struct PairingSettings {
   // IoU of the dilated masks that counts as interaction (the paper gives no value; a fingertip
   // touching the object gives 0.015-0.02 on the synthetic clips).
   double period_iou = 0.01;
+  // ... and the fraction of the clip's largest dilated-mask IoU that counts (0: period_iou
+  // alone, the reading before 2026-12-18). On the 24 synthetic clips 0.5 gives T_HOI equal to
+  // the ground truth's contact frames.
+  double period_relative = 0.5;
+  bool reference_before = true;  // step 1: prefer a reference before T_HOI (false: the closest)
   double max_min_angle_deg = 1;  // MAX_MIN_ANGLE
   double min_max_angle_deg = 5;  // MIN_MAX_ANGLE
   double dt_iou_thres = 0.02;    // DT_IOU_THRES
@@ -92,7 +108,8 @@ struct PairingResult {
   cv::Mat affine_hoi;           // 2x3 CV_64F, reference pixels -> interaction pixels
   std::vector<int> candidates;  // frames of T_HOI that got an affine
   std::vector<double> angle_deg, iou, diou;
-  std::vector<double> period_iou;  // dilated hand-object IoU of every frame
+  std::vector<double> period_iou;  // dilated hand-object IoU of every frame (0: masks apart)
+  double period_threshold = 0;     // the IoU T_HOI's frames exceed (step 1)
   cv::Mat inpaint_mask;            // CV_8U
   int rule = 0;                    // which case of the selection rule chose (1, 2, 3)
   // Time spent per stage (seconds): computing masks (only those the pairing asked for), the

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,8 @@
 #include "engine/failure.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/construct.hpp"
+#include "systems/hand/hand_model.hpp"
+#include "systems/mesh/mesh_file.hpp"
 #include "systems/synth/synthetic_clip.hpp"
 #include "systems/video/annotations.hpp"
 #include "systems/video/clip_filter.hpp"
@@ -109,21 +112,70 @@ TEST(O2hoiPairing, SyntheticClipsWithGroundTruthMasks) {
     const PairingResult r =
         pair_frames(id, clip.frames, masks.all_masks(id, clip.frames, nullptr), sift);
     ASSERT_TRUE(r.ok) << id << ": " << r.reason;
-    // The interaction period matches the ground-truth contact frames within one frame.
-    EXPECT_LE(std::abs(r.period_first - gt["contact_first"].get<int>()), 1)
+    // The interaction period is the ground truth's contact frames (half the clip's peak
+    // dilated-mask overlap; the absolute threshold alone takes in the approach, tested below).
+    EXPECT_EQ(r.period_first, gt["contact_first"].get<int>())
         << id << " period " << r.period_first << "-" << r.period_last;
-    EXPECT_LE(std::abs(r.period_last - gt["contact_last"].get<int>()), 1)
+    EXPECT_EQ(r.period_last, gt["contact_last"].get<int>())
         << id << " period " << r.period_first << "-" << r.period_last;
     EXPECT_TRUE(r.ref_frame < r.period_first || r.ref_frame > r.period_last) << id;
     // The chosen frame is the one the paper's rule picks (checked by a second implementation).
     EXPECT_EQ(r.hoi_frame,
               rule_choice(r.candidates, r.angle_deg, r.iou, PairingSettings{}.dt_iou_thres))
         << id;
+    EXPECT_GE(r.hoi_frame, gt["contact_first"].get<int>()) << id;
+    EXPECT_LE(r.hoi_frame, gt["contact_last"].get<int>()) << id;
     // M_inpaint covers the object where it is at the chosen frame, occluded parts included.
     const double iou = mask_iou(r.inpaint_mask > 0, read_mask(id, r.hoi_frame, "object_amodal"));
     RecordProperty(id + "_inpaint_iou_gt_masks", std::to_string(iou));
     EXPECT_GE(iou, 0.9) << id;
   }
+}
+
+// The period's threshold. With period_iou alone (period_relative 0) the dilated masks of the
+// approach frame (hand next to the object, not on it) count as interaction; the period then
+// starts a frame before contact, and for a spin of the cat the selection picks that frame (the
+// reference mask fits best where the hand covers least). Half the clip's peak overlap starts the
+// period at contact, and the frame picked is in contact. Frames and ground-truth masks are
+// rendered here, in memory.
+TEST(O2hoiPairing, ThePeriodStartsAtContactNotAtTheApproach) {
+  MeshLoadSettings load;
+  load.drop_degenerate_faces = true;
+  const ObjectMesh cat = load_mesh_file(kData + "meshes/cat.3ds", load);
+  const HandModel hand = load_hand_model(kData + "hand/right.glb");
+  const cv::Mat background = cv::imread(kData + "images/building.jpg");
+  const SiftMatcher sift;
+  PairingSettings absolute;
+  absolute.period_relative = 0;
+  int before_contact = 0;
+  for (const std::uint64_t seed : {1, 2}) {
+    SyntheticClipSettings set;
+    set.action = "spin";
+    set.seed = seed;
+    const SyntheticClip clip = render_synthetic_clip(cat, "cat", hand, background, set);
+    std::vector<FrameMasks> masks;
+    for (std::size_t t = 0; t < clip.frames.size(); ++t)
+      masks.push_back({clip.hand_masks[t], clip.object_masks[t]});
+    const std::string id = "cat spin, seed " + std::to_string(seed);
+    const PairingResult r = pair_frames(id, clip.frames, masks, sift);
+    const PairingResult a = pair_frames(id, clip.frames, masks, sift, absolute);
+    ASSERT_TRUE(r.ok && a.ok) << id << ": " << r.reason << a.reason;
+    EXPECT_EQ(r.period_first, clip.contact_first) << id;
+    EXPECT_EQ(r.period_last, clip.contact_last) << id;
+    EXPECT_GE(r.hoi_frame, clip.contact_first) << id;
+    EXPECT_LE(r.hoi_frame, clip.contact_last) << id;
+    EXPECT_NEAR(r.period_threshold,
+                0.5 * *std::max_element(r.period_iou.begin(), r.period_iou.end()), 1e-12);
+    EXPECT_LT(a.period_first, clip.contact_first) << id << ": the approach frame counts";
+    EXPECT_DOUBLE_EQ(a.period_threshold, absolute.period_iou);
+    before_contact += a.hoi_frame < clip.contact_first;
+    std::printf(
+        "[ info ] %s: contact %d-%d; period %d-%d, pair %d; absolute threshold: period "
+        "%d-%d, pair %d\n",
+        id.c_str(), clip.contact_first, clip.contact_last, r.period_first, r.period_last,
+        r.hoi_frame, a.period_first, a.period_last, a.hoi_frame);
+  }
+  EXPECT_GE(before_contact, 1);
 }
 
 TEST(O2hoiPairing, GrabCutMasksGiveAPairAndTheirIouIsReported) {
