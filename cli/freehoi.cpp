@@ -472,6 +472,9 @@ void add_reconstruct_inputs(CLI::App* cmd, ReconstructOptions& rec) {
   cmd->add_flag("!--no-hand-depth", rec.hand_object.hand_depth,
                 "with metric depth, leave the hand's distance to the contact zone (L_icp), as "
                 "the paper's stage 3 does, instead of the depth map (freehoi's addition)");
+  cmd->add_flag("!--no-contact-closing", rec.hand_object.closing.enabled,
+                "leave a hand that stops 2-10 mm short of the object there, instead of pulling "
+                "it on with L_phy's contact term (contact_closing.hpp)");
   cmd->add_option("--object-scores", rec.object_scores,
                   "JSON {video_id: score} (e.g. CLIP) instead of the stand-in score");
   cmd->add_option(

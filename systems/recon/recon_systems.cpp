@@ -24,6 +24,7 @@
 #include "systems/mesh/seal.hpp"
 #include "systems/physics/hand_physics.hpp"
 #include "systems/physics/refine_hand.hpp"
+#include "systems/recon/contact_closing.hpp"
 #include "systems/recon/hand_depth.hpp"
 #include "systems/recon/instantmesh_frame.hpp"
 #include "systems/recon/object_scale.hpp"
@@ -259,6 +260,7 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
                 {"contact_m", set.contact_m},
                 {"depth_metric", set.depth_metric},
                 {"hand_depth", set.hand_depth},
+                {"contact_closing", set.closing.to_json()},
                 {"hand_thickness_m", set.scale.hand_thickness_m},
                 {"object_points", set.object_points},
                 {"model", model->name},
@@ -372,6 +374,9 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
         for (int k = 0; k < 3; ++k) hand.transl[k] += static_cast<float>(hand_shift.move_m[k]);
     }
     refine_hand(*model, *physics, in_camera, in.object_points, hand);
+    // L_phy's contact term: a hand that stops a few mm short of the object is pulled onto it.
+    const ContactClosingResult closed_gap =
+        close_contact(*model, *physics, in_camera, in.object_points, hand, set.closing);
     const HandPose final_pose = pose_hand(*model, hand);
     const MeshDistance surface(in_camera.vertices.cast<double>(), in_camera.faces);
     double nearest = 1e9;
@@ -427,6 +432,9 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     q.set("hand_depth_applied", hand_shift.applied ? 1.0 : 0.0);
     q.set("hand_depth_shift_mm", hand_shift.shift_m * 1e3);
     q.set("hand_depth_pixels", hand_shift.pixels);
+    q.set("contact_closing_applied", closed_gap.applied ? 1.0 : 0.0);
+    q.set("contact_closing_gap_before_mm", closed_gap.gap_before_m * 1e3);
+    q.set("contact_closing_attracted", closed_gap.attracted);
   };
   return s;
 }

@@ -22,6 +22,7 @@
 #include "engine/system.hpp"
 #include "systems/hand/hand_model.hpp"
 #include "systems/recon/camera_alignment.hpp"
+#include "systems/recon/contact_closing.hpp"
 #include "systems/recon/contact_zone_icp.hpp"
 #include "systems/recon/elevation_search.hpp"
 #include "systems/recon/hand_refinement.hpp"
@@ -83,6 +84,9 @@ struct HandObjectSettings {
   // the ICP initialisation, 8.2 / 8.1 (bench/recon_bench.cpp). freehoi's addition: the
   // paper's stage 3 has no depth term.
   bool hand_depth = true;
+  // Last in stage 3: L_phy's contact term pulls a hand that stops short of the object onto it
+  // (contact_closing.hpp).
+  ContactClosingSettings closing;
   int object_points = 3000;
   // Before the full refinement, PCL's ICP moves the hand along its ray to the contact zone
   // (contact_zone_icp.hpp). Not when hand_depth places the hand.
