@@ -132,7 +132,14 @@ std::tuple<torch::Tensor, torch::Tensor> ContactCvaeImpl::condition(const torch:
 std::tuple<torch::Tensor, torch::Tensor> ContactCvaeImpl::encode(const torch::Tensor& local,
                                                                  const torch::Tensor& cond,
                                                                  const torch::Tensor& contact) {
-  auto h = torch::relu(enc(torch::cat({local, contact.unsqueeze(-1)}, -1)));
+  // enc(cat(local, contact)), computed without the (B, N, w + 1) concatenation: the linear
+  // layer split by its input columns, local through the first w, the contact bit times the
+  // last. The same function and parameters; the largest tensor of the step (B x N x w floats
+  // per copy) is not made twice (one cvae step at batch 32 on one thread: docs/touch.md).
+  const auto w = local.size(-1);
+  const torch::Tensor& W = enc->weight;  // (w, w + 1)
+  auto h = torch::relu(torch::addcmul(F::linear(local, W.narrow(1, 0, w), enc->bias),
+                                      contact.unsqueeze(-1), W.select(1, w)));
   auto pooled = std::get<0>(h.max(1));
   auto out = enc_out(torch::cat({pooled, cond}, 1));
   auto parts = out.chunk(2, 1);
@@ -141,10 +148,15 @@ std::tuple<torch::Tensor, torch::Tensor> ContactCvaeImpl::encode(const torch::Te
 
 torch::Tensor ContactCvaeImpl::decode(const torch::Tensor& local, const torch::Tensor& cond,
                                       const torch::Tensor& z) {
-  const auto n = local.size(1);
-  auto x = torch::cat(
-      {local, cond.unsqueeze(1).expand({-1, n, -1}), z.unsqueeze(1).expand({-1, n, -1})}, -1);
-  return dec2(torch::relu(dec1(x))).squeeze(-1);
+  // dec1(cat(local, cond, z) per point), with cond and z (the same for every point of a sample)
+  // through their columns of dec1 once per sample instead of once per point: no (B, N, 2w + L)
+  // concatenation. The same function and parameters.
+  const auto w = local.size(-1), wc = cond.size(-1);
+  const torch::Tensor& W = dec1->weight;  // (128, w + wc + L)
+  auto per_sample = F::linear(cond, W.narrow(1, w, wc), dec1->bias) +
+                    F::linear(z, W.narrow(1, w + wc, z.size(-1)));
+  auto h = torch::relu(F::linear(local, W.narrow(1, 0, w)) + per_sample.unsqueeze(1));
+  return dec2(h).squeeze(-1);
 }
 
 std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> ContactCvaeImpl::forward(
