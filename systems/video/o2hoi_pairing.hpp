@@ -47,8 +47,9 @@ struct PairingSettings {
   // touching the object gives 0.015-0.02 on the synthetic clips).
   double period_iou = 0.01;
   // ... and the fraction of the clip's largest dilated-mask IoU that counts (0: period_iou
-  // alone, the reading before 2026-12-18). On the 24 synthetic clips 0.5 gives T_HOI equal to
-  // the ground truth's contact frames.
+  // alone, the reading before 2026-12-18). 0.5 puts T_HOI on the ground truth's contact frames
+  // of the 24 synthetic clips (their mask files, measured with numpy) and of the six clips the
+  // tests render.
   double period_relative = 0.5;
   bool reference_before = true;  // step 1: prefer a reference before T_HOI (false: the closest)
   double max_min_angle_deg = 1;  // MAX_MIN_ANGLE
