@@ -6,7 +6,6 @@
 #include "components/contact_maps.hpp"
 #include "systems/hand/hand_model.hpp"
 #include "systems/mesh/mesh_distance.hpp"
-#include "systems/mesh/solid_grid.hpp"
 
 namespace freehoi {
 
@@ -20,14 +19,11 @@ nlohmann::json ContactClosingSettings::to_json() const {
 
 namespace {
 
-// Each vertex's distance to the surface, 0 inside.
-std::vector<double> vertex_gaps(const PointsXf& V, const MeshDistance& surface,
-                                const InsideTest& inside) {
+// Each vertex's distance to the surface (unsigned).
+std::vector<double> vertex_gaps(const PointsXf& V, const MeshDistance& surface) {
   std::vector<double> d(static_cast<std::size_t>(V.rows()));
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    const Eigen::Vector3d p = V.row(v).cast<double>().transpose();
-    d[static_cast<std::size_t>(v)] = inside.inside(p) ? 0.0 : surface.closest(p).distance;
-  }
+  for (Eigen::Index v = 0; v < V.rows(); ++v)
+    d[static_cast<std::size_t>(v)] = surface.closest(V.row(v).cast<double>().transpose()).distance;
   return d;
 }
 
@@ -35,9 +31,8 @@ std::vector<double> vertex_gaps(const PointsXf& V, const MeshDistance& surface,
 
 double hand_object_gap_m(const PointsXf& hand_vertices_m, const ObjectMesh& object) {
   if (object.faces.rows() == 0) throw std::invalid_argument("hand_object_gap_m: empty mesh");
-  const MeshDistance surface(object.vertices.cast<double>(), object.faces);
-  const InsideTest inside(object.vertices, object.faces);
-  const std::vector<double> d = vertex_gaps(hand_vertices_m, surface, inside);
+  const std::vector<double> d =
+      vertex_gaps(hand_vertices_m, MeshDistance(object.vertices.cast<double>(), object.faces));
   return d.empty() ? 0.0 : *std::min_element(d.begin(), d.end());
 }
 
@@ -47,8 +42,7 @@ ContactClosingResult close_contact(const HandModel& model, const HandPhysics& ph
   if (object.faces.rows() == 0) throw std::invalid_argument("close_contact: empty object mesh");
   ContactClosingResult r;
   const MeshDistance surface(object.vertices.cast<double>(), object.faces);
-  const InsideTest inside(object.vertices, object.faces);
-  const std::vector<double> d = vertex_gaps(pose_hand(model, hand).vertices, surface, inside);
+  const std::vector<double> d = vertex_gaps(pose_hand(model, hand).vertices, surface);
   r.gap_before_m = r.gap_after_m = *std::min_element(d.begin(), d.end());
   if (!s.enabled || r.gap_before_m <= s.touch_m || r.gap_before_m > s.reach_m) return r;
   ContactMaps targets;
@@ -60,7 +54,7 @@ ContactClosingResult close_contact(const HandModel& model, const HandPhysics& ph
   }
   ManoParams trial = hand;
   refine_hand(model, physics, object, object_points, trial, s.refine, &targets);
-  const std::vector<double> after = vertex_gaps(pose_hand(model, trial).vertices, surface, inside);
+  const std::vector<double> after = vertex_gaps(pose_hand(model, trial).vertices, surface);
   const double gap = *std::min_element(after.begin(), after.end());
   if (gap < r.gap_before_m) {
     hand = trial;

@@ -51,12 +51,13 @@ struct ContactClosingSettings {
 
 struct ContactClosingResult {
   bool applied = false;  // the hand was changed
+  // hand_object_gap_m before and after (after == before when not applied, disabled included).
   double gap_before_m = 0, gap_after_m = 0;
   int attracted = 0;  // hand vertices pulled to the surface
 };
 
-// The smallest distance of a vertex (V, 3) to the closed mesh's surface, metres; 0 when a
-// vertex is inside (ray parity, as the PD metric counts it).
+// The smallest (unsigned) distance of a vertex (V, 3) to the mesh's surface, metres. A hand
+// that penetrates has vertices near the surface where it crosses it, so its gap is small too.
 double hand_object_gap_m(const PointsXf& hand_vertices_m, const ObjectMesh& object_closed);
 
 // object_closed: the object in the hand's frame, sealed (metres); object_points (N, 3) metres on

@@ -18,7 +18,6 @@
 #include "components/object_points.hpp"
 #include "components/quality.hpp"
 #include "systems/hand/hand_transform.hpp"
-#include "systems/mesh/mesh_distance.hpp"
 #include "systems/mesh/point_normals.hpp"
 #include "systems/mesh/sample_points.hpp"
 #include "systems/mesh/seal.hpp"
@@ -377,12 +376,7 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     // L_phy's contact term: a hand that stops a few mm short of the object is pulled onto it.
     const ContactClosingResult closed_gap =
         close_contact(*model, *physics, in_camera, in.object_points, hand, set.closing);
-    const HandPose final_pose = pose_hand(*model, hand);
-    const MeshDistance surface(in_camera.vertices.cast<double>(), in_camera.faces);
-    double nearest = 1e9;
-    for (Eigen::Index v = 0; v < final_pose.vertices.rows(); ++v)
-      nearest = std::min(
-          nearest, surface.closest(final_pose.vertices.row(v).cast<double>().transpose()).distance);
+    const double nearest = closed_gap.gap_after_m;  // the final hand's gap, closed or not
     if (nearest > set.contact_m)
       throw ComponentError("ManoParams",
                            "the refined hand does not touch the object (" +
