@@ -118,7 +118,7 @@ if(FREEHOI_SANITIZE STREQUAL "")
   freehoi_link_first(FREEHOI_TCMALLOC "libtcmalloc_minimal.so.4;tcmalloc_minimal"
     "tcmalloc not found: glibc's malloc, training steps run about 2x slower")
 endif()
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio video)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # the review page's server
@@ -152,7 +152,8 @@ add_library(freehoi_systems
   systems/physics/hand_physics.cpp systems/physics/losses.cpp systems/physics/refinement_loss.cpp
   systems/physics/refine_hand.cpp
   systems/video/annotations.cpp systems/video/clip_filter.cpp systems/video/masks.cpp
-  systems/video/o2hoi_pairing.cpp systems/video/something_else_index.cpp systems/video/json_entries.cpp
+  systems/video/o2hoi_pairing.cpp systems/video/ecc_affine.cpp
+  systems/video/something_else_index.cpp systems/video/json_entries.cpp
   systems/video/video_reader.cpp systems/video/select_clip.cpp systems/video/pair_o2hoi.cpp
   systems/video/contact_sheet.cpp
   systems/synth/synthetic_clip.cpp systems/synth/adapter_files.cpp systems/synth/recovery.cpp

@@ -450,6 +450,10 @@ void add_construct_inputs(CLI::App* cmd, ConstructOptions& con) {
   cmd->add_flag("!--reference-closest", con.pairing.reference_before,
                 "the reference frame is the object-only frame closest to the period on either "
                 "side (the paper's words), not the closest one before it (default)");
+  cmd->add_flag("!--no-ecc", con.pairing.ecc_fallback,
+                "no dense fallback: a clip whose frames of contact all have too few "
+                "correspondences fails, instead of being aligned by ECC (OpenCV's "
+                "findTransformECC; not the paper's, which matches densely with RoMa)");
 }
 
 void add_reconstruct_inputs(CLI::App* cmd, ReconstructOptions& rec) {

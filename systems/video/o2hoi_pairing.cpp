@@ -8,6 +8,8 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "systems/video/ecc_affine.hpp"
+
 namespace freehoi {
 
 nlohmann::json PairingSettings::to_json() const {
@@ -19,7 +21,9 @@ nlohmann::json PairingSettings::to_json() const {
                         {"min_max_angle_deg", min_max_angle_deg},
                         {"dt_iou_thres", dt_iou_thres},
                         {"ransac_px", ransac_px},
-                        {"min_matches", min_matches}};
+                        {"min_matches", min_matches},
+                        {"ecc_fallback", ecc_fallback},
+                        {"ecc_min_rho", ecc_min_rho}};
 }
 
 double mask_iou(const cv::Mat& a, const cv::Mat& b) {
@@ -244,10 +248,32 @@ PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat
     r.iou.push_back(mask_iou(warped, object));
     affines.push_back(A);
   }
+  // No frame had matches enough (a small, plain object): the dense ECC alignment, for every
+  // frame of the period. Only then, so clips that match keep the correspondences' affines.
+  if (r.candidates.empty() && s.ecc_fallback) {
+    EccAffineSettings es;
+    es.min_rho = s.ecc_min_rho;
+    for (int t = r.period_first; t <= r.period_last; ++t) {
+      const cv::Mat& object = masks.object(t);
+      const std::optional<EccAffine> e =
+          ecc_affine(ref, ref_mask, frames[static_cast<std::size_t>(t)], object, es);
+      if (!e) continue;
+      cv::Mat warped;
+      cv::warpAffine(ref_mask, warped, e->affine, ref_mask.size(), cv::INTER_NEAREST);
+      r.candidates.push_back(t);
+      r.angle_deg.push_back(affine_rotation_deg(e->affine));
+      r.iou.push_back(mask_iou(warped, object));
+      affines.push_back(e->affine);
+    }
+    r.dense_fallback = !r.candidates.empty();
+  }
   r.matching_s = seconds(t_match);
   const auto t_select = Clock::now();
   if (r.candidates.empty()) {
-    r.reason = "no frame of the interaction period matched the reference (too few correspondences)";
+    r.reason = s.ecc_fallback ? "no frame of the interaction period matched the reference (too few "
+                                "correspondences, no ECC alignment)"
+                              : "no frame of the interaction period matched the reference (too few "
+                                "correspondences)";
     return r;
   }
   r.diou.resize(r.iou.size());

@@ -25,7 +25,8 @@
 //                                                  closest to i_max (i_max if none is stable)
 //        otherwise                              -> among |theta_t| < MAX_MIN_ANGLE, the closest
 //                                                  to i_max
-//      Frames with too few correspondences for an affine are left out of the rule.
+//      Frames with too few correspondences for an affine are left out of the rule. When no
+//      frame has enough, every frame of T_HOI is aligned densely (ECC, ecc_affine.hpp) instead.
 //   4. M_inpaint = warpAffine(M_ref, A_hoi).
 // Correspondences come from a provider: SIFT with Lowe's ratio test (built-in default, a
 // stand-in for RoMa) or a file adapter for matches computed outside.
@@ -57,6 +58,10 @@ struct PairingSettings {
   double dt_iou_thres = 0.02;    // DT_IOU_THRES
   double ransac_px = 3;          // RANSAC reprojection threshold
   int min_matches = 6;
+  // When no frame of T_HOI has min_matches correspondences, align densely instead
+  // (ecc_affine.hpp) and keep the frames whose correlation reaches ecc_min_rho.
+  bool ecc_fallback = true;
+  double ecc_min_rho = 0.95;  // EccAffineSettings::min_rho
   nlohmann::json to_json() const;
 };
 
@@ -113,6 +118,7 @@ struct PairingResult {
   double period_threshold = 0;     // the IoU T_HOI's frames exceed (step 1)
   cv::Mat inpaint_mask;            // CV_8U
   int rule = 0;                    // which case of the selection rule chose (1, 2, 3)
+  bool dense_fallback = false;     // the affines are ECC's (no frame had matches enough)
   // Time spent per stage (seconds): computing masks (only those the pairing asked for), the
   // interaction period and reference frame, matching and affines, selection.
   double masks_s = 0, period_s = 0, matching_s = 0, selection_s = 0;

@@ -22,6 +22,7 @@
 #include "systems/synth/synthetic_clip.hpp"
 #include "systems/video/annotations.hpp"
 #include "systems/video/clip_filter.hpp"
+#include "systems/video/ecc_affine.hpp"
 #include "systems/video/o2hoi_pairing.hpp"
 #include "systems/video/select_clip.hpp"
 #include "systems/video/something_else_index.hpp"
@@ -282,6 +283,71 @@ TEST(O2hoiPairing, RecoversTheRotationOfAKnownWarp) {
     EXPECT_NEAR(affine_rotation_deg(E), -angle, 0.5) << angle;
     EXPECT_NEAR(affine_rotation_deg(A), -angle, 1e-9);
   }
+}
+
+// A plain object (smooth shading, no blobs or corners for SIFT) lifted and turned by a known affine
+// while a "hand" hides part of it: SIFT finds too few matches in every frame of contact, and
+// the dense ECC alignment recovers the warp (ecc_affine.hpp).
+TEST(O2hoiPairing, APlainObjectIsPairedByTheDenseAlignment) {
+  const cv::Size size(160, 120);
+  const cv::Point2d c(70, 62);
+  cv::Mat object0(size, CV_8UC3, cv::Scalar(40, 40, 40)), mask0(size, CV_8U, cv::Scalar(0));
+  cv::ellipse(mask0, cv::Point(70, 62), {32, 20}, 15, 0, 360, 255, cv::FILLED);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x)
+      if (mask0.at<uchar>(y, x)) {
+        const double u = x - c.x, w = y - c.y;
+        const double v = 110 + 45 * std::sin(0.09 * u) * std::cos(0.12 * w) + 0.6 * u;
+        object0.at<cv::Vec3b>(y, x) = cv::Vec3b::all(cv::saturate_cast<uchar>(v));
+      }
+  // The lift: up 9 px, right 6 px, turned 7 degrees about the object's centre.
+  cv::Mat truth = cv::getRotationMatrix2D(c, 7.0, 1.0);
+  truth.at<double>(0, 2) += 6, truth.at<double>(1, 2) -= 9;
+  std::vector<cv::Mat> frames;
+  std::vector<FrameMasks> masks;
+  for (int t = 0; t < 6; ++t) {
+    FrameMasks m{cv::Mat(size, CV_8U, cv::Scalar(0)), mask0.clone()};
+    cv::Mat frame = object0.clone();
+    if (t >= 2) {
+      cv::Mat moved;
+      cv::warpAffine(object0, moved, truth, size, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                     cv::Scalar::all(40));
+      cv::warpAffine(mask0, m.object, truth, size, cv::INTER_NEAREST);
+      frame = moved;
+      // The hand over the object's right end.
+      const cv::Rect hand(92, 30, 26, 40);
+      frame(hand).setTo(cv::Scalar(170, 150, 200));
+      m.hand(hand).setTo(255);
+      m.object(hand).setTo(0);
+    }
+    frames.push_back(frame);
+    masks.push_back(m);
+  }
+  const SiftMatcher sift;
+  PairingSettings without;
+  without.ecc_fallback = false;
+  const PairingResult none = pair_frames("plain", frames, masks, sift, without);
+  EXPECT_FALSE(none.ok);
+  EXPECT_NE(none.reason.find("too few correspondences"), std::string::npos) << none.reason;
+  const PairingResult r = pair_frames("plain", frames, masks, sift);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_TRUE(r.dense_fallback);
+  EXPECT_EQ(r.ref_frame, 1);
+  EXPECT_GE(r.hoi_frame, 2);
+  // The reference box's corners land within a pixel of where the true warp puts them.
+  const cv::Rect box = cv::boundingRect(mask0);
+  for (const cv::Point2d p :
+       {cv::Point2d(box.tl()), cv::Point2d(box.br()), cv::Point2d(box.x, box.y + box.height),
+        cv::Point2d(box.x + box.width, box.y)}) {
+    const cv::Mat h = (cv::Mat_<double>(3, 1) << p.x, p.y, 1);
+    const cv::Mat want = truth * h, got = r.affine_hoi * h;
+    EXPECT_LT(cv::norm(want - got), 1.0) << p;
+  }
+  EXPECT_NEAR(affine_rotation_deg(r.affine_hoi), -7.0, 0.5);
+  // A frame of an unrelated scene does not align.
+  const cv::Mat noise(size, CV_8UC3);
+  cv::randu(noise, 0, 255);
+  EXPECT_FALSE(ecc_affine(frames[1], mask0, noise, masks[2].object));
 }
 
 TEST(O2hoiPairing, GrafPairRotationMatchesItsHomography) {

@@ -1,0 +1,46 @@
+// A dense affine between the reference frame and an interaction frame, for objects that give
+// too few keypoint matches (little texture, small at 240p, half hidden by the hand): OpenCV's
+// ECC image alignment (Evangelidis & Psarakis 2008, cv::findTransformECC), which maximises the
+// enhanced correlation coefficient
+//   rho(A) = <t - mean t, w - mean w> / (|t - mean t| |w - mean w|),   w(x) = I(A x),
+// over the reference's grey values t (the box around its object mask, grown by a few pixels)
+// and the interaction frame's values w taken through A, counting only the pixels x whose
+// A x lies in the interaction frame's object mask (the hand, which hides part of the object,
+// is left out with it). A maps reference pixels to interaction pixels, as O2HOI's A_t does.
+//
+// Start: the translation between the two masks' centroids (the object moves, little turns);
+// first a rigid (Euclidean) fit, then a full affine from it, one step at a time while rho
+// rises. The result is kept when rho is at least min_rho and A's linear part is a plausible
+// view change (scale within [1/2, 2]).
+// This is a stand-in's fallback, not the paper's: RoMa matches densely and needs none.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <optional>
+
+namespace freehoi {
+
+struct EccAffineSettings {
+  // The correlation an alignment must reach (1: identical pixels up to gain and offset). The
+  // test's plain object reaches 0.999. The lifted horse of the bench's synthetic clips, mostly
+  // hidden in the hand, reaches 0.96 and 0.98 in 2 of its 15 frames of contact, and its camera
+  // is then found within 1.7 degrees. (Run to convergence instead of step by step, one frame
+  // reached 0.91 and the camera was 19 degrees off.)
+  double min_rho = 0.95;
+  int iterations = 100;  // most steps per stage (rigid, then affine)
+  int border_px = 4;     // the reference box grown by this much
+};
+
+struct EccAffine {
+  cv::Mat affine;  // 2x3 CV_64F, reference pixels -> interaction pixels
+  double rho = 0;  // the correlation reached
+};
+
+// ref, image: 8-bit BGR or grey frames of one size; ref_mask, mask: CV_8U object masks (non-zero
+// = object). nullopt when a mask is empty, ECC does not converge, or the result fails the
+// checks above.
+std::optional<EccAffine> ecc_affine(const cv::Mat& ref, const cv::Mat& ref_mask,
+                                    const cv::Mat& image, const cv::Mat& mask,
+                                    const EccAffineSettings& settings = {});
+
+}  // namespace freehoi
