@@ -345,7 +345,7 @@ TEST(O2hoiPairing, APlainObjectIsPairedByTheDenseAlignment) {
   }
   EXPECT_NEAR(affine_rotation_deg(r.affine_hoi), -7.0, 0.5);
   // A frame of an unrelated scene does not align.
-  const cv::Mat noise(size, CV_8UC3);
+  cv::Mat noise(size, CV_8UC3);
   cv::randu(noise, 0, 255);
   EXPECT_FALSE(ecc_affine(frames[1], mask0, noise, masks[2].object));
 }
