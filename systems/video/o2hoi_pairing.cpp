@@ -232,6 +232,15 @@ PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat
   finish_masks();
   r.period_s = seconds(t_period) - r.masks_s;
   std::vector<cv::Mat> affines;
+  // Frame t's affine A as a candidate of the rule: its rotation and warped-mask IoU.
+  auto add_candidate = [&](int t, const cv::Mat& A, const cv::Mat& object) {
+    cv::Mat warped;
+    cv::warpAffine(ref_mask, warped, A, ref_mask.size(), cv::INTER_NEAREST);
+    r.candidates.push_back(t);
+    r.angle_deg.push_back(affine_rotation_deg(A));
+    r.iou.push_back(mask_iou(warped, object));
+    affines.push_back(A);
+  };
   const auto t_match = Clock::now();
   for (int t = r.period_first; t <= r.period_last; ++t) {
     const cv::Mat& object = masks.object(t);
@@ -241,12 +250,7 @@ PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat
     cv::Mat inliers;
     cv::Mat A = cv::estimateAffine2D(c.ref, c.other, inliers, cv::RANSAC, s.ransac_px);
     if (A.empty() || cv::countNonZero(inliers) < s.min_matches) continue;
-    cv::Mat warped;
-    cv::warpAffine(ref_mask, warped, A, ref_mask.size(), cv::INTER_NEAREST);
-    r.candidates.push_back(t);
-    r.angle_deg.push_back(affine_rotation_deg(A));
-    r.iou.push_back(mask_iou(warped, object));
-    affines.push_back(A);
+    add_candidate(t, A, object);
   }
   // No frame had matches enough (a small, plain object): the dense ECC alignment, for every
   // frame of the period. Only then, so clips that match keep the correspondences' affines.
@@ -257,13 +261,7 @@ PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat
       const cv::Mat& object = masks.object(t);
       const std::optional<EccAffine> e =
           ecc_affine(ref, ref_mask, frames[static_cast<std::size_t>(t)], object, es);
-      if (!e) continue;
-      cv::Mat warped;
-      cv::warpAffine(ref_mask, warped, e->affine, ref_mask.size(), cv::INTER_NEAREST);
-      r.candidates.push_back(t);
-      r.angle_deg.push_back(affine_rotation_deg(e->affine));
-      r.iou.push_back(mask_iou(warped, object));
-      affines.push_back(e->affine);
+      if (e) add_candidate(t, e->affine, object);
     }
     r.dense_fallback = !r.candidates.empty();
   }
