@@ -1,10 +1,14 @@
 #include "systems/recon/hand_refinement.hpp"
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "systems/mesh/solid_grid.hpp"
 #include "systems/recon/soft_silhouette.hpp"
+#include "systems/render/rasterizer.hpp"
 
 namespace freehoi {
 
@@ -18,7 +22,11 @@ nlohmann::json HandRefinementSettings::to_json() const {
             {"self", physics.self},
             {"anatomy", physics.anatomy}}},
           {"step_rad", step_rad},
-          {"step_m", step_m}};
+          {"step_m", step_m},
+          {"depth_weight", depth_weight},
+          {"depth_visible_m", depth_visible_m},
+          {"depth_outlier_m", depth_outlier_m},
+          {"depth_min_facing", depth_min_facing}};
 }
 
 PointsXd contact_zone(const PinholeCamera& cam, const cv::Mat& hand, const cv::Mat& inpaint,
@@ -78,6 +86,7 @@ Terms evaluate(const HandRefinementInputs& in, const HandRefinementSettings& s,
     };
     std::vector<Eigen::Index> seen;
     std::vector<Eigen::Vector3d> P;
+    std::vector<int> pix;  // the points' pixels (y * W + x), -1 outside
     for (Eigen::Index k = 0; k < ns; ++k) {
       const Eigen::Vector3d p = point(k);
       if (p.z() <= 1e-4) continue;
@@ -90,6 +99,48 @@ Terms evaluate(const HandRefinementInputs& in, const HandRefinementSettings& s,
       }
       seen.push_back(k);
       P.push_back(p);
+      pix.push_back(ix >= 0 && iy >= 0 && ix < in.hand_mask->cols && iy < in.hand_mask->rows
+                        ? iy * in.hand_mask->cols + ix
+                        : -1);
+    }
+    // L_depth^H. The vertices come first among the splatted points (k < nv). Visibility from
+    // the hand's own depth render (a splat leaves pixels uncovered, where a vertex on the far
+    // side of a finger would count as seen and pull the hand towards the camera).
+    if (in.depth && s.depth_weight > 0) {
+      const int W = in.hand_mask->cols;
+      const PointsXf Vf = V.cast<float>();
+      RenderMesh rm;
+      rm.vertices = &Vf;
+      rm.faces = &F;
+      RenderSettings rs;
+      rs.shade = false;
+      const cv::Mat front = render(c, {rm}, rs).depth;
+      // Vertex normals (area-weighted; either orientation): a vertex seen at a grazing angle
+      // lies on the rim, where the map's pixel centre sees the surface in front of it.
+      PointsXd N = PointsXd::Zero(nv, 3);
+      for (Eigen::Index f = 0; f < F.rows(); ++f) {
+        const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), cc = V.row(F(f, 2));
+        const Eigen::RowVector3d n = (b - a).cross(cc - a).transpose();
+        for (int q = 0; q < 3; ++q) N.row(F(f, q)) += n;
+      }
+      std::vector<std::pair<Eigen::Index, double>> residuals;  // vertex, v_z - D (metres)
+      for (std::size_t k = 0; k < seen.size() && seen[k] < nv; ++k) {
+        const int q = pix[k];
+        if (q < 0 || !in.hand_mask->at<std::uint8_t>(q / W, q % W)) continue;
+        const double nn = N.row(seen[k]).norm();
+        if (std::abs(N.row(seen[k]).dot(P[k].transpose())) < s.depth_min_facing * nn * P[k].norm())
+          continue;
+        const double d = in.depth->at<float>(q / W, q % W);
+        const float zf = front.at<float>(q / W, q % W);
+        if (d <= 0 || zf <= 0 || P[k].z() > zf + s.depth_visible_m) continue;
+        const double r = P[k].z() - d;
+        if (std::abs(r) <= s.depth_outlier_m) residuals.emplace_back(seen[k], r);
+      }
+      const double n = static_cast<double>(residuals.size());
+      for (const auto& [id, r] : residuals) {
+        t.total += s.depth_weight * r * r / n;
+        if (with_gradient) gV(id, 2) += s.depth_weight * 2 * r / n;
+      }
     }
     Points2d u(static_cast<Eigen::Index>(seen.size()), 2);
     for (std::size_t k = 0; k < seen.size(); ++k) {
@@ -183,6 +234,8 @@ HandRefinementReport refine_hand_in_image(const HandRefinementInputs& in, ManoPa
     throw std::invalid_argument("hand refinement: no model or hand mask");
   if (in.object && !in.physics)
     throw std::invalid_argument("hand refinement: an object needs the hand's physics");
+  if (in.depth && (in.depth->type() != CV_32F || in.depth->size() != in.hand_mask->size()))
+    throw std::invalid_argument("hand refinement: the depth map is not CV_32F of the mask's size");
   std::unique_ptr<MeshDistance> surface;
   std::unique_ptr<InsideTest> inside;
   if (in.object && in.object->faces.rows() > 0) {

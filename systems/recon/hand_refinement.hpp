@@ -1,7 +1,7 @@
 // Stage 3 (paper §3.2, Eq. hand_refine): the hand refined against the image and the aligned
 // object, in the interaction frame's camera (metres):
 //
-//   L_align = w_mask L_mask^H + w_j2d L_j2d + w_icp L_icp + L_phy
+//   L_align = w_mask L_mask^H + w_j2d L_j2d + w_icp L_icp + L_phy [+ w_depth L_depth^H]
 //
 //   L_mask^H  the hand mask's coverage by the hand's splatted surface (soft_coverage_loss),
 //             the object occluding the hand: a point behind the object's visible surface at its
@@ -15,6 +15,19 @@
 //             distance (m^2) to the nearest hand vertex
 //   L_phy     the physical losses at the refiner's weights (refinement_loss.hpp): penetration
 //             (object inside test by ray parity), self-penetration, anatomy
+//   L_depth^H optional, with a metric depth map D (metres): mean over the hand's visible
+//             vertices v that project into the hand mask of (v_z - D(pixel of v))^2 (m^2).
+//             Visible: within depth_visible_m of the hand's own depth render at that pixel,
+//             not behind the object, and not on the rim (|cos| of the vertex normal to its ray
+//             at least depth_min_facing: at a grazing angle the map's pixel centre sees the
+//             surface in front of the vertex). Pixels where |v_z - D| > depth_outlier_m (the
+//             map sees something else: an occluder, the background at the mask's edge) are
+//             left out. D is held fixed per pixel (the gradient is along the camera's z only).
+//             freehoi's addition (the paper's L_align has no depth term): it holds the hand's
+//             visible surface where the map sees it, so that L_pen moves the fingers rather than
+//             the whole hand back along the rays. On the true pose of the test's scene it is
+//             0.5 mm rms; counting vertices the splat left uncovered as visible made it 6 mm
+//             and pulled the hand 3 mm towards the camera
 // Adam on the hand pose, global rotation and translation (shape fixed), the gradient chained to
 // the 61 parameters through the hand Jacobian, as refine_hand.hpp does.
 #pragma once
@@ -40,6 +53,10 @@ struct HandRefinementSettings {
     return w;
   }();
   double step_rad = 0.01, step_m = 1e-3;
+  double depth_weight = 0;         // L_depth^H's weight (1 / m^2); needs inputs.depth
+  double depth_visible_m = 0.003;  // metres: a vertex this far behind the hand's front is hidden
+  double depth_outlier_m = 0.02;   // metres: |v_z - D| beyond this is left out
+  double depth_min_facing = 0.5;   // |cos| of the normal to the ray below this: rim, left out
   nlohmann::json to_json() const;
 };
 
@@ -54,9 +71,11 @@ struct HandRefinementInputs {
   // left out of L_mask^H.
   const cv::Mat* unknown = nullptr;
   const HandObservation* keypoints = nullptr;  // optional 2D evidence
-  const ObjectMesh* object = nullptr;          // closed mesh in the camera frame, metres (optional)
-  PointsXd object_points;  // (N, 3) camera frame, metres (penetration both ways)
-  PointsXd contact_zone;   // (Z, 3) camera frame, metres (optional)
+  const cv::Mat* depth =
+      nullptr;  // optional CV_32F metric depth, the frame's size; metres, 0 = none
+  const ObjectMesh* object = nullptr;  // closed mesh in the camera frame, metres (optional)
+  PointsXd object_points;              // (N, 3) camera frame, metres (penetration both ways)
+  PointsXd contact_zone;               // (Z, 3) camera frame, metres (optional)
 };
 
 struct HandRefinementReport {

@@ -259,6 +259,7 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
                 {"contact_m", set.contact_m},
                 {"depth_metric", set.depth_metric},
                 {"hand_depth", set.hand_depth},
+                {"final_pass", set.final_pass.to_json()},
                 {"contact_closing", set.closing.to_json()},
                 {"hand_thickness_m", set.scale.hand_thickness_m},
                 {"object_points", set.object_points},
@@ -360,8 +361,9 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
       if (icp.applied)
         for (int k = 0; k < 3; ++k) hand.transl[k] -= static_cast<float>(icp.shift_m * icp.ray[k]);
     }
-    // 3b: everything (with metric depth, no L_icp: the depth places the hand instead); then,
-    // as in the demo, the hand pushed out of whatever it still penetrates.
+    // 3b: everything (with metric depth, no L_icp: the depth places the hand instead); then
+    // the hand pushed out of whatever it still penetrates: with metric depth by 3c, the last
+    // L_align pass with L_depth^H, else by refine_hand, as in the demo.
     HandRefinementSettings full = set.refinement;
     if (use_hand_depth) full.icp_weight = 0;
     const HandRefinementReport r2 = refine_hand_in_image(in, hand, full);
@@ -372,7 +374,12 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
       if (hand_shift.applied)
         for (int k = 0; k < 3; ++k) hand.transl[k] += static_cast<float>(hand_shift.move_m[k]);
     }
-    refine_hand(*model, *physics, in_camera, in.object_points, hand);
+    if (use_hand_depth) {  // 3c
+      in.depth = &pair.depth;
+      refine_hand_in_image(in, hand, set.final_pass);
+    } else {
+      refine_hand(*model, *physics, in_camera, in.object_points, hand);
+    }
     // L_phy's contact term: a hand that stops a few mm short of the object is pulled onto it.
     const ContactClosingResult closed_gap =
         close_contact(*model, *physics, in_camera, in.object_points, hand, set.closing);

@@ -84,6 +84,24 @@ struct HandObjectSettings {
   // the ICP initialisation, 8.2 / 8.1 (bench/recon_bench.cpp). freehoi's addition: the
   // paper's stage 3 has no depth term.
   bool hand_depth = true;
+  // With metric depth, 3c: after the depth places the hand, a short last L_align pass pushes it
+  // out of the object: L_mask^H + L_j2d + L_phy with a heavy L_pen, and L_depth^H holding the
+  // visible surface on the map (hand_refinement.hpp). Without metric depth the push out is
+  // refine_hand's, which has no image terms. Measured (bench/recon_bench.cpp, 2026-12-21):
+  // refine_hand's push out moved the hand off its keypoints (mean reprojection 3.9 -> 5.0 px,
+  // up to 8.4, against about 2.5 px of keypoint noise). With 3c, on synth-clips' 24 clips:
+  // contact IoU 0.38 -> 0.40 mean, 0.36 -> 0.39 median; MPVPE 8.6 -> 6.4 mm; PD 0 -> 0.16 cm
+  // mean. On 48: 46 -> 47 reconstructed, IoU 0.34 -> 0.39 (median 0.30 -> 0.40), MPVPE
+  // 8.9 -> 7.1 mm, PD 0.16 cm. Without L_depth^H the pass pushed hands back along their rays
+  // (24 clips: 3 Non-Interactive, MPVPE 11.1 mm).
+  HandRefinementSettings final_pass = [] {
+    HandRefinementSettings r;
+    r.iterations = 20;
+    r.icp_weight = 0;
+    r.physics.penetration = 1000;
+    r.depth_weight = 100;
+    return r;
+  }();
   // Last in stage 3: L_phy's contact term pulls a hand that stops short of the object onto it
   // (contact_closing.hpp).
   ContactClosingSettings closing;

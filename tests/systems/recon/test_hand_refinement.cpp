@@ -1,0 +1,134 @@
+// Stage 3's image refinement (systems/recon/hand_refinement.hpp), its L_depth^H term: a synthetic
+// scene with known ground truth, the mask, keypoints and metric depth map made from the hand at
+// its true place, the refinement started with the hand moved back along its ray.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "systems/hand/hand_model.hpp"
+#include "systems/physics/hand_physics.hpp"
+#include "systems/recon/hand_refinement.hpp"
+#include "systems/render/rasterizer.hpp"
+
+namespace freehoi {
+namespace {
+
+struct Scene {
+  HandModel model = load_hand_model("builtin-right");
+  HandPhysics physics = make_hand_physics(model);
+  PinholeCamera cam;
+  ManoParams truth, start;
+  PointsXf truth_vertices;
+  cv::Mat depth, mask;
+  HandObservation keypoints;
+
+  Scene() {
+    cam.fx = cam.fy = 290;
+    cam.cx = 159.5, cam.cy = 119.5;
+    cam.width = 320, cam.height = 240;
+    truth.transl = {0.02f, -0.01f, 0.40f};  // 40 cm in front of the camera
+    const HandPose tp = pose_hand(model, truth);
+    truth_vertices = tp.vertices;
+    RenderMesh rm;
+    rm.vertices = &truth_vertices;
+    rm.faces = &model.faces;
+    depth = render(cam, {rm}).depth;
+    mask = depth > 0;
+    for (int j = 0; j < 21; ++j) {
+      const Eigen::Vector3d x = tp.joints.row(j).cast<double>().transpose();
+      // A detector's noise, deterministic: up to 2.5 px per axis.
+      keypoints.keypoints(j, 0) = cam.fx * x.x() / x.z() + cam.cx + 2.5 * std::sin(1.7 * j + 0.3);
+      keypoints.keypoints(j, 1) = cam.fy * x.y() / x.z() + cam.cy + 2.5 * std::cos(2.3 * j + 1.1);
+      keypoints.confidence[static_cast<std::size_t>(j)] = 1;
+    }
+    // The start: 10 mm farther along the ray through the hand's mean vertex. Its image is 2.5 %
+    // smaller, which the keypoints and the mask see only weakly.
+    const Eigen::Vector3d c = truth_vertices.cast<double>().colwise().mean().transpose();
+    start = truth;
+    for (int k = 0; k < 3; ++k) start.transl[k] += static_cast<float>(c[k] * 0.015 / c.z());
+  }
+
+  bool with_keypoints = false;
+  HandRefinementInputs inputs(const cv::Mat* depth_map) const {
+    HandRefinementInputs in;
+    in.model = &model;
+    in.physics = &physics;
+    in.camera = cam;
+    in.hand_mask = &mask;
+    in.keypoints = with_keypoints ? &keypoints : nullptr;
+    in.depth = depth_map;
+    return in;
+  }
+
+  // Mean over the vertices of their camera z less the truth's, metres.
+  double z_offset_m(const ManoParams& hand) const {
+    return (pose_hand(model, hand).vertices - truth_vertices).col(2).mean();
+  }
+  // Mean vertex distance to the truth, metres.
+  double error_m(const ManoParams& hand) const {
+    return (pose_hand(model, hand).vertices - truth_vertices).rowwise().norm().mean();
+  }
+};
+
+HandRefinementSettings with_depth(double weight) {
+  HandRefinementSettings s;
+  s.iterations = 40;
+  s.depth_weight = weight;
+  return s;
+}
+
+TEST(HandRefinement, TheDepthTermAloneBringsTheHandToTheSurfaceTheMapSees) {
+  const Scene scene;
+  ASSERT_NEAR(scene.error_m(scene.start), 0.015, 1e-3);
+  HandRefinementSettings only_depth = with_depth(100);
+  only_depth.mask_weight = 0;   // no keypoints, no object: L_depth^H alone
+  only_depth.step_rad = 0.003;  // nothing else holds the fingers: small turns
+  ManoParams hand = scene.start;
+  const HandRefinementReport r = refine_hand_in_image(scene.inputs(&scene.depth), hand, only_depth);
+  EXPECT_LT(scene.error_m(hand), 0.4 * scene.error_m(scene.start));
+  EXPECT_LT(std::abs(scene.z_offset_m(hand)), 0.0015);
+  EXPECT_LT(r.final_loss, 0.1 * r.initial_loss);
+
+  // A third of the mask's pixels seeing something 5 cm nearer (beyond depth_outlier_m: an
+  // occluder the mask did not leave out) are left out.
+  cv::Mat occluded = scene.depth.clone();
+  for (int y = 0; y < occluded.rows; ++y)
+    for (int x = 0; x < occluded.cols; ++x)
+      if (occluded.at<float>(y, x) > 0 && (x + y) % 3 == 0) occluded.at<float>(y, x) -= 0.05f;
+  ManoParams partly = scene.start;
+  refine_hand_in_image(scene.inputs(&occluded), partly, only_depth);
+  EXPECT_LT(scene.error_m(partly), 0.4 * scene.error_m(scene.start));
+  EXPECT_LT(std::abs(scene.z_offset_m(partly)), 0.0015);
+
+  // At weight 0 nothing moves the hand.
+  ManoParams off = scene.start;
+  HandRefinementSettings nothing = only_depth;
+  nothing.depth_weight = 0;
+  refine_hand_in_image(scene.inputs(&scene.depth), off, nothing);
+  EXPECT_NEAR(scene.error_m(off), scene.error_m(scene.start), 1e-4);
+}
+
+TEST(HandRefinement, WithTheImageTermsTheDepthTermStillHelps) {
+  // The mask and noisy keypoints see the 15 mm along the ray only through the hand's size.
+  Scene scene;
+  scene.with_keypoints = true;
+  ManoParams blind = scene.start, seen = scene.start;
+  refine_hand_in_image(scene.inputs(nullptr), blind, with_depth(100));
+  refine_hand_in_image(scene.inputs(&scene.depth), seen, with_depth(100));
+  EXPECT_LT(scene.error_m(seen), 0.8 * scene.error_m(blind));
+  EXPECT_LT(scene.error_m(seen), 0.005);
+}
+
+TEST(HandRefinement, ADepthMapOfAnotherSizeIsRefused) {
+  const Scene scene;
+  const cv::Mat small = cv::Mat::zeros(10, 10, CV_32F);
+  ManoParams hand = scene.start;
+  EXPECT_THROW(refine_hand_in_image(scene.inputs(&small), hand, with_depth(100)),
+               std::invalid_argument);
+  const cv::Mat millimetres = cv::Mat::zeros(scene.mask.size(), CV_16U);
+  EXPECT_THROW(refine_hand_in_image(scene.inputs(&millimetres), hand, with_depth(100)),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace freehoi
