@@ -3,10 +3,12 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <stdexcept>
 
 #include "systems/hand/hand_forward.hpp"
 #include "systems/hand/hand_parts.hpp"
+#include "systems/physics/hand_physics.hpp"
 
 namespace freehoi {
 
@@ -79,6 +81,43 @@ struct PosePriorCost {
     return true;
   }
 };
+
+// The anatomy limits of L_phy's anatomy term (hand_physics.hpp) as residuals in pixels: w times
+// each angle's excess beyond its limit (radians), 0 inside.
+struct AnatomyCost {
+  AnatomyLimits limits;
+  double w;  // pixels per radian beyond a limit
+  template <class T>
+  bool operator()(const T* pose, T* residual) const {
+    for (int j = 1; j < 16; ++j) {
+      const Eigen::Matrix3d& F = limits.frame[static_cast<std::size_t>(j)];
+      for (int c = 0; c < 3; ++c) {
+        T a = T(F(0, c)) * pose[3 * (j - 1)] + T(F(1, c)) * pose[3 * (j - 1) + 1] +
+              T(F(2, c)) * pose[3 * (j - 1) + 2];
+        const double lo = limits.limits[static_cast<std::size_t>(j)](c, 0),
+                     hi = limits.limits[static_cast<std::size_t>(j)](c, 1);
+        T r = T(0);
+        if (a > T(hi)) r = a - T(hi);
+        if (a < T(lo)) r = T(lo) - a;
+        residual[3 * (j - 1) + c] = T(w) * r;
+      }
+    }
+    return true;
+  }
+};
+
+// Each joint's axis-angle as the same rotation with an angle in [0, pi]: the solver walks in
+// axis-angle space, where a joint can wind several turns and still land on its keypoint.
+void wrap_axis_angles(std::array<double, 45>& pose) {
+  for (int j = 0; j < 15; ++j) {
+    Eigen::Map<Eigen::Vector3d> v(pose.data() + 3 * j);
+    const double a = v.norm();
+    if (a <= M_PI) continue;
+    double w = std::fmod(a, 2 * M_PI);
+    if (w > M_PI) w -= 2 * M_PI;  // the opposite axis
+    v *= w / a;
+  }
+}
 
 double rms_px(const HandModel& m, const PinholeCamera& cam, const HandObservation& o,
               double min_conf) {
@@ -160,11 +199,17 @@ KeypointFitReport fit_from_start(const HandModel& model, const PinholeCamera& ca
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PosePriorCost, 45, 45>(
                                new PosePriorCost{std::sqrt(o.pose_prior), pose}),
                            nullptr, pose.data());
+  if (o.anatomy_px_per_rad > 0) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AnatomyCost, 45, 45>(
+                                 new AnatomyCost{anatomy_limits(model), o.anatomy_px_per_rad}),
+                             nullptr, pose.data());
+  }
   ceres::Solver::Options so;
   so.max_num_iterations = o.max_iterations;
   so.linear_solver_type = ceres::DENSE_QR;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
+  wrap_axis_angles(pose);
   for (int i = 0; i < 45; ++i)
     obs.hand.hand_pose[static_cast<std::size_t>(i)] =
         static_cast<float>(pose[static_cast<std::size_t>(i)]);

@@ -25,6 +25,13 @@ struct KeypointFitOptions {
   // Weight of |hand_pose - prior|^2 (rad^2) against pixel^2 residuals; the prior is the
   // starting pose (a HaMeR initialization), or the flat hand when initializing.
   double pose_prior = 1e-2;
+  // L_phy's anatomy limits (hand_physics.hpp) as residuals: this many pixels per radian beyond
+  // a limit. Without them the fit followed the keypoints' noise by winding joints: on the 24
+  // synthetic clips of bench/recon_bench.cpp half the fits had a joint at 4-34 rad of
+  // axis-angle (2026-12-21). With 30 px/rad: hand MPVPE 6.42 -> 4.64 mm, contact IoU
+  // 0.40 -> 0.47 (48 clips: 7.08 -> 4.75 mm, 0.39 -> 0.44); 10 px/rad gave 4.64 mm, 0.40.
+  // 0 turns them off. The fitted joints are also given back wound to angles in [0, pi].
+  double anatomy_px_per_rad = 30;
   double min_confidence = 0.1;
 };
 

@@ -7,6 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "systems/eval/metrics.hpp"
+#include "systems/physics/hand_physics.hpp"
+#include "systems/physics/losses.hpp"
 #include "systems/recon/hand_init.hpp"
 #include "test_util.hpp"
 
@@ -114,7 +117,11 @@ TEST(HandInit, OpenPoseFileAndKeypointFit) {
   auto obs = read_openpose_file(file);
   ASSERT_TRUE(obs.has_value());
   EXPECT_EQ(obs->confidence[0], 0.8);  // the more confident person
-  const KeypointFitReport r = fit_hand_to_keypoints(model, cam, *obs, true);
+  // This truth turns every joint about the same axis, outside the anatomy limits: fitted
+  // without them (the limits' own test is below).
+  KeypointFitOptions unlimited;
+  unlimited.anatomy_px_per_rad = 0;
+  const KeypointFitReport r = fit_hand_to_keypoints(model, cam, *obs, true, unlimited);
   const HandPose fit = pose_hand(model, obs->hand);
   std::printf("keypoint fit: rms %.2f -> %.2f px, root depth %.3f m (true 0.400)\n",
               r.initial_rms_px, r.final_rms_px, fit.joints(0, 2));
@@ -126,6 +133,68 @@ TEST(HandInit, OpenPoseFileAndKeypointFit) {
   EXPECT_THROW(read_openpose_file(dir / "bad.json"), std::runtime_error);
   std::ofstream(dir / "none.json") << R"({"people": [{"hand_right_keypoints_2d": []}]})";
   EXPECT_FALSE(read_openpose_file(dir / "none.json").has_value());
+}
+
+TEST(HandInit, TheKeypointFitKeepsTheJointsWithinTheirLimits) {
+  // A hand whose fingers only bend (inside L_phy's anatomy limits), its keypoints with 2.5 px
+  // of noise, fitted from a start 10 degrees off per joint as HaMeR's are. Without the limits
+  // the fit follows the noise by turning the joints; with them it stays a hand.
+  const HandModel model = load_hand_model("builtin-right");
+  const AnatomyLimits limits = anatomy_limits(model);
+  PinholeCamera cam;
+  cam.fx = cam.fy = 290;
+  cam.cx = 159.5, cam.cy = 119.5;
+  cam.width = 320, cam.height = 240;
+  ManoParams truth;
+  for (int j = 1; j < 16; ++j) {
+    const Eigen::Vector3d aa = limits.frame[static_cast<std::size_t>(j)].col(2) * (0.3 + 0.02 * j);
+    for (int c = 0; c < 3; ++c)
+      truth.hand_pose[static_cast<std::size_t>(3 * (j - 1) + c)] = static_cast<float>(aa[c]);
+  }
+  truth.global_rot = {0.3f, 2.8f, 0.2f};
+  truth.transl = {0.02f, 0.0f, 0.42f};
+  const HandPose tp = pose_hand(model, truth);
+  auto anatomy = [&](const ManoParams& h) {
+    std::array<double, 45> p{};
+    for (int i = 0; i < 45; ++i)
+      p[static_cast<std::size_t>(i)] = h.hand_pose[static_cast<std::size_t>(i)];
+    return anatomy_loss(limits, p).value;
+  };
+  ASSERT_LT(anatomy(truth), 1e-12);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> px(0, 2.5), rad(0, 10 * M_PI / 180 / std::sqrt(3.0));
+  HandObservation obs;
+  obs.hand = truth;
+  for (auto& a : obs.hand.hand_pose) a += static_cast<float>(rad(rng));
+  for (int i = 0; i < 21; ++i) {
+    const Eigen::Vector3d x = tp.joints.row(i).cast<double>().transpose();
+    obs.keypoints(i, 0) = cam.fx * x.x() / x.z() + cam.cx + px(rng);
+    obs.keypoints(i, 1) = cam.fy * x.y() / x.z() + cam.cy + px(rng);
+    obs.confidence[static_cast<std::size_t>(i)] = 1;
+  }
+  KeypointFitOptions free;
+  free.anatomy_px_per_rad = 0;
+  HandObservation a = obs, b = obs;
+  fit_hand_to_keypoints(model, cam, a, false);
+  fit_hand_to_keypoints(model, cam, b, false, free);
+  auto max_angle = [](const ManoParams& h) {
+    double m = 0;
+    for (int j = 0; j < 15; ++j)
+      m = std::max(
+          m, Eigen::Vector3d(h.hand_pose[3 * j], h.hand_pose[3 * j + 1], h.hand_pose[3 * j + 2])
+                 .norm());
+    return m;
+  };
+  const double err_a = mpvpe_mm(pose_hand(model, a.hand).vertices, tp.vertices);
+  const double err_b = mpvpe_mm(pose_hand(model, b.hand).vertices, tp.vertices);
+  std::printf(
+      "fit with limits: MPVPE %.2f mm, anatomy %.4f, largest angle %.2f rad; without: "
+      "%.2f mm, %.4f, %.2f rad\n",
+      err_a, anatomy(a.hand), max_angle(a.hand), err_b, anatomy(b.hand), max_angle(b.hand));
+  EXPECT_LE(max_angle(a.hand), M_PI + 1e-6);  // wound back into [0, pi] either way
+  EXPECT_LE(max_angle(b.hand), M_PI + 1e-6);
+  EXPECT_LT(anatomy(a.hand), 0.1 * anatomy(b.hand));
+  EXPECT_LT(err_a, err_b);
 }
 
 }  // namespace
