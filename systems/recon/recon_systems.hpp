@@ -102,6 +102,9 @@ struct HandObjectSettings {
     r.depth_weight = 100;
     return r;
   }();
+  // A hand still deeper than this inside the object after 3c (its deepest vertex, metres) is
+  // pushed out by refine_hand after all (Quality push_out_without_image = 1).
+  double final_pass_max_depth_m = 0.002;
   // Last in stage 3: L_phy's contact term pulls a hand that stops short of the object onto it
   // (contact_closing.hpp).
   ContactClosingSettings closing;
