@@ -142,6 +142,7 @@ add_library(freehoi_systems
   systems/data/data_dir.cpp systems/data/feature_file.cpp
   systems/mesh/mesh_file.cpp systems/mesh/import_mesh.cpp systems/mesh/sample_points.cpp
   systems/mesh/export_mesh.cpp systems/mesh/seal.cpp systems/mesh/mesh_distance.cpp
+  systems/mesh/vertex_normals.cpp
   systems/contact/contact_map.cpp systems/contact/part_contacts.cpp
   systems/mesh/solid_grid.cpp systems/eval/metrics.cpp systems/eval/diversity.cpp
   systems/eval/point_features.cpp systems/eval/sample_metrics.cpp systems/eval/hand_features.cpp

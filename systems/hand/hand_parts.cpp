@@ -5,6 +5,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "systems/mesh/vertex_normals.hpp"
+
 namespace freehoi {
 
 const std::array<const char*, kHandParts> kHandPartNames = {
@@ -85,13 +87,7 @@ Eigen::Vector3d bone_palmar_direction(const HandModel& m, int joint) {
 
 std::vector<int> label_hand_parts(const HandModel& m) {
   const Eigen::Index nv = m.num_vertices();
-  PointsXd normals = PointsXd::Zero(nv, 3);
-  for (Eigen::Index f = 0; f < m.faces.rows(); ++f) {
-    const Eigen::Vector3d a = m.v_template.row(m.faces(f, 0)), b = m.v_template.row(m.faces(f, 1)),
-                          c = m.v_template.row(m.faces(f, 2));
-    const Eigen::Vector3d n = (b - a).cross(c - a);
-    for (int k = 0; k < 3; ++k) normals.row(m.faces(f, k)) += n.transpose();
-  }
+  const PointsXd normals = area_weighted_vertex_normals(m.v_template, m.faces);
   std::array<Eigen::Vector3d, 16> palmar;
   for (int j = 0; j < 16; ++j)
     palmar[static_cast<std::size_t>(j)] =

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "systems/mesh/solid_grid.hpp"
+#include "systems/mesh/vertex_normals.hpp"
 #include "systems/recon/soft_silhouette.hpp"
 #include "systems/render/rasterizer.hpp"
 
@@ -86,7 +87,6 @@ Terms evaluate(const HandRefinementInputs& in, const HandRefinementSettings& s,
     };
     std::vector<Eigen::Index> seen;
     std::vector<Eigen::Vector3d> P;
-    std::vector<int> pix;  // the points' pixels (y * W + x), -1 outside
     for (Eigen::Index k = 0; k < ns; ++k) {
       const Eigen::Vector3d p = point(k);
       if (p.z() <= 1e-4) continue;
@@ -99,15 +99,11 @@ Terms evaluate(const HandRefinementInputs& in, const HandRefinementSettings& s,
       }
       seen.push_back(k);
       P.push_back(p);
-      pix.push_back(ix >= 0 && iy >= 0 && ix < in.hand_mask->cols && iy < in.hand_mask->rows
-                        ? iy * in.hand_mask->cols + ix
-                        : -1);
     }
     // L_depth^H. The vertices come first among the splatted points (k < nv). Visibility from
     // the hand's own depth render (a splat leaves pixels uncovered, where a vertex on the far
     // side of a finger would count as seen and pull the hand towards the camera).
     if (in.depth && s.depth_weight > 0) {
-      const int W = in.hand_mask->cols;
       const PointsXf Vf = V.cast<float>();
       RenderMesh rm;
       rm.vertices = &Vf;
@@ -115,23 +111,21 @@ Terms evaluate(const HandRefinementInputs& in, const HandRefinementSettings& s,
       RenderSettings rs;
       rs.shade = false;
       const cv::Mat front = render(c, {rm}, rs).depth;
-      // Vertex normals (area-weighted; either orientation): a vertex seen at a grazing angle
-      // lies on the rim, where the map's pixel centre sees the surface in front of it.
-      PointsXd N = PointsXd::Zero(nv, 3);
-      for (Eigen::Index f = 0; f < F.rows(); ++f) {
-        const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), cc = V.row(F(f, 2));
-        const Eigen::RowVector3d n = (b - a).cross(cc - a).transpose();
-        for (int q = 0; q < 3; ++q) N.row(F(f, q)) += n;
-      }
+      // Either orientation: a vertex seen at a grazing angle lies on the rim, where the map's
+      // pixel centre sees the surface in front of it.
+      const PointsXd N = area_weighted_vertex_normals(V, F);
       std::vector<std::pair<Eigen::Index, double>> residuals;  // vertex, v_z - D (metres)
       for (std::size_t k = 0; k < seen.size() && seen[k] < nv; ++k) {
-        const int q = pix[k];
-        if (q < 0 || !in.hand_mask->at<std::uint8_t>(q / W, q % W)) continue;
+        const int x = static_cast<int>(std::lround(c.fx * P[k].x() / P[k].z() + c.cx));
+        const int y = static_cast<int>(std::lround(c.fy * P[k].y() / P[k].z() + c.cy));
+        if (x < 0 || y < 0 || x >= in.hand_mask->cols || y >= in.hand_mask->rows ||
+            !in.hand_mask->at<std::uint8_t>(y, x))
+          continue;
         const double nn = N.row(seen[k]).norm();
         if (std::abs(N.row(seen[k]).dot(P[k].transpose())) < s.depth_min_facing * nn * P[k].norm())
           continue;
-        const double d = in.depth->at<float>(q / W, q % W);
-        const float zf = front.at<float>(q / W, q % W);
+        const double d = in.depth->at<float>(y, x);
+        const float zf = front.at<float>(y, x);
         if (d <= 0 || zf <= 0 || P[k].z() > zf + s.depth_visible_m) continue;
         const double r = P[k].z() - d;
         if (std::abs(r) <= s.depth_outlier_m) residuals.emplace_back(seen[k], r);

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "systems/mesh/vertex_normals.hpp"
+
 namespace freehoi {
 
 namespace {
@@ -38,13 +40,7 @@ RenderImages render(const PinholeCamera& cam, const std::vector<RenderMesh>& mes
       throw std::invalid_argument("render: mesh " + std::to_string(m) +
                                   " has a face index out of range");
     camv[m] = (V.cast<double>() * cam.R.transpose()).rowwise() + cam.t.transpose();
-    camn[m].setZero(V.rows(), 3);
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      const Eigen::Vector3d a = camv[m].row(F(f, 0)), b = camv[m].row(F(f, 1)),
-                            c = camv[m].row(F(f, 2));
-      const Eigen::Vector3d n = (b - a).cross(c - a);  // area-weighted
-      for (int k = 0; k < 3; ++k) camn[m].row(F(f, k)) += n.transpose();
-    }
+    camn[m] = area_weighted_vertex_normals(camv[m], F);
     camn[m].rowwise().normalize();
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
       ScreenTriangle t;
