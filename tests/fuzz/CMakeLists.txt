@@ -15,7 +15,7 @@ add_library(freehoi_fuzz_readers STATIC
   ${PROJECT_SOURCE_DIR}/systems/hand/hand_parts.cpp ${PROJECT_SOURCE_DIR}/systems/hand/hand_model.cpp
   ${PROJECT_SOURCE_DIR}/systems/hand/hand_model_file.cpp ${PROJECT_SOURCE_DIR}/systems/hand/webxr_hand.cpp
   ${PROJECT_SOURCE_DIR}/systems/data/data_dir.cpp
-  ${PROJECT_SOURCE_DIR}/systems/mesh/mesh_file.cpp
+  ${PROJECT_SOURCE_DIR}/systems/mesh/mesh_file.cpp ${PROJECT_SOURCE_DIR}/systems/mesh/vertex_normals.cpp
   fuzz_input_file.cpp)
 target_include_directories(freehoi_fuzz_readers PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(freehoi_fuzz_readers PUBLIC freehoi_core assimp::assimp ${OpenCV_LIBS})
