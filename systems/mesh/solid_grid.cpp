@@ -167,35 +167,39 @@ std::vector<std::uint8_t> inside_grid(const PointsXf& v, const FacesXi& f, const
 std::vector<std::uint8_t> inside_points(const PointsXf& v, const FacesXi& f, const PointsXf& p) {
   std::vector<std::uint8_t> out(static_cast<std::size_t>(p.rows()), 0);
   if (f.rows() == 0) return out;
-  const Box3 box = bounding_box(v);
-  const double cell = std::max((box.hi - box.lo).maxCoeff() / 64, 1e-6);
-  const Buckets b = bucket_faces(v, f, box, cell);
-  std::vector<double> xs;
-  for (Eigen::Index i = 0; i < p.rows(); ++i) {
-    // Outside the mesh's box is outside, whatever the parity: on a mesh that sealing could not
-    // close, a ray can cross it an odd number of times.
-    const Eigen::Vector3d q = p.row(i).transpose().cast<double>();
-    if ((q.array() < box.lo.array()).any() || (q.array() > box.hi.array()).any()) continue;
-    crossings(v, f, b, q.y(), q.z(), xs);
-    const auto below = std::lower_bound(xs.begin(), xs.end(), q.x()) - xs.begin();
-    out[static_cast<std::size_t>(i)] = below % 2 == 1;
-  }
+  const InsideTest test(v, f);
+  for (Eigen::Index i = 0; i < p.rows(); ++i)
+    out[static_cast<std::size_t>(i)] = test.inside(p.row(i).transpose().cast<double>()) ? 1 : 0;
   return out;
 }
 
+// One ray direction per axis: the mesh with its coordinates rotated so that the axis comes
+// first, and that copy's faces bucketed on the other two.
 struct InsideTest::Impl {
-  PointsXf v;
+  struct Axis {
+    PointsXf v;
+    Buckets b;
+  };
   FacesXi f;
   Box3 box;
-  Buckets b;
+  Axis axes[3];
+  bool parity(int a, const Eigen::Vector3d& p, std::vector<double>& xs) const {
+    const Eigen::Vector3d q(p[a], p[(a + 1) % 3], p[(a + 2) % 3]);
+    crossings(axes[a].v, f, axes[a].b, q.y(), q.z(), xs);
+    return (std::lower_bound(xs.begin(), xs.end(), q.x()) - xs.begin()) % 2 == 1;
+  }
 };
 
 InsideTest::InsideTest(const PointsXf& v, const FacesXi& f) : impl_(std::make_unique<Impl>()) {
-  impl_->v = v;
   impl_->f = f;
   impl_->box = bounding_box(v);
-  impl_->b = bucket_faces(v, f, impl_->box,
-                          std::max((impl_->box.hi - impl_->box.lo).maxCoeff() / 64, 1e-6));
+  for (int a = 0; a < 3; ++a) {
+    Impl::Axis& ax = impl_->axes[a];
+    ax.v.resize(v.rows(), 3);
+    for (int c = 0; c < 3; ++c) ax.v.col(c) = v.col((a + c) % 3);
+    const Box3 box = bounding_box(ax.v);
+    ax.b = bucket_faces(ax.v, f, box, std::max((box.hi - box.lo).maxCoeff() / 64, 1e-6));
+  }
 }
 InsideTest::~InsideTest() = default;
 InsideTest::InsideTest(InsideTest&&) noexcept = default;
@@ -205,8 +209,9 @@ bool InsideTest::inside(const Eigen::Vector3d& p) const {
       (p.array() > impl_->box.hi.array()).any())
     return false;
   thread_local std::vector<double> xs;
-  crossings(impl_->v, impl_->f, impl_->b, p.y(), p.z(), xs);
-  return (std::lower_bound(xs.begin(), xs.end(), p.x()) - xs.begin()) % 2 == 1;
+  // Two of three rays: the third is cast only when the first two disagree.
+  const bool x = impl_->parity(0, p, xs), y = impl_->parity(1, p, xs);
+  return x == y ? x : impl_->parity(2, p, xs);
 }
 
 }  // namespace freehoi

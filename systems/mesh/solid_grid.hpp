@@ -49,14 +49,20 @@ GridSpec grid_over(const Box3& box, double pitch_m);
 std::vector<std::uint8_t> inside_grid(const PointsXf& vertices, const FacesXi& faces,
                                       const GridSpec& grid);
 
-// 1 for every point inside the closed mesh (one ray along +x per point; points outside the
-// mesh's bounding box are outside).
+// 1 for every point inside the mesh: InsideTest's vote of three rays per point.
 std::vector<std::uint8_t> inside_points(const PointsXf& vertices, const FacesXi& faces,
                                         const PointsXf& points);
 
-// The same parity test for many single points against one mesh: the faces are bucketed once.
+// The parity test for many single points against one mesh: the faces are bucketed once.
 // Parity does not depend on how the triangles are oriented, so it stays right on the sealed,
 // unevenly oriented real meshes where a pseudonormal sign (mesh_distance.hpp) can be wrong.
+// A point is inside when its rays along x, y and z (each counting the crossings below the
+// point) vote so, two of three (the third ray is cast only when the first two disagree); points
+// outside the mesh's bounding box are outside. On a closed mesh every ray agrees; on one that
+// sealing left with a hole or a stray flap, one ray's parity is wrong near it, and the vote
+// outweighs it. On the reconstructions of 24 synthetic clips (2026-12-21), a single x ray put a
+// hand 1.4 cm deep in an object that the generalized winding number (|w| > 1/2) said it did not
+// enter.
 class InsideTest {
  public:
   // Copies the mesh (metres).

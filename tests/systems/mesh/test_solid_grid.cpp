@@ -47,5 +47,34 @@ TEST(InsideTest, AgreesWithInsidePointsAndOutsideTheBoxIsOutside) {
   EXPECT_FALSE(InsideTest(v, no_far_face).inside(q.row(0).transpose().cast<double>()));
 }
 
+// A closed cube with a stray triangle beside it (as sealing can leave a flap): the ray towards
+// -x from any point past the flap crosses it once more, so that ray alone calls the cube's
+// inside outside and the gap between flap and cube inside. The rays along y and z outvote it.
+TEST(InsideTest, ThreeRaysOutvoteAStrayFlap) {
+  PointsXf v;
+  FacesXi f;
+  cube(false, v, f);
+  PointsXf vf(11, 3);
+  vf.topRows(8) = v;
+  vf.row(8) << -1.5f, -1.f, -1.f;
+  vf.row(9) << -1.5f, 2.f, -1.f;
+  vf.row(10) << -1.5f, 0.5f, 2.f;
+  FacesXi ff(13, 3);
+  ff.topRows(12) = f;
+  ff.row(12) << 8, 9, 10;
+  PointsXf p(3, 3);
+  p << 0.5f, 0.5f, 0.5f,  // inside the cube
+      -0.5f, 0.5f, 0.5f,  // between flap and cube: outside
+      0.2f, 0.8f, 0.3f;   // inside the cube
+  const std::vector<std::uint8_t> want = {1, 0, 1};
+  const auto in = inside_points(vf, ff, p);
+  const InsideTest t(vf, ff);
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    EXPECT_EQ(in[static_cast<std::size_t>(i)], want[static_cast<std::size_t>(i)]) << i;
+    EXPECT_EQ(t.inside(p.row(i).transpose().cast<double>()), want[static_cast<std::size_t>(i)] == 1)
+        << i;
+  }
+}
+
 }  // namespace
 }  // namespace freehoi
