@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "systems/render/rasterizer.hpp"
+
 namespace freehoi {
 
 nlohmann::json CameraAlignmentSettings::to_json() const {
@@ -224,6 +226,42 @@ double camera_alignment_loss(const PointsXd& c, const AlignmentObservations& obs
   return L;
 }
 
+double measured_splat_edge_bias(const ObjectMesh& mesh, const PointsXd& points,
+                                const ObjectPose& pose, int width, int height,
+                                const SplatSettings& splat) {
+  PinholeCamera cam;
+  cam.fx = cam.fy = pose.focal_px, cam.cx = pose.cx, cam.cy = pose.cy;
+  cam.width = width, cam.height = height;
+  const PointsXf V =
+      ((mesh.vertices.cast<double>() * pose.R.transpose()).rowwise() + pose.t.transpose())
+          .cast<float>();
+  RenderSettings rs;
+  rs.shade = false;
+  rs.near_m = 1e-6;
+  const cv::Mat hard = render(cam, {RenderMesh{&V, &mesh.faces}}, rs).mask;
+  const PointsXd X = (points * pose.R.transpose()).rowwise() + pose.t.transpose();
+  Points2d u(X.rows(), 2);
+  for (Eigen::Index k = 0; k < X.rows(); ++k) {
+    const double z = std::max(X(k, 2), 1e-6);
+    u(k, 0) = pose.focal_px * X(k, 0) / z + pose.cx;
+    u(k, 1) = pose.focal_px * X(k, 1) / z + pose.cy;
+  }
+  const cv::Mat S = soft_silhouette(u, cv::Rect(0, 0, width, height), splat);
+  const double soft_area = cv::countNonZero(S >= 0.5), hard_area = cv::countNonZero(hard);
+  // The outline's length: its pixel contour simplified to a polygon within 1 px (a staircase's
+  // own length runs 8 % long on an edge 17 degrees off the pixel grid).
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(hard.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  double perimeter = 0;
+  for (const auto& c : contours) {
+    std::vector<cv::Point> poly;
+    cv::approxPolyDP(c, poly, 1.0, true);
+    perimeter += cv::arcLength(poly, true);
+  }
+  if (perimeter <= 0) return 0;
+  return std::clamp((soft_area - hard_area) / perimeter, 0.0, 3 * splat.sigma_px);
+}
+
 CameraAlignmentResult align_camera(const PointsXd& points, const AlignmentObservations& obs,
                                    const ObjectPose& init, const CameraAlignmentSettings& s) {
   if (!obs.mask || cv::countNonZero(*obs.mask) == 0)
@@ -233,7 +271,12 @@ CameraAlignmentResult align_camera(const PointsXd& points, const AlignmentObserv
   // About half the points face the camera, `spacing` apart on the image.
   const double spacing = std::sqrt(area / (0.5 * static_cast<double>(points.rows())));
   const double sigma = std::clamp(0.8 * spacing, 0.6, 4.0);
-  const cv::Mat target = calibrated_target(*obs.mask, splat_edge_bias({sigma, 0.9}, spacing));
+  // How far the splats' silhouette reaches beyond the object's outline: measured on the mesh
+  // at the start pose when there is one, else the straight-edge estimate.
+  const double bias = obs.mesh ? measured_splat_edge_bias(*obs.mesh, points, init, obs.mask->cols,
+                                                          obs.mask->rows, {sigma, 0.9})
+                               : splat_edge_bias({sigma, 0.9}, spacing);
+  const cv::Mat target = calibrated_target(*obs.mask, bias);
   AlignmentObservations calibrated = obs;
   calibrated.target = &target;
   SinkhornPotentials potentials;

@@ -16,13 +16,20 @@
 // with the analytic gradient, the rotation updated multiplicatively, R <- exp([w]) R, so the
 // gradient is always taken at w = 0 where it is exact. The splats' width follows the points'
 // spacing on the image (from the mask's area and the point count), and the soft IoU compares
-// with calibrated_target(M_inpaint, splat_edge_bias), so the true pose is the best fit.
+// with calibrated_target(M_inpaint, bias), so the true pose is the best fit. The bias is how far
+// the splats' union reaches beyond the object's outline. Measured on the object's mesh
+// (measured_splat_edge_bias) when there is one, it was 0.8-1.9 px where splat_edge_bias's
+// straight-edge estimate said 0.5-0.9 on the bench's 24 synthetic clips: surface samples crowd
+// the outline where the surface turns away from the camera. With the estimate, the fit drew
+// the object 2.8 % too small for its depth (mean of (1 + focal error)(1 + scale error) - 1),
+// and the focal made up for it; with the measured bias, 0.5 % (2026-12-21).
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <optional>
 
+#include "components/object_mesh.hpp"
 #include "engine/field.hpp"
 #include "systems/recon/soft_silhouette.hpp"
 
@@ -47,7 +54,12 @@ struct CameraAlignmentSettings {
   int sinkhorn_points = 200, sinkhorn_iterations = 40, sinkhorn_warm_iterations = 10;
   double fine_iou = 0.85, lambda_fine = 0.5;
   bool optimize_focal = true;
-  double step_rad = 0.02, step_t = 0.01, step_log_f = 0.01;  // Adam's steps (t: of |t|)
+  // Adam's steps (t: of |t|). The focal length is barely observable from a silhouette (a
+  // shorter focal and a larger object look alike), and Adam's steps are normalized, so at
+  // 0.01 the focal wandered 0.4-6.5 % short of the true one it started from on every one of
+  // 24 synthetic clips (mean -3.2 %); at 0.002, -0.7 %, and over the 150 iterations it can still
+  // move about 20 % (2026-12-21). Start it from a focal you trust (HaMeR's, EXIF).
+  double step_rad = 0.02, step_t = 0.01, step_log_f = 0.002;
   nlohmann::json to_json() const;
 };
 
@@ -79,7 +91,17 @@ struct AlignmentObservations {
   // Sinkhorn's potentials kept between evaluations (align_camera sets it); nullptr: every
   // evaluation starts from zero (as finite-difference checks need).
   SinkhornPotentials* sinkhorn_warm = nullptr;
+  // The canonical mesh the points sample (optional; canonical units, the points' frame): the
+  // soft-IoU target is calibrated by the splats' reach beyond its silhouette at `init`.
+  const ObjectMesh* mesh = nullptr;
 };
+
+// The splats' reach beyond the mesh's silhouette at `pose`, pixels: (area where the points'
+// soft silhouette is >= 1/2, minus the mesh's rendered area) / the rendered outline's length,
+// clamped to [0, 3 sigma]. width, height: the image's size.
+double measured_splat_edge_bias(const ObjectMesh& mesh, const PointsXd& points,
+                                const ObjectPose& pose, int width, int height,
+                                const SplatSettings& splat);
 
 CameraAlignmentResult align_camera(const PointsXd& points, const AlignmentObservations& obs,
                                    const ObjectPose& init,

@@ -238,6 +238,7 @@ System make_camera_alignment_system(const CameraAlignmentSystemSettings& set) {
     o.image = &pair.hoi;
     o.depth = pair.depth.empty() ? nullptr : &pair.depth;
     o.occluder = &pair.hoi_hand_mask;
+    o.mesh = &obj.mesh;
     const CameraAlignmentResult r = align_camera(obj.points, o, init, set.alignment);
     out.pose = r.pose;
     out.soft_iou = r.soft_iou;

@@ -163,6 +163,78 @@ TEST(CameraAlignment, RecoversAKnownPoseFromAPerturbedOne) {
   EXPECT_GT(r.soft_iou, 0.85);
 }
 
+// measured_splat_edge_bias against splat_edge_bias where the latter's assumption holds: a flat
+// square facing the camera, sampled on a grid whose outermost points lie half a spacing inside
+// its edges, as on splat_edge_bias's straight edge (the corners aside). Turned in the image
+// plane, so that counting pixels does not round the reach to whole pixels along each edge.
+TEST(CameraAlignment, MeasuredEdgeBiasOfAGridOnASquareIsTheStraightEdgeEstimate) {
+  ObjectMesh square;
+  square.vertices.resize(4, 3);
+  square.vertices << -1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0;
+  square.faces.resize(2, 3);
+  square.faces << 0, 1, 2, 0, 2, 3;
+  ObjectPose pose;
+  pose.R = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  pose.t = Eigen::Vector3d(0, 0, 5);
+  pose.focal_px = 300, pose.cx = 159.5, pose.cy = 119.5;  // the square: 120 px wide
+  const int n = 60;                                       // 2 px apart
+  PointsXd grid(n * n, 3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      grid.row(i * n + j) << -1 + (i + 0.5) * 2.0 / n, -1 + (j + 0.5) * 2.0 / n, 0;
+  const double spacing = 2;
+  for (double sigma : {1.6, 2.0, 2.4}) {  // wide enough to fill the grid's inside
+    const SplatSettings splat{sigma, 0.9};
+    const double measured = measured_splat_edge_bias(square, grid, pose, 320, 240, splat);
+    const double estimate = splat_edge_bias(splat, spacing);
+    std::printf("sigma %.1f: measured edge bias %.3f px, straight-edge estimate %.3f px\n", sigma,
+                measured, estimate);
+    EXPECT_NEAR(measured, estimate, 0.05) << sigma;
+  }
+}
+
+// The cat's samples crowd its outline, so its splats reach further out than the straight-edge
+// estimate says, and a target calibrated by that estimate draws the object too small: with the
+// focal held, too far away. Calibrated on the mesh, the distance comes out right.
+TEST(CameraAlignment, TheMeshCalibratedTargetKeepsTheObjectsSize) {
+  const AlignmentScene sc;
+  const Eigen::Matrix3d R0 =
+      Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix() *
+      sc.truth.R;
+  const ObjectPose init = initial_pose(sc.obj.points, R0, sc.mask, 300);
+  AlignmentObservations o;
+  o.mask = &sc.mask;
+  CameraAlignmentSettings s;
+  s.optimize_focal = false;
+  const double without = align_camera(sc.obj.points, o, init, s).pose.t.norm() / sc.truth.t.norm();
+  o.mesh = &sc.cat;
+  const double with = align_camera(sc.obj.points, o, init, s).pose.t.norm() / sc.truth.t.norm();
+  std::printf("distance / true distance: %.4f with the straight-edge estimate, %.4f calibrated\n",
+              without, with);
+  EXPECT_NEAR(with, 1.0, 0.01);
+  EXPECT_GT(without - 1.0, 2 * std::abs(with - 1.0));
+}
+
+// The focal length started at the true one stays near it: a silhouette barely tells a shorter
+// focal from a larger object, and Adam's normalized steps let a weakly held focal wander.
+TEST(CameraAlignment, TheFocalStartedRightStaysNearIt) {
+  const AlignmentScene sc;
+  const Eigen::Matrix3d R0 =
+      Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix() *
+      sc.truth.R;
+  const ObjectPose init = initial_pose(sc.obj.points, R0, sc.mask, sc.truth.focal_px);
+  AlignmentObservations o;
+  o.mask = &sc.mask;
+  o.colours = &sc.obj.point_colours;
+  o.image = &sc.image;
+  o.depth = &sc.depth;
+  o.mesh = &sc.cat;
+  // At the old step of 0.01 (log f) the focal ended 0.87 % long here (2026-12-21).
+  const CameraAlignmentResult r = align_camera(sc.obj.points, o, init, {});
+  std::printf("focal / true focal %.4f\n", r.pose.focal_px / sc.truth.focal_px);
+  EXPECT_NEAR(r.pose.focal_px / sc.truth.focal_px, 1.0, 0.005);
+}
+
 }  // namespace
 }  // namespace freehoi
 
