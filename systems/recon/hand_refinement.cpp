@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "systems/eval/metrics.hpp"
 #include "systems/mesh/solid_grid.hpp"
 #include "systems/mesh/vertex_normals.hpp"
 #include "systems/recon/soft_silhouette.hpp"
@@ -28,6 +29,21 @@ nlohmann::json HandRefinementSettings::to_json() const {
           {"depth_visible_m", depth_visible_m},
           {"depth_outlier_m", depth_outlier_m},
           {"depth_min_facing", depth_min_facing}};
+}
+
+PushOutReport push_out_in_image(const HandRefinementInputs& in, ManoParams& hand,
+                                const HandRefinementSettings& settings, int extra_passes,
+                                double growth, double max_depth_m) {
+  if (!in.object) throw std::invalid_argument("push_out_in_image: no object mesh");
+  HandRefinementSettings pass = settings;
+  PushOutReport r;
+  for (;;) {
+    refine_hand_in_image(in, hand, pass);
+    ++r.passes;
+    r.depth_m = penetration_depth_cm(pose_hand(*in.model, hand).vertices, *in.object) * 0.01;
+    if (r.depth_m <= max_depth_m || r.passes > extra_passes) return r;
+    pass.physics.penetration *= growth;
+  }
 }
 
 PointsXd contact_zone(const PinholeCamera& cam, const cv::Mat& hand, const cv::Mat& inpaint,

@@ -89,6 +89,18 @@ struct HandRefinementReport {
 HandRefinementReport refine_hand_in_image(const HandRefinementInputs& in, ManoParams& hand,
                                           const HandRefinementSettings& settings = {});
 
+// 3c's push out (recon_systems.hpp): refine_hand_in_image with `settings`, then, while the
+// hand's deepest vertex lies more than max_depth_m (metres) inside in.object (the mesh's
+// inside test), up to `extra_passes` more passes, each with L_pen `growth` times heavier than
+// the one before. in.object is required (std::invalid_argument without it).
+struct PushOutReport {
+  int passes = 0;      // refine_hand_in_image runs, 1 + the extra ones used
+  double depth_m = 0;  // the hand's deepest vertex inside the object at the end, metres
+};
+PushOutReport push_out_in_image(const HandRefinementInputs& in, ManoParams& hand,
+                                const HandRefinementSettings& settings, int extra_passes,
+                                double growth, double max_depth_m);
+
 // The contact zone: for every pixel of hand_mask & inpaint_mask, the first hit of its ray with
 // the object (camera frame, metres), from the object's depth render. Points every `stride`
 // pixels.

@@ -263,6 +263,8 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
                 {"hand_depth", set.hand_depth},
                 {"final_pass", set.final_pass.to_json()},
                 {"final_pass_max_depth_m", set.final_pass_max_depth_m},
+                {"final_pass_extra", set.final_pass_extra},
+                {"final_pass_growth", set.final_pass_growth},
                 {"contact_closing", set.closing.to_json()},
                 {"hand_thickness_m", set.scale.hand_thickness_m},
                 {"object_points", set.object_points},
@@ -378,12 +380,13 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
         for (int k = 0; k < 3; ++k) hand.transl[k] += static_cast<float>(hand_shift.move_m[k]);
     }
     bool pushed_blind = !use_hand_depth;
+    PushOutReport push;
     if (use_hand_depth) {  // 3c
       in.depth = &pair.depth;
-      refine_hand_in_image(in, hand, set.final_pass);
+      push = push_out_in_image(in, hand, set.final_pass, set.final_pass_extra,
+                               set.final_pass_growth, set.final_pass_max_depth_m);
       // Still deep inside: the image-blind push out after all.
-      pushed_blind = penetration_depth_cm(pose_hand(*model, hand).vertices, in_camera) * 0.01 >
-                     set.final_pass_max_depth_m;
+      pushed_blind = push.depth_m > set.final_pass_max_depth_m;
     }
     if (pushed_blind) refine_hand(*model, *physics, in_camera, in.object_points, hand);
     // L_phy's contact term: a hand that stops a few mm short of the object is pulled onto it.
@@ -440,6 +443,7 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     q.set("hand_depth_shift_mm", hand_shift.shift_m * 1e3);
     q.set("hand_depth_pixels", hand_shift.pixels);
     q.set("push_out_without_image", pushed_blind ? 1.0 : 0.0);
+    q.set("push_out_passes", push.passes);
     q.set("contact_closing_applied", closed_gap.applied ? 1.0 : 0.0);
     q.set("contact_closing_gap_before_mm", closed_gap.gap_before_m * 1e3);
     q.set("contact_closing_attracted", closed_gap.attracted);

@@ -102,9 +102,17 @@ struct HandObjectSettings {
     r.depth_weight = 100;
     return r;
   }();
-  // A hand still deeper than this inside the object after 3c (its deepest vertex, metres) is
-  // pushed out by refine_hand after all (Quality push_out_without_image = 1).
+  // A hand still deeper than this inside the object after 3c's pass (its deepest vertex,
+  // metres) gets up to final_pass_extra more passes, L_pen final_pass_growth times heavier
+  // each (push_out_in_image, Quality push_out_passes); still deeper after those, refine_hand's
+  // push out after all (Quality push_out_without_image = 1). Measured on the bench's 24 clips
+  // (2026-12-21, one binary): without the extra passes 10 of 24 hands took refine_hand's push
+  // out, with them none; MPVPE 5.22 -> 3.67 mm mean (4.31 -> 3.56 median), object frame
+  // 5.96 -> 4.31, contact IoU 0.485 -> 0.489 (median 0.467 -> 0.486), PD 0.04 -> 0.08 cm mean
+  // (at most 0.19 both). With growth 4: 1 took it, MPVPE 3.71 mm.
   double final_pass_max_depth_m = 0.002;
+  int final_pass_extra = 2;
+  double final_pass_growth = 10;
   // Last in stage 3: L_phy's contact term pulls a hand that stops short of the object onto it
   // (contact_closing.hpp).
   ContactClosingSettings closing;

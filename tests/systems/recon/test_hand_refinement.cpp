@@ -5,7 +5,9 @@
 
 #include <cmath>
 
+#include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_model.hpp"
+#include "systems/mesh/sample_points.hpp"
 #include "systems/physics/hand_physics.hpp"
 #include "systems/recon/hand_refinement.hpp"
 #include "systems/render/rasterizer.hpp"
@@ -128,6 +130,53 @@ TEST(HandRefinement, ADepthMapOfAnotherSizeIsRefused) {
   const cv::Mat millimetres = cv::Mat::zeros(scene.mask.size(), CV_16U);
   EXPECT_THROW(refine_hand_in_image(scene.inputs(&millimetres), hand, with_depth(100)),
                std::invalid_argument);
+}
+
+// An axis-aligned box (closed, outward faces), metres.
+ObjectMesh box_mesh(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+  ObjectMesh m;
+  m.vertices.resize(8, 3);
+  for (int i = 0; i < 8; ++i)
+    m.vertices.row(i) << ((i & 1) ? hi.x() : lo.x()), ((i & 2) ? hi.y() : lo.y()),
+        ((i & 4) ? hi.z() : lo.z());
+  m.faces.resize(12, 3);
+  m.faces << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4,
+      6, 1, 3, 5, 3, 7, 5;
+  return m;
+}
+
+// 3c's push out: a box behind the hand holds its far side 6 mm deep, while the depth map holds
+// the visible side where it is. One pass of 3c's weights leaves it deeper than 2 mm; the extra
+// passes, L_pen heavier each time, bring it out.
+TEST(HandRefinement, ExtraPassesWithAHeavierPenetrationTermPushTheHandOut) {
+  Scene scene;
+  scene.with_keypoints = true;
+  const Eigen::RowVector3f lo = scene.truth_vertices.colwise().minCoeff(),
+                           hi = scene.truth_vertices.colwise().maxCoeff();
+  const ObjectMesh box = box_mesh({lo.x() - 0.05f, lo.y() - 0.05f, hi.z() - 0.006f},
+                                  {hi.x() + 0.05f, hi.y() + 0.05f, hi.z() + 0.1f});
+  ASSERT_NEAR(penetration_depth_cm(scene.truth_vertices, box), 0.6, 0.01);
+  HandRefinementInputs in = scene.inputs(&scene.depth);
+  in.object = &box;
+  in.object_points = sample_surface_points(box, 3000, 1).points_m();
+  HandRefinementSettings pass;  // 3c's (recon_systems.hpp)
+  pass.iterations = 20;
+  pass.icp_weight = 0;
+  pass.physics.penetration = 1000;
+  pass.depth_weight = 100;
+  ManoParams one = scene.truth, three = scene.truth;
+  const PushOutReport r1 = push_out_in_image(in, one, pass, 0, 10, 0.002);
+  const PushOutReport r3 = push_out_in_image(in, three, pass, 2, 10, 0.002);
+  std::printf("push out: one pass %.2f mm deep; %d passes %.2f mm deep\n", r1.depth_m * 1e3,
+              r3.passes, r3.depth_m * 1e3);
+  EXPECT_EQ(r1.passes, 1);
+  EXPECT_GT(r1.depth_m, 0.002);
+  EXPECT_GT(r3.passes, 1);
+  EXPECT_LE(r3.depth_m, 0.002);
+  EXPECT_NEAR(r3.depth_m, penetration_depth_cm(pose_hand(scene.model, three).vertices, box) * 0.01,
+              1e-9);
+  in.object = nullptr;
+  EXPECT_THROW(push_out_in_image(in, three, pass, 2, 10, 0.002), std::invalid_argument);
 }
 
 }  // namespace
