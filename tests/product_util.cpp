@@ -111,6 +111,18 @@ void fill_every_component(EntityRecord& e, std::uint64_t seed) {
   e.emplace(p);
 }
 
+ObjectMesh box_mesh(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+  ObjectMesh m;
+  m.vertices.resize(8, 3);
+  for (int i = 0; i < 8; ++i)
+    m.vertices.row(i) << ((i & 1) ? hi.x() : lo.x()), ((i & 2) ? hi.y() : lo.y()),
+        ((i & 4) ? hi.z() : lo.z());
+  m.faces.resize(12, 3);
+  m.faces << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4,
+      6, 1, 3, 5, 3, 7, 5;
+  return m;
+}
+
 ObjectMesh sphere_mesh(double radius, int levels) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   std::vector<std::array<double, 3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},

@@ -19,7 +19,9 @@ void fill_every_component(EntityRecord& e, std::uint64_t seed);
 // A closed triangle mesh of a sphere centred at the origin (icosahedron subdivided `levels`
 // times, outward faces), radius in m.
 ObjectMesh sphere_mesh(double radius_m, int levels);
-// The same, written as an OBJ file.
+// An axis-aligned box from lo to hi (metres): 8 vertices, 12 outward counter-clockwise faces.
+ObjectMesh box_mesh(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi);
+// The sphere, written as an OBJ file.
 void write_sphere_obj(const std::string& path, double radius_m, int levels);
 
 // An object store as import-meshes makes it, at dir/objects, from dir/meshes/ball.obj (a sphere

@@ -83,6 +83,17 @@ double bilinear_depth(const cv::Mat& D, double x, double y, double* dx, double* 
   return (1 - fy) * ((1 - fx) * i00 + fx * i10) + fy * ((1 - fx) * i01 + fx * i11);
 }
 
+// Camera-frame points (N, 3) to pixels; points at or behind the camera are held at z = 1e-6.
+Points2d project(const PointsXd& X, const ObjectPose& pose) {
+  Points2d u(X.rows(), 2);
+  for (Eigen::Index k = 0; k < X.rows(); ++k) {
+    const double z = std::max(X(k, 2), 1e-6);
+    u(k, 0) = pose.focal_px * X(k, 0) / z + pose.cx;
+    u(k, 1) = pose.focal_px * X(k, 1) / z + pose.cy;
+  }
+  return u;
+}
+
 }  // namespace
 
 double camera_alignment_loss(const PointsXd& c, const AlignmentObservations& obs,
@@ -92,14 +103,9 @@ double camera_alignment_loss(const PointsXd& c, const AlignmentObservations& obs
   const cv::Mat& mask = *obs.mask;
   const Eigen::Index n = c.rows();
   PointsXd X = (c * pose.R.transpose()).rowwise() + pose.t.transpose();
-  Points2d u(n, 2);
+  const Points2d u = project(X, pose);
   std::vector<char> front(static_cast<std::size_t>(n));
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const double z = std::max(X(k, 2), 1e-6);
-    front[static_cast<std::size_t>(k)] = X(k, 2) > 1e-6;
-    u(k, 0) = pose.focal_px * X(k, 0) / z + pose.cx;
-    u(k, 1) = pose.focal_px * X(k, 1) / z + pose.cy;
-  }
+  for (Eigen::Index k = 0; k < n; ++k) front[static_cast<std::size_t>(k)] = X(k, 2) > 1e-6;
   // dL/du from every image-space term, and dL/dz from depth.
   Points2d gu = Points2d::Zero(n, 2), g;
   Eigen::VectorXd gz = Eigen::VectorXd::Zero(n);
@@ -240,13 +246,7 @@ double measured_splat_edge_bias(const ObjectMesh& mesh, const PointsXd& points,
   rs.near_m = 1e-6;
   const cv::Mat hard = render(cam, {RenderMesh{&V, &mesh.faces}}, rs).mask;
   const PointsXd X = (points * pose.R.transpose()).rowwise() + pose.t.transpose();
-  Points2d u(X.rows(), 2);
-  for (Eigen::Index k = 0; k < X.rows(); ++k) {
-    const double z = std::max(X(k, 2), 1e-6);
-    u(k, 0) = pose.focal_px * X(k, 0) / z + pose.cx;
-    u(k, 1) = pose.focal_px * X(k, 1) / z + pose.cy;
-  }
-  const cv::Mat S = soft_silhouette(u, cv::Rect(0, 0, width, height), splat);
+  const cv::Mat S = soft_silhouette(project(X, pose), cv::Rect(0, 0, width, height), splat);
   const double soft_area = cv::countNonZero(S >= 0.5), hard_area = cv::countNonZero(hard);
   // The outline's length: its pixel contour simplified to a polygon within 1 px (a staircase's
   // own length runs 8 % long on an edge 17 degrees off the pixel grid).

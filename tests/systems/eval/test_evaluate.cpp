@@ -30,18 +30,6 @@ namespace {
 
 const std::string kHand = std::string(FREEHOI_SOURCE_DIR) + "/data/open/hand/right.glb";
 
-ObjectMesh box(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
-  ObjectMesh m;
-  m.vertices.resize(8, 3);
-  for (int i = 0; i < 8; ++i)
-    m.vertices.row(i) << ((i & 1) ? hi.x() : lo.x()), ((i & 2) ? hi.y() : lo.y()),
-        ((i & 4) ? hi.z() : lo.z());
-  m.faces.resize(12, 3);
-  m.faces << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4,
-      6, 1, 3, 5, 3, 7, 5;
-  return m;
-}
-
 TEST(Diversity, MatchesSklearnKMeansOnSeparatedClusters) {
   std::mt19937 rng(8);
   std::normal_distribution<double> n(0, 1);
@@ -97,8 +85,8 @@ TEST(Metrics, GraspTtaSurfaceVoxelPenetrationIsClosedForm) {
   // Hand: the same cube shifted 1 cm along x; the shell voxels with centres inside it are
   // the x = 3 layer (16) and the x = 2 layer's shell (12): 28 x 0.125 cm^3 = 3.5 cm^3 (the true
   // overlap is 4 cm^3: the convention underestimates, as the peers note).
-  const ObjectMesh object = box({0, 0, 0}, {0.02f, 0.02f, 0.02f});
-  const ObjectMesh hand = box({0.01f, 0, 0}, {0.03f, 0.02f, 0.02f});
+  const ObjectMesh object = test::box_mesh({0, 0, 0}, {0.02f, 0.02f, 0.02f});
+  const ObjectMesh hand = test::box_mesh({0.01f, 0, 0}, {0.03f, 0.02f, 0.02f});
   EXPECT_NEAR(penetration_volume_surface_voxels_cm3(hand, object, 5e-3), 3.5, 1e-9);
   EXPECT_NEAR(penetration_volume_cm3(hand, object, 1e-3), 4.0, 1e-9);
 }
@@ -129,7 +117,8 @@ TEST(Evaluate, TableValuesAreExactOnConstructedStores) {
     ClipMeta meta;
     meta.action_group = verbs[i];
     g.emplace(meta);
-    g.emplace(box({1, 1, 1}, {1.1f, 1.1f, 1.1f}));  // far away: no contact, no penetration
+    g.emplace(
+        test::box_mesh({1, 1, 1}, {1.1f, 1.1f, 1.1f}));  // far away: no contact, no penetration
     gt.push_back(std::move(g));
     // Prediction: the hand 1 mm along x; parts {thumb pad, index pad, middle pad}: IoU 2/4, F1 4/6.
     EntityRecord q(100 + i);

@@ -12,28 +12,15 @@
 namespace freehoi {
 namespace {
 
-// An axis-aligned box mesh, outward counter-clockwise faces.
-ObjectMesh box(Eigen::Vector3f lo, Eigen::Vector3f hi) {
-  ObjectMesh m;
-  m.vertices.resize(8, 3);
-  for (int i = 0; i < 8; ++i)
-    m.vertices.row(i) << (i & 1 ? hi.x() : lo.x()), (i & 2 ? hi.y() : lo.y()),
-        (i & 4 ? hi.z() : lo.z());
-  m.faces.resize(12, 3);
-  m.faces << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4,
-      6, 1, 3, 5, 3, 7, 5;
-  return m;
-}
-
 TEST(Metrics, TwoCubesOverlapByAKnownVolume) {
-  const ObjectMesh a = box({0, 0, 0}, {0.02f, 0.02f, 0.02f});
-  const ObjectMesh b = box({0.01f, 0, 0}, {0.03f, 0.02f, 0.02f});
+  const ObjectMesh a = test::box_mesh({0, 0, 0}, {0.02f, 0.02f, 0.02f});
+  const ObjectMesh b = test::box_mesh({0.01f, 0, 0}, {0.03f, 0.02f, 0.02f});
   EXPECT_NEAR(enclosed_volume_m3(a), 8e-6, 1e-12);
   // Overlap 1 x 2 x 2 cm = 4 cm^3; at 1 mm every cell centre is strictly inside or outside.
   EXPECT_NEAR(penetration_volume_cm3(a, b), 4.0, 1e-9);
   EXPECT_NEAR(penetration_volume_cm3(a, b, 2e-3), 4.0, 1e-9);
   EXPECT_NEAR(penetration_volume_cm3(a, a), 8.0, 1e-9);
-  const ObjectMesh far = box({0.05f, 0, 0}, {0.06f, 0.02f, 0.02f});
+  const ObjectMesh far = test::box_mesh({0.05f, 0, 0}, {0.06f, 0.02f, 0.02f});
   EXPECT_EQ(penetration_volume_cm3(a, far), 0.0);
 }
 
@@ -41,7 +28,7 @@ TEST(Metrics, SpherePushedIntoAPlaneByAKnownDepth) {
   test::TempDir dir;
   test::write_sphere_obj(dir / "s.obj", 0.01, 3);
   ObjectMesh sphere = load_mesh_file(dir / "s.obj", {});
-  const ObjectMesh slab = box({-0.05f, -0.05f, -0.05f}, {0.05f, 0.05f, 0.0f});
+  const ObjectMesh slab = test::box_mesh({-0.05f, -0.05f, -0.05f}, {0.05f, 0.05f, 0.0f});
   for (double depth : {0.003, 0.0055}) {
     ObjectMesh s = sphere;
     s.vertices.col(2).array() += static_cast<float>(0.01 - depth);
@@ -60,7 +47,7 @@ TEST(Metrics, SpherePushedIntoAPlaneByAKnownDepth) {
 }
 
 TEST(Metrics, SealClosesAnOpenBox) {
-  ObjectMesh open = box({0, 0, 0}, {0.02f, 0.02f, 0.02f});
+  ObjectMesh open = test::box_mesh({0, 0, 0}, {0.02f, 0.02f, 0.02f});
   open.faces.conservativeResize(10, 3);  // drop the x = max side (two triangles)
   std::size_t loops = 0;
   const ObjectMesh sealed = seal_mesh(open, &loops);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "product_util.hpp"
 #include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_model.hpp"
 #include "systems/mesh/sample_points.hpp"
@@ -132,19 +133,6 @@ TEST(HandRefinement, ADepthMapOfAnotherSizeIsRefused) {
                std::invalid_argument);
 }
 
-// An axis-aligned box (closed, outward faces), metres.
-ObjectMesh box_mesh(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
-  ObjectMesh m;
-  m.vertices.resize(8, 3);
-  for (int i = 0; i < 8; ++i)
-    m.vertices.row(i) << ((i & 1) ? hi.x() : lo.x()), ((i & 2) ? hi.y() : lo.y()),
-        ((i & 4) ? hi.z() : lo.z());
-  m.faces.resize(12, 3);
-  m.faces << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4,
-      6, 1, 3, 5, 3, 7, 5;
-  return m;
-}
-
 // 3c's push out: a box behind the hand holds its far side 6 mm deep, while the depth map holds
 // the visible side where it is. One pass of 3c's weights leaves it deeper than 2 mm; the extra
 // passes, L_pen heavier each time, bring it out.
@@ -153,8 +141,8 @@ TEST(HandRefinement, ExtraPassesWithAHeavierPenetrationTermPushTheHandOut) {
   scene.with_keypoints = true;
   const Eigen::RowVector3f lo = scene.truth_vertices.colwise().minCoeff(),
                            hi = scene.truth_vertices.colwise().maxCoeff();
-  const ObjectMesh box = box_mesh({lo.x() - 0.05f, lo.y() - 0.05f, hi.z() - 0.006f},
-                                  {hi.x() + 0.05f, hi.y() + 0.05f, hi.z() + 0.1f});
+  const ObjectMesh box = test::box_mesh({lo.x() - 0.05f, lo.y() - 0.05f, hi.z() - 0.006f},
+                                        {hi.x() + 0.05f, hi.y() + 0.05f, hi.z() + 0.1f});
   ASSERT_NEAR(penetration_depth_cm(scene.truth_vertices, box), 0.6, 0.01);
   HandRefinementInputs in = scene.inputs(&scene.depth);
   in.object = &box;
