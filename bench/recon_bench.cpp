@@ -1,12 +1,18 @@
 // Reconstruction figures (reconstruction issue): N synthetic clips (synth-clips with its
-// adapter files) through construct, then reconstruct on 1 and on 2 threads, timed; the
+// adapter files) through construct, then reconstruct on 1 and on 2 threads, timed in PAIRS
+// interleaved pairs (1 then 2 threads, then 2 then 1, ...: drift of a shared machine's speed
+// falls on both sides); the
 // recovery table (mean and median of each figure of recovery.hpp) of the reconstructed clips;
 // the process's peak resident memory; and, in the same run, the recovery of the paper's stage 3
 // (2 threads, hand_depth off: L_icp and the contact zone's ICP initialisation place the hand,
 // not the depth map) as its baseline. Usage:
-//   freehoi_recon_bench DIR N     prints one JSON object (and the table on stderr)
-// The timings exclude synth-clips and construct; "per_sample_s" is reconstruct's wall time on
-// one thread over the clips that reached it (construct's pairs).
+//   freehoi_recon_bench DIR N [PAIRS]   prints one JSON object (the tables on stderr);
+//                                        PAIRS defaults to 3
+// The timings exclude synth-clips and construct. "speedup_1_to_2" is the median over the pairs
+// of (1-thread wall time / 2-thread wall time), each pair's runs back to back; "per_sample_s"
+// is the median 1-thread wall time over the clips that reached reconstruct (construct's
+// pairs). A single pair on this 2-core VM gave 1.67x and 2.58x on one day: one run disturbed
+// is enough to move it, hence the pairs and the median.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -15,6 +21,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "components/catalog.hpp"
 #include "engine/store/store_reader.hpp"
@@ -26,14 +33,30 @@
 
 using namespace freehoi;
 
+namespace {
+
+// The median (the mean of the middle two for an even count); values is not empty.
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t m = values.size() / 2;
+  return values.size() % 2 ? values[m] : (values[m - 1] + values[m]) / 2;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::fprintf(stderr, "usage: freehoi_recon_bench DIR N\n");
+  if (argc < 3 || argc > 4) {
+    std::fprintf(stderr, "usage: freehoi_recon_bench DIR N [PAIRS]\n");
     return 2;
   }
   namespace fs = std::filesystem;
   const std::string dir = argv[1];
   const int n = std::stoi(argv[2]);
+  const int pairs = argc > 3 ? std::stoi(argv[3]) : 3;
+  if (n < 1 || pairs < 1) {
+    std::fprintf(stderr, "freehoi_recon_bench: N and PAIRS must be at least 1\n");
+    return 2;
+  }
   fs::remove_all(dir);
   SyntheticDatasetOptions syn;
   syn.out_dir = dir + "/clips";
@@ -51,14 +74,23 @@ int main(int argc, char** argv) {
   o.construct_store = con.store_dir;
   use_synthetic_clip_adapters(o, syn.out_dir);
   o.progress = false;
-  std::map<int, double> seconds;
+  std::map<int, std::vector<double>> seconds;  // threads -> wall time of each pair's run
+  std::vector<double> speedups;                // per pair: 1-thread / 2-thread
   std::size_t reconstructed = 0;
-  for (int threads : {1, 2}) {
-    o.threads = threads;
-    o.store_dir = dir + "/rec" + std::to_string(threads);
-    const auto t0 = std::chrono::steady_clock::now();
-    reconstructed = reconstruct(o).reconstructed;
-    seconds[threads] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (int pair = 0; pair < pairs; ++pair) {
+    const std::vector<int> order = pair % 2 == 0 ? std::vector<int>{1, 2} : std::vector<int>{2, 1};
+    for (int threads : order) {
+      o.threads = threads;
+      o.store_dir = dir + "/rec" + std::to_string(threads);
+      fs::remove_all(o.store_dir);
+      const auto t0 = std::chrono::steady_clock::now();
+      reconstructed = reconstruct(o).reconstructed;
+      seconds[threads].push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    speedups.push_back(seconds[1].back() / seconds[2].back());
+    std::fprintf(stderr, "pair %d: 1 thread %.1f s, 2 threads %.1f s, %.2fx\n", pair + 1,
+                 seconds[1].back(), seconds[2].back(), speedups.back());
   }
   o.hand_object.hand_depth = false;
   o.store_dir = dir + "/rec_paper_stage3";
@@ -75,10 +107,14 @@ int main(int argc, char** argv) {
       {"clips", n},
       {"paired", paired},
       {"reconstructed", reconstructed},
-      {"seconds_1_thread", seconds[1]},
-      {"seconds_2_threads", seconds[2]},
-      {"per_sample_s", seconds[1] / static_cast<double>(std::max<std::size_t>(1, paired))},
-      {"speedup_1_to_2", seconds[1] / seconds[2]},
+      {"pairs", pairs},
+      {"seconds_1_thread", median(seconds[1])},
+      {"seconds_2_threads", median(seconds[2])},
+      {"seconds_1_thread_runs", seconds[1]},
+      {"seconds_2_threads_runs", seconds[2]},
+      {"per_sample_s", median(seconds[1]) / static_cast<double>(std::max<std::size_t>(1, paired))},
+      {"speedup_1_to_2", median(speedups)},
+      {"speedup_pairs", speedups},
       {"peak_rss_mb", static_cast<double>(ru.ru_maxrss) / 1024.0},
       {"recovery", table.json()},
       {"reconstructed_paper_stage3", reconstructed_paper},
