@@ -1,5 +1,6 @@
 #include "product_util.hpp"
 
+#include <Eigen/Geometry>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -199,6 +200,20 @@ std::size_t construct_synthetic_clips(const TempDir& dir, SyntheticDatasetOption
   con.masks = "files";
   con.progress = false;
   return construct(con).paired;
+}
+
+double joint_angle_deg(const ManoParams& a, const ManoParams& b) {
+  auto rotation = [](const ManoParams& p, int j) {
+    const Eigen::Vector3d v(p.hand_pose[static_cast<std::size_t>(3 * j)],
+                            p.hand_pose[static_cast<std::size_t>(3 * j + 1)],
+                            p.hand_pose[static_cast<std::size_t>(3 * j + 2)]);
+    return v.norm() < 1e-12 ? Eigen::Matrix3d::Identity()
+                            : Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix();
+  };
+  double sum = 0;
+  for (int j = 0; j < 15; ++j)
+    sum += Eigen::AngleAxisd(rotation(a, j).transpose() * rotation(b, j)).angle();
+  return sum / 15 * 180 / M_PI;
 }
 
 }  // namespace freehoi::test

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "components/mano_params.hpp"
 #include "components/object_mesh.hpp"
 #include "engine/entity_record.hpp"
 #include "systems/synth/synthetic_clip.hpp"
@@ -21,6 +22,10 @@ void fill_every_component(EntityRecord& e, std::uint64_t seed);
 ObjectMesh sphere_mesh(double radius_m, int levels);
 // An axis-aligned box from lo to hi (metres): 8 vertices, 12 outward counter-clockwise faces.
 ObjectMesh box_mesh(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi);
+
+// Mean over the 15 finger joints of the angle between a's and b's rotations (axis-angle
+// hand_pose), degrees.
+double joint_angle_deg(const ManoParams& a, const ManoParams& b);
 // The sphere, written as an OBJ file.
 void write_sphere_obj(const std::string& path, double radius_m, int levels);
 

@@ -173,7 +173,8 @@ ManoParams flat_hand_facing(const HandModel& model, const PinholeCamera& cam,
 }
 
 KeypointFitReport fit_from_start(const HandModel& model, const PinholeCamera& cam,
-                                 HandObservation& obs, const KeypointFitOptions& o) {
+                                 HandObservation& obs, const KeypointFitOptions& o,
+                                 double pose_prior) {
   KeypointFitReport report;
   report.initial_rms_px = rms_px(model, cam, obs, o.min_confidence);
   std::array<double, 10> beta;
@@ -197,7 +198,7 @@ KeypointFitReport fit_from_start(const HandModel& model, const PinholeCamera& ca
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ReprojectionCost, 42, 45, 3, 3>(cost),
                            nullptr, pose.data(), rot.data(), transl.data());
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PosePriorCost, 45, 45>(
-                               new PosePriorCost{std::sqrt(o.pose_prior), pose}),
+                               new PosePriorCost{std::sqrt(pose_prior), pose}),
                            nullptr, pose.data());
   if (o.anatomy_px_per_rad > 0) {
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AnatomyCost, 45, 45>(
@@ -229,7 +230,7 @@ KeypointFitReport fit_from_start(const HandModel& model, const PinholeCamera& ca
 KeypointFitReport fit_hand_to_keypoints(const HandModel& model, const PinholeCamera& cam,
                                         HandObservation& obs, bool initialize,
                                         const KeypointFitOptions& o) {
-  if (!initialize) return fit_from_start(model, cam, obs, o);
+  if (!initialize) return fit_from_start(model, cam, obs, o, o.start_pose_prior);
   // Keypoints alone cannot tell a palm facing the camera from one facing away (the mirror
   // ambiguity of a projection): fit from both and keep the closer.
   KeypointFitReport best;
@@ -237,7 +238,7 @@ KeypointFitReport fit_hand_to_keypoints(const HandModel& model, const PinholeCam
   for (bool towards : {true, false}) {
     HandObservation trial = obs;
     trial.hand = flat_hand_facing(model, cam, obs, towards);
-    const KeypointFitReport r = fit_from_start(model, cam, trial, o);
+    const KeypointFitReport r = fit_from_start(model, cam, trial, o, o.flat_pose_prior);
     if (towards || r.final_rms_px < best.final_rms_px) best = r, best_hand = trial.hand;
   }
   obs.hand = best_hand;

@@ -22,9 +22,16 @@ namespace freehoi {
 
 struct KeypointFitOptions {
   int max_iterations = 100;
-  // Weight of |hand_pose - prior|^2 (rad^2) against pixel^2 residuals; the prior is the
-  // starting pose (a HaMeR initialization), or the flat hand when initializing.
-  double pose_prior = 1e-2;
+  // Weights of |hand_pose - prior|^2 (rad^2) against the pixel^2 residuals. Fitting from a
+  // given start (a HaMeR estimate), the prior is that pose: start_pose_prior weighs a 2 px
+  // keypoint error like 0.2 rad of one axis-angle component, about what synth-clips' noise
+  // is (keypoints 2 px; HaMeR-format hands 10 deg a joint, 5.8 deg a component). At 1e-2, the
+  // weight it had, the fit followed the keypoints' noise with the weakly seen joints: the
+  // thumb's first joint went from 10 to 28 deg off the truth on the bench's 24 clips, the
+  // joints 10 -> 7.9 deg mean; at 100, 6.7 and 4.0 deg (400: 6.6, 4.8). Initializing, the
+  // prior is the flat hand, which is no measurement: flat_pose_prior.
+  double start_pose_prior = 100;
+  double flat_pose_prior = 1e-2;
   // L_phy's anatomy limits (hand_physics.hpp) as residuals: this many pixels per radian beyond
   // a limit. Without them the fit followed the keypoints' noise by winding joints: on the 24
   // synthetic clips of bench/recon_bench.cpp half the fits had a joint at 4-34 rad of

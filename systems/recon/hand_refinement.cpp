@@ -28,7 +28,8 @@ nlohmann::json HandRefinementSettings::to_json() const {
           {"depth_weight", depth_weight},
           {"depth_visible_m", depth_visible_m},
           {"depth_outlier_m", depth_outlier_m},
-          {"depth_min_facing", depth_min_facing}};
+          {"depth_min_facing", depth_min_facing},
+          {"pose_prior_weight", pose_prior_weight}};
 }
 
 PushOutReport push_out_in_image(const HandRefinementInputs& in, ManoParams& hand,
@@ -215,6 +216,13 @@ Terms evaluate(const HandRefinementInputs& in, const HandRefinementSettings& s,
       if (with_gradient) gV.row(best) += s.icp_weight * 2 * d / nz;
     }
   }
+  // L_prior: the finger pose is x's segment 10..54 (pack_hand_parameters).
+  if (in.pose_prior && s.pose_prior_weight > 0)
+    for (int i = 0; i < 45; ++i) {
+      const double d = x[10 + i] - in.pose_prior->hand_pose[static_cast<std::size_t>(i)];
+      t.total += s.pose_prior_weight * d * d / 15;
+      if (with_gradient) t.gradient[10 + i] += s.pose_prior_weight * 2 * d / 15;
+    }
   // L_phy.
   if (surface && in.physics) {
     HoiScene scene;

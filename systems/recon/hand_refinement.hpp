@@ -2,6 +2,7 @@
 // object, in the interaction frame's camera (metres):
 //
 //   L_align = w_mask L_mask^H + w_j2d L_j2d + w_icp L_icp + L_phy [+ w_depth L_depth^H]
+//             [+ w_prior L_prior]
 //
 //   L_mask^H  the hand mask's coverage by the hand's splatted surface (soft_coverage_loss),
 //             the object occluding the hand: a point behind the object's visible surface at its
@@ -15,6 +16,11 @@
 //             distance (m^2) to the nearest hand vertex
 //   L_phy     the physical losses at the refiner's weights (refinement_loss.hpp): penetration
 //             (object inside test by ray parity), self-penetration, anatomy
+//   L_prior   optional: mean over the 15 joints of |theta_j - theta_j^0|^2 (rad^2), theta the
+//             axis-angle finger pose and theta^0 the initial estimate's (HaMeR's). freehoi's
+//             addition: the initial pose is a measurement too (synth-clips' noise is 10 deg a
+//             joint). Without it the weakly seen joints drift: Adam's steps are normalised, so
+//             a joint that no term holds moves its full step on any small gradient
 //   L_depth^H optional, with a metric depth map D (metres): mean over the hand's visible
 //             vertices v that project into the hand mask of (v_z - D(pixel of v))^2 (m^2).
 //             Visible: within depth_visible_m of the hand's own depth render at that pixel,
@@ -57,6 +63,7 @@ struct HandRefinementSettings {
   double depth_visible_m = 0.003;  // metres: a vertex this far behind the hand's front is hidden
   double depth_outlier_m = 0.02;   // metres: |v_z - D| beyond this is left out
   double depth_min_facing = 0.5;   // |cos| of the normal to the ray below this: rim, left out
+  double pose_prior_weight = 0;    // L_prior's weight (1 / rad^2); needs inputs.pose_prior
   nlohmann::json to_json() const;
 };
 
@@ -76,6 +83,9 @@ struct HandRefinementInputs {
   const ObjectMesh* object = nullptr;  // closed mesh in the camera frame, metres (optional)
   PointsXd object_points;              // (N, 3) camera frame, metres (penetration both ways)
   PointsXd contact_zone;               // (Z, 3) camera frame, metres (optional)
+  // Optional: the hand whose finger pose L_prior holds the refinement near (HaMeR's estimate);
+  // only its hand_pose is read. Must outlive the call.
+  const ManoParams* pose_prior = nullptr;
 };
 
 struct HandRefinementReport {

@@ -265,6 +265,7 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
                 {"final_pass_max_depth_m", set.final_pass_max_depth_m},
                 {"final_pass_extra", set.final_pass_extra},
                 {"final_pass_growth", set.final_pass_growth},
+                {"pose_prior_weight", set.pose_prior_weight},
                 {"contact_closing", set.closing.to_json()},
                 {"hand_thickness_m", set.scale.hand_thickness_m},
                 {"object_points", set.object_points},
@@ -290,12 +291,19 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     const ObjectPose& pose = placed.pose;
     PinholeCamera cam = hic.camera;
     cam.fx = cam.fy = pose.focal_px;  // the camera alignment's focal length
+    const bool metric_depth = set.depth_metric && !pair.depth.empty();
+    const bool use_hand_depth = metric_depth && set.hand_depth;
+    // The pose priors (recon_systems.hpp, pose_prior_weight) only where the depth map places
+    // the hand: on the paper's stage 3 they were measured worse.
+    KeypointFitOptions fit_options;
+    if (!use_hand_depth) fit_options.start_pose_prior = fit_options.flat_pose_prior;
+    const double prior = use_hand_depth ? set.pose_prior_weight : 0;
     // 3a: the hand fitted to independent 2D keypoints (OpenPose's), from its initialization
     // and near its pose; the mask then joins in the refinement.
     ManoParams hand = hic.observation.hand;
     if (hic.keypoints_independent) {
       HandObservation fit = hic.observation;
-      fit_hand_to_keypoints(*model, cam, fit, false);
+      fit_hand_to_keypoints(*model, cam, fit, false, fit_options);
       hand = fit.hand;
     }
     HandRefinementInputs in;
@@ -305,8 +313,10 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     in.hand_mask = &pair.hoi_hand_mask;
     in.keypoints = &hic.observation;
     in.unknown = &pair.hoi_object_mask;  // the object may hide the hand there
-    const bool metric_depth = set.depth_metric && !pair.depth.empty();
+    const ManoParams fitted = hand;      // L_prior's pose: 3a's fit (HaMeR's and the keypoints')
+    in.pose_prior = &fitted;
     HandRefinementSettings first = set.refinement;
+    first.pose_prior_weight = prior;
     first.physics.penetration = 0;
     first.icp_weight = 0;
     const HandRefinementReport r1 = refine_hand_in_image(in, hand, first);
@@ -358,7 +368,6 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     // The contact zone's ICP initialisation: the hand moved along its ray to meet the zone.
     // Not with the hand's depth from the map, which places it after 3b (measured without the
     // ICP: MPVPE 8.2 against 8.8 mm, PD 0 against 0.07 cm on the 24 clips of the bench).
-    const bool use_hand_depth = metric_depth && set.hand_depth;
     ContactZoneIcpResult icp;
     if (set.icp_init && !use_hand_depth) {
       icp = icp_contact_zone(pose_hand(*model, hand).vertices.cast<double>(), in.contact_zone,
@@ -368,26 +377,39 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     }
     // 3b: everything (with metric depth, no L_icp: the depth places the hand instead); then
     // the hand pushed out of whatever it still penetrates: with metric depth by 3c, the last
-    // L_align pass with L_depth^H, else by refine_hand, as in the demo.
-    HandRefinementSettings full = set.refinement;
-    if (use_hand_depth) full.icp_weight = 0;
-    const HandRefinementReport r2 = refine_hand_in_image(in, hand, full);
+    // L_align pass with L_depth^H, else by refine_hand, as in the demo. With L_prior's weight
+    // `prior`; returns false when 3c left the hand deeper than final_pass_max_depth_m.
+    const ManoParams before_3b = hand;
+    HandRefinementReport r2;
     HandDepthShift hand_shift;
-    if (use_hand_depth) {
+    PushOutReport push;
+    auto refine_and_push_out = [&](double prior) {
+      hand = before_3b;
+      HandRefinementSettings full = set.refinement;
+      full.pose_prior_weight = prior;
+      if (use_hand_depth) full.icp_weight = 0;
+      r2 = refine_hand_in_image(in, hand, full);
+      hand_shift = {};
+      push = {};
+      if (!use_hand_depth) return true;
       hand_shift = hand_depth_shift(cam, pose_hand(*model, hand).vertices, model->faces,
                                     pair.hoi_hand_mask, pair.depth);
       if (hand_shift.applied)
         for (int k = 0; k < 3; ++k) hand.transl[k] += static_cast<float>(hand_shift.move_m[k]);
-    }
-    bool pushed_blind = !use_hand_depth;
-    PushOutReport push;
-    if (use_hand_depth) {  // 3c
-      in.depth = &pair.depth;
-      push = push_out_in_image(in, hand, set.final_pass, set.final_pass_extra,
-                               set.final_pass_growth, set.final_pass_max_depth_m);
-      // Still deep inside: the image-blind push out after all.
-      pushed_blind = push.depth_m > set.final_pass_max_depth_m;
-    }
+      in.depth = &pair.depth;  // 3c
+      HandRefinementSettings last = set.final_pass;
+      last.pose_prior_weight = prior;
+      push = push_out_in_image(in, hand, last, set.final_pass_extra, set.final_pass_growth,
+                               set.final_pass_max_depth_m);
+      in.depth = nullptr;
+      return push.depth_m <= set.final_pass_max_depth_m;
+    };
+    bool pushed_out = refine_and_push_out(prior);
+    // The prior can hold a finger inside the object: 3b and 3c again without it.
+    const bool prior_dropped = use_hand_depth && !pushed_out && prior > 0;
+    if (prior_dropped) pushed_out = refine_and_push_out(0);
+    // Still deep inside (or no metric depth): the image-blind push out.
+    const bool pushed_blind = !use_hand_depth || !pushed_out;
     if (pushed_blind) refine_hand(*model, *physics, in_camera, in.object_points, hand);
     // L_phy's contact term: a hand that stops a few mm short of the object is pulled onto it.
     const ContactClosingResult closed_gap =
@@ -444,6 +466,7 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     q.set("hand_depth_pixels", hand_shift.pixels);
     q.set("push_out_without_image", pushed_blind ? 1.0 : 0.0);
     q.set("push_out_passes", push.passes);
+    q.set("pose_prior_dropped", prior_dropped ? 1.0 : 0.0);
     q.set("contact_closing_applied", closed_gap.applied ? 1.0 : 0.0);
     q.set("contact_closing_gap_before_mm", closed_gap.gap_before_m * 1e3);
     q.set("contact_closing_attracted", closed_gap.attracted);

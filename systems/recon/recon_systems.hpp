@@ -113,6 +113,16 @@ struct HandObjectSettings {
   double final_pass_max_depth_m = 0.002;
   int final_pass_extra = 2;
   double final_pass_growth = 10;
+  // L_prior's weight (1 / rad^2, hand_refinement.hpp) in every pass after 3a (the first, with
+  // the mask and keypoints only; 3b; 3c): the finger pose is held near 3a's fit, which holds
+  // HaMeR's pose and the keypoints together. When 3c then leaves the hand deeper than
+  // final_pass_max_depth_m, 3b and 3c run again without it (Quality pose_prior_dropped = 1),
+  // before refine_hand's push out. freehoi's addition; measured with 3a's start prior
+  // (hand_init.hpp) in docs/reconstruction.md, stage 3. Both priors only with hand_depth:
+  // without it (the paper's stage 3, L_icp placing the hand) 3a keeps the weak
+  // flat_pose_prior and L_prior is off. There they were measured worse (24 clips: contact IoU
+  // 0.30 -> 0.23, MPVPE 15.0 -> 15.8 mm, a clip 0.71 cm deep).
+  double pose_prior_weight = 0.1;
   // Last in stage 3: L_phy's contact term pulls a hand that stops short of the object onto it
   // (contact_closing.hpp).
   ContactClosingSettings closing;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "product_util.hpp"
 #include "systems/eval/metrics.hpp"
 #include "systems/physics/hand_physics.hpp"
 #include "systems/physics/losses.hpp"
@@ -135,47 +136,72 @@ TEST(HandInit, OpenPoseFileAndKeypointFit) {
   EXPECT_FALSE(read_openpose_file(dir / "none.json").has_value());
 }
 
+// A right hand whose fingers only bend (inside L_phy's anatomy limits): joint j bent by
+// bend0 + j * bend_step radians about its bend axis, seen by a 320 x 240 camera (focal 290 px).
+struct BentHand {
+  HandModel model = load_hand_model("builtin-right");
+  AnatomyLimits limits = anatomy_limits(model);
+  PinholeCamera cam;
+  ManoParams truth;
+  HandPose posed;
+
+  BentHand(double bend0, double bend_step, std::array<float, 3> global_rot,
+           std::array<float, 3> transl_m) {
+    cam.fx = cam.fy = 290;
+    cam.cx = 159.5, cam.cy = 119.5;
+    cam.width = 320, cam.height = 240;
+    for (int j = 1; j < 16; ++j) {
+      const Eigen::Vector3d aa =
+          limits.frame[static_cast<std::size_t>(j)].col(2) * (bend0 + bend_step * j);
+      for (int c = 0; c < 3; ++c)
+        truth.hand_pose[static_cast<std::size_t>(3 * (j - 1) + c)] = static_cast<float>(aa[c]);
+    }
+    truth.global_rot = global_rot;
+    truth.transl = transl_m;
+    posed = pose_hand(model, truth);
+  }
+
+  // The keypoints with 2.5 px of noise (confidence 1) and a start 10 degrees off per joint as
+  // HaMeR's are (10 / sqrt(3) degrees per axis-angle component), drawn with `seed`.
+  HandObservation observe(unsigned seed) const {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> px(0, 2.5), rad(0, 10 * M_PI / 180 / std::sqrt(3.0));
+    HandObservation obs;
+    obs.hand = truth;
+    for (auto& a : obs.hand.hand_pose) a += static_cast<float>(rad(rng));
+    for (int i = 0; i < 21; ++i) {
+      const Eigen::Vector3d x = posed.joints.row(i).cast<double>().transpose();
+      obs.keypoints(i, 0) = cam.fx * x.x() / x.z() + cam.cx + px(rng);
+      obs.keypoints(i, 1) = cam.fy * x.y() / x.z() + cam.cy + px(rng);
+      obs.confidence[static_cast<std::size_t>(i)] = 1;
+    }
+    return obs;
+  }
+};
+
 TEST(HandInit, TheKeypointFitKeepsTheJointsWithinTheirLimits) {
   // A hand whose fingers only bend (inside L_phy's anatomy limits), its keypoints with 2.5 px
   // of noise, fitted from a start 10 degrees off per joint as HaMeR's are. Without the limits
   // the fit follows the noise by turning the joints; with them it stays a hand.
-  const HandModel model = load_hand_model("builtin-right");
-  const AnatomyLimits limits = anatomy_limits(model);
-  PinholeCamera cam;
-  cam.fx = cam.fy = 290;
-  cam.cx = 159.5, cam.cy = 119.5;
-  cam.width = 320, cam.height = 240;
-  ManoParams truth;
-  for (int j = 1; j < 16; ++j) {
-    const Eigen::Vector3d aa = limits.frame[static_cast<std::size_t>(j)].col(2) * (0.3 + 0.02 * j);
-    for (int c = 0; c < 3; ++c)
-      truth.hand_pose[static_cast<std::size_t>(3 * (j - 1) + c)] = static_cast<float>(aa[c]);
-  }
-  truth.global_rot = {0.3f, 2.8f, 0.2f};
-  truth.transl = {0.02f, 0.0f, 0.42f};
-  const HandPose tp = pose_hand(model, truth);
+  const BentHand scene(0.3, 0.02, {0.3f, 2.8f, 0.2f}, {0.02f, 0.0f, 0.42f});
+  const HandModel& model = scene.model;
+  const PinholeCamera& cam = scene.cam;
+  const HandPose& tp = scene.posed;
   auto anatomy = [&](const ManoParams& h) {
     std::array<double, 45> p{};
     for (int i = 0; i < 45; ++i)
       p[static_cast<std::size_t>(i)] = h.hand_pose[static_cast<std::size_t>(i)];
-    return anatomy_loss(limits, p).value;
+    return anatomy_loss(scene.limits, p).value;
   };
-  ASSERT_LT(anatomy(truth), 1e-12);
-  std::mt19937 rng(7);
-  std::normal_distribution<double> px(0, 2.5), rad(0, 10 * M_PI / 180 / std::sqrt(3.0));
-  HandObservation obs;
-  obs.hand = truth;
-  for (auto& a : obs.hand.hand_pose) a += static_cast<float>(rad(rng));
-  for (int i = 0; i < 21; ++i) {
-    const Eigen::Vector3d x = tp.joints.row(i).cast<double>().transpose();
-    obs.keypoints(i, 0) = cam.fx * x.x() / x.z() + cam.cx + px(rng);
-    obs.keypoints(i, 1) = cam.fy * x.y() / x.z() + cam.cy + px(rng);
-    obs.confidence[static_cast<std::size_t>(i)] = 1;
-  }
-  KeypointFitOptions free;
+  ASSERT_LT(anatomy(scene.truth), 1e-12);
+  const HandObservation obs = scene.observe(7);
+  // Both with the weak start prior, so that the limits alone hold the joints here (the start
+  // prior's own test is below).
+  KeypointFitOptions limited, free;
+  limited.start_pose_prior = free.start_pose_prior = 1e-2;
   free.anatomy_px_per_rad = 0;
   HandObservation a = obs, b = obs;
-  fit_hand_to_keypoints(model, cam, a, false);
+  fit_hand_to_keypoints(model, cam, a, false, limited);
   fit_hand_to_keypoints(model, cam, b, false, free);
   auto max_angle = [](const ManoParams& h) {
     double m = 0;
@@ -195,6 +221,33 @@ TEST(HandInit, TheKeypointFitKeepsTheJointsWithinTheirLimits) {
   EXPECT_LE(max_angle(b.hand), M_PI + 1e-6);
   EXPECT_LT(anatomy(a.hand), 0.1 * anatomy(b.hand));
   EXPECT_LT(err_a, err_b);
+}
+
+TEST(HandInit, TheStartPriorKeepsTheJointsTheKeypointsBarelySeeNearTheStart) {
+  // The same kind of scene, four draws of the noise. A joint's rotation about its own bone (and
+  // the thumb's first joint) barely moves a keypoint: with the weak prior the fit turns such
+  // joints to follow the noise; the start prior keeps them nearer the truth.
+  const BentHand scene(0.2, 0.03, {0.2f, 2.9f, 0.1f}, {0.01f, 0.01f, 0.40f});
+  const HandModel& model = scene.model;
+  const PinholeCamera& cam = scene.cam;
+  double weak_sum = 0, held_sum = 0, start_sum = 0;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const HandObservation obs = scene.observe(seed);
+    KeypointFitOptions weak;
+    weak.start_pose_prior = 1e-2;
+    HandObservation a = obs, b = obs;
+    const KeypointFitReport ra = fit_hand_to_keypoints(model, cam, a, false, weak);
+    const KeypointFitReport rb = fit_hand_to_keypoints(model, cam, b, false);  // the default
+    EXPECT_LT(rb.final_rms_px, rb.initial_rms_px);  // it still fits the keypoints
+    EXPECT_LT(ra.final_rms_px, rb.final_rms_px);    // the weak prior follows them closer
+    start_sum += test::joint_angle_deg(obs.hand, scene.truth);
+    weak_sum += test::joint_angle_deg(a.hand, scene.truth);
+    held_sum += test::joint_angle_deg(b.hand, scene.truth);
+  }
+  std::printf("joint error, mean of 4 scenes: start %.2f deg, weak prior %.2f, start prior %.2f\n",
+              start_sum / 4, weak_sum / 4, held_sum / 4);
+  EXPECT_LT(held_sum, 0.8 * weak_sum);
+  EXPECT_LT(held_sum, start_sum);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // its true place, the refinement started with the hand moved back along its ray.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "product_util.hpp"
@@ -165,6 +166,61 @@ TEST(HandRefinement, ExtraPassesWithAHeavierPenetrationTermPushTheHandOut) {
               1e-9);
   in.object = nullptr;
   EXPECT_THROW(push_out_in_image(in, three, pass, 2, 10, 0.002), std::invalid_argument);
+}
+
+// L_prior: its value in closed form at the start, and alone it brings the fingers to its pose.
+TEST(HandRefinement, ThePosePriorIsItsClosedFormAndPullsTheFingersToItsPose) {
+  Scene scene;
+  ManoParams start = scene.truth;  // the fingers 0.1 rad off per component, deterministic
+  double sum_sq = 0;
+  for (int i = 0; i < 45; ++i) {
+    const double d = 0.1 * std::sin(1.3 * i + 0.4);
+    start.hand_pose[static_cast<std::size_t>(i)] += static_cast<float>(d);
+    sum_sq += static_cast<double>(static_cast<float>(d)) * static_cast<float>(d);
+  }
+  HandRefinementInputs in = scene.inputs(nullptr);
+  in.pose_prior = &scene.truth;
+  HandRefinementSettings only_prior;
+  only_prior.mask_weight = 0;  // no keypoints, no object, no depth: L_prior alone
+  only_prior.pose_prior_weight = 0.1;
+  ManoParams hand = start;
+  const HandRefinementReport r = refine_hand_in_image(in, hand, only_prior);
+  EXPECT_NEAR(r.initial_loss, 0.1 * sum_sq / 15, 1e-9);
+  EXPECT_LT(test::joint_angle_deg(hand, scene.truth),
+            0.2 * test::joint_angle_deg(start, scene.truth));
+  EXPECT_LT(r.final_loss, 0.05 * r.initial_loss);
+  // Without a pose to hold, or at weight 0, the term is not there.
+  in.pose_prior = nullptr;
+  ManoParams unheld = start;
+  EXPECT_EQ(refine_hand_in_image(in, unheld, only_prior).initial_loss, 0.0);
+}
+
+// With the image terms: the fingers start 10 degrees a joint off the truth (HaMeR's noise) and
+// the prior holds the start. The mask and the keypoints see some joints well and others barely:
+// without the prior, Adam's normalised steps turn the barely seen ones as far as the seen ones.
+TEST(HandRefinement, ThePosePriorKeepsTheBarelySeenJointsFromDrifting) {
+  Scene scene;
+  scene.with_keypoints = true;
+  ManoParams start = scene.truth;
+  for (int j = 0; j < 15; ++j) {
+    const Eigen::Vector3d axis =
+        Eigen::Vector3d(std::sin(2.1 * j + 0.5), std::cos(1.7 * j), std::sin(0.9 * j + 2))
+            .normalized();
+    for (int c = 0; c < 3; ++c)
+      start.hand_pose[static_cast<std::size_t>(3 * j + c)] +=
+          static_cast<float>(10 * M_PI / 180 * axis[c]);
+  }
+  HandRefinementInputs in = scene.inputs(nullptr);
+  in.pose_prior = &start;
+  HandRefinementSettings free, held;  // the refinement's r1 pass: mask and keypoints
+  held.pose_prior_weight = 0.1;
+  ManoParams a = start, b = start;
+  refine_hand_in_image(in, a, free);
+  refine_hand_in_image(in, b, held);
+  std::printf("joints off the truth: start %.2f deg; refined %.2f without the prior, %.2f with\n",
+              test::joint_angle_deg(start, scene.truth), test::joint_angle_deg(a, scene.truth),
+              test::joint_angle_deg(b, scene.truth));
+  EXPECT_LT(test::joint_angle_deg(b, scene.truth), test::joint_angle_deg(a, scene.truth));
 }
 
 }  // namespace
