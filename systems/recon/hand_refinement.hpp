@@ -17,10 +17,11 @@
 //   L_phy     the physical losses at the refiner's weights (refinement_loss.hpp): penetration
 //             (object inside test by ray parity), self-penetration, anatomy
 //   L_prior   optional: mean over the 15 joints of |theta_j - theta_j^0|^2 (rad^2), theta the
-//             axis-angle finger pose and theta^0 the initial estimate's (HaMeR's). freehoi's
-//             addition: the initial pose is a measurement too (synth-clips' noise is 10 deg a
-//             joint). Without it the weakly seen joints drift: Adam's steps are normalised, so
-//             a joint that no term holds moves its full step on any small gradient
+//             axis-angle finger pose and theta^0 a given one (the hand-object system gives 3a's
+//             fit of HaMeR's pose to the keypoints). freehoi's addition: that pose is a
+//             measurement too (synth-clips' noise is 10 deg a joint). Without it the weakly
+//             seen joints drift: Adam's steps are normalised, so a joint that no term holds
+//             moves its full step on any small gradient
 //   L_depth^H optional, with a metric depth map D (metres): mean over the hand's visible
 //             vertices v that project into the hand mask of (v_z - D(pixel of v))^2 (m^2).
 //             Visible: within depth_visible_m of the hand's own depth render at that pixel,
@@ -83,8 +84,8 @@ struct HandRefinementInputs {
   const ObjectMesh* object = nullptr;  // closed mesh in the camera frame, metres (optional)
   PointsXd object_points;              // (N, 3) camera frame, metres (penetration both ways)
   PointsXd contact_zone;               // (Z, 3) camera frame, metres (optional)
-  // Optional: the hand whose finger pose L_prior holds the refinement near (HaMeR's estimate);
-  // only its hand_pose is read. Must outlive the call.
+  // Optional: the hand whose finger pose L_prior holds the refinement near (the hand-object
+  // system passes 3a's fit); only its hand_pose is read. Must outlive the call.
   const ManoParams* pose_prior = nullptr;
 };
 

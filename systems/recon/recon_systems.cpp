@@ -377,16 +377,16 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     }
     // 3b: everything (with metric depth, no L_icp: the depth places the hand instead); then
     // the hand pushed out of whatever it still penetrates: with metric depth by 3c, the last
-    // L_align pass with L_depth^H, else by refine_hand, as in the demo. With L_prior's weight
-    // `prior`; returns false when 3c left the hand deeper than final_pass_max_depth_m.
+    // L_align pass with L_depth^H, else by refine_hand, as in the demo. With L_prior at
+    // prior_weight; returns false when 3c left the hand deeper than final_pass_max_depth_m.
     const ManoParams before_3b = hand;
     HandRefinementReport r2;
     HandDepthShift hand_shift;
     PushOutReport push;
-    auto refine_and_push_out = [&](double prior) {
+    auto refine_and_push_out = [&](double prior_weight) {
       hand = before_3b;
       HandRefinementSettings full = set.refinement;
-      full.pose_prior_weight = prior;
+      full.pose_prior_weight = prior_weight;
       if (use_hand_depth) full.icp_weight = 0;
       r2 = refine_hand_in_image(in, hand, full);
       hand_shift = {};
@@ -398,7 +398,7 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
         for (int k = 0; k < 3; ++k) hand.transl[k] += static_cast<float>(hand_shift.move_m[k]);
       in.depth = &pair.depth;  // 3c
       HandRefinementSettings last = set.final_pass;
-      last.pose_prior_weight = prior;
+      last.pose_prior_weight = prior_weight;
       push = push_out_in_image(in, hand, last, set.final_pass_extra, set.final_pass_growth,
                                set.final_pass_max_depth_m);
       in.depth = nullptr;
