@@ -1,8 +1,8 @@
 // Reconstruction figures (reconstruction issue): N synthetic clips (synth-clips with its
 // adapter files) through construct, then reconstruct on 1 and on 2 threads, timed in PAIRS
 // interleaved pairs (1 then 2 threads, then 2 then 1, ...: drift of a shared machine's speed
-// falls on both sides); the
-// recovery table (mean and median of each figure of recovery.hpp) of the reconstructed clips;
+// falls on both sides); the recovery table (mean and median of each figure of recovery.hpp)
+// of the reconstructed clips;
 // the process's peak resident memory; and, in the same run, the recovery of the paper's stage 3
 // (2 threads, hand_depth off: L_icp and the contact zone's ICP initialisation place the hand,
 // not the depth map) as its baseline. Usage:
@@ -78,8 +78,8 @@ int main(int argc, char** argv) {
   std::vector<double> speedups;                // per pair: 1-thread / 2-thread
   std::size_t reconstructed = 0;
   for (int pair = 0; pair < pairs; ++pair) {
-    const std::vector<int> order = pair % 2 == 0 ? std::vector<int>{1, 2} : std::vector<int>{2, 1};
-    for (int threads : order) {
+    const int first = pair % 2 == 0 ? 1 : 2;
+    for (int threads : {first, 3 - first}) {
       o.threads = threads;
       o.store_dir = dir + "/rec" + std::to_string(threads);
       fs::remove_all(o.store_dir);

@@ -10,6 +10,7 @@
 #include "components/catalog.hpp"
 #include "graphs/construct.hpp"
 #include "graphs/import_meshes.hpp"
+#include "systems/hand/hand_forward.hpp"
 
 namespace freehoi::test {
 
@@ -203,12 +204,12 @@ std::size_t construct_synthetic_clips(const TempDir& dir, SyntheticDatasetOption
 }
 
 double joint_angle_deg(const ManoParams& a, const ManoParams& b) {
+  // The hand model's own axis-angle conversion (float -> double first).
   auto rotation = [](const ManoParams& p, int j) {
-    const Eigen::Vector3d v(p.hand_pose[static_cast<std::size_t>(3 * j)],
-                            p.hand_pose[static_cast<std::size_t>(3 * j + 1)],
-                            p.hand_pose[static_cast<std::size_t>(3 * j + 2)]);
-    return v.norm() < 1e-12 ? Eigen::Matrix3d::Identity()
-                            : Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix();
+    const std::array<double, 3> w{p.hand_pose[static_cast<std::size_t>(3 * j)],
+                                  p.hand_pose[static_cast<std::size_t>(3 * j + 1)],
+                                  p.hand_pose[static_cast<std::size_t>(3 * j + 2)]};
+    return hand_detail::rodrigues(w.data());
   };
   double sum = 0;
   for (int j = 0; j < 15; ++j)

@@ -189,7 +189,7 @@ TEST(HandRefinement, ThePosePriorIsItsClosedFormAndPullsTheFingersToItsPose) {
   EXPECT_LT(test::joint_angle_deg(hand, scene.truth),
             0.2 * test::joint_angle_deg(start, scene.truth));
   EXPECT_LT(r.final_loss, 0.05 * r.initial_loss);
-  // Without a pose to hold, or at weight 0, the term is not there.
+  // Without a pose to hold, the term is not there.
   in.pose_prior = nullptr;
   ManoParams unheld = start;
   EXPECT_EQ(refine_hand_in_image(in, unheld, only_prior).initial_loss, 0.0);
