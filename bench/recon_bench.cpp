@@ -11,9 +11,11 @@
 // The timings exclude synth-clips and construct. "speedup_1_to_2" is the median over the pairs
 // of (1-thread wall time / 2-thread wall time), each pair's runs back to back; "per_sample_s"
 // is the median 1-thread wall time over the clips that reached reconstruct (construct's
-// pairs). A single pair on this 2-core VM gave 1.67x and 2.58x on one day: one run disturbed
-// is enough to move it, hence the pairs and the median.
+// pairs); "cpu_seconds_*_runs" are each run's CPU time (user + system, all threads; on a VM
+// it also counts time the host took the core away). A single pair on this 2-core VM gave 1.67x
+// and 2.58x on one day: one run disturbed is enough to move it, hence the pairs and the median.
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -40,6 +42,14 @@ double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t m = values.size() / 2;
   return values.size() % 2 ? values[m] : (values[m - 1] + values[m]) / 2;
+}
+
+// The process's CPU time so far (user + system, seconds, all threads).
+double cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
 }
 
 }  // namespace
@@ -70,11 +80,17 @@ int main(int argc, char** argv) {
   con.masks = "files";
   con.progress = false;
   const std::size_t paired = construct(con).paired;
+  // The setup's files (3,000 PNGs, videos, the store) on disk before the first timed run. The
+  // first 1-thread run after the setup took 101-103 s of CPU against 81 s for the others, in
+  // two runs of this bench (2026-12-21, the same results to the digit), with synth-clips and
+  // construct in this process or in a child; with this sync, 80.9 s.
+  sync();
   ReconstructOptions o;
   o.construct_store = con.store_dir;
   use_synthetic_clip_adapters(o, syn.out_dir);
   o.progress = false;
   std::map<int, std::vector<double>> seconds;  // threads -> wall time of each pair's run
+  std::map<int, std::vector<double>> cpu;      // threads -> CPU time of each pair's run
   std::vector<double> speedups;                // per pair: 1-thread / 2-thread
   std::size_t reconstructed = 0;
   for (int pair = 0; pair < pairs; ++pair) {
@@ -84,13 +100,17 @@ int main(int argc, char** argv) {
       o.store_dir = dir + "/rec" + std::to_string(threads);
       fs::remove_all(o.store_dir);
       const auto t0 = std::chrono::steady_clock::now();
+      const double cpu0 = cpu_seconds();
       reconstructed = reconstruct(o).reconstructed;
       seconds[threads].push_back(
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      cpu[threads].push_back(cpu_seconds() - cpu0);
     }
     speedups.push_back(seconds[1].back() / seconds[2].back());
-    std::fprintf(stderr, "pair %d: 1 thread %.1f s, 2 threads %.1f s, %.2fx\n", pair + 1,
-                 seconds[1].back(), seconds[2].back(), speedups.back());
+    std::fprintf(stderr,
+                 "pair %d: 1 thread %.1f s (CPU %.1f s), 2 threads %.1f s (CPU %.1f s), %.2fx\n",
+                 pair + 1, seconds[1].back(), cpu[1].back(), seconds[2].back(), cpu[2].back(),
+                 speedups.back());
   }
   o.hand_object.hand_depth = false;
   o.store_dir = dir + "/rec_paper_stage3";
@@ -112,6 +132,8 @@ int main(int argc, char** argv) {
       {"seconds_2_threads", median(seconds[2])},
       {"seconds_1_thread_runs", seconds[1]},
       {"seconds_2_threads_runs", seconds[2]},
+      {"cpu_seconds_1_thread_runs", cpu[1]},
+      {"cpu_seconds_2_threads_runs", cpu[2]},
       {"per_sample_s", median(seconds[1]) / static_cast<double>(std::max<std::size_t>(1, paired))},
       {"speedup_1_to_2", median(speedups)},
       {"speedup_pairs", speedups},
