@@ -725,6 +725,11 @@ int main(int argc, char** argv) {
       "spinning the bundled meshes on a tiled table in front of OpenCV's sample photos)");
   synth_cmd->add_option("--out", syn.out_dir, "output directory (default out/synthetic-clips)");
   synth_cmd->add_option("--clips", syn.clips, "number of clips (default 12)");
+  synth_cmd
+      ->add_option("--first", syn.first_clip,
+                   "index of the first clip (default 0): clip i is the same whatever the "
+                   "first, so shards of one dataset can be written apart")
+      ->check(CLI::NonNegativeNumber);
   synth_cmd->add_option("--frames", syn.clip.frames, "frames per clip (default 48, 4 s at 12 fps)");
   synth_cmd->add_option(
       "--meshes", syn.mesh_files,

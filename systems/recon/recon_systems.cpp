@@ -406,7 +406,8 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     };
     bool pushed_out = refine_and_push_out(prior);
     // The prior can hold a finger inside the object: 3b and 3c again without it.
-    const bool prior_dropped = use_hand_depth && !pushed_out && prior > 0;
+    const bool prior_dropped =
+        use_hand_depth && !pushed_out && prior > 0 && set.drop_pose_prior_when_deep;
     if (prior_dropped) pushed_out = refine_and_push_out(0);
     // Still deep inside (or no metric depth): the image-blind push out.
     const bool pushed_blind = !use_hand_depth || !pushed_out;

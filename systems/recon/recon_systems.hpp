@@ -123,6 +123,7 @@ struct HandObjectSettings {
   // flat_pose_prior and L_prior is off. There they were measured worse (24 clips: contact IoU
   // 0.30 -> 0.23, MPVPE 15.0 -> 15.8 mm, a clip 0.71 cm deep).
   double pose_prior_weight = 0.1;
+  bool drop_pose_prior_when_deep = true;  // false: no second 3b and 3c without L_prior
   // Last in stage 3: L_phy's contact term pulls a hand that stops short of the object onto it
   // (contact_closing.hpp).
   ContactClosingSettings closing;

@@ -257,7 +257,8 @@ std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& 
   const int fourcc = o.video_extension == ".avi"   ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
                      : o.video_extension == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
                                                    : cv::VideoWriter::fourcc('v', 'p', '0', '9');
-  for (int i = 0; i < o.clips; ++i) {
+  if (o.first_clip < 0) throw std::invalid_argument("synthetic dataset: first_clip below 0");
+  for (int i = o.first_clip; i < o.first_clip + o.clips; ++i) {
     char id[32];
     std::snprintf(id, sizeof id, "synth-%05d", i);
     SyntheticClipSettings s = o.clip;

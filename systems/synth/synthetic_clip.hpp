@@ -62,6 +62,9 @@ struct SyntheticDatasetOptions {
   std::vector<std::string> background_files;  // photos (cycled)
   std::string hand = "builtin-right";
   int clips = 12;
+  // The first clip's index: clips first_clip .. first_clip + clips - 1 are written, each the
+  // same as in a run from 0 (a clip's randomness comes from its index and clip.seed only).
+  int first_clip = 0;
   SyntheticClipSettings clip;
   std::string video_extension = ".webm";  // .webm (VP9), .mp4 (MPEG-4) or .avi (MJPG)
   // The inputs of the reconstruction adapters (adapter_files.hpp): the object mesh in

@@ -168,7 +168,9 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   // With the metric depth maps placing the hand (hand_depth): 8.1 mm over these 4 clips
   // (2026-12-18; before it, 3 of them were reconstructed, at 8.0 mm). Under the sanitizers the
   // refinement is cut short, so only the ordering above is asserted there.
-  if (!FREEHOI_SANITIZED) EXPECT_LT(mpvpe_sum / recovered, 10.0);
+  if (!FREEHOI_SANITIZED) {
+    EXPECT_LT(mpvpe_sum / recovered, 10.0);
+  }
   // The DSC prompts for a VLM, one per reconstructed sample, and the split.
   const DscPromptsResult p = write_dsc_prompts(dir / "rec2", dir / "prompts");
   EXPECT_EQ(p.written, static_cast<std::size_t>(recovered));
@@ -216,6 +218,47 @@ TEST(Reconstruct, AnOpenMeshIsPlacedByTheSurfaceItShows) {
   const Recovery x = recovery_of(e, syn.out_dir, load_hand_model("builtin-right"));
   EXPECT_LT(x.translation_err, 0.03);  // the bound: 3 % of the object's distance
   EXPECT_LT(x.scale_err, 0.05);
+}
+
+// L_prior (hand_refinement.hpp) can hold a finger inside the object where 3c's push out cannot
+// free it: the bench's clip synth-00022 (a lift of the horse) ended 0.79 cm deep with the prior
+// kept (2026-12-21). 3b and 3c then run again without it (HandObjectSettings).
+TEST(Reconstruct, APosePriorThatHoldsAFingerInsideTheObjectIsDropped) {
+  if (FREEHOI_SANITIZED) GTEST_SKIP() << "release builds only";  // full-length refinement
+  test::TempDir dir;
+  SyntheticDatasetOptions syn;
+  syn.first_clip = 22;  // written alone, the same clip as in the bench's 24
+  syn.clips = 1;
+  syn.mesh_files = open_clip_meshes();
+  syn.background_files = {data_path("open/images/building.jpg"), data_path("open/images/home.jpg")};
+  ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
+  ReconstructOptions o;
+  o.construct_store = dir / "con";
+  use_synthetic_clip_adapters(o, syn.out_dir);
+  o.progress = false;
+  const HandModel model = load_hand_model("builtin-right");
+  auto run = [&](bool drop, double& pd_cm) {
+    o.hand_object.drop_pose_prior_when_deep = drop;
+    o.store_dir = dir / (drop ? "dropped" : "kept");
+    EXPECT_EQ(reconstruct(o).written, 1u);
+    StoreReader r(o.store_dir, component_catalog());
+    EntityRecord e;
+    r.read(r.ids().at(0), e);
+    EXPECT_EQ(e.find<ClipMeta>()->video_id, "synth-00022");
+    if (const auto* f = e.find<Failure>()) {
+      ADD_FAILURE() << f->system << ": " << f->message;
+      return -1.0;
+    }
+    pd_cm = recovery_of(e, syn.out_dir, model).pd_cm;
+    return e.find<Quality>()->get("pose_prior_dropped");
+  };
+  double pd_dropped = 0, pd_kept = 0;
+  EXPECT_EQ(run(true, pd_dropped), 1.0);
+  EXPECT_EQ(run(false, pd_kept), 0.0);
+  std::printf("synth-00022: PD %.2f cm with the prior dropped, %.2f cm with it kept\n", pd_dropped,
+              pd_kept);
+  EXPECT_LT(pd_dropped, 0.5);  // the bound
+  EXPECT_GT(pd_kept, 0.5);
 }
 
 }  // namespace

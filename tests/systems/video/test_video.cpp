@@ -583,5 +583,39 @@ TEST(Construct, SameStoreForOneAndTwoThreads) {
       << compared;
 }
 
+// A clip written alone (first_clip) is the clip of a run from 0: every file of its ground truth,
+// masks and adapter inputs equal byte for byte (the video's encoder is left out).
+TEST(SyntheticClips, AClipWrittenAloneIsTheSameClip) {
+  const auto& s = synth();
+  test::TempDir out;
+  SyntheticDatasetOptions o;
+  o.out_dir = out.path();
+  o.mesh_files = {kData + "meshes/bunny_viz.ply"};
+  o.background_files = {kData + "images/building.jpg", kData + "images/board.jpg"};
+  o.hand = kData + "hand/right.glb";
+  o.first_clip = 3;
+  o.clips = 1;
+  ASSERT_EQ(write_synthetic_dataset(o), std::vector<std::string>{"synth-00003"});
+  ASSERT_EQ(s.ids.at(3), "synth-00003");
+  auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  int compared = 0;
+  for (const auto& f : fs::recursive_directory_iterator(out.path())) {
+    const fs::path rel = fs::relative(f.path(), out.path());
+    const std::string top = rel.begin()->string();
+    if (!f.is_regular_file() || top == "videos" || top == "labels.json" || top == "boxes.json")
+      continue;
+    EXPECT_NE(rel.string().find("synth-00003"), std::string::npos) << rel;
+    ASSERT_TRUE(fs::exists(s.dir / rel.string())) << rel;
+    EXPECT_EQ(bytes(f.path()), bytes(s.dir / rel.string())) << rel;
+    ++compared;
+  }
+  EXPECT_GT(compared, 3 * o.clip.frames);  // the masks of every frame, at least
+  o.first_clip = -1;
+  EXPECT_THROW(write_synthetic_dataset(o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace freehoi
