@@ -467,6 +467,12 @@ void add_reconstruct_inputs(CLI::App* cmd, ReconstructOptions& rec) {
                   "HaMeR outputs: DIR/<video_id>.json (scripts/hamer-to-freehoi)");
   cmd->add_option("--keypoints", rec.keypoints_dir,
                   "OpenPose JSON: DIR/<video_id>/*_<frame>_keypoints.json");
+  cmd->add_option("--focal-px", rec.focal_px,
+                  "the camera's focal length, pixels: replaces HaMeR's scaled_focal_length "
+                  "(its crop convention, 5000/256 * max(W, H), not the camera's; the hand is "
+                  "moved to keep its image) and the keypoint fit's max(W, H). Camera alignment "
+                  "starts from the focal and barely moves it")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--depth", rec.depth_dir,
                   "optional metric depth maps: DIR/<video_id>/<frame>.png (16-bit mm) or .npy "
                   "(metres); they fix the object's metric scale and the hand's distance");

@@ -44,7 +44,11 @@ std::shared_ptr<const HandModel> add_reconstruct_systems(Scheduler& graph,
   graph.add(make_pair_images_system(o.depth_dir));
   graph.add(make_object_init_system(meshes));
   graph.add(make_elevation_system(o.elevation, o.object_scores));
-  graph.add(make_hand_init_system(model, {o.hands_dir, o.keypoints_dir}));
+  HandInitSettings hands;
+  hands.hamer_dir = o.hands_dir;
+  hands.keypoints_dir = o.keypoints_dir;
+  hands.focal_px = o.focal_px;
+  graph.add(make_hand_init_system(model, hands));
   graph.add(make_camera_alignment_system(o.alignment));
   graph.add(make_hand_object_system(model, o.hand_object));
   graph.add(make_contact_map_system());

@@ -246,4 +246,14 @@ KeypointFitReport fit_hand_to_keypoints(const HandModel& model, const PinholeCam
   return best;
 }
 
+void refocus_hand(const HandModel& model, HandObservation& obs, double focal_px) {
+  if (!(focal_px > 0) || !(obs.focal_px > 0))
+    throw std::invalid_argument("refocus_hand: focal lengths must be positive (" +
+                                std::to_string(obs.focal_px) + " px -> " +
+                                std::to_string(focal_px) + " px)");
+  const double z = pose_hand(model, obs.hand).joints.cast<double>().col(2).mean();
+  obs.hand.transl[2] += static_cast<float>(z * (focal_px / obs.focal_px - 1));
+  obs.focal_px = focal_px;
+}
+
 }  // namespace freehoi

@@ -58,4 +58,15 @@ KeypointFitReport fit_hand_to_keypoints(const HandModel& model, const PinholeCam
                                         HandObservation& obs, bool initialize,
                                         const KeypointFitOptions& options = {});
 
+// The observation re-expressed for the camera's focal length `focal_px` (pixels), from the
+// focal it was made with (obs.focal_px). HaMeR's scaled_focal_length is its crop convention,
+// 5000 / 256 * max(W, H) (6250 px at 320 x 240), not the camera's: with it, the hand lies
+// metres away, seen nearly orthographically. The hand moves along the camera's z only: its
+// mean joint's depth z becomes z * focal_px / obs.focal_px, x and y kept. Through the new focal
+// that joint projects to the pixel it did, and the hand's image keeps its size to first order
+// in (the hand's depth extent / z); the perspective it then shows is the new camera's.
+// obs.focal_px becomes focal_px. Throws std::invalid_argument when either focal is not
+// positive.
+void refocus_hand(const HandModel& model, HandObservation& obs, double focal_px);
+
 }  // namespace freehoi

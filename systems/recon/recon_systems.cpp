@@ -197,6 +197,7 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
       if (!set.hamer_dir.empty()) {
         out.observation = read_hamer_file(
             (fs::path(set.hamer_dir) / (meta.video_id + ".json")).string(), fp.hoi_frame);
+        if (set.focal_px > 0) refocus_hand(*model, out.observation, set.focal_px);
         out.camera.fx = out.camera.fy = out.observation.focal_px;
         if (keypoints) {
           out.observation.keypoints = keypoints->keypoints;
@@ -209,12 +210,14 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
     } catch (const std::exception& e) {
       throw ComponentError("ManoParams", e.what(), {{"frame", fp.hoi_frame}}, kPoseFailure);
     }
-    out.camera.fx = out.camera.fy = set.default_focal_factor * std::max(W, H);
+    out.camera.fx = out.camera.fy =
+        set.focal_px > 0 ? set.focal_px : set.default_focal_factor * std::max(W, H);
     fit_hand_to_keypoints(*model, out.camera, out.observation, true);
   });
   s.settings = {{"hamer_dir", set.hamer_dir},
                 {"keypoints_dir", set.keypoints_dir},
                 {"default_focal_factor", set.default_focal_factor},
+                {"focal_px", set.focal_px},
                 {"model", model->name}};
   return s;
 }

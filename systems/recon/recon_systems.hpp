@@ -56,6 +56,10 @@ struct HandInitSettings {
   // fitted to initialize (alone). At least one.
   std::string hamer_dir, keypoints_dir;
   double default_focal_factor = 1.0;  // without HaMeR: focal = factor * max(W, H)
+  // > 0: the camera's focal length (pixels), in place of HaMeR's scaled_focal_length (the
+  // hand refocused to it, refocus_hand) and of default_focal_factor. Camera alignment starts
+  // from it and barely moves it (docs/reconstruction.md).
+  double focal_px = 0;
 };
 System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandInitSettings& s);
 

@@ -261,5 +261,57 @@ TEST(Reconstruct, APosePriorThatHoldsAFingerInsideTheObjectIsDropped) {
   EXPECT_GT(pd_kept, 0.5);
 }
 
+// HaMeR's files as HaMeR writes them: scaled_focal_length is its crop convention, 5000 / 256 *
+// max(W, H) = 6250 px here, and pred_cam_t_full places the hand for that focal (metres away).
+// synth-clips writes the camera's focal; the file is rewritten so, the translation's depth
+// scaled with the focal (the hand's root keeps its pixel). With --focal-px the camera's focal
+// replaces it; without, the object lands metres away (on the bench's 24 clips, 2026-12-21:
+// 13 reconstructed, MPVPE 90.6 mm, against 24 and 3.0 mm with --focal-px).
+TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
+  if (FREEHOI_SANITIZED) GTEST_SKIP() << "release builds only";  // full-length refinement
+  test::TempDir dir;
+  SyntheticDatasetOptions syn;
+  syn.clips = 1;  // a push of the bunny
+  syn.mesh_files = open_clip_meshes();
+  syn.background_files = {data_path("open/images/building.jpg")};
+  ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
+  ReconstructOptions o;
+  o.construct_store = dir / "con";
+  use_synthetic_clip_adapters(o, syn.out_dir);
+  o.progress = false;
+  const std::string file = o.hands_dir + "/synth-00000.json";
+  nlohmann::json hamer = nlohmann::json::parse(std::ifstream(file));
+  double camera_focal = 0;
+  for (auto& f : hamer["frames"]) {
+    camera_focal = f["scaled_focal_length"].get<double>();
+    const double convention =
+        5000.0 / 256 * std::max(f["img_size"][0].get<int>(), f["img_size"][1].get<int>());
+    f["pred_cam_t_full"][2] = f["pred_cam_t_full"][2].get<double>() * convention / camera_focal;
+    f["scaled_focal_length"] = convention;
+  }
+  std::ofstream(file) << hamer.dump();
+  ASSERT_NEAR(camera_focal, 289.7, 0.1);  // synth-clips' camera
+  const HandModel model = load_hand_model("builtin-right");
+  auto mpvpe_mm = [&](double focal_px) {
+    o.focal_px = focal_px;
+    o.store_dir = dir / ("rec" + std::to_string(static_cast<int>(focal_px)));
+    EXPECT_EQ(reconstruct(o).written, 1u);
+    StoreReader r(o.store_dir, component_catalog());
+    EntityRecord e;
+    r.read(r.ids().at(0), e);
+    if (const auto* f = e.find<Failure>()) {
+      std::printf("focal %.1f px: %s, %s\n", focal_px, f->category.c_str(), f->message.c_str());
+      return -1.0;  // Pose Estimation Failure or Non-Interactive
+    }
+    return recovery_of(e, syn.out_dir, model).mpvpe_mm;
+  };
+  const double with = mpvpe_mm(camera_focal), without = mpvpe_mm(0);
+  std::printf("MPVPE %.1f mm with --focal-px, %.1f mm with HaMeR's focal (-1: failed)\n", with,
+              without);
+  EXPECT_GE(with, 0);
+  EXPECT_LT(with, 10.0);  // the bound
+  EXPECT_TRUE(without < 0 || without > 30) << without;
+}
+
 }  // namespace
 }  // namespace freehoi

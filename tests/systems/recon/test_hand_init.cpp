@@ -250,5 +250,47 @@ TEST(HandInit, TheStartPriorKeepsTheJointsTheKeypointsBarelySeeNearTheStart) {
   EXPECT_LT(held_sum, start_sum);
 }
 
+// HaMeR's focal (its crop convention: 6250 px for a 320 x 240 frame) and the camera's 290 px:
+// refocused, the hand's mean joint projects to the same pixel, its image keeps its size, and
+// refocusing back returns the hand.
+TEST(HandInit, RefocusingKeepsTheHandsImage) {
+  const BentHand scene(0.3, 0.02, {0.3f, 2.8f, 0.2f}, {0.02f, 0.01f, 0.40f});
+  auto image = [&](const HandObservation& o) {
+    const PointsXd j = pose_hand(scene.model, o.hand).joints.cast<double>();
+    PointsXd uv(j.rows() + 1, 3);
+    for (Eigen::Index i = 0; i <= j.rows(); ++i) {
+      // the joints, then their centroid, projected through o.focal_px
+      const Eigen::RowVector3d x = i < j.rows() ? Eigen::RowVector3d(j.row(i)) : j.colwise().mean();
+      uv.row(i) << o.focal_px * x.x() / x.z(), o.focal_px * x.y() / x.z(), x.z();
+    }
+    return uv;
+  };
+  auto spread_px = [](const PointsXd& uv) {  // rms distance of the joints from their mean
+    const Eigen::MatrixXd p = uv.topRows(21).leftCols(2);
+    return std::sqrt((p.rowwise() - p.colwise().mean()).rowwise().squaredNorm().mean());
+  };
+  HandObservation near;
+  near.hand = scene.truth;
+  near.focal_px = 290;
+  HandObservation far = near;
+  refocus_hand(scene.model, far, 6250);
+  EXPECT_EQ(far.focal_px, 6250);
+  const PointsXd a = image(near), b = image(far);
+  EXPECT_NEAR(b(21, 2) / a(21, 2), 6250.0 / 290, 1e-4);  // the centroid's depth, scaled
+  EXPECT_NEAR(b(21, 0), a(21, 0), 1e-3);                 // and its pixel kept
+  EXPECT_NEAR(b(21, 1), a(21, 1), 1e-3);
+  std::printf("joints' spread: %.2f px at 290 px, %.2f px refocused to 6250 px\n", spread_px(a),
+              spread_px(b));
+  EXPECT_NEAR(spread_px(b) / spread_px(a), 1.0, 0.02);
+  HandObservation back = far;
+  refocus_hand(scene.model, back, 290);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(back.hand.transl[static_cast<std::size_t>(k)],
+                near.hand.transl[static_cast<std::size_t>(k)], 2e-6);
+  EXPECT_THROW(refocus_hand(scene.model, back, 0), std::invalid_argument);
+  back.focal_px = 0;  // an observation with no focal cannot be refocused
+  EXPECT_THROW(refocus_hand(scene.model, back, 290), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace freehoi
