@@ -235,6 +235,7 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
 std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& o) {
   if (o.mesh_files.empty() || o.background_files.empty())
     throw std::invalid_argument("synthetic dataset: needs meshes and backgrounds");
+  if (o.first_clip < 0) throw std::invalid_argument("synthetic dataset: first_clip below 0");
   fs::create_directories(o.out_dir + "/videos");
   fs::create_directories(o.out_dir + "/gt");
   const HandModel model = load_hand_model(o.hand);
@@ -257,7 +258,6 @@ std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& 
   const int fourcc = o.video_extension == ".avi"   ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
                      : o.video_extension == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
                                                    : cv::VideoWriter::fourcc('v', 'p', '0', '9');
-  if (o.first_clip < 0) throw std::invalid_argument("synthetic dataset: first_clip below 0");
   for (int i = o.first_clip; i < o.first_clip + o.clips; ++i) {
     char id[32];
     std::snprintf(id, sizeof id, "synth-%05d", i);
