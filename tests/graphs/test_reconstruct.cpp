@@ -32,6 +32,25 @@
 namespace freehoi {
 namespace {
 
+// Reconstruct's options for the construct store that test::construct_synthetic_clips made in
+// `dir` from `syn`: synth-clips' adapter files, no progress line.
+ReconstructOptions synthetic_options(const test::TempDir& dir, const SyntheticDatasetOptions& syn) {
+  ReconstructOptions o;
+  o.construct_store = dir / "con";
+  use_synthetic_clip_adapters(o, syn.out_dir);
+  o.progress = false;
+  return o;
+}
+
+// Reconstructs a one-clip construct store into o.store_dir and reads its entity back.
+EntityRecord reconstruct_one(const ReconstructOptions& o) {
+  EXPECT_EQ(reconstruct(o).written, 1u);
+  StoreReader r(o.store_dir, component_catalog());
+  EntityRecord e;
+  r.read(r.ids().at(0), e);
+  return e;
+}
+
 TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   test::TempDir dir;
   SyntheticDatasetOptions syn;
@@ -40,10 +59,7 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   syn.background_files = {data_path("open/images/building.jpg"), data_path("open/images/home.jpg")};
   ASSERT_EQ(test::construct_synthetic_clips(dir, syn), static_cast<std::size_t>(syn.clips));
   setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
-  ReconstructOptions o;
-  o.construct_store = dir / "con";
-  use_synthetic_clip_adapters(o, syn.out_dir);
-  o.progress = false;
+  ReconstructOptions o = synthetic_options(dir, syn);
   if (FREEHOI_SANITIZED) {
     // Under ASan the optimisers run ~10x slower: fewer iterations keep this test to minutes;
     // it checks the wiring and the failure categories here, the figures are bench/'s.
@@ -205,15 +221,9 @@ TEST(Reconstruct, AnOpenMeshIsPlacedByTheSurfaceItShows) {
   syn.mesh_files = {data_path("open/meshes/cat.3ds")};
   syn.background_files = {data_path("open/images/building.jpg")};
   ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
-  ReconstructOptions o;
-  o.construct_store = dir / "con";
-  use_synthetic_clip_adapters(o, syn.out_dir);
-  o.progress = false;
+  ReconstructOptions o = synthetic_options(dir, syn);
   o.store_dir = dir / "rec";
-  ASSERT_EQ(reconstruct(o).written, 1u);
-  StoreReader r(dir / "rec", component_catalog());
-  EntityRecord e;
-  r.read(r.ids().at(0), e);
+  const EntityRecord e = reconstruct_one(o);
   if (const auto* f = e.find<Failure>()) FAIL() << f->system << ": " << f->message;
   const Recovery x = recovery_of(e, syn.out_dir, load_hand_model("builtin-right"));
   EXPECT_LT(x.translation_err, 0.03);  // the bound: 3 % of the object's distance
@@ -232,18 +242,12 @@ TEST(Reconstruct, APosePriorThatHoldsAFingerInsideTheObjectIsDropped) {
   syn.mesh_files = open_clip_meshes();
   syn.background_files = {data_path("open/images/building.jpg"), data_path("open/images/home.jpg")};
   ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
-  ReconstructOptions o;
-  o.construct_store = dir / "con";
-  use_synthetic_clip_adapters(o, syn.out_dir);
-  o.progress = false;
+  ReconstructOptions o = synthetic_options(dir, syn);
   const HandModel model = load_hand_model("builtin-right");
   auto run = [&](bool drop, double& pd_cm) {
     o.hand_object.drop_pose_prior_when_deep = drop;
     o.store_dir = dir / (drop ? "dropped" : "kept");
-    EXPECT_EQ(reconstruct(o).written, 1u);
-    StoreReader r(o.store_dir, component_catalog());
-    EntityRecord e;
-    r.read(r.ids().at(0), e);
+    const EntityRecord e = reconstruct_one(o);
     EXPECT_EQ(e.find<ClipMeta>()->video_id, "synth-00022");
     if (const auto* f = e.find<Failure>()) {
       ADD_FAILURE() << f->system << ": " << f->message;
@@ -275,10 +279,7 @@ TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
   syn.mesh_files = open_clip_meshes();
   syn.background_files = {data_path("open/images/building.jpg")};
   ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
-  ReconstructOptions o;
-  o.construct_store = dir / "con";
-  use_synthetic_clip_adapters(o, syn.out_dir);
-  o.progress = false;
+  ReconstructOptions o = synthetic_options(dir, syn);
   const std::string file = o.hands_dir + "/synth-00000.json";
   nlohmann::json hamer = nlohmann::json::parse(std::ifstream(file));
   double camera_focal = 0;
@@ -295,10 +296,7 @@ TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
   auto mpvpe_mm = [&](double focal_px) {
     o.focal_px = focal_px;
     o.store_dir = dir / ("rec" + std::to_string(static_cast<int>(focal_px)));
-    EXPECT_EQ(reconstruct(o).written, 1u);
-    StoreReader r(o.store_dir, component_catalog());
-    EntityRecord e;
-    r.read(r.ids().at(0), e);
+    const EntityRecord e = reconstruct_one(o);
     if (const auto* f = e.find<Failure>()) {
       std::printf("focal %.1f px: %s, %s\n", focal_px, f->category.c_str(), f->message.c_str());
       return -1.0;  // Pose Estimation Failure or Non-Interactive

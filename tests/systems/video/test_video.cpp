@@ -47,13 +47,18 @@ struct KeptDir {  // a directory that outlives the test process (unlike test::Te
 struct SynthSet {
   KeptDir dir;
   std::vector<std::string> ids;
+  // The set's objects, backgrounds and hand (its out_dir and clip count left to the caller).
+  static SyntheticDatasetOptions options() {
+    SyntheticDatasetOptions o;
+    o.mesh_files = {kData + "meshes/bunny_viz.ply"};
+    o.background_files = {kData + "images/building.jpg", kData + "images/board.jpg"};
+    o.hand = kData + "hand/right.glb";
+    return o;
+  }
   SynthSet() {
     dir.p = test::build_once("synth", [](const std::string& tmp) {
-      SyntheticDatasetOptions o;
+      SyntheticDatasetOptions o = options();
       o.out_dir = tmp;
-      o.mesh_files = {kData + "meshes/bunny_viz.ply"};
-      o.background_files = {kData + "images/building.jpg", kData + "images/board.jpg"};
-      o.hand = kData + "hand/right.glb";
       o.clips = 4;
       write_synthetic_dataset(o);
     });
@@ -588,11 +593,8 @@ TEST(Construct, SameStoreForOneAndTwoThreads) {
 TEST(SyntheticClips, AClipWrittenAloneIsTheSameClip) {
   const auto& s = synth();
   test::TempDir out;
-  SyntheticDatasetOptions o;
+  SyntheticDatasetOptions o = SynthSet::options();
   o.out_dir = out.path();
-  o.mesh_files = {kData + "meshes/bunny_viz.ply"};
-  o.background_files = {kData + "images/building.jpg", kData + "images/board.jpg"};
-  o.hand = kData + "hand/right.glb";
   o.first_clip = 3;
   o.clips = 1;
   ASSERT_EQ(write_synthetic_dataset(o), std::vector<std::string>{"synth-00003"});
