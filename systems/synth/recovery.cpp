@@ -59,6 +59,13 @@ ManoParams hand_of(const nlohmann::json& f) {
 
 }  // namespace
 
+double contact_iou(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  if (a.size() != b.size()) throw std::invalid_argument("contact_iou: maps of different sizes");
+  double inter = 0, uni = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) inter += a[i] && b[i], uni += a[i] || b[i];
+  return uni > 0 ? inter / uni : 0;
+}
+
 HandErrors hand_errors(const PointsXf& estimate_m, const PointsXf& truth_m,
                        const Eigen::Matrix3d& R_estimate, const Eigen::Vector3d& t_estimate,
                        const Eigen::Matrix3d& R_truth, const Eigen::Vector3d& t_truth) {
@@ -126,15 +133,14 @@ Recovery recovery_of(const EntityRecord& e, const std::string& dir, const HandMo
       (((canonical.vertices.cast<double>() * R_true.transpose()) * lambda_true).rowwise() +
        t_true.transpose())
           .cast<float>();
-  const ObjectPoints pts = sample_surface_points(true_obj, 3000, 1);
-  const PointsXd o = pts.points_m();
-  const ContactMapResult want = compute_contact_maps(o, truth.vertices.cast<double>());
-  if (const auto* cm = e.find<ContactMaps>(); cm && cm->hand.size() == want.hand.size()) {
-    double inter = 0, uni = 0;
-    for (std::size_t i = 0; i < want.hand.size(); ++i)
-      inter += cm->hand[i] && want.hand[i], uni += cm->hand[i] || want.hand[i];
-    r.contact_iou = uni > 0 ? inter / uni : 0;
-  }
+  const ContactMapResult want = compute_contact_maps(
+      sample_surface_points(true_obj, 3000, 1).points_m(), truth.vertices.cast<double>());
+  if (const auto* cm = e.find<ContactMaps>(); cm && cm->hand.size() == want.hand.size())
+    r.contact_iou = contact_iou(cm->hand, want.hand);
+  // The same true hand with a second sample of the surface: what the sampling alone moves.
+  const ContactMapResult again = compute_contact_maps(
+      sample_surface_points(true_obj, 3000, 2).points_m(), truth.vertices.cast<double>());
+  r.contact_iou_truth = contact_iou(again.hand, want.hand);
   const ObjectMesh sealed = seal_mesh(*mesh);
   const auto* hv = e.find<HandVertices>();
   if (hv) {
@@ -169,6 +175,7 @@ RecoveryTable recovery_table(const std::string& store_dir, const std::string& cl
       {"mpvpe_object_mm", &Recovery::mpvpe_object_mm},
       {"mpvpe_centred_mm", &Recovery::mpvpe_centred_mm},
       {"contact_iou", &Recovery::contact_iou},
+      {"contact_iou_truth", &Recovery::contact_iou_truth},
       {"pd_cm", &Recovery::pd_cm},
       {"pv_cm3", &Recovery::pv_cm3}};
   for (const auto& [name, field] : fields) {
@@ -214,6 +221,7 @@ nlohmann::json RecoveryTable::json() const {
                             {"mpvpe_object_mm", r.mpvpe_object_mm},
                             {"mpvpe_centred_mm", r.mpvpe_centred_mm},
                             {"contact_iou", r.contact_iou},
+                            {"contact_iou_truth", r.contact_iou_truth},
                             {"pd_cm", r.pd_cm},
                             {"pv_cm3", r.pv_cm3}});
   }
