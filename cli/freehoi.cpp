@@ -471,7 +471,9 @@ void add_reconstruct_inputs(CLI::App* cmd, ReconstructOptions& rec) {
                   "the camera's focal length, pixels: replaces HaMeR's scaled_focal_length "
                   "(its crop convention, 5000/256 * max(W, H), not the camera's; the hand is "
                   "moved to keep its image) and the keypoint fit's max(W, H). Camera alignment "
-                  "starts from the focal and barely moves it")
+                  "starts from the focal and barely moves it. Without it, a file whose focal "
+                  "is that convention is refocused to max(W, H), a guess (Quality "
+                  "hamer_focal_convention_replaced)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--depth", rec.depth_dir,
                   "optional metric depth maps: DIR/<video_id>/<frame>.png (16-bit mm) or .npy "

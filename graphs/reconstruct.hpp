@@ -33,6 +33,8 @@ struct ReconstructOptions {
   std::string keypoints_dir;  // OpenPose adapter
   std::string depth_dir;      // optional depth maps
   double focal_px = 0;        // > 0: the camera's focal length, pixels (HandInitSettings)
+  // HandInitSettings: a HaMeR file's crop-convention focal taken as unknown.
+  bool replace_hamer_convention = true;
   std::string object_scores;  // optional score file instead of the stand-in score
   std::string dsc_dir;        // optional VLM answers (dsc.hpp); "" = the rule-based DSC
   std::string hand = "builtin-right";

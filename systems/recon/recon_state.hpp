@@ -38,7 +38,9 @@ struct ObjectElevation {
 struct HandInCamera {
   HandObservation observation;
   bool keypoints_independent = false;  // its keypoints are not the initializer's own (OpenPose's)
-  PinholeCamera camera;                // intrinsics (the observation's focal), identity pose
+  // The HaMeR file's focal was HaMeR's crop convention, replaced (HandInitSettings).
+  bool hamer_convention_replaced = false;
+  PinholeCamera camera;  // intrinsics (the observation's focal), identity pose
 };
 
 // Stage 2's object in the camera frame (canonical units).

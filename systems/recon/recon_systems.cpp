@@ -197,7 +197,14 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
       if (!set.hamer_dir.empty()) {
         out.observation = read_hamer_file(
             (fs::path(set.hamer_dir) / (meta.video_id + ".json")).string(), fp.hoi_frame);
-        if (set.focal_px > 0) refocus_hand(*model, out.observation, set.focal_px);
+        double focal = set.focal_px;
+        const double convention = 5000.0 / 256 * std::max(W, H);  // HaMeR's crop convention
+        if (!(focal > 0) && set.replace_hamer_convention &&
+            std::abs(out.observation.focal_px - convention) <= 1e-3 * convention) {
+          focal = set.default_focal_factor * std::max(W, H);
+          out.hamer_convention_replaced = true;
+        }
+        if (focal > 0) refocus_hand(*model, out.observation, focal);
         out.camera.fx = out.camera.fy = out.observation.focal_px;
         if (keypoints) {
           out.observation.keypoints = keypoints->keypoints;
@@ -218,6 +225,7 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
                 {"keypoints_dir", set.keypoints_dir},
                 {"default_focal_factor", set.default_focal_factor},
                 {"focal_px", set.focal_px},
+                {"replace_hamer_convention", set.replace_hamer_convention},
                 {"model", model->name}};
   return s;
 }
@@ -455,6 +463,7 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     q.set("object_colour_agreement", elev.colour_agreement);
     q.set("camera_soft_iou", placed.soft_iou);
     q.set("focal_px", pose.focal_px);
+    q.set("hamer_focal_convention_replaced", hic.hamer_convention_replaced ? 1.0 : 0.0);
     q.set("metres_per_canonical_unit", lambda);
     q.set("scale_from_covered_pixels", scale.covered ? 1.0 : 0.0);
     q.set("hand_mask_iou_init", r1.initial_mask_iou);

@@ -60,6 +60,11 @@ struct HandInitSettings {
   // hand refocused to it, refocus_hand) and of default_focal_factor. Camera alignment starts
   // from it and barely moves it (docs/reconstruction.md).
   double focal_px = 0;
+  // Without focal_px, a HaMeR file whose scaled_focal_length is HaMeR's crop convention
+  // (5000/256 * max(W, H) of the frame, within 0.1 %) says nothing of the camera: its hand is
+  // refocused to default_focal_factor * max(W, H), the focal the keypoint fit assumes. Any
+  // other focal in the file is taken as the camera's.
+  bool replace_hamer_convention = true;
 };
 System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandInitSettings& s);
 

@@ -293,22 +293,34 @@ TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
   std::ofstream(file) << hamer.dump();
   ASSERT_NEAR(camera_focal, 289.7, 0.1);  // synth-clips' camera
   const HandModel model = load_hand_model("builtin-right");
-  auto mpvpe_mm = [&](double focal_px) {
+  // MPVPE (mm), -1 for a failed clip; `replaced`: the Quality that says the convention was.
+  auto mpvpe_mm = [&](double focal_px, bool replace, double* replaced = nullptr) {
     o.focal_px = focal_px;
-    o.store_dir = dir / ("rec" + std::to_string(static_cast<int>(focal_px)));
+    o.replace_hamer_convention = replace;
+    o.store_dir = dir / ("rec" + std::to_string(static_cast<int>(focal_px)) + (replace ? "r" : ""));
     const EntityRecord e = reconstruct_one(o);
     if (const auto* f = e.find<Failure>()) {
       std::printf("focal %.1f px: %s, %s\n", focal_px, f->category.c_str(), f->message.c_str());
       return -1.0;  // Pose Estimation Failure or Non-Interactive
     }
+    if (replaced) *replaced = e.find<Quality>()->get("hamer_focal_convention_replaced");
     return recovery_of(e, syn.out_dir, model).mpvpe_mm;
   };
-  const double with = mpvpe_mm(camera_focal), without = mpvpe_mm(0);
-  std::printf("MPVPE %.1f mm with --focal-px, %.1f mm with HaMeR's focal (-1: failed)\n", with,
-              without);
+  double replaced_with = -1, replaced_guess = -1;
+  const double with = mpvpe_mm(camera_focal, true, &replaced_with);
+  const double guess = mpvpe_mm(0, true, &replaced_guess);  // max(W, H) = 320 px: 10 % long
+  const double kept = mpvpe_mm(0, false);                   // HaMeR's 6250 px as the camera's
+  std::printf(
+      "MPVPE %.1f mm with --focal-px, %.1f mm with max(W, H), %.1f mm with HaMeR's focal "
+      "(-1: failed)\n",
+      with, guess, kept);
   EXPECT_GE(with, 0);
   EXPECT_LT(with, 10.0);  // the bound
-  EXPECT_TRUE(without < 0 || without > 30) << without;
+  EXPECT_EQ(replaced_with, 0.0);
+  EXPECT_GE(guess, 0);
+  EXPECT_LT(guess, 20.0);
+  EXPECT_EQ(replaced_guess, 1.0);
+  EXPECT_TRUE(kept < 0 || kept > 30) << kept;
 }
 
 }  // namespace
