@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -244,6 +245,10 @@ KeypointFitReport fit_hand_to_keypoints(const HandModel& model, const PinholeCam
   obs.hand = best_hand;
   obs.focal_px = cam.fx;
   return best;
+}
+
+double hamer_crop_focal_px(int width, int height) {
+  return 5000.0 / 256 * std::max(width, height);
 }
 
 void refocus_hand(const HandModel& model, HandObservation& obs, double focal_px) {

@@ -69,4 +69,7 @@ KeypointFitReport fit_hand_to_keypoints(const HandModel& model, const PinholeCam
 // positive.
 void refocus_hand(const HandModel& model, HandObservation& obs, double focal_px);
 
+// HaMeR's crop convention for a width x height frame: 5000 / 256 * max(W, H), pixels.
+double hamer_crop_focal_px(int width, int height);
+
 }  // namespace freehoi

@@ -26,6 +26,7 @@
 #include "systems/physics/refine_hand.hpp"
 #include "systems/recon/contact_closing.hpp"
 #include "systems/recon/hand_depth.hpp"
+#include "systems/recon/hand_init.hpp"
 #include "systems/recon/instantmesh_frame.hpp"
 #include "systems/recon/object_scale.hpp"
 #include "systems/recon/recon_state.hpp"
@@ -198,7 +199,7 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
         out.observation = read_hamer_file(
             (fs::path(set.hamer_dir) / (meta.video_id + ".json")).string(), fp.hoi_frame);
         double focal = set.focal_px;
-        const double convention = 5000.0 / 256 * std::max(W, H);  // HaMeR's crop convention
+        const double convention = hamer_crop_focal_px(W, H);
         if (!(focal > 0) && set.replace_hamer_convention &&
             std::abs(out.observation.focal_px - convention) <= 1e-3 * convention) {
           focal = set.default_focal_factor * std::max(W, H);

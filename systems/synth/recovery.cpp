@@ -59,13 +59,6 @@ ManoParams hand_of(const nlohmann::json& f) {
 
 }  // namespace
 
-double contact_iou(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
-  if (a.size() != b.size()) throw std::invalid_argument("contact_iou: maps of different sizes");
-  double inter = 0, uni = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) inter += a[i] && b[i], uni += a[i] || b[i];
-  return uni > 0 ? inter / uni : 0;
-}
-
 HandErrors hand_errors(const PointsXf& estimate_m, const PointsXf& truth_m,
                        const Eigen::Matrix3d& R_estimate, const Eigen::Vector3d& t_estimate,
                        const Eigen::Matrix3d& R_truth, const Eigen::Vector3d& t_truth) {
@@ -136,11 +129,11 @@ Recovery recovery_of(const EntityRecord& e, const std::string& dir, const HandMo
   const ContactMapResult want = compute_contact_maps(
       sample_surface_points(true_obj, 3000, 1).points_m(), truth.vertices.cast<double>());
   if (const auto* cm = e.find<ContactMaps>(); cm && cm->hand.size() == want.hand.size())
-    r.contact_iou = contact_iou(cm->hand, want.hand);
+    r.contact_iou = part_scores(cm->hand, want.hand).iou;
   // The same true hand with a second sample of the surface: what the sampling alone moves.
   const ContactMapResult again = compute_contact_maps(
       sample_surface_points(true_obj, 3000, 2).points_m(), truth.vertices.cast<double>());
-  r.contact_iou_truth = contact_iou(again.hand, want.hand);
+  r.contact_iou_truth = part_scores(again.hand, want.hand).iou;
   const ObjectMesh sealed = seal_mesh(*mesh);
   const auto* hv = e.find<HandVertices>();
   if (hv) {

@@ -15,7 +15,8 @@
 //                       coincide (camera frame): articulation and rotation, no placement
 //   contact_iou         IoU of the hand-side contact maps: the estimate's (ContactMaps) against
 //                       the true hand with the true object's points (compute_contact_maps;
-//                       3000 points sampled with seed 1)
+//                       3000 points sampled with seed 1), as part_scores (metrics.hpp) scores
+//                       0/1 vectors
 //   contact_iou_truth   the metric's own noise: the true hand's map with a second sample of the
 //                       surface (seed 2) against the one above. The hand-side maps hold a few
 //                       vertices (2-31 on the bench's 24 clips), so the sampling alone moves
@@ -23,7 +24,6 @@
 //   pd_cm, pv_cm3       penetration of the estimate (metrics.hpp)
 #pragma once
 
-#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -39,10 +39,6 @@ struct Recovery {
   double mpvpe_mm = 0, mpvpe_init_mm = 0, mpvpe_object_mm = 0, mpvpe_centred_mm = 0;
   double contact_iou = 0, contact_iou_truth = 0, pd_cm = 0, pv_cm3 = 0;
 };
-
-// |a and b| / |a or b| of two 0/1 maps (0 when both are empty). Throws std::invalid_argument
-// when their sizes differ.
-double contact_iou(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b);
 
 // The three hand figures above for a hand estimate and the truth, both (V, 3) in the camera
 // frame (metres), with each one's object pose (canonical -> camera: x = R x_o + t, metres).

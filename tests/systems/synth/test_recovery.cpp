@@ -1,6 +1,6 @@
 // The recovery table's hand figures (systems/synth/recovery.hpp) on closed-form cases: a
 // camera error that moves hand and object together, a hand moved against its object, a hand
-// turned about its own centre; the contact maps' IoU on hand-counted maps.
+// turned about its own centre.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -65,15 +65,6 @@ TEST(Recovery, HandErrorsSeparateTheCamerasErrorFromTheHandObjectRelation) {
   const HandErrors d = hand_errors(turned, truth, R_true, t_true, R_true, t_true);
   EXPECT_NEAR(d.centred_mm, want, 1e-3);
   EXPECT_NEAR(d.camera_mm, want, 1e-3);
-}
-
-TEST(Recovery, ContactIouCountsTheSharedVertices) {
-  // {1, 2, 4} and {2, 3, 4}: 2 shared of 4.
-  EXPECT_DOUBLE_EQ(contact_iou({0, 1, 1, 0, 1}, {0, 0, 1, 1, 1}), 0.5);
-  EXPECT_DOUBLE_EQ(contact_iou({1, 1, 0}, {1, 1, 0}), 1.0);
-  EXPECT_DOUBLE_EQ(contact_iou({1, 0, 0}, {0, 0, 1}), 0.0);
-  EXPECT_DOUBLE_EQ(contact_iou({0, 0}, {0, 0}), 0.0);  // nothing touches: no agreement counted
-  EXPECT_THROW(contact_iou({1, 0}, {1, 0, 0}), std::invalid_argument);
 }
 
 }  // namespace
