@@ -472,9 +472,14 @@ void add_reconstruct_inputs(CLI::App* cmd, ReconstructOptions& rec) {
                   "(its crop convention, 5000/256 * max(W, H), not the camera's; the hand is "
                   "moved to keep its image) and the keypoint fit's max(W, H). Camera alignment "
                   "starts from the focal and barely moves it. Without it, a file whose focal "
-                  "is that convention is refocused to max(W, H), a guess (Quality "
+                  "is that convention is refocused to the focal measured from the hand with "
+                  "metric --depth (the hand at the map's depth sized as its keypoints are; "
+                  "Quality focal_from_hand_depth), else to max(W, H), a guess (Quality "
                   "hamer_focal_convention_replaced)")
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("!--no-focal-from-depth", rec.focal_from_depth,
+                "without --focal-px, refocus a HaMeR-convention file's hand to max(W, H) even "
+                "with metric depth, instead of the focal measured from the hand");
   cmd->add_option("--depth", rec.depth_dir,
                   "optional metric depth maps: DIR/<video_id>/<frame>.png (16-bit mm) or .npy "
                   "(metres); they fix the object's metric scale and the hand's distance");

@@ -49,6 +49,7 @@ std::shared_ptr<const HandModel> add_reconstruct_systems(Scheduler& graph,
   hands.keypoints_dir = o.keypoints_dir;
   hands.focal_px = o.focal_px;
   hands.replace_hamer_convention = o.replace_hamer_convention;
+  hands.focal_from_depth = o.focal_from_depth && o.hand_object.depth_metric;
   graph.add(make_hand_init_system(model, hands));
   graph.add(make_camera_alignment_system(o.alignment));
   graph.add(make_hand_object_system(model, o.hand_object));

@@ -35,6 +35,8 @@ struct ReconstructOptions {
   double focal_px = 0;        // > 0: the camera's focal length, pixels (HandInitSettings)
   // HandInitSettings: a HaMeR file's crop-convention focal taken as unknown.
   bool replace_hamer_convention = true;
+  // HandInitSettings: with metric depth, that focal measured from the hand.
+  bool focal_from_depth = true;
   std::string object_scores;  // optional score file instead of the stand-in score
   std::string dsc_dir;        // optional VLM answers (dsc.hpp); "" = the rule-based DSC
   std::string hand = "builtin-right";

@@ -35,6 +35,7 @@ set(FREEHOI_PRODUCT_TESTS
   systems/recon/test_camera_alignment.cpp
   systems/recon/test_contact_zone_icp.cpp
   systems/recon/test_hand_depth.cpp
+  systems/recon/test_focal_from_depth.cpp
   systems/recon/test_hand_refinement.cpp
   systems/recon/test_contact_closing.cpp
   systems/caption/test_dsc.cpp

@@ -12,6 +12,7 @@
 #include "engine/field.hpp"
 #include "systems/recon/camera_alignment.hpp"
 #include "systems/recon/elevation_search.hpp"
+#include "systems/recon/focal_from_depth.hpp"
 #include "systems/recon/hand_init.hpp"
 
 namespace freehoi {
@@ -40,6 +41,8 @@ struct HandInCamera {
   bool keypoints_independent = false;  // its keypoints are not the initializer's own (OpenPose's)
   // The HaMeR file's focal was HaMeR's crop convention, replaced (HandInitSettings).
   bool hamer_convention_replaced = false;
+  // Then, with metric depth, the focal measured from the hand (HandInitSettings).
+  FocalFromDepth focal_estimate;
   PinholeCamera camera;  // intrinsics (the observation's focal), identity pose
 };
 

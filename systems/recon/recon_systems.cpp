@@ -204,6 +204,14 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
             std::abs(out.observation.focal_px - convention) <= 1e-3 * convention) {
           focal = set.default_focal_factor * std::max(W, H);
           out.hamer_convention_replaced = true;
+          // With a metric depth map, measured from the hand instead (focal_from_depth.hpp).
+          if (set.focal_from_depth && !pair.depth.empty()) {
+            const Keypoints2d& kp = keypoints ? keypoints->keypoints : out.observation.keypoints;
+            const auto& conf = keypoints ? keypoints->confidence : out.observation.confidence;
+            out.focal_estimate = focal_from_hand_depth(*model, out.observation, kp, conf,
+                                                       out.camera, pair.hoi_hand_mask, pair.depth);
+            if (out.focal_estimate.applied) focal = out.focal_estimate.focal_px;
+          }
         }
         if (focal > 0) refocus_hand(*model, out.observation, focal);
         out.camera.fx = out.camera.fy = out.observation.focal_px;
@@ -227,6 +235,7 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
                 {"default_focal_factor", set.default_focal_factor},
                 {"focal_px", set.focal_px},
                 {"replace_hamer_convention", set.replace_hamer_convention},
+                {"focal_from_depth", set.focal_from_depth},
                 {"model", model->name}};
   return s;
 }
@@ -465,6 +474,8 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     q.set("camera_soft_iou", placed.soft_iou);
     q.set("focal_px", pose.focal_px);
     q.set("hamer_focal_convention_replaced", hic.hamer_convention_replaced ? 1.0 : 0.0);
+    q.set("focal_from_hand_depth", hic.focal_estimate.applied ? 1.0 : 0.0);
+    q.set("focal_from_hand_depth_px", hic.focal_estimate.focal_px);
     q.set("metres_per_canonical_unit", lambda);
     q.set("scale_from_covered_pixels", scale.covered ? 1.0 : 0.0);
     q.set("hand_mask_iou_init", r1.initial_mask_iou);

@@ -65,6 +65,12 @@ struct HandInitSettings {
   // refocused to default_focal_factor * max(W, H), the focal the keypoint fit assumes. Any
   // other focal in the file is taken as the camera's.
   bool replace_hamer_convention = true;
+  // With a metric depth map, such a file's hand is refocused instead to the focal measured
+  // from the depth map and the keypoints (focal_from_depth.hpp: the hand at the map's depth,
+  // the focal that sizes it as the keypoints do; OpenPose's keypoints when given, else the
+  // file's); the guess stays where that measurement is refused. The graph sets it false for
+  // relative depth (HandObjectSettings::depth_metric).
+  bool focal_from_depth = true;
 };
 System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandInitSettings& s);
 

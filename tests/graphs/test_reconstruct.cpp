@@ -293,33 +293,43 @@ TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
   std::ofstream(file) << hamer.dump();
   ASSERT_NEAR(camera_focal, 289.7, 0.1);  // synth-clips' camera
   const HandModel model = load_hand_model("builtin-right");
-  // MPVPE (mm), -1 for a failed clip; `replaced`: the Quality that says the convention was.
-  auto mpvpe_mm = [&](double focal_px, bool replace, double* replaced = nullptr) {
+  // MPVPE (mm), -1 for a failed clip; `q`: the clip's Quality.
+  Quality q_with, q_estimated, q_guess;
+  auto mpvpe_mm = [&](double focal_px, bool replace, bool from_depth, Quality* q = nullptr) {
     o.focal_px = focal_px;
     o.replace_hamer_convention = replace;
-    o.store_dir = dir / ("rec" + std::to_string(static_cast<int>(focal_px)) + (replace ? "r" : ""));
+    o.focal_from_depth = from_depth;
+    o.store_dir = dir / ("rec" + std::to_string(static_cast<int>(focal_px)) + (replace ? "r" : "") +
+                         (from_depth ? "d" : ""));
     const EntityRecord e = reconstruct_one(o);
     if (const auto* f = e.find<Failure>()) {
       std::printf("focal %.1f px: %s, %s\n", focal_px, f->category.c_str(), f->message.c_str());
       return -1.0;  // Pose Estimation Failure or Non-Interactive
     }
-    if (replaced) *replaced = e.find<Quality>()->get("hamer_focal_convention_replaced");
+    if (q) *q = *e.find<Quality>();
     return recovery_of(e, syn.out_dir, model).mpvpe_mm;
   };
-  double replaced_with = -1, replaced_guess = -1;
-  const double with = mpvpe_mm(camera_focal, true, &replaced_with);
-  const double guess = mpvpe_mm(0, true, &replaced_guess);  // max(W, H) = 320 px: 10 % long
-  const double kept = mpvpe_mm(0, false);                   // HaMeR's 6250 px as the camera's
+  const double with = mpvpe_mm(camera_focal, true, true, &q_with);
+  const double estimated = mpvpe_mm(0, true, true, &q_estimated);  // from the depth map
+  const double guess = mpvpe_mm(0, true, false, &q_guess);         // max(W, H) = 320 px: 10 % long
+  const double kept = mpvpe_mm(0, false, true);  // HaMeR's 6250 px as the camera's
   std::printf(
-      "MPVPE %.1f mm with --focal-px, %.1f mm with max(W, H), %.1f mm with HaMeR's focal "
-      "(-1: failed)\n",
-      with, guess, kept);
+      "MPVPE %.1f mm with --focal-px, %.1f mm with the focal from the depth map (%.1f px), "
+      "%.1f mm with max(W, H), %.1f mm with HaMeR's focal (-1: failed)\n",
+      with, estimated, q_estimated.get("focal_from_hand_depth_px"), guess, kept);
   EXPECT_GE(with, 0);
   EXPECT_LT(with, 10.0);  // the bound
-  EXPECT_EQ(replaced_with, 0.0);
+  EXPECT_EQ(q_with.get("hamer_focal_convention_replaced"), 0.0);
+  EXPECT_EQ(q_with.get("focal_from_hand_depth"), 0.0);
+  EXPECT_GE(estimated, 0);
+  EXPECT_LT(estimated, 10.0);
+  EXPECT_EQ(q_estimated.get("hamer_focal_convention_replaced"), 1.0);
+  EXPECT_EQ(q_estimated.get("focal_from_hand_depth"), 1.0);
+  EXPECT_NEAR(q_estimated.get("focal_from_hand_depth_px"), camera_focal, 0.05 * camera_focal);
   EXPECT_GE(guess, 0);
   EXPECT_LT(guess, 20.0);
-  EXPECT_EQ(replaced_guess, 1.0);
+  EXPECT_EQ(q_guess.get("hamer_focal_convention_replaced"), 1.0);
+  EXPECT_EQ(q_guess.get("focal_from_hand_depth"), 0.0);
   EXPECT_TRUE(kept < 0 || kept > 30) << kept;
 }
 
