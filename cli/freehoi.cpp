@@ -478,8 +478,9 @@ void add_reconstruct_inputs(CLI::App* cmd, ReconstructOptions& rec) {
                   "hamer_focal_convention_replaced)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("!--no-focal-from-depth", rec.focal_from_depth,
-                "without --focal-px, refocus a HaMeR-convention file's hand to max(W, H) even "
-                "with metric depth, instead of the focal measured from the hand");
+                "without --focal-px, refocus a HaMeR-convention file's hand (or fit the "
+                "keypoints-only hand) at max(W, H) even with metric depth, instead of the focal "
+                "measured from the hand");
   cmd->add_option("--depth", rec.depth_dir,
                   "optional metric depth maps: DIR/<video_id>/<frame>.png (16-bit mm) or .npy "
                   "(metres); they fix the object's metric scale and the hand's distance");

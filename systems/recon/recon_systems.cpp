@@ -229,6 +229,18 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
     out.camera.fx = out.camera.fy =
         set.focal_px > 0 ? set.focal_px : set.default_focal_factor * std::max(W, H);
     fit_hand_to_keypoints(*model, out.camera, out.observation, true);
+    // The guessed focal, with a metric depth map, measured from the fitted hand; the hand is
+    // refocused to it and fitted again from there.
+    if (!(set.focal_px > 0) && set.focal_from_depth && !pair.depth.empty()) {
+      out.focal_estimate = focal_from_hand_depth(*model, out.observation, out.observation.keypoints,
+                                                 out.observation.confidence, out.camera,
+                                                 pair.hoi_hand_mask, pair.depth);
+      if (out.focal_estimate.applied) {
+        refocus_hand(*model, out.observation, out.focal_estimate.focal_px);
+        out.camera.fx = out.camera.fy = out.focal_estimate.focal_px;
+        fit_hand_to_keypoints(*model, out.camera, out.observation, false);
+      }
+    }
   });
   s.settings = {{"hamer_dir", set.hamer_dir},
                 {"keypoints_dir", set.keypoints_dir},

@@ -68,8 +68,9 @@ struct HandInitSettings {
   // With a metric depth map, such a file's hand is refocused instead to the focal measured
   // from the depth map and the keypoints (focal_from_depth.hpp: the hand at the map's depth,
   // the focal that sizes it as the keypoints do; OpenPose's keypoints when given, else the
-  // file's); the guess stays where that measurement is refused. The graph sets it false for
-  // relative depth (HandObjectSettings::depth_metric).
+  // file's); the guess stays where that measurement is refused. Without HaMeR files and
+  // focal_px, the keypoint fit's guessed focal is measured the same way, and the hand refitted
+  // at it. The graph sets it false for relative depth (HandObjectSettings::depth_metric).
   bool focal_from_depth = true;
 };
 System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandInitSettings& s);

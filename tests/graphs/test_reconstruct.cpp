@@ -333,5 +333,36 @@ TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
   EXPECT_TRUE(kept < 0 || kept > 30) << kept;
 }
 
+TEST(Reconstruct, KeypointsAloneMeasureTheFocalFromTheDepthMap) {
+  if (FREEHOI_SANITIZED) GTEST_SKIP() << "release builds only";  // full-length refinement
+  test::TempDir dir;
+  SyntheticDatasetOptions syn;
+  syn.clips = 1;  // a push of the bunny
+  syn.mesh_files = open_clip_meshes();
+  syn.background_files = {data_path("open/images/building.jpg")};
+  ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
+  ReconstructOptions o = synthetic_options(dir, syn);
+  o.hands_dir.clear();  // the OpenPose keypoint fit initializes, at a guessed focal
+  const HandModel model = load_hand_model("builtin-right");
+  Quality q[2];
+  double mpvpe[2] = {-1, -1};
+  for (int measured : {1, 0}) {
+    o.focal_from_depth = measured == 1;
+    o.store_dir = dir / ("rec" + std::to_string(measured));
+    const EntityRecord e = reconstruct_one(o);
+    ASSERT_EQ(e.find<Failure>(), nullptr) << e.find<Failure>()->message;
+    q[measured] = *e.find<Quality>();
+    mpvpe[measured] = recovery_of(e, syn.out_dir, model).mpvpe_mm;
+  }
+  std::printf("MPVPE %.1f mm with the focal measured (%.1f px), %.1f mm with max(W, H)\n", mpvpe[1],
+              q[1].get("focal_from_hand_depth_px"), mpvpe[0]);
+  EXPECT_EQ(q[1].get("focal_from_hand_depth"), 1.0);
+  EXPECT_NEAR(q[1].get("focal_from_hand_depth_px"), 289.7, 0.05 * 289.7);  // synth-clips' camera
+  EXPECT_EQ(q[0].get("focal_from_hand_depth"), 0.0);
+  EXPECT_NEAR(q[0].get("focal_px"), 320, 0.05 * 320);  // the guess, which stage 2 barely moves
+  EXPECT_LT(mpvpe[1], 10.0);
+  EXPECT_LT(mpvpe[1], mpvpe[0]);
+}
+
 }  // namespace
 }  // namespace freehoi
