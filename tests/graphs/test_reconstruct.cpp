@@ -42,6 +42,15 @@ ReconstructOptions synthetic_options(const test::TempDir& dir, const SyntheticDa
   return o;
 }
 
+// One synthetic clip: a push of the bunny in front of building.jpg.
+SyntheticDatasetOptions push_of_the_bunny() {
+  SyntheticDatasetOptions syn;
+  syn.clips = 1;
+  syn.mesh_files = open_clip_meshes();
+  syn.background_files = {data_path("open/images/building.jpg")};
+  return syn;
+}
+
 // Reconstructs a one-clip construct store into o.store_dir and reads its entity back.
 EntityRecord reconstruct_one(const ReconstructOptions& o) {
   EXPECT_EQ(reconstruct(o).written, 1u);
@@ -274,10 +283,7 @@ TEST(Reconstruct, APosePriorThatHoldsAFingerInsideTheObjectIsDropped) {
 TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
   if (FREEHOI_SANITIZED) GTEST_SKIP() << "release builds only";  // full-length refinement
   test::TempDir dir;
-  SyntheticDatasetOptions syn;
-  syn.clips = 1;  // a push of the bunny
-  syn.mesh_files = open_clip_meshes();
-  syn.background_files = {data_path("open/images/building.jpg")};
+  SyntheticDatasetOptions syn = push_of_the_bunny();
   ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
   ReconstructOptions o = synthetic_options(dir, syn);
   const std::string file = o.hands_dir + "/synth-00000.json";
@@ -336,10 +342,7 @@ TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
 TEST(Reconstruct, KeypointsAloneMeasureTheFocalFromTheDepthMap) {
   if (FREEHOI_SANITIZED) GTEST_SKIP() << "release builds only";  // full-length refinement
   test::TempDir dir;
-  SyntheticDatasetOptions syn;
-  syn.clips = 1;  // a push of the bunny
-  syn.mesh_files = open_clip_meshes();
-  syn.background_files = {data_path("open/images/building.jpg")};
+  SyntheticDatasetOptions syn = push_of_the_bunny();
   ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
   ReconstructOptions o = synthetic_options(dir, syn);
   o.hands_dir.clear();  // the OpenPose keypoint fit initializes, at a guessed focal
