@@ -16,6 +16,7 @@
 #include "systems/mesh/mesh_distance.hpp"
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/seal.hpp"
+#include "systems/mesh/solid_grid.hpp"
 #include "systems/render/rasterizer.hpp"
 #include "systems/synth/adapter_files.hpp"
 #include "systems/video/annotations.hpp"
@@ -131,6 +132,23 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
   const Table table = make_table(0.4);
   const ObjectMesh sealed = seal_mesh(object);
   const MeshDistance surface(sealed.vertices.cast<double>(), sealed.faces);  // object frame
+  const InsideTest inside(sealed.vertices, sealed.faces);                    // object frame
+  // How deep (metres) a hand reaches into the object at pose (R, motion): the deepest hand
+  // vertex inside (InsideTest's parity vote, as the penetration metric) from the surface.
+  auto depth_in_object = [&](const ManoParams& h, const Eigen::Matrix3d& R,
+                             const Eigen::Vector3d& motion) {
+    const HandPose pose = pose_hand(model, h);
+    double deepest = 0;
+    for (Eigen::Index v = 0; v < pose.vertices.rows(); ++v) {
+      const Eigen::Vector3d p =
+          R.transpose() * (pose.vertices.row(v).cast<double>().transpose() - motion);
+      if (inside.inside(p)) deepest = std::max(deepest, surface.closest(p).distance);
+    }
+    return deepest;
+  };
+  // The grip's own depth (scripted_placement walks it out to 2 mm; a little more on some meshes).
+  const double grip_depth_m = std::max(
+      2e-3, depth_in_object(contact, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()));
   std::mt19937_64 rng(s.seed);
   std::normal_distribution<double> jitter(0.0, s.camera_jitter_deg * M_PI / 180.0);
   // Timeline (fractions of the clip): hand away, approach, contact (object moves), retreat, away.
@@ -164,13 +182,24 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
     Eigen::Matrix3d R;
     Eigen::Vector3d motion;
     object_pose(w, R, motion);
-    ManoParams hand = contact;
     // The hand keeps its grip on the moved object, and comes and goes along `away` in the
     // world (sideways in the image, so its approach and retreat show in the masks).
     // About the object's origin: x' = R x + motion.
-    hand = transform_hand(model, hand, R, motion);
-    for (int c = 0; c < 3; ++c)
-      hand.transl[static_cast<std::size_t>(c)] += static_cast<float>(offset * away[c]);
+    const ManoParams gripping = transform_hand(model, contact, R, motion);
+    auto hand_at = [&](double o) {
+      ManoParams h = gripping;
+      for (int c = 0; c < 3; ++c)
+        h.transl[static_cast<std::size_t>(c)] += static_cast<float>(o * away[c]);
+      return h;
+    };
+    // A grip that wraps the object (a lift's fingers under a horse's belly) would drag the
+    // fingers through it on the way in and out: such a frame's hand is moved further along
+    // `away` (0.01 of it, 3 mm, at a time) until it is no deeper than the grip itself.
+    ManoParams hand = hand_at(offset);
+    while (offset > 0 && offset < 1 && depth_in_object(hand, R, motion) > grip_depth_m + 1e-4) {
+      offset = std::min(1.0, offset + 0.01);
+      hand = hand_at(offset);
+    }
     clip.hand.push_back(hand);
     clip.object_offset_m.push_back(motion);
     clip.object_rotation.push_back(R);

@@ -3,7 +3,10 @@
 // hand entering, touching it (poke, push, lift or spin, as scripted_placement places it), the
 // object moving as the action implies (push: 4 cm to the left; lift: up 4 cm and back; spin:
 // turned 45 degrees about its vertical axis (its right side towards the camera), the hand turning
-// with it; poke: still), the hand leaving; per-frame camera jitter. The object carries a patchwork
+// with it; poke: still), the hand leaving; per-frame camera jitter. The hand comes and goes along
+// a straight line with its grip; where that line would take it deeper into the object than the
+// grip itself (a lift's fingers under the horse's belly), the frame's hand is moved further out
+// along it, so no frame's true hand passes through the object. The object carries a patchwork
 // texture so feature matching has something to find. Ground truth: visible hand and object masks,
 // the amodal object mask, boxes, the camera, the object pose and hand parameters per frame, and the
 // contact frames (some hand vertex within 2 mm of the object's surface, unsigned: open meshes have

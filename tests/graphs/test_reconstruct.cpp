@@ -241,37 +241,53 @@ TEST(Reconstruct, AnOpenMeshIsPlacedByTheSurfaceItShows) {
 
 // L_prior (hand_refinement.hpp) can hold a finger inside the object where 3c's push out cannot
 // free it: the bench's clip synth-00022 (a lift of the horse) ended 0.79 cm deep with the prior
-// kept (2026-12-21). 3b and 3c then run again without it (HandObjectSettings).
+// kept (2026-12-21). 3b and 3c then run again without it (HandObjectSettings). That clip's true
+// hand passed through the horse (synth-clips, fixed 2026-12-22) and no bench clip is that deep
+// now, so the test makes every depth too deep (final_pass_max_depth_m 0, no extra passes): with
+// the drop, 3b and 3c run again without the prior, which changes the hand; without it, the
+// image-blind push out follows the prior's pass directly.
 TEST(Reconstruct, APosePriorThatHoldsAFingerInsideTheObjectIsDropped) {
   if (FREEHOI_SANITIZED) GTEST_SKIP() << "release builds only";  // full-length refinement
   test::TempDir dir;
   SyntheticDatasetOptions syn;
-  syn.first_clip = 22;  // written alone, the same clip as in the bench's 24
+  syn.first_clip = 2;  // a lift of the bunny, written alone, the same clip as in the bench's 24
   syn.clips = 1;
   syn.mesh_files = open_clip_meshes();
   syn.background_files = {data_path("open/images/building.jpg"), data_path("open/images/home.jpg")};
   ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
   ReconstructOptions o = synthetic_options(dir, syn);
+  o.hand_object.final_pass_max_depth_m = 0;
+  o.hand_object.final_pass_extra = 0;
   const HandModel model = load_hand_model("builtin-right");
-  auto run = [&](bool drop, double& pd_cm) {
+  struct Run {
+    double dropped = -1, blind = -1, pd_cm = -1;
+    ManoParams hand;
+  };
+  auto run = [&](bool drop) {
     o.hand_object.drop_pose_prior_when_deep = drop;
     o.store_dir = dir / (drop ? "dropped" : "kept");
     const EntityRecord e = reconstruct_one(o);
-    EXPECT_EQ(e.find<ClipMeta>()->video_id, "synth-00022");
+    EXPECT_EQ(e.find<ClipMeta>()->video_id, "synth-00002");
+    Run r;
     if (const auto* f = e.find<Failure>()) {
       ADD_FAILURE() << f->system << ": " << f->message;
-      return -1.0;
+      return r;
     }
-    pd_cm = recovery_of(e, syn.out_dir, model).pd_cm;
-    return e.find<Quality>()->get("pose_prior_dropped");
+    r.pd_cm = recovery_of(e, syn.out_dir, model).pd_cm;
+    r.dropped = e.find<Quality>()->get("pose_prior_dropped");
+    r.blind = e.find<Quality>()->get("push_out_without_image");
+    r.hand = *e.find<ManoParams>();
+    return r;
   };
-  double pd_dropped = 0, pd_kept = 0;
-  EXPECT_EQ(run(true, pd_dropped), 1.0);
-  EXPECT_EQ(run(false, pd_kept), 0.0);
-  std::printf("synth-00022: PD %.2f cm with the prior dropped, %.2f cm with it kept\n", pd_dropped,
-              pd_kept);
-  EXPECT_LT(pd_dropped, 0.5);  // the bound
-  EXPECT_GT(pd_kept, 0.5);
+  const Run dropped = run(true), kept = run(false);
+  std::printf("synth-00002: PD %.2f cm with the prior dropped, %.2f cm with it kept\n",
+              dropped.pd_cm, kept.pd_cm);
+  EXPECT_EQ(dropped.dropped, 1.0);
+  EXPECT_EQ(kept.dropped, 0.0);
+  EXPECT_EQ(kept.blind, 1.0);
+  EXPECT_NE(dropped.hand.hand_pose, kept.hand.hand_pose);  // the second pass ran without it
+  EXPECT_LT(dropped.pd_cm, 0.5);                           // the bound
+  EXPECT_LT(kept.pd_cm, 0.5);
 }
 
 // HaMeR's files as HaMeR writes them: scaled_focal_length is its crop convention, 5000 / 256 *

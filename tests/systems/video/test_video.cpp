@@ -18,7 +18,9 @@
 #include "engine/store/store_reader.hpp"
 #include "graphs/construct.hpp"
 #include "systems/hand/hand_model.hpp"
+#include "systems/mesh/mesh_distance.hpp"
 #include "systems/mesh/mesh_file.hpp"
+#include "systems/mesh/seal.hpp"
 #include "systems/synth/synthetic_clip.hpp"
 #include "systems/video/annotations.hpp"
 #include "systems/video/clip_filter.hpp"
@@ -617,6 +619,58 @@ TEST(SyntheticClips, AClipWrittenAloneIsTheSameClip) {
   EXPECT_GT(compared, 3 * o.clip.frames);  // the masks of every frame, at least
   o.first_clip = -1;
   EXPECT_THROW(write_synthetic_dataset(o), std::invalid_argument);
+}
+
+// The generalized winding number of a closed mesh at p (Jacobson et al. 2013, the solid angles
+// of its triangles by Van Oosterom and Strackee's formula, over 4 pi): about 1 inside, about 0
+// outside. A reference independent of InsideTest's ray parity and of MeshDistance's
+// pseudonormals: it sums every triangle, nothing is bucketed or welded.
+double winding_number(const ObjectMesh& m, const Eigen::Vector3d& p) {
+  double w = 0;
+  for (Eigen::Index f = 0; f < m.faces.rows(); ++f) {
+    const Eigen::Vector3d a = m.vertices.row(m.faces(f, 0)).cast<double>().transpose() - p;
+    const Eigen::Vector3d b = m.vertices.row(m.faces(f, 1)).cast<double>().transpose() - p;
+    const Eigen::Vector3d c = m.vertices.row(m.faces(f, 2)).cast<double>().transpose() - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    w += 2 * std::atan2(a.dot(b.cross(c)),
+                        la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb);
+  }
+  return w / (4 * M_PI);
+}
+
+// A lift grips the horse with the fingers under its belly. The hand came and went along a
+// straight line with that grip, so the frames either side of the contact dragged the fingers
+// through the body: 34 hand vertices, 7.1 mm deep, in the frame the O2HOI pairing then chose
+// (the README's clips 10 and 22). No frame's true hand may reach deeper than the grip's 2 mm.
+TEST(SyntheticClips, TheTrueHandNeverPassesThroughTheObject) {
+  MeshLoadSettings load;
+  load.drop_degenerate_faces = true;
+  const ObjectMesh horse = load_mesh_file(kData + "meshes/horse.3ds", load);
+  const HandModel hand = load_hand_model(kData + "hand/right.glb");
+  SyntheticClipSettings set;
+  set.action = "lift";
+  set.width = 80, set.height = 60;  // the hand's path does not depend on the image size
+  const SyntheticClip clip = render_synthetic_clip(
+      horse, "horse", hand, cv::Mat(60, 80, CV_8UC3, cv::Scalar(90, 90, 90)), set);
+  ASSERT_GE(clip.contact_first, 1);
+  const ObjectMesh sealed = seal_mesh(clip.object);
+  const MeshDistance surface(sealed.vertices.cast<double>(), sealed.faces);
+  for (int t = clip.contact_first - 3; t <= clip.contact_last + 3; ++t) {
+    const auto i = static_cast<std::size_t>(t);
+    const HandPose pose = pose_hand(hand, clip.hand[i]);
+    double deepest = 0;
+    int inside = 0;
+    for (Eigen::Index v = 0; v < pose.vertices.rows(); ++v) {
+      // In the object's rest frame.
+      const Eigen::Vector3d p =
+          clip.object_rotation[i].transpose() *
+          (pose.vertices.row(v).cast<double>().transpose() - clip.object_offset_m[i]);
+      const double d = surface.closest(p).distance;
+      if (d > 0.02 || winding_number(sealed, p) < 0.5) continue;  // far or outside
+      deepest = std::max(deepest, d), ++inside;
+    }
+    EXPECT_LE(deepest, 2.2e-3) << "frame " << t << ": " << inside << " hand vertices inside";
+  }
 }
 
 }  // namespace
