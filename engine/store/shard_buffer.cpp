@@ -19,20 +19,8 @@ ShardBuffer::ShardBuffer(const ComponentCatalog& c, std::size_t expected_bytes)
   clear();
 }
 
-std::size_t ShardBuffer::capacity_bytes() const {
-  auto held = [](const FieldColumn& c) {
-    return c.data.capacity() + 8 * (c.offsets.capacity() + c.item_offsets.capacity());
-  };
-  std::size_t n = held(source_key);
-  for (const auto& cc : components)
-    for (const auto& f : cc.fields) n += held(f);
-  return n;
-}
-
-void ShardBuffer::release() { *this = ShardBuffer(*catalog, expected_bytes_); }
-
-// Keeps every vector's capacity: a buffer refilled fills the same memory instead of growing
-// fresh vectors.
+// Keeps every vector's capacity: the next shard fills the same memory instead of growing
+// (and page-faulting) fresh buffers, so a long run's memory stays flat.
 void ShardBuffer::clear() {
   auto reset = [](FieldColumn& c) {
     c.data.clear();

@@ -32,12 +32,7 @@ struct ShardBuffer {
   void add(const ComponentAccess& entity);
   std::size_t entities() const { return entity_id.size(); }
   std::size_t bytes() const { return bytes_; }
-  // The memory the field columns hold (their capacity, bytes): at least bytes().
-  std::size_t capacity_bytes() const;
-  // Empties the buffer, keeping its columns' capacity for the next fill.
   void clear();
-  // Empties the buffer and hands its columns' memory back.
-  void release();
 
   const ComponentCatalog* catalog;
 

@@ -147,7 +147,8 @@ void StoreWriter::settle_commit() {
     throw h5::StoreError(failed_, os_error);
   }
   ++shards_written_;
-  written_ += in_flight_entities_;
+  written_ += in_flight_.entities();
+  release_free_memory();  // the shard's compression and HDF5 buffers (engine/process_memory.hpp)
 }
 
 void StoreWriter::flush() {
@@ -160,17 +161,11 @@ void StoreWriter::flush() {
   std::swap(buffer_, in_flight_);
   buffer_.clear();
   in_flight_name_ = name;
-  in_flight_entities_ = in_flight_.entities();
   const std::string path = (fs::path(dir_) / name).string();
   const int number = next_shard_++;
   auto commit = [this, path, number] {
     try {
       write_shard_file(in_flight_, path, number, options_);
-      // Kept for refilling, the written buffer stayed resident beside the filling one for the
-      // rest of the run: build-dataset's peak rose from the first shard to the third
-      // (417 -> 453 MiB on 600 clips, 2026-12-21).
-      in_flight_.release();
-      release_free_memory();  // and the compression's and HDF5's (engine/process_memory.hpp)
     } catch (...) {
       commit_error_ = std::current_exception();
     }

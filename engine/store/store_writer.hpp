@@ -7,10 +7,8 @@
 // finished shards hold.
 //
 // Writing a full shard (compression, HDF5 writes, fsync, rename) happens on a background
-// thread while the next shard fills, with one shard in flight at most. Once written, the
-// shard's buffer is handed back to the allocator (and the allocator's free pages to the
-// system), so a run holds one filling buffer, and a second only while a shard is being
-// written: the same peak at the first shard as at the hundredth. An error there is rethrown by the
+// thread while the next shard fills, with one shard in flight at most, so memory is bounded by
+// two shard buffers. An error there is rethrown by the
 // next add(), flush() or close() as an h5::StoreError naming the store, the shard and the
 // cause (disk full, read-only, directory gone); the shards finished before it stay intact, and
 // the writer accepts nothing more.
@@ -64,11 +62,6 @@ class StoreWriter {
 
   std::size_t entities_written() const { return written_; }
   std::size_t shards_written() const { return shards_written_; }
-  // The memory the shard buffers' field columns hold now, bytes (ShardBuffer::capacity_bytes):
-  // one buffer's worth between shards. Call between add()s, not while a shard is in flight.
-  std::size_t buffer_bytes_held() const {
-    return buffer_.capacity_bytes() + in_flight_.capacity_bytes();
-  }
   const std::string& dir() const { return dir_; }
 
  private:
@@ -88,7 +81,6 @@ class StoreWriter {
   int next_shard_ = 0;
   int lock_fd_ = -1;
   std::size_t written_ = 0, shards_written_ = 0, shards_before_ = 0;
-  std::size_t in_flight_entities_ = 0;  // in the shard being written
   bool closed_ = false;
 };
 

@@ -122,27 +122,6 @@ TEST(Store, SourceStreamsEveryEntityInStoreOrder) {
   EXPECT_EQ(k, static_cast<std::size_t>(n));
 }
 
-// A written shard's buffer is handed back. Kept for refilling, it stayed beside the filling
-// one for the rest of a run: two buffers' memory from the second shard on, one before it.
-TEST(Store, AWrittenShardsBufferIsHandedBack) {
-  test::TempDir dir;
-  WriteOptions wo;
-  wo.shard_entities = 10;
-  wo.shard_bytes = 1u << 20;  // the columns are reserved for this much after the first entity
-  auto entities = make_entities(35);
-  StoreWriter w(dir / "s", test_catalog(), OpenMode::kCreate, wo);
-  w.add(entities[0]);
-  const std::size_t one = w.buffer_bytes_held();
-  EXPECT_GE(one, wo.shard_bytes / 4);  // the field columns, reserved in proportion
-  for (std::size_t i = 1; i < entities.size(); ++i) w.add(entities[i]);
-  w.wait();  // the third shard written; five entities buffered
-  EXPECT_EQ(w.shards_written(), 3u);
-  EXPECT_LT(w.buffer_bytes_held(), one * 3 / 2);
-  w.close();
-  EXPECT_EQ(w.entities_written(), 35u);
-  EXPECT_LT(w.buffer_bytes_held(), one / 10);
-}
-
 TEST(Store, IndexTableHoldsDeclaredColumns) {
   test::TempDir dir;
   auto entities = make_entities(30);
