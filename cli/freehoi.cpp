@@ -602,6 +602,18 @@ int main(int argc, char** argv) {
          "N array tasks that each write their own store; join them with merge")
         ->type_name("I/N");
   };
+  // When a shard is closed (engine/store/write_options.hpp); the defaults are the struct's.
+  auto add_shard_options = [](CLI::App* c, WriteOptions& w) {
+    c->add_option("--shard-entities", w.shard_entities,
+                  "entities per shard (default " + std::to_string(w.shard_entities) + ")");
+    c->add_option_function<double>(
+         "--shard-mib",
+         [&w](double mib) { w.shard_bytes = static_cast<std::size_t>(mib * (1 << 20)); },
+         "a shard also closes at this many MiB of column data (default " +
+             std::to_string(w.shard_bytes >> 20) +
+             "); the writer holds two shards' buffers, one filling and one being written")
+        ->check(CLI::PositiveNumber);
+  };
   auto add_import_options = [&](CLI::App* c) {
     c->add_option("--threads", imp.threads, "worker threads (default: all cores)");
     c->add_option("--points", imp.sample.num_points,
@@ -612,8 +624,7 @@ int main(int argc, char** argv) {
                 "drop zero-area faces instead of failing the mesh");
     c->add_option("--deflate", imp.write.deflate_level,
                   "zlib level 1-9, 0 = uncompressed (default 1)");
-    c->add_option("--shard-entities", imp.write.shard_entities,
-                  "entities per shard (default 65536; a shard also closes at 32 MiB)");
+    add_shard_options(c, imp.write);
     c->add_option("--max-in-flight", imp.max_in_flight,
                   "entities in memory at once (default 4 x threads)");
     c->add_flag("!--no-progress", imp.progress, "no progress line");
@@ -728,6 +739,7 @@ int main(int argc, char** argv) {
   construct_cmd->add_option("--threads", con.threads, "worker threads (default: all cores)");
   construct_cmd->add_option("--max-in-flight", con.max_in_flight,
                             "clips in memory at once (default 4 x threads)");
+  add_shard_options(construct_cmd, con.write);
   construct_cmd->add_flag("!--no-progress", con.progress, "no progress line");
 
   SyntheticDatasetOptions syn;
@@ -767,8 +779,7 @@ int main(int argc, char** argv) {
   add_part_option(reconstruct_cmd, rec.part);
   reconstruct_cmd->add_flag("--resume", rec.resume, "continue the output store");
   add_reconstruct_inputs(reconstruct_cmd, rec);
-  reconstruct_cmd->add_option("--shard-entities", rec.write.shard_entities,
-                              "samples per shard (default 65536; a shard also closes at 32 MiB)");
+  add_shard_options(reconstruct_cmd, rec.write);
   reconstruct_cmd->add_option("--threads", rec.threads, "worker threads (default: all cores)");
   reconstruct_cmd->add_option("--max-in-flight", rec.max_in_flight,
                               "clips in memory at once (default 4 x threads)");
@@ -788,6 +799,7 @@ int main(int argc, char** argv) {
   add_reconstruct_inputs(build_cmd, bld.reconstruct);
   build_cmd->add_option("--seed", bld.split.seed, "split seed (default 0)");
   build_cmd->add_option("--threads", bld.threads, "worker threads (default: all cores)");
+  add_shard_options(build_cmd, bld.construct.write);  // the unsplit store and the split's
   build_cmd->add_flag("!--no-progress", bld.progress, "no progress line");
 
   std::string recovery_clips, recovery_format = "markdown";
@@ -846,6 +858,7 @@ int main(int argc, char** argv) {
   split_cmd->add_option("--min-category", spl.split.min_category,
                         "labels with fewer samples are pooled (default 5)");
   split_cmd->add_option("--threads", spl.threads, "worker threads (default: all cores)");
+  add_shard_options(split_cmd, spl.write);
   split_cmd->add_flag("!--no-progress", spl.progress, "no progress line");
 
   TouchTrainOptions tr;

@@ -33,6 +33,7 @@ BuildDatasetResult build_dataset(const BuildDatasetOptions& o) {
   split.split = o.split;
   split.threads = o.threads;
   split.progress = o.progress;
+  split.write = con.write;
   r.split = split_store(split);
   r.peak_bytes = peak_resident_bytes();
   return r;

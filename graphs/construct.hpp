@@ -37,7 +37,7 @@ struct ConstructOptions {
   int threads = 0;
   std::size_t max_in_flight = 0;
   bool progress = true;
-  WriteOptions write;
+  WriteOptions write = clip_store_write_options();  // engine/store/write_options.hpp
 };
 
 struct ConstructResult {

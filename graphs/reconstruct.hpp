@@ -49,7 +49,7 @@ struct ReconstructOptions {
   // the store before new ones start.
   std::size_t max_in_flight = 0;
   bool progress = true;
-  WriteOptions write;
+  WriteOptions write = clip_store_write_options();  // engine/store/write_options.hpp
 };
 
 struct ReconstructResult {

@@ -55,7 +55,7 @@ SplitStoreResult split_store(const SplitStoreOptions& o) {
                 {"seed", o.split.seed}};
   graph.add(std::move(s));
   StoreSource source(input);
-  StoreWriter store(o.output_store, component_catalog(), OpenMode::kCreate);
+  StoreWriter store(o.output_store, component_catalog(), OpenMode::kCreate, o.write);
   PipelineOptions run;
   run.name = "split";
   run.progress = o.progress;

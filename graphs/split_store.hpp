@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "engine/store/write_options.hpp"
 #include "systems/split/dataset_split.hpp"
 
 namespace freehoi {
@@ -21,6 +22,7 @@ struct SplitStoreOptions {
   bool replace_output = false;
   int threads = 0;
   bool progress = true;
+  WriteOptions write = clip_store_write_options();  // of the output store
 };
 
 struct SplitStoreResult {

@@ -116,6 +116,7 @@ SynthHoiResult synth_hoi(const SynthHoiOptions& o) {
   split.split = o.split;
   split.threads = o.threads;
   split.progress = o.progress;
+  split.write = o.write;
   r.split = split_store(split);
   r.interrupted = r.split.interrupted;
   return r;

@@ -23,4 +23,16 @@ struct WriteOptions {
   bool fsync = true;
 };
 
+// The write settings of stores of reconstructed clips (construct, reconstruct, build-dataset
+// and its split): shards of 8 MiB instead of 32, about 18 clips of 240p frame pairs each.
+// A clip takes seconds to make, so the faster writes of larger shards buy nothing there, while
+// smaller shards keep the writer's two buffers (the one filling, the one being written) near
+// 20 MiB instead of 80, which a run then reaches after about 40 clips, not 150; and a killed
+// run redoes fewer clips on --resume (those after the last finished shard).
+inline WriteOptions clip_store_write_options() {
+  WriteOptions w;
+  w.shard_bytes = 8u << 20;
+  return w;
+}
+
 }  // namespace freehoi

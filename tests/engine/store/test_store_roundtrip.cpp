@@ -122,6 +122,37 @@ TEST(Store, SourceStreamsEveryEntityInStoreOrder) {
   EXPECT_EQ(k, static_cast<std::size_t>(n));
 }
 
+// A shard closes at the first entity that brings its column data to WriteOptions::shard_bytes.
+// Each entity here carries 10,000 payload bytes plus under 1,000 of other fields, so with a
+// 45,000-byte limit four entities (40,000-44,000 bytes) stay open and the fifth closes the
+// shard: 23 entities make shards of 5, 5, 5, 5 and 3.
+TEST(Store, AShardClosesAtItsByteLimit) {
+  test::TempDir dir;
+  auto entities = make_entities(23);
+  for (auto& e : entities) e.find<test::Notes>()->bytes.assign(10000, 7);
+  WriteOptions wo;
+  wo.shard_bytes = 45000;
+  {
+    StoreWriter w(dir / "s", test_catalog(), OpenMode::kCreate, wo);
+    for (auto& e : entities) w.add(e);
+    w.close();
+    EXPECT_EQ(w.shards_written(), 5u);
+  }
+  StoreReader r(dir / "s", test_catalog());
+  ASSERT_EQ(r.shards(), 5u);
+  const std::vector<EntityId> order = r.ids();
+  ASSERT_EQ(order.size(), 23u);
+  for (std::size_t k = 0; k < order.size(); ++k)
+    EXPECT_EQ(r.shard_of(order[k]), static_cast<int>(k / 5)) << "entity " << k << " in store order";
+  // Stores of reconstructed clips default to 8 MiB shards; the same entities make one shard.
+  {
+    StoreWriter w(dir / "clips", test_catalog(), OpenMode::kCreate, clip_store_write_options());
+    for (auto& e : entities) w.add(e);
+    w.close();
+    EXPECT_EQ(w.shards_written(), 1u);
+  }
+}
+
 TEST(Store, IndexTableHoldsDeclaredColumns) {
   test::TempDir dir;
   auto entities = make_entities(30);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <map>
 #include <random>
 #include <set>
@@ -94,21 +95,26 @@ TEST(DatasetSplit, WeightsVisitEveryUniqueLabelEqually) {
     EXPECT_NEAR(m, sum / static_cast<double>(mass.size()), 1e-4) << label;
 }
 
+// samples() as entities 1, 2, ... with their ClipMeta and PartContacts.
+void add_samples(StoreWriter& w) {
+  const auto in = samples();
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    EntityRecord e(i + 1);
+    ClipMeta meta;
+    meta.video_id = in[i].key;
+    e.emplace(meta);
+    PartContacts pc;
+    pc.label7 = in[i].label7;
+    e.emplace(pc);
+    w.add(e);
+  }
+}
+
 TEST(SplitStore, CopiesTheStoreWithSplitsAndKeepsFailures) {
   test::TempDir dir;
   {
     StoreWriter w(dir / "in", component_catalog(), OpenMode::kCreate);
-    const auto in = samples();
-    for (std::size_t i = 0; i < in.size(); ++i) {
-      EntityRecord e(i + 1);
-      ClipMeta meta;
-      meta.video_id = in[i].key;
-      e.emplace(meta);
-      PartContacts pc;
-      pc.label7 = in[i].label7;
-      e.emplace(pc);
-      w.add(e);
-    }
+    add_samples(w);
     EntityRecord bad(1000);
     bad.emplace(ClipMeta{});
     Failure f;
@@ -141,6 +147,32 @@ TEST(SplitStore, CopiesTheStoreWithSplitsAndKeepsFailures) {
   out.read(1000, e);
   EXPECT_EQ(e.find<Split>(), nullptr);
   EXPECT_NE(e.find<Failure>(), nullptr);
+}
+
+// `freehoi split --shard-entities K --shard-mib M` reach the output's writer: K = 10 splits the
+// 38 samples into 4 shards; M = 0.001 MiB (1048 bytes) into as many as the same limit gives
+// through the API, several.
+TEST(SplitStore, TheCommandsShardLimitsReachTheWriter) {
+  test::TempDir dir;
+  {
+    StoreWriter w(dir / "in", component_catalog(), OpenMode::kCreate);
+    add_samples(w);
+  }
+  const std::string split =
+      std::string(FREEHOI_BIN) + " split " + (dir / "in") + " --no-progress --out ";
+  ASSERT_EQ(std::system((split + (dir / "by-count") + " --shard-entities 10").c_str()), 0);
+  EXPECT_EQ(StoreReader(dir / "by-count", component_catalog()).shards(), 4u);
+  ASSERT_EQ(std::system((split + (dir / "by-size") + " --shard-mib 0.001").c_str()), 0);
+  SplitStoreOptions o;
+  o.input_store = dir / "in";
+  o.output_store = dir / "api";
+  o.progress = false;
+  o.write.shard_bytes = static_cast<std::size_t>(0.001 * (1 << 20));
+  split_store(o);
+  const std::size_t api_shards = StoreReader(dir / "api", component_catalog()).shards();
+  EXPECT_GT(api_shards, 1u);
+  EXPECT_EQ(StoreReader(dir / "by-size", component_catalog()).shards(), api_shards);
+  EXPECT_EQ(StoreReader(dir / "by-size", component_catalog()).entities(), 38u);
 }
 
 }  // namespace
