@@ -112,12 +112,24 @@ freehoi_link_first(FREEHOI_OPENBLAS "libopenblas.so.0;openblas"
 # malloc. glibc serves the large ones (a batch's activations, tens of MB) with mmap and unmaps
 # them at free, so each training step page-faulted and zeroed its activations anew: half or
 # more of a step's time at the paper's sizes (bench/touch_bench.cpp, 2026-12-18). tcmalloc
-# (libtcmalloc-minimal4, scripts/setup), named first in every executable, keeps freed spans
-# for reuse. Not in the sanitizer builds, which bring their own allocator.
+# (libtcmalloc-minimal4, scripts/setup) keeps freed spans for reuse, but keeps them resident
+# too: a long build-dataset run's peak grew with its length on it, not on glibc. So freehoi
+# preloads it for its libtorch commands only (cli/allocator.hpp), and the executables that run
+# libtorch in-process link it first (freehoi_use_tcmalloc). Not in the sanitizer builds, which
+# bring their own allocator.
 if(FREEHOI_SANITIZE STREQUAL "")
-  freehoi_link_first(FREEHOI_TCMALLOC "libtcmalloc_minimal.so.4;tcmalloc_minimal"
-    "tcmalloc not found: glibc's malloc, training steps run about 2x slower")
+  find_library(FREEHOI_TCMALLOC NAMES libtcmalloc_minimal.so.4 tcmalloc_minimal)
+  if(NOT FREEHOI_TCMALLOC)
+    message(WARNING "tcmalloc not found: train and generate run on glibc's malloc, training "
+                    "steps about 2x slower")
+  endif()
 endif()
+function(freehoi_use_tcmalloc target)
+  if(FREEHOI_TCMALLOC)
+    target_link_options(${target} BEFORE PRIVATE
+      "SHELL:-Wl,--push-state,--no-as-needed ${FREEHOI_TCMALLOC} -Wl,--pop-state")
+  endif()
+endfunction()
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio video)
 
 find_package(PkgConfig REQUIRED)
@@ -195,8 +207,11 @@ target_link_libraries(freehoi_touch PUBLIC freehoi_systems PRIVATE ${TORCH_LIBRA
 target_compile_options(freehoi_touch PRIVATE ${TORCH_CXX_FLAGS})
 target_include_directories(freehoi_touch SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 
-add_executable(freehoi cli/freehoi.cpp)
+add_executable(freehoi cli/freehoi.cpp cli/allocator.cpp)
 target_link_libraries(freehoi PRIVATE freehoi_systems freehoi_touch CLI11::CLI11)
+if(FREEHOI_TCMALLOC)
+  target_compile_definitions(freehoi PRIVATE FREEHOI_TCMALLOC_PATH="${FREEHOI_TCMALLOC}")
+endif()
 
 # `cmake --install build --prefix P`: P/bin/freehoi and its data in P/share/freehoi (the
 # action-group table, and the open data scripts/fetch-data gathered: the hand model, meshes and

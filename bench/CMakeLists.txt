@@ -36,6 +36,7 @@ add_executable(freehoi_touch_bench touch_bench.cpp)
 target_link_libraries(freehoi_touch_bench PRIVATE freehoi_touch freehoi_systems ${TORCH_LIBRARIES}
   nlohmann_json::nlohmann_json)
 target_compile_options(freehoi_touch_bench PRIVATE ${TORCH_CXX_FLAGS})
+freehoi_use_tcmalloc(freehoi_touch_bench)
 target_include_directories(freehoi_touch_bench SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 # The Python step runs on the allocator the C++ one has (LD_PRELOAD), so the two compare code.
 target_compile_definitions(freehoi_touch_bench PRIVATE FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "cli/allocator.hpp"
 #include "components/catalog.hpp"
 #include "engine/cancellation.hpp"
 #include "engine/entity_json.hpp"
@@ -503,11 +504,16 @@ void add_reconstruct_inputs(CLI::App* cmd, ReconstructOptions& rec) {
 }
 
 int main(int argc, char** argv) {
+  run_on_chosen_allocator(argc, argv);  // train and generate: again, on tcmalloc
   CLI::App app{
       "freehoi: build, store and use 3D hand-object interaction datasets.\n"
       "Stores are directories of HDF5 shards (docs/store-format.md)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "freehoi 0.1.0");
+  app.set_version_flag("--version", [] {
+    return std::string("freehoi 0.1.0\nallocator: ") + allocator_in_use() +
+           " (train and generate run on tcmalloc, the rest on glibc; FREEHOI_ALLOCATOR "
+           "overrides: cli/allocator.hpp)";
+  });
 
   std::string store, where, format = "obj", cloud = "object", out, input;
   std::vector<std::string> stores;  // info, query and merge take several

@@ -12,12 +12,20 @@ std::uint64_t peak_resident_bytes() {
   return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;  // Linux gives kibibytes
 }
 
-void release_free_memory() {
-  using Release = void (*)();
-  static const Release tcmalloc_release =
+namespace {
+using Release = void (*)();
+Release tcmalloc_release() {
+  static const Release f =
       reinterpret_cast<Release>(dlsym(RTLD_DEFAULT, "MallocExtension_ReleaseFreeMemory"));
-  if (tcmalloc_release)
-    tcmalloc_release();
+  return f;
+}
+}  // namespace
+
+bool tcmalloc_in_use() { return tcmalloc_release() != nullptr; }
+
+void release_free_memory() {
+  if (const Release f = tcmalloc_release())
+    f();
   else
     malloc_trim(0);
 }

@@ -6,6 +6,7 @@ add_subdirectory(engine)
 
 # The product's tests: components, systems, graphs and the CLI.
 set(FREEHOI_PRODUCT_TESTS
+  cli/test_allocator.cpp
   components/test_catalog.cpp
   graphs/test_import_meshes.cpp
   graphs/test_import_crash.cpp
@@ -43,7 +44,8 @@ set(FREEHOI_PRODUCT_TESTS
   systems/synth/test_recovery.cpp
   systems/touch/test_contact_fit.cpp)
 
-add_executable(freehoi_tests test_util.cpp product_util.cpp ${FREEHOI_PRODUCT_TESTS})
+add_executable(freehoi_tests test_util.cpp product_util.cpp ${FREEHOI_PRODUCT_TESTS}
+  ${PROJECT_SOURCE_DIR}/cli/allocator.cpp)
 target_link_libraries(freehoi_tests PRIVATE freehoi_systems GTest::gtest_main GTest::gmock)
 # What the product's tests know of the build (test_util.hpp): the binary, the trees, Python.
 function(freehoi_test_definitions target)
@@ -116,6 +118,7 @@ add_executable(freehoi_touch_tests test_util.cpp product_util.cpp
 target_link_libraries(freehoi_touch_tests PRIVATE freehoi_touch freehoi_systems ${TORCH_LIBRARIES}
   GTest::gtest_main)
 target_compile_options(freehoi_touch_tests PRIVATE ${TORCH_CXX_FLAGS})
+freehoi_use_tcmalloc(freehoi_touch_tests)
 target_include_directories(freehoi_touch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(freehoi_touch_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 freehoi_test_definitions(freehoi_touch_tests)
