@@ -260,7 +260,7 @@ PairingResult pair_frames(const std::string& video_id, const std::vector<cv::Mat
     for (int t = r.period_first; t <= r.period_last; ++t) {
       const cv::Mat& object = masks.object(t);
       const std::optional<EccAffine> e =
-          ecc_affine(ref, ref_mask, frames[static_cast<std::size_t>(t)], object, es);
+          ecc_affine(ref, ref_mask, frames[static_cast<std::size_t>(t)], object, es, masks.hand(t));
       if (e) add_candidate(t, e->affine, object);
     }
     r.dense_fallback = !r.candidates.empty();

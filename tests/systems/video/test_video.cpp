@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -355,6 +356,67 @@ TEST(O2hoiPairing, APlainObjectIsPairedByTheDenseAlignment) {
   cv::Mat noise(size, CV_8UC3);
   cv::randu(noise, 0, 255);
   EXPECT_FALSE(ecc_affine(frames[1], mask0, noise, masks[2].object));
+}
+
+// The bench's clip 10 (synth-clips: a lift of the bundled horse in front of building.jpg): the
+// horse is about 700 pixels and the gripping hand hides 18-63 % of it while they touch. SIFT
+// finds too few matches, and ECC started from the masks' centroids fails in every frame (the
+// visible part's centroid is 5-12 px from the whole horse's). Started from the mask fit, which
+// lets the hand's pixels hide the object (ecc_affine.hpp), the dense alignment pairs the clip,
+// and M_inpaint covers the true, unoccluded object at the chosen frame.
+TEST(O2hoiPairing, AHalfHiddenSmallObjectIsPairedFromTheMaskFit) {
+  MeshLoadSettings load;
+  load.drop_degenerate_faces = true;
+  const ObjectMesh horse = load_mesh_file(kData + "meshes/horse.3ds", load);
+  const HandModel hand = load_hand_model(kData + "hand/right.glb");
+  SyntheticClipSettings set;
+  set.action = "lift";
+  set.frames = 24;
+  set.seed = 10;
+  const SyntheticClip clip =
+      render_synthetic_clip(horse, "horse", hand, cv::imread(kData + "images/building.jpg"), set);
+  std::vector<FrameMasks> masks;
+  for (std::size_t t = 0; t < clip.frames.size(); ++t)
+    masks.push_back({clip.hand_masks[t], clip.object_masks[t]});
+  const SiftMatcher sift;
+  PairingSettings without;
+  without.ecc_fallback = false;
+  const PairingResult none = pair_frames("horse-lift", clip.frames, masks, sift, without);
+  EXPECT_FALSE(none.ok);
+  EXPECT_NE(none.reason.find("too few correspondences"), std::string::npos) << none.reason;
+  const PairingResult r = pair_frames("horse-lift", clip.frames, masks, sift);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_TRUE(r.dense_fallback);
+  EXPECT_GE(r.hoi_frame, clip.contact_first);
+  EXPECT_LE(r.hoi_frame, clip.contact_last);
+  const auto hoi = static_cast<std::size_t>(r.hoi_frame);
+  const double hidden = 1 - static_cast<double>(cv::countNonZero(clip.object_masks[hoi])) /
+                                cv::countNonZero(clip.object_amodal[hoi]);
+  const double iou = mask_iou(r.inpaint_mask > 0, clip.object_amodal[hoi] > 0);
+  std::fprintf(stderr, "frame %d, %.0f %% hidden, M_inpaint IoU %.3f, %zu candidates\n",
+               r.hoi_frame, 100 * hidden, iou, r.candidates.size());
+  EXPECT_GE(iou, 0.8);
+  // The start against the truth: the whole (amodal) object's move from the reference frame,
+  // centroid to centroid, in every frame of the period. The visible part's centroid is pulled
+  // off it by the hand; the mask fit lands within 2 px (the horse turns a little as it lifts).
+  auto centre = [](const cv::Mat& m) {
+    const cv::Moments mo = cv::moments(m, true);
+    return cv::Point2d(mo.m10 / mo.m00, mo.m01 / mo.m00);
+  };
+  const auto ref = static_cast<std::size_t>(r.ref_frame);
+  double worst_fit = 0, worst_centroid = 0;
+  for (int t = r.period_first; t <= r.period_last; ++t) {
+    const auto i = static_cast<std::size_t>(t);
+    const cv::Point2d truth = centre(clip.object_amodal[i]) - centre(clip.object_amodal[ref]);
+    const cv::Point2d fit = mask_fit_translation(masks[ref].object, masks[i].object, masks[i].hand);
+    const cv::Point2d by_centroid = centre(masks[i].object) - centre(masks[ref].object);
+    worst_fit = std::max(worst_fit, cv::norm(fit - truth));
+    worst_centroid = std::max(worst_centroid, cv::norm(by_centroid - truth));
+  }
+  std::fprintf(stderr, "start error, worst frame: mask fit %.1f px, centroids %.1f px\n", worst_fit,
+               worst_centroid);
+  EXPECT_LE(worst_fit, 2.0);
+  EXPECT_GE(worst_centroid, 4.0);
 }
 
 TEST(O2hoiPairing, GrafPairRotationMatchesItsHomography) {
