@@ -2,11 +2,17 @@
 //   freehoi_video_bench make DIR CLIPS             synthetic 240p clips (4 s at 12 fps)
 //   freehoi_video_bench split DIR                  each clip on one core: decode, GrabCut masks,
 //                                                  period, matching, selection (seconds per
-//                                                  clip), pairs found and their mask IoU
+//                                                  clip), pairs found and their mask IoU; the
+//                                                  masks' time with the hand in one pass
 //   freehoi_video_bench throughput DIR THREADS     the construct graph over DIR (GrabCut masks,
 //                                                  SIFT), clips per second
 //   freehoi_video_bench memory DIR COPIES THREADS  the construct graph over COPIES labels that
 //                                                  all point at DIR's clips (symlinks): peak RSS
+//   freehoi_video_bench masks DIR                  GrabCut's masks against synth-clips' true
+//                                                  visible masks: mean IoU per kind, over the
+//                                                  frames with a box of that kind and over
+//                                                  those where hand and object boxes meet;
+//                                                  the hand in two passes and in one
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 
@@ -53,9 +59,10 @@ int main(int argc, char** argv) {
     // mean IoU of M_inpaint with the ground-truth amodal object mask at the chosen frame.
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     const auto boxes = read_something_else(dir + "/boxes.json");
-    double decode = 0, masks = 0, period = 0, matching = 0, selection = 0, iou = 0, every_masks = 0;
+    double decode = 0, masks = 0, period = 0, matching = 0, selection = 0, iou = 0, every_masks = 0,
+           one_pass_masks = 0;
     int n = 0, paired = 0, computed = 0, all = 0;
-    const GrabCutMaskProvider grabcut;
+    const GrabCutMaskProvider grabcut, one_pass(1, false);
     const SiftMatcher sift;
     for (const auto& [id, b] : boxes) {
       auto t = Clock::now();
@@ -71,6 +78,10 @@ int main(int argc, char** argv) {
       t = Clock::now();
       pair_frames(id, clip.frames, grabcut.all_masks(id, clip.frames, &b), sift);
       every_masks += since(t);
+      // And the masks' time with the hand cut in one pass (GrabCutMaskProvider's separate_hand
+      // off), the pairing on demand as above.
+      ClipMasks m1(one_pass, id, clip.frames, &b);
+      one_pass_masks += pair_frames(id, clip.frames, m1, sift).masks_s;
       ++n;
       if (!r.ok) continue;
       ++paired;
@@ -83,10 +94,55 @@ int main(int argc, char** argv) {
         "{\"bench\":\"split\",\"clips\":%d,\"decode_s\":%f,\"masks_s\":%f,\"period_s\":%f,"
         "\"matching_s\":%f,"
         "\"selection_s\":%f,\"total_s\":%f,\"masks_computed\":%d,\"masks_all_frames\":%d,\"every_"
-        "mask_pairing_s\":%f,\"paired\":%d,\"mean_inpaint_iou\":%f}\n",
+        "mask_pairing_s\":%f,\"paired\":%d,\"mean_inpaint_iou\":%f,\"masks_s_hand_one_pass\":%f}\n",
         n, decode / n, masks / n, period / n, matching / n, selection / n,
         (decode + masks + period + matching + selection) / n, computed, all, every_masks / n,
-        paired, paired ? iou / paired : 0.0);
+        paired, paired ? iou / paired : 0.0, one_pass_masks / n);
+    return 0;
+  }
+  if (cmd == "masks") {
+    // GrabCut's masks against the true visible masks, with the hand cut a second time where
+    // its box meets the object's (the default) and, as the baseline in the same run, in one
+    // pass. FREEHOI_BENCH_PER_CLIP=1 prints each clip's IoU where the boxes meet to stderr.
+    const auto boxes = read_something_else(dir + "/boxes.json");
+    std::map<std::string, DecodedClip> clips;
+    for (const auto& [id, b] : boxes) clips[id] = decode_clip(dir + "/videos/" + id + ".webm");
+    for (const bool separate : {false, true}) {
+      const GrabCutMaskProvider grabcut(1, separate);
+      // [kind][0: every frame with a box of the kind, 1: frames whose hand and object boxes meet]
+      double iou[2][2] = {}, count[2][2] = {}, seconds = 0;
+      for (const auto& [id, b] : boxes) {
+        const DecodedClip& clip = clips.at(id);
+        ClipMasks m(grabcut, id, clip.frames, &b);
+        double clip_iou[2] = {}, clip_n[2] = {};
+        for (int t = 0; t < m.frames(); ++t) {
+          const bool meet = m.may_touch(t, 0);
+          for (int k = 0; k < 2; ++k) {
+            const MaskKind kind = k == 0 ? MaskKind::kHand : MaskKind::kObject;
+            if (!m.has_box(t, kind).value_or(false)) continue;
+            char name[32];
+            std::snprintf(name, sizeof name, "/%05d_%s.png", t, k == 0 ? "hand" : "object");
+            const cv::Mat truth = cv::imread(dir + "/masks/" + id + name, cv::IMREAD_GRAYSCALE) > 0;
+            const double v = mask_iou(m.get(t, kind) > 0, truth);
+            iou[k][0] += v, count[k][0] += 1;
+            if (meet) iou[k][1] += v, count[k][1] += 1, clip_iou[k] += v, clip_n[k] += 1;
+          }
+        }
+        seconds += m.seconds_computing();
+        if (std::getenv("FREEHOI_BENCH_PER_CLIP"))
+          std::fprintf(stderr, "%s (%s) boxes meet in %.0f frames: hand %.3f object %.3f\n",
+                       id.c_str(), separate ? "two passes" : "one pass", clip_n[1],
+                       clip_n[0] ? clip_iou[0] / clip_n[0] : 0.0,
+                       clip_n[1] ? clip_iou[1] / clip_n[1] : 0.0);
+      }
+      auto mean = [&](int k, int j) { return count[k][j] > 0 ? iou[k][j] / count[k][j] : 0.0; };
+      std::printf(
+          "{\"bench\":\"masks\",\"hand\":\"%s\",\"clips\":%zu,\"hand_iou\":%f,\"object_iou\":%f,"
+          "\"hand_iou_boxes_meet\":%f,\"object_iou_boxes_meet\":%f,\"frames_boxes_meet\":%.0f,"
+          "\"grabcut_s_per_clip\":%f}\n",
+          separate ? "two passes" : "one pass", boxes.size(), mean(0, 0), mean(1, 0), mean(0, 1),
+          mean(1, 1), count[1][1], seconds / static_cast<double>(boxes.size()));
+    }
     return 0;
   }
   if (cmd == "throughput" || cmd == "memory") {

@@ -211,6 +211,57 @@ TEST(O2hoiPairing, GrabCutMasksGiveAPairAndTheirIouIsReported) {
   EXPECT_GE(paired, 2);
 }
 
+// In a lift the hand's box holds much of the object. One GrabCut pass over the hand's box
+// takes the object's pixels as hand; the second pass, the object's mask as probable
+// background, gives them back (masks.cpp). Against the clip's true visible masks.
+TEST(GrabCutMasks, TheHandsMaskDoesNotTakeTheObjectItHolds) {
+  const auto& s = synth();
+  const auto boxes = read_something_else(s.dir / "boxes.json");
+  std::string lift;
+  std::ifstream in(s.dir / "labels.json");
+  for (const auto& l : nlohmann::json::parse(in))
+    if (l["template"].get<std::string>().rfind("Lifting", 0) == 0) lift = l["id"];
+  ASSERT_FALSE(lift.empty());
+  const DecodedClip clip = decode_clip(s.dir / ("videos/" + lift + ".webm"));
+  const GrabCutMaskProvider one_pass(1, false), two_passes;
+  ClipMasks a(one_pass, lift, clip.frames, &boxes.at(lift)),
+      b(two_passes, lift, clip.frames, &boxes.at(lift));
+  double iou_one = 0, iou_two = 0, object_in_one = 0, object_in_two = 0;
+  int meet = 0;
+  for (int t = 0; t < a.frames(); ++t) {
+    if (!a.has_box(t, MaskKind::kHand).value_or(false)) continue;
+    const cv::Mat truth = read_mask(lift, t, "hand"), object = read_mask(lift, t, "object");
+    // The object's mask is one pass in both; where the boxes cannot meet, so is the hand's.
+    EXPECT_EQ(cv::countNonZero(a.object(t) != b.object(t)), 0) << "frame " << t;
+    if (!a.may_touch(t, 0)) {
+      EXPECT_EQ(cv::countNonZero(a.hand(t) != b.hand(t)), 0) << "frame " << t;
+      continue;
+    }
+    ++meet;
+    // ClipMasks gives the provider its own object mask; the provider alone cuts the same hand.
+    std::vector<Box2D> frame_boxes;
+    for (const auto& f : boxes.at(lift).frames)
+      if (f.index == t) frame_boxes.insert(frame_boxes.end(), f.boxes.begin(), f.boxes.end());
+    const cv::Mat alone = two_passes.mask(lift, t, clip.frames[static_cast<std::size_t>(t)],
+                                          frame_boxes, MaskKind::kHand);
+    EXPECT_EQ(cv::countNonZero(alone != b.hand(t)), 0) << "frame " << t;
+    iou_one += mask_iou(a.hand(t) > 0, truth), iou_two += mask_iou(b.hand(t) > 0, truth);
+    // The share of the visible object that the hand's mask claims.
+    object_in_one +=
+        static_cast<double>(cv::countNonZero(a.hand(t) & object)) / cv::countNonZero(object);
+    object_in_two +=
+        static_cast<double>(cv::countNonZero(b.hand(t) & object)) / cv::countNonZero(object);
+  }
+  ASSERT_GE(meet, 5);
+  iou_one /= meet, iou_two /= meet, object_in_one /= meet, object_in_two /= meet;
+  std::fprintf(stderr,
+               "%d frames: hand IoU %.3f -> %.3f; object share in the hand mask %.3f -> %.3f\n",
+               meet, iou_one, iou_two, object_in_one, object_in_two);
+  EXPECT_GE(iou_two, iou_one + 0.03);
+  EXPECT_GE(iou_two, 0.85);
+  EXPECT_LE(object_in_two, 0.5 * object_in_one);
+}
+
 // Pairing asks for masks only where it needs them; the pair must be the one every mask
 // computed up front gives, and the frames it skipped must be ones whose masks cannot touch.
 TEST(O2hoiPairing, MasksOnDemandGiveTheSamePairAsEveryMask) {
