@@ -74,6 +74,21 @@ const SynthSet& synth() {
   return s;
 }
 
+// The small horse of the bench's lifts (assimp's horse.3ds, degenerate faces dropped as
+// synth-clips drops them) and the WebXR hand, loaded once.
+const ObjectMesh& horse_mesh() {
+  static const ObjectMesh m = [] {
+    MeshLoadSettings load;
+    load.drop_degenerate_faces = true;
+    return load_mesh_file(kData + "meshes/horse.3ds", load);
+  }();
+  return m;
+}
+const HandModel& webxr_right_hand() {
+  static const HandModel h = load_hand_model(kData + "hand/right.glb");
+  return h;
+}
+
 nlohmann::json gt_of(const std::string& id) {
   std::ifstream in(synth().dir / ("gt/" + id + ".json"));
   return nlohmann::json::parse(in);
@@ -416,10 +431,8 @@ TEST(O2hoiPairing, APlainObjectIsPairedByTheDenseAlignment) {
 // lets the hand's pixels hide the object (ecc_affine.hpp), the dense alignment pairs the clip,
 // and M_inpaint covers the true, unoccluded object at the chosen frame.
 TEST(O2hoiPairing, AHalfHiddenSmallObjectIsPairedFromTheMaskFit) {
-  MeshLoadSettings load;
-  load.drop_degenerate_faces = true;
-  const ObjectMesh horse = load_mesh_file(kData + "meshes/horse.3ds", load);
-  const HandModel hand = load_hand_model(kData + "hand/right.glb");
+  const ObjectMesh& horse = horse_mesh();
+  const HandModel& hand = webxr_right_hand();
   SyntheticClipSettings set;
   set.action = "lift";
   set.frames = 24;
@@ -756,10 +769,8 @@ double winding_number(const ObjectMesh& m, const Eigen::Vector3d& p) {
 // through the body: 34 hand vertices, 7.1 mm deep, in the frame the O2HOI pairing then chose
 // (the README's clips 10 and 22). No frame's true hand may reach deeper than the grip's 2 mm.
 TEST(SyntheticClips, TheTrueHandNeverPassesThroughTheObject) {
-  MeshLoadSettings load;
-  load.drop_degenerate_faces = true;
-  const ObjectMesh horse = load_mesh_file(kData + "meshes/horse.3ds", load);
-  const HandModel hand = load_hand_model(kData + "hand/right.glb");
+  const ObjectMesh& horse = horse_mesh();
+  const HandModel& hand = webxr_right_hand();
   SyntheticClipSettings set;
   set.action = "lift";
   set.width = 80, set.height = 60;  // the hand's path does not depend on the image size
