@@ -1,8 +1,9 @@
 // freehoi reconstruct end to end on synthetic clips, from the adapters' inputs synth-clips
 // writes (the true object in InstantMesh's frame, HaMeR-format hands with noise, OpenPose
-// keypoints, depth), checked against the clips' ground truth (recovery.hpp). The figures the
-// reconstruction issue asks for are not all reached yet; these assertions hold what the
-// pipeline does today (see the README's recovery table).
+// keypoints, depth), checked against the clips' ground truth (recovery.hpp). The reconstruction
+// issue's targets are asserted on the 24 clips of the README's recovery table
+// (Reconstruct.TheIssuesTargetsOnTheTwentyFourClips); the other tests hold what each part
+// does on fewer clips.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -220,6 +221,48 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
 // from the mesh as it is, the surface the depth map saw: with the loop capped (the sealed mesh
 // the inside tests use) the cap stood in front of it and the scale from metric depth put the
 // cat 6 % too far (translation error 6.1 %, scale 7 %, before the fix).
+// The issue's targets on the 24 clips of the README's recovery table (the clips
+// freehoi_recon_bench makes; reconstructed once, on 2 threads; about two minutes): every clip
+// paired and reconstructed, and on the means elevation within 2 degrees, camera rotation
+// within 3 degrees and translation within 3 % of the object's distance, hand MPVPE below
+// 10 mm and at most half the start's, contact-map IoU at least 0.6, and in every clip
+// penetration depth below 0.5 cm. Measured 2026-12-23: 1.38 deg, 1.26 deg, 0.14 %, 2.84 mm
+// (start 25.6), IoU 0.631 (its bound: the true hand with a second sample of the object scores
+// 0.91), PD at most 0.20 cm. Contact IoU is the figure nearest its target.
+TEST(Reconstruct, TheIssuesTargetsOnTheTwentyFourClips) {
+  if (FREEHOI_SANITIZED)
+    GTEST_SKIP() << "release builds only (24 clips of full-length optimisation)";
+  test::TempDir dir;
+  SyntheticDatasetOptions syn;
+  syn.clips = 24;
+  syn.mesh_files = open_clip_meshes();
+  syn.background_files = {data_path("open/images/building.jpg"), data_path("open/images/home.jpg")};
+  ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 24u);
+  ReconstructOptions o = synthetic_options(dir, syn);
+  o.store_dir = dir / "rec";
+  o.threads = 2;
+  EXPECT_EQ(reconstruct(o).reconstructed, 24u);
+  const RecoveryTable t =
+      recovery_table(o.store_dir, syn.out_dir, load_hand_model("builtin-right"));
+  std::printf("%s", t.markdown().c_str());
+  EXPECT_EQ(t.failed, 0u);
+  ASSERT_EQ(t.samples.size(), 24u);
+  auto mean = [&](const std::string& name) {
+    for (const auto& [n, mm] : t.summary)
+      if (n == name) return mm.first;
+    ADD_FAILURE() << "no figure " << name;
+    return 0.0;
+  };
+  EXPECT_LT(mean("elevation_err_deg"), 2.0);
+  EXPECT_LT(mean("rotation_err_deg"), 3.0);
+  EXPECT_LT(mean("translation_err_pct"), 3.0);
+  EXPECT_LT(mean("mpvpe_mm"), 10.0);
+  EXPECT_LE(2 * mean("mpvpe_mm"), mean("mpvpe_init_mm"));
+  EXPECT_GE(mean("contact_iou"), 0.6);
+  for (std::size_t i = 0; i < t.samples.size(); ++i)
+    EXPECT_LT(t.samples[i].pd_cm, 0.5) << t.video_ids[i];
+}
+
 TEST(Reconstruct, AnOpenMeshIsPlacedByTheSurfaceItShows) {
   // Figures of a full-length refinement: the sanitizer builds cut it short (the test above
   // runs this code under them).
