@@ -87,8 +87,7 @@ std::optional<EccAffine> ecc_affine(const cv::Mat& ref, const cv::Mat& ref_mask,
   cv::compare(mask, 0, input_mask, cv::CMP_GT);
   // W maps template (crop) pixels to input pixels: x_crop -> x_ref = x_crop + tl.
   auto start = [&](const cv::Point2d& shift) -> cv::Mat {
-    cv::Mat W = (cv::Mat_<float>(2, 3) << 1, 0, crop.x + shift.x, 0, 1, crop.y + shift.y);
-    return W;
+    return (cv::Mat_<float>(2, 3) << 1, 0, crop.x + shift.x, 0, 1, crop.y + shift.y);
   };
   Alignment best = align_from(templ, input, input_mask, start(centroid(mask) - centroid(ref_mask)),
                               s.iterations);

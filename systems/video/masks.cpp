@@ -23,6 +23,21 @@ cv::Rect pixel_rect(const Box2D& b, const cv::Rect& image) {
   return r & image;
 }
 
+// Seeds this thread's RNG, which GrabCut's k-means draws from, per frame and box: masks then do
+// not depend on which worker thread ran the clip.
+void seed_grabcut(int index, const cv::Rect& r) {
+  cv::theRNG().state = 0x2545F4914F6CDD1Dull ^ (static_cast<std::uint64_t>(index) << 20) ^
+                       static_cast<std::uint64_t>(r.x * 7919 + r.y);
+}
+
+// Whether rectangle a overlaps a box of kind `other` (its pixels, pixel_rect).
+bool boxes_meet(const cv::Rect& a, const std::vector<Box2D>& boxes, MaskKind other,
+                const cv::Rect& image) {
+  for (const auto& b : boxes)
+    if (box_of_kind(b, other) && (pixel_rect(b, image) & a).area() > 0) return true;
+  return false;
+}
+
 }  // namespace
 
 std::vector<FrameMasks> MaskProvider::all_masks(const std::string& video_id,
@@ -35,37 +50,19 @@ std::vector<FrameMasks> MaskProvider::all_masks(const std::string& video_id,
   return out;
 }
 
-namespace {
-
-// Seeds this thread's RNG, which GrabCut's k-means draws from, per frame and box: masks then do
-// not depend on which worker thread ran the clip.
-void seed_grabcut(int index, const cv::Rect& r) {
-  cv::theRNG().state = 0x2545F4914F6CDD1Dull ^ (static_cast<std::uint64_t>(index) << 20) ^
-                       static_cast<std::uint64_t>(r.x * 7919 + r.y);
-}
-
-bool boxes_meet(const cv::Rect& a, const std::vector<Box2D>& boxes, MaskKind other,
-                const cv::Rect& image) {
-  for (const auto& b : boxes)
-    if (box_of_kind(b, other) && (pixel_rect(b, image) & a).area() > 0) return true;
-  return false;
-}
-
-}  // namespace
-
-cv::Mat GrabCutMaskProvider::mask(const std::string& video_id, int index, const cv::Mat& frame,
+cv::Mat GrabCutMaskProvider::mask(const std::string&, int index, const cv::Mat& frame,
                                   const std::vector<Box2D>& boxes, MaskKind kind) const {
-  return grabcut(video_id, index, frame, boxes, kind, nullptr);
+  return grabcut(index, frame, boxes, kind, nullptr);
 }
 
-cv::Mat GrabCutMaskProvider::hand_mask_given_object(const std::string& video_id, int index,
+cv::Mat GrabCutMaskProvider::hand_mask_given_object(const std::string&, int index,
                                                     const cv::Mat& frame,
                                                     const std::vector<Box2D>& boxes,
                                                     const cv::Mat& object) const {
-  return grabcut(video_id, index, frame, boxes, MaskKind::kHand, &object);
+  return grabcut(index, frame, boxes, MaskKind::kHand, &object);
 }
 
-cv::Mat GrabCutMaskProvider::grabcut(const std::string& video_id, int index, const cv::Mat& frame,
+cv::Mat GrabCutMaskProvider::grabcut(int index, const cv::Mat& frame,
                                      const std::vector<Box2D>& boxes, MaskKind kind,
                                      const cv::Mat* given_object) const {
   cv::Mat out = cv::Mat::zeros(frame.size(), CV_8U);
@@ -105,8 +102,7 @@ cv::Mat GrabCutMaskProvider::grabcut(const std::string& video_id, int index, con
       // where the boxes meet: 0.921 -> 0.949, lifts 0.89-0.93 (freehoi_video_bench masks).
       // Cutting the object against this hand the same way did not help (0.853 -> 0.854), so
       // the object's mask stays one pass.
-      if (object.empty())
-        object = grabcut(video_id, index, frame, boxes, MaskKind::kObject, nullptr);
+      if (object.empty()) object = grabcut(index, frame, boxes, MaskKind::kObject, nullptr);
       const cv::Mat claimed = object(window) & ((label == cv::GC_FGD) | (label == cv::GC_PR_FGD));
       if (cv::countNonZero(claimed) > 0) {
         label.setTo(cv::GC_PR_BGD, claimed);

@@ -74,8 +74,8 @@ class GrabCutMaskProvider final : public MaskProvider {
   // One kind's mask. A hand box that meets an object box is cut again with the object's mask
   // as probable background (when separate_hand_; masks.cpp says why): object, when given, is
   // that mask, else it is computed here.
-  cv::Mat grabcut(const std::string& video_id, int index, const cv::Mat& frame,
-                  const std::vector<Box2D>& boxes, MaskKind kind, const cv::Mat* object) const;
+  cv::Mat grabcut(int index, const cv::Mat& frame, const std::vector<Box2D>& boxes, MaskKind kind,
+                  const cv::Mat* object) const;
   int iterations_;
   bool separate_hand_;
 };
