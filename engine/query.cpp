@@ -4,12 +4,15 @@
 #include <stdexcept>
 
 #include "engine/store/review_shards.hpp"
+#include "engine/utf8.hpp"
 
 namespace freehoi {
 
 struct Query::Node {
   enum Kind { kAnd, kOr, kNot, kHas, kBit, kStatus, kReview, kCompare } kind;
-  std::unique_ptr<Node> a, b;
+  // kAnd, kOr: two or more operands (a chain `x or y or z` is one node, so a long chain costs
+  // no depth); kNot: one.
+  std::vector<std::unique_ptr<Node>> operands;
   int column = -1;        // kBit, kCompare: the catalog's index column
   int component = -1;     // kHas: presence bit
   std::string value;      // kCompare on a name column
@@ -25,9 +28,11 @@ struct Token {
   std::size_t pos;
 };
 
+// Every byte of a multi-byte UTF-8 character is a word character, so `object=café` is one
+// word (python/freehoi/query.py takes every non-ASCII character likewise).
 bool word_char(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ':' || c == '-' ||
-         c == '.';
+  const auto u = static_cast<unsigned char>(c);
+  return u >= 0x80 || std::isalnum(u) || c == '_' || c == ':' || c == '-' || c == '.';
 }
 
 std::vector<Token> tokenize(const std::string& s) {
@@ -59,7 +64,7 @@ std::vector<Token> tokenize(const std::string& s) {
       while (i < s.size() && word_char(s[i])) text += s[i++];
       out.push_back({Token::kWord, text, p});
     } else {
-      throw QueryError(std::string("unexpected '") + c + "' at position " + std::to_string(i));
+      throw QueryError("unexpected '" + utf8_char_at(s, i) + "' at position " + std::to_string(i));
     }
   }
   out.push_back({Token::kEnd, "", s.size()});
@@ -101,11 +106,9 @@ class Parser {
     throw QueryError(what + " at position " + std::to_string(pos));
   }
   [[noreturn]] void fail(const std::string& what) const { fail(what, peek().pos); }
-  NodeP node(Query::Node::Kind k, NodeP a = nullptr, NodeP b = nullptr) {
+  NodeP node(Query::Node::Kind k) {
     auto n = std::make_unique<Query::Node>();
     n->kind = k;
-    n->a = std::move(a);
-    n->b = std::move(b);
     return n;
   }
   std::string keys() const {
@@ -113,32 +116,41 @@ class Parser {
     for (const auto& c : cat_.index_columns()) k += ", " + c.key;
     return k + ", has:COMPONENT";
   }
-  NodeP expr() {
-    NodeP n = term();
-    while (word("or")) {
+  // `kind` joins what `operand` parses, separated by the word `sep`: one n-ary node, or the
+  // single operand itself.
+  NodeP chain(Query::Node::Kind kind, const char* sep, NodeP (Parser::*operand)()) {
+    NodeP first = (this->*operand)();
+    if (!word(sep)) return first;
+    NodeP n = node(kind);
+    n->operands.push_back(std::move(first));
+    while (word(sep)) {
       take();
-      n = node(Query::Node::kOr, std::move(n), term());
+      n->operands.push_back((this->*operand)());
     }
     return n;
   }
-  NodeP term() {
-    NodeP n = factor();
-    while (word("and")) {
-      take();
-      n = node(Query::Node::kAnd, std::move(n), factor());
-    }
-    return n;
+  NodeP expr() { return chain(Query::Node::kOr, "or", &Parser::term); }
+  NodeP term() { return chain(Query::Node::kAnd, "and", &Parser::factor); }
+  // Each "(" and "not" is a level of recursion here and in evaluation: bounded, so that a
+  // hostile expression is an error, not a stack overflow.
+  void descend(std::size_t pos) {
+    if (++depth_ > kMaxQueryDepth)
+      fail("more than " + std::to_string(kMaxQueryDepth) + " nested '(' and 'not'", pos);
   }
   NodeP factor() {
     if (word("not")) {
-      take();
-      return node(Query::Node::kNot, factor());
+      descend(take().pos);
+      NodeP n = node(Query::Node::kNot);
+      n->operands.push_back(factor());
+      --depth_;
+      return n;
     }
     if (peek().type == Token::kOpen) {
-      take();
+      descend(take().pos);
       NodeP n = expr();
       if (peek().type != Token::kClose) fail("expected ')'");
       take();
+      --depth_;
       return n;
     }
     if (peek().type != Token::kWord) fail("expected a test");
@@ -206,15 +218,18 @@ class Parser {
   std::vector<Token> t_;
   const ComponentCatalog& cat_;
   std::size_t i_ = 0;
+  int depth_ = 0;  // "(" and "not" open around the current position
 };
 
 IndexSelection columns_of(const Query::Node& n) {
   switch (n.kind) {
     case Query::Node::kAnd:
     case Query::Node::kOr:
-      return columns_of(*n.a) | columns_of(*n.b);
-    case Query::Node::kNot:
-      return columns_of(*n.a);
+    case Query::Node::kNot: {
+      IndexSelection s = 0;
+      for (const auto& o : n.operands) s |= columns_of(*o);
+      return s;
+    }
     case Query::Node::kHas:
       return kIndexPresence;
     case Query::Node::kStatus:
@@ -247,16 +262,18 @@ void eval(const Query::Node& n, const IndexTable& t, std::vector<std::uint8_t>& 
     case Query::Node::kAnd:
     case Query::Node::kOr: {
       std::vector<std::uint8_t> b;
-      eval(*n.a, t, out);
-      eval(*n.b, t, b);
-      if (n.kind == Query::Node::kAnd)
-        for (std::size_t i = 0; i < rows; ++i) out[i] &= b[i];
-      else
-        for (std::size_t i = 0; i < rows; ++i) out[i] |= b[i];
+      eval(*n.operands[0], t, out);
+      for (std::size_t k = 1; k < n.operands.size(); ++k) {
+        eval(*n.operands[k], t, b);
+        if (n.kind == Query::Node::kAnd)
+          for (std::size_t i = 0; i < rows; ++i) out[i] &= b[i];
+        else
+          for (std::size_t i = 0; i < rows; ++i) out[i] |= b[i];
+      }
       return;
     }
     case Query::Node::kNot:
-      eval(*n.a, t, out);
+      eval(*n.operands[0], t, out);
       for (auto& v : out) v ^= 1;
       return;
     case Query::Node::kHas: {

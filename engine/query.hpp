@@ -8,10 +8,14 @@
 //           | KEY ":" BIT                       bit BIT of a bit-field column is set
 //           | KEY ("=" | "==" | "!=") VALUE
 //   KEY    := status (ok|failed, the engine's), review (none|accepted|rejected, the engine's:
-//             the verdicts of `freehoi review`, engine/store/review_shards.hpp) or the key of one of the catalog's index
-//             columns (engine/index_column.hpp): a name column compares strings, an enum
-//             column its value names, a bit field its whole value (decimal or 0b binary)
+//             the verdicts of `freehoi review`, engine/store/review_shards.hpp) or the key of one
+//             of the catalog's index columns (engine/index_column.hpp): a name column compares
+//             strings, an enum column its value names, a bit field its whole value (decimal or 0b
+//             binary)
 //   VALUE  := a word, or a "double-quoted string"
+// Words are ASCII letters, digits and _:-. plus any non-ASCII (UTF-8) character. At most
+// kMaxQueryDepth "(" and "not" may be open at once (a chain of `or` / `and` costs no depth):
+// deeper is a QueryError, never a stack overflow.
 // With the product's catalog: group=push and label:0      object="water bottle" or not has:Captions
 //
 // The parser is hand-written: it is 150 lines and no packaged library parses this little
@@ -28,6 +32,8 @@
 #include "engine/store/index_table.hpp"
 
 namespace freehoi {
+
+inline constexpr int kMaxQueryDepth = 100;
 
 class QueryError : public std::runtime_error {
  public:

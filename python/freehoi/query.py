@@ -6,6 +6,10 @@
     test   := "has:" COMPONENT | KEY ":" BIT | KEY ("=" | "==" | "!=") VALUE
     VALUE  := a word or a "double-quoted string"
 
+Words are ASCII letters, digits and _:-. plus any non-ASCII character. At most MAX_DEPTH "("
+and "not" may be open at once (a chain of `or` / `and` costs no depth), as in the C++ parser
+(kMaxQueryDepth): deeper is a QueryError, never a RecursionError.
+
 Keys: status (ok | failed), review (none | accepted | rejected: the verdicts of `freehoi
 review`, read from STORE/reviews/review-*.h5, a later decision overriding an earlier one) and
 the index columns, by the product catalog's short keys
@@ -17,6 +21,9 @@ import numpy as np
 # The product catalog's index columns (components/catalog.cpp): query key -> (column, bits).
 KEYS = {"group": "action_group", "object": "object_category", "label": "label7", "split": "split"}
 BITS = {"label7": 7}
+
+
+MAX_DEPTH = 100  # engine/query.hpp's kMaxQueryDepth
 
 
 class QueryError(ValueError):
@@ -110,7 +117,7 @@ def load_index(shard_paths):
 
 def _tokens(s):
     out, i = [], 0
-    word = lambda c: c.isalnum() or c in "_:-."
+    word = lambda c: not c.isascii() or c.isalnum() or c in "_:-."
     while i < len(s):
         c = s[i]
         if c.isspace():
@@ -151,7 +158,7 @@ class Query:
 
     def __init__(self, expression, kinds):
         """kinds: the index's declared columns and their kinds (load_index)."""
-        self.t, self.i, self.kinds = _tokens(expression), 0, kinds
+        self.t, self.i, self.kinds, self.depth = _tokens(expression), 0, kinds, 0
         self.root = self._expr()
         if self._peek()[0] != "end":
             self._fail(f"unexpected '{self._peek()[1]}'")
@@ -169,19 +176,22 @@ class Query:
     def _is(self, w):
         return self._peek()[0] == "word" and self._peek()[1] == w
 
-    def _expr(self):
-        n = self._term()
-        while self._is("or"):
+    def _chain(self, op, sep, operand):
+        """One n-ary node for `a sep b sep c`, or the single operand itself."""
+        first = operand()
+        if not self._is(sep):
+            return first
+        operands = [first]
+        while self._is(sep):
             self._take()
-            n = ("or", n, self._term())
-        return n
+            operands.append(operand())
+        return (op, operands)
+
+    def _expr(self):
+        return self._chain("or", "or", self._term)
 
     def _term(self):
-        n = self._factor()
-        while self._is("and"):
-            self._take()
-            n = ("and", n, self._factor())
-        return n
+        return self._chain("and", "and", self._factor)
 
     def _column(self, key, pos):
         col = KEYS.get(key, key)
@@ -190,16 +200,24 @@ class Query:
             self._fail(f"unknown key '{key}' (keys: {keys})", pos)
         return col
 
+    def _descend(self, pos):
+        self.depth += 1
+        if self.depth > MAX_DEPTH:
+            self._fail(f"more than {MAX_DEPTH} nested '(' and 'not'", pos)
+
     def _factor(self):
         if self._is("not"):
-            self._take()
-            return ("not", self._factor())
+            self._descend(self._take()[2])
+            n = ("not", self._factor())
+            self.depth -= 1
+            return n
         if self._peek()[0] == "(":
-            self._take()
+            self._descend(self._take()[2])
             n = self._expr()
             if self._peek()[0] != ")":
                 self._fail("expected ')'")
             self._take()
+            self.depth -= 1
             return n
         if self._peek()[0] != "word":
             self._fail("expected a test")
@@ -246,10 +264,11 @@ class Query:
     def _eval(self, n, ix):
         rows = len(ix["entity_id"])
         op = n[0]
-        if op == "or":
-            return self._eval(n[1], ix) | self._eval(n[2], ix)
-        if op == "and":
-            return self._eval(n[1], ix) & self._eval(n[2], ix)
+        if op in ("or", "and"):
+            out = self._eval(n[1][0], ix)
+            for o in n[1][1:]:
+                out = (out | self._eval(o, ix)) if op == "or" else (out & self._eval(o, ix))
+            return out
         if op == "not":
             return ~self._eval(n[1], ix)
         if op == "has":

@@ -6,6 +6,7 @@
 #include "components/hand_vertices.hpp"
 #include "components/object_mesh.hpp"
 #include "engine/failure.hpp"
+#include "engine/utf8.hpp"
 #include "systems/recon/recon_state.hpp"
 #include "systems/render/previews.hpp"
 #include "systems/render/rasterizer.hpp"
@@ -117,8 +118,12 @@ cv::Mat reconstruction_sheet(const ComponentAccess& e, const HandModel& model) {
     label(panels[5], "failed in " + f->system);
     if (!f->category.empty()) label(panels[5], f->category, 1);
     const std::string& m = f->message;
-    for (std::size_t at = 0, line = 2; at < m.size() && line < 14; at += 48, ++line)
-      label(panels[5], m.substr(at, 48), static_cast<int>(line));
+    for (std::size_t at = 0, line = 2; at < m.size() && line < 14; ++line) {
+      // Lines of up to 48 bytes, cut between characters (a name in the message may be UTF-8).
+      const std::string piece = utf8_prefix(std::string_view(m).substr(at), 48);
+      label(panels[5], piece.empty() ? m.substr(at, 1) : piece, static_cast<int>(line));
+      at += piece.empty() ? 1 : piece.size();
+    }
   } else {
     label(panels[5], "reconstructed");
   }

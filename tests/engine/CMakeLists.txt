@@ -10,7 +10,7 @@ include(GoogleTest)
 add_executable(freehoi_core_tests
   ../test_util.cpp test_catalog.cpp
   test_registry.cpp test_query.cpp test_scheduler.cpp test_pipeline.cpp test_step_pipeline.cpp
-  test_progress.cpp
+  test_progress.cpp test_utf8.cpp
   store/test_store_roundtrip.cpp store/test_store_corrupt.cpp
   store/test_store_errors.cpp store/test_review_shards.cpp)
 target_link_libraries(freehoi_core_tests PRIVATE freehoi_core GTest::gtest_main)

@@ -100,5 +100,69 @@ TEST(Query, ErrorsSayWhere) {
   }
 }
 
+// A hostile expression is a QueryError, not a stack overflow (14,000 "(" or 20,000 "not"
+// crashed the recursive parser); a long flat chain is valid and costs no depth.
+TEST(Query, DeepNestingIsAnErrorAndLongChainsParse) {
+  const std::string deep_parens(14000, '(');
+  std::string deep_nots;
+  for (int i = 0; i < 20000; ++i) deep_nots += "not ";
+  deep_nots += "status=ok";
+  for (const std::string& bad : {deep_parens, deep_nots}) {
+    try {
+      Query q(bad, test_catalog());
+      ADD_FAILURE() << "parsed " << bad.size() << " bytes of nesting";
+    } catch (const QueryError& e) {
+      EXPECT_NE(std::string(e.what()).find("more than 100 nested"), std::string::npos) << e.what();
+    }
+  }
+  const IndexTable t = random_index(300);
+  const auto& label7 = t.columns[2].values;
+  // The limit itself: 100 levels parse and evaluate, 101 do not.
+  auto nested = [](int levels) {
+    std::string e;
+    for (int i = 0; i < levels; ++i) e += i % 2 ? "(" : "not (";
+    e += "label:0";
+    for (int i = 0; i < levels; ++i) e += ")";
+    return e;
+  };
+  EXPECT_THROW(Query(nested(67), test_catalog()), QueryError);  // 34 "not" + 67 "(" = 101
+  const Query at_limit(nested(66), test_catalog());             // 33 "not" + 66 "(" = 99
+  const auto m = at_limit.evaluate(t);
+  for (std::size_t i = 0; i < t.size(); ++i) ASSERT_EQ(m[i] != 0, !(label7[i] & 1)) << i;
+  std::string hundred;
+  for (int i = 0; i < 100; ++i) hundred += "(";
+  EXPECT_NO_THROW(Query(hundred + "status=ok" + std::string(100, ')'), test_catalog()));
+  EXPECT_THROW(Query("(" + hundred + "status=ok" + std::string(101, ')'), test_catalog()),
+               QueryError);
+  // 30,000 terms joined by `or`, then by `and`: one level each, against the brute force.
+  std::string any, all;
+  for (int i = 0; i < 30000; ++i) {
+    const std::string term = "label=" + std::to_string(i % 128);
+    any += (i ? " or " : "") + term;
+    all += (i ? " and " : "") + std::string(i % 2 ? "label!=3" : "label!=5");
+  }
+  const auto any_mask = Query(any, test_catalog()).evaluate(t);
+  const auto all_mask = Query(all, test_catalog()).evaluate(t);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    ASSERT_EQ(any_mask[i], 1) << i;
+    ASSERT_EQ(all_mask[i] != 0, label7[i] != 3 && label7[i] != 5) << i;
+  }
+}
+
+// Non-ASCII words are words: a name with an accent needs no quotes, and an error that quotes
+// a character quotes it whole.
+TEST(Query, Utf8WordsAndMessages) {
+  IndexTable t = random_index(50);
+  t.columns[1].names = {"bunny", "café cup"};
+  const auto m = Query("object=\"café cup\" or group=pokè", test_catalog()).evaluate(t);
+  for (std::size_t i = 0; i < t.size(); ++i) ASSERT_EQ(m[i] != 0, t.columns[1].codes[i] == 1);
+  try {
+    Query q("group=push § 1", test_catalog());
+    ADD_FAILURE() << "parsed a stray word";
+  } catch (const QueryError& e) {
+    EXPECT_NE(std::string(e.what()).find("unexpected '§'"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace freehoi

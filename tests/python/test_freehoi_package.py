@@ -78,6 +78,23 @@ for expr in ["status=ok", "status=failed", "has:ObjectPoints", "not has:ObjectPo
     theirs = sorted(int(x) for x in run("query", whole, "--where", expr).split())
     assert mine == theirs, (expr, mine, theirs)
 
+# Deep or long expressions: Store.query parses what `freehoi query` parses and fails where it
+# fails, with QueryError (not RecursionError; the CLI exits 2, not with SIGSEGV).
+long_or = " or ".join(f"object={w}" for w in ["bunny", "box", "spider"] * 2000)
+deep_ok = "(" * 100 + "status=ok" + ")" * 100
+for expr in [long_or, deep_ok, " and ".join(["not object=box"] * 5000)]:
+    mine = sorted(int(i) for i in s.query(expr))
+    theirs = sorted(int(x) for x in run("query", whole, "--where", expr).split())
+    assert mine == theirs and mine, (expr[:40], mine, theirs)
+for expr in ["(" * 14000, "not " * 20000 + "status=ok", "(" + deep_ok + ")"]:
+    p = subprocess.run([freehoi_bin, "query", whole, "--where", expr], capture_output=True, text=True)
+    assert p.returncode == 2 and "more than 100 nested" in p.stderr, (expr[:20], p.returncode, p.stderr)
+    try:
+        s.query(expr)
+        raise AssertionError(f"Store.query parsed {expr[:20]!r}...")
+    except freehoi.QueryError as e:
+        assert "more than 100 nested" in str(e), e
+
 ix = s.index()
 assert list(ix["entity_id"]) == list(s.ids)
 assert set(ix["status"]) <= {"ok", "failed"}
