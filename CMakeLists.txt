@@ -178,6 +178,7 @@ add_library(freehoi_systems
   systems/caption/dsc.cpp systems/caption/captions_system.cpp systems/split/dataset_split.cpp
   systems/scale/slurm_script.cpp
   systems/review/review_server.cpp systems/review/review_page.cpp
+  systems/review/guarded_http_server.cpp
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
   systems/render/contact_heat.cpp
   systems/touch/tta_system.cpp  # TOUCH's test-time adaptation: physics only, no torch

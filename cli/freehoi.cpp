@@ -547,7 +547,8 @@ int main(int argc, char** argv) {
   review_cmd->add_option("STORE", review_store, "the store")->required();
   review_cmd->add_option("--port", rvw.port, "port (default: any free port)");
   review_cmd->add_option("--host", rvw.host,
-                         "address to listen on (default 127.0.0.1, this machine only)");
+                         "address to listen on (default 127.0.0.1, this machine only; any "
+                         "other address serves the network, with a warning)");
   review_cmd->add_option("--token", rvw.token,
                          "the access token (default: 32 random hex digits, printed in the URL)");
 
@@ -1011,6 +1012,12 @@ int main(int argc, char** argv) {
     }
     if (*review_cmd) {
       ReviewServer server(review_store, rvw);
+      if (server.exposed())
+        std::fprintf(stderr,
+                     "freehoi review: warning: --host %s is not a loopback address: every "
+                     "machine that reaches this one can connect, and anyone with the URL (its "
+                     "token) can read the store and record decisions\n",
+                     rvw.host.c_str());
       std::printf(
           "freehoi review: serving %s\n  %s\n(Ctrl-C stops; decisions are saved as "
           "they are made)\n",

@@ -109,6 +109,11 @@ if(NOT FREEHOI_SANITIZE)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/review/test_review_page.py
             $<TARGET_FILE:freehoi> ${CMAKE_CURRENT_BINARY_DIR}/review-work)
 endif()
+# The review server against hostile clients (a port in use, slow and greedy connections,
+# oversized bodies): in every build, the sanitizers watching the server's threads.
+add_test(NAME ReviewServer.WithstandsHostileClients
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/review/test_review_hostile.py
+          $<TARGET_FILE:freehoi> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/review-hostile)
 
 # TOUCH on libtorch (systems/touch): an executable of its own, so torch's headers and
 # libraries stay out of freehoi_tests.

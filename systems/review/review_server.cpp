@@ -19,7 +19,7 @@
 #include "systems/review/review_page.hpp"
 
 // Last: httplib.h pulls in OpenSSL headers whose macros break Eigen's headers after them.
-#include <httplib.h>
+#include "systems/review/guarded_http_server.hpp"
 
 namespace freehoi {
 
@@ -68,13 +68,26 @@ void send_error(httplib::Response& res, int status, const std::string& what) {
   send_json(res, {{"error", what}}, status);
 }
 
+// An entity id the store does not hold: answered 404.
+struct NotInStore : std::runtime_error {
+  explicit NotInStore(EntityId id)
+      : std::runtime_error("entity " + std::to_string(id) + " is not in the store") {}
+};
+
+ListenerLimits listener_limits(const ReviewServerOptions& o) {
+  ListenerLimits l;
+  l.max_connections = o.max_connections;
+  l.request_seconds = o.request_seconds;
+  return l;
+}
+
 }  // namespace
 
 struct ReviewServer::Impl {
   std::string dir;
   ReviewServerOptions options;
   std::string token;
-  httplib::Server http;
+  GuardedHttpServer http;
   int port = 0;
 
   std::mutex mutex;  // guards everything below (httplib serves on a thread pool)
@@ -84,7 +97,7 @@ struct ReviewServer::Impl {
   std::map<EntityId, std::string> render_cache;          // PNG bytes
 
   Impl(const std::string& d, const ReviewServerOptions& o)
-      : dir(d), options(o), reader(d, component_catalog()) {
+      : dir(d), options(o), http(listener_limits(o)), reader(d, component_catalog()) {
     token = options.token.empty() ? random_token() : options.token;
     reviews = read_reviews(dir);
     reader.for_each_index_row([&](EntityId id, const std::string& key) { keys[id] = key; });
@@ -126,6 +139,7 @@ struct ReviewServer::Impl {
 
   nlohmann::json sample(EntityId id) {
     std::lock_guard lock(mutex);
+    if (!reader.contains(id)) throw NotInStore(id);
     EntityRecord rec;
     reader.read(id, rec);
     nlohmann::json j{{"id", std::to_string(id)},
@@ -139,6 +153,7 @@ struct ReviewServer::Impl {
   std::string render(EntityId id) {
     std::unique_lock lock(mutex);
     if (auto it = render_cache.find(id); it != render_cache.end()) return it->second;
+    if (!reader.contains(id)) throw NotInStore(id);
     EntityRecord rec;
     reader.read(id, rec);
     lock.unlock();  // rendering is the slow part; the record is this thread's own
@@ -162,12 +177,15 @@ struct ReviewServer::Impl {
     if (body.contains("note") && !body["note"].is_string())
       throw std::invalid_argument("\"note\" must be a string");
     d.note = body.value("note", std::string());
+    if (d.note.size() > options.max_note_bytes)
+      throw std::invalid_argument("\"note\" is " + std::to_string(d.note.size()) +
+                                  " bytes, more than the " +
+                                  std::to_string(options.max_note_bytes) + " a note may have");
     d.time_unix_s = std::chrono::duration_cast<std::chrono::seconds>(
                         std::chrono::system_clock::now().time_since_epoch())
                         .count();
     std::lock_guard lock(mutex);
-    if (!reader.contains(id))
-      throw std::invalid_argument("entity " + std::to_string(id) + " is not in the store");
+    if (!reader.contains(id)) throw NotInStore(id);
     const std::string shard = append_review_shard(dir, {d});
     reviews[id] = d;
     return {{"id", std::to_string(id)},
@@ -224,6 +242,8 @@ struct ReviewServer::Impl {
         [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
           try {
             std::rethrow_exception(ep);
+          } catch (const NotInStore& e) {
+            send_error(res, 404, e.what());
           } catch (const std::exception& e) {
             send_error(res, 500, e.what());
           } catch (...) {
@@ -236,25 +256,26 @@ struct ReviewServer::Impl {
 ReviewServer::ReviewServer(const std::string& store_dir, const ReviewServerOptions& options)
     : impl_(std::make_unique<Impl>(store_dir, options)) {
   impl_->routes();
-  if (options.port == 0) {
-    impl_->port = impl_->http.bind_to_any_port(options.host);
-  } else {
-    impl_->port = impl_->http.bind_to_port(options.host, options.port) ? options.port : -1;
+  impl_->http.set_payload_max_length(options.max_body_bytes);
+  try {
+    impl_->port = impl_->http.bind_and_listen(options.host, options.port);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("review: ") + e.what());
   }
-  if (impl_->port < 0)
-    throw std::runtime_error("review: cannot listen on " + options.host + ":" +
-                             std::to_string(options.port) + " (in use?)");
 }
 
 ReviewServer::~ReviewServer() = default;
 
 int ReviewServer::port() const { return impl_->port; }
 const std::string& ReviewServer::token() const { return impl_->token; }
+bool ReviewServer::exposed() const { return !impl_->http.loopback_only(); }
 std::string ReviewServer::url() const {
-  return "http://" + impl_->options.host + ":" + std::to_string(impl_->port) +
+  const std::string& host = impl_->options.host;
+  const bool ipv6 = host.find(':') != std::string::npos;
+  return "http://" + (ipv6 ? "[" + host + "]" : host) + ":" + std::to_string(impl_->port) +
          "/?token=" + impl_->token;
 }
-void ReviewServer::run() { impl_->http.listen_after_bind(); }
-void ReviewServer::stop() { impl_->http.stop(); }
+void ReviewServer::run() { impl_->http.serve(); }
+void ReviewServer::stop() { impl_->http.stop_serving(); }
 
 }  // namespace freehoi

@@ -17,8 +17,10 @@
 //   GET  /api/sample/ID?token=T         the sample's small components as JSON, and its review
 //   GET  /api/render/ID.png?token=T     its three views (PNG)
 //   POST /api/decide?token=T            {"id": "ID", "verdict": "accepted", "note": "..."}
+// An id the store does not hold is 404; a bad request 400 (413 for a body over the limit).
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -26,21 +28,30 @@
 namespace freehoi {
 
 struct ReviewServerOptions {
-  std::string host = "127.0.0.1";  // "0.0.0.0" exposes it to the network: think twice
-  int port = 0;                    // 0: any free port (port() tells which)
-  std::string token;               // "": 32 random hex digits
-  int view_size_px = 260;          // each of the three views of a render
+  // Loopback by default. Any other address (0.0.0.0, a LAN address) serves the store to every
+  // machine that reaches it: only when given explicitly, and the CLI warns (exposed()).
+  std::string host = "127.0.0.1";
+  int port = 0;            // 0: any free port (port() tells which)
+  std::string token;       // "": 32 random hex digits
+  int view_size_px = 260;  // each of the three views of a render
+  // Against slow or greedy clients (systems/review/guarded_http_server.hpp):
+  int max_connections = 64;               // served at once; more are answered 503
+  double request_seconds = 10;            // for a client to send its whole request (s)
+  std::size_t max_body_bytes = 64 << 10;  // a larger request body is answered 413
+  std::size_t max_note_bytes = 4096;      // a longer note is answered 400
 };
 
 class ReviewServer {
  public:
-  // Opens the store (throws h5::StoreError) and binds the socket (throws std::runtime_error).
+  // Opens the store (throws h5::StoreError) and binds the socket: throws std::runtime_error
+  // ("port P is in use" when another server holds it; nothing shares a port).
   ReviewServer(const std::string& store_dir, const ReviewServerOptions& options);
   ~ReviewServer();
 
   int port() const;
   const std::string& token() const;
-  std::string url() const;  // http://host:port/?token=T
+  std::string url() const;  // http://host:port/?token=T, an IPv6 host in brackets
+  bool exposed() const;     // bound to an address other than loopback
 
   // Serves until stop() (from another thread or a signal handler's thread).
   void run();
