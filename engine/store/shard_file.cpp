@@ -35,11 +35,7 @@ void fsync_path(const std::string& path, bool directory) {
   if (rc != 0) os_fail("fsync " + path, err);
 }
 
-namespace {
-
-// Claims `bytes` of disk for the file beyond its end (FALLOC_FL_KEEP_SIZE), so that a full disk
-// is found here, before HDF5 writes anything. A file system without fallocate is not checked.
-void reserve_space(const std::string& path, std::uint64_t bytes) {
+void reserve_disk_space(const std::string& path, std::uint64_t bytes) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
   if (fd < 0) os_fail("open " + path, errno);
   const int rc = ::fallocate(fd, FALLOC_FL_KEEP_SIZE, 0, static_cast<off_t>(bytes));
@@ -49,16 +45,20 @@ void reserve_space(const std::string& path, std::uint64_t bytes) {
     os_fail("reserve " + std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB for " + path, err);
 }
 
-// Gives back the reserved space past the end of the file.
-void release_reserve(const std::string& path, std::uint64_t reserved) {
+// Truncating to the file's own size frees the blocks beyond it on ext4, xfs and tmpfs alike;
+// a hole punched past the end (FALLOC_FL_PUNCH_HOLE) frees nothing on ext4.
+void release_disk_reserve(const std::string& path) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
   if (fd < 0) os_fail("open " + path, errno);
   struct stat st {};
-  if (::fstat(fd, &st) == 0 && static_cast<std::uint64_t>(st.st_size) < reserved)
-    ::fallocate(fd, FALLOC_FL_PUNCH_HOLE | FALLOC_FL_KEEP_SIZE, st.st_size,
-                static_cast<off_t>(reserved - static_cast<std::uint64_t>(st.st_size)));
+  int rc = ::fstat(fd, &st);
+  if (rc == 0) rc = ::ftruncate(fd, st.st_size);
+  const int err = errno;
   ::close(fd);
+  if (rc != 0) os_fail("give back the space reserved past the end of " + path, err);
 }
+
+namespace {
 
 // Why HDF5 could not write into `dir`, when the reason is the file system's: the directory
 // is gone or read-only, or the disk is full. 0 when none of those holds.
@@ -192,10 +192,10 @@ void write_shard_file(const ShardBuffer& s, const std::string& path, int shard_n
   std::uint64_t reserved = 0;
   try {
     write_hdf5(s, tmp, shard_number, options, [&](std::uint64_t bytes) {
-      reserve_space(tmp, bytes);
+      reserve_disk_space(tmp, bytes);
       reserved = bytes;
     });
-    if (reserved) release_reserve(tmp, reserved);
+    if (reserved) release_disk_reserve(tmp);
     if (options.fsync) fsync_path(tmp, false);
     if (::rename(tmp.c_str(), path.c_str()) != 0) os_fail("rename " + tmp + " -> " + path, errno);
     if (options.fsync) fsync_path(dir, true);

@@ -21,6 +21,13 @@ namespace freehoi {
 // fsync of a file or (directory = true) a directory; throws h5::StoreError with the errno.
 void fsync_path(const std::string& path, bool directory);
 
+// Claims `bytes` of disk for the file at `path` beyond its end (fallocate with
+// FALLOC_FL_KEEP_SIZE: the file's size stays), so that a full disk is found before anything is
+// written; a file system without fallocate is not checked. Throws h5::StoreError (ENOSPC...).
+void reserve_disk_space(const std::string& path, std::uint64_t bytes);
+// Gives back what reserve_disk_space claimed past the file's end (the file keeps its size).
+void release_disk_reserve(const std::string& path);
+
 // Throws h5::StoreError; a failed write leaves no PATH and no PATH.tmp.
 void write_shard_file(const ShardBuffer& shard, const std::string& path, int shard_number,
                       const WriteOptions& options);

@@ -373,7 +373,12 @@ void StoreReader::read(EntityId id, EntityRecord& out, const std::vector<std::st
         open_field(what, cr, info.schema.fields[f], cr.fields[f]);
         cr.field_open[f] = true;
       }
-      read_field(info.schema.fields[f], cr.fields[f], row_it->second, data[f]);
+      try {
+        read_field(info.schema.fields[f], cr.fields[f], row_it->second, data[f]);
+      } catch (const StoreError& e) {  // e.g. a chunk whose checksum fails: say where
+        throw StoreError(what + ", field " + info.schema.fields[f].name + ": " + e.what() +
+                         " (the shard is corrupt)");
+      }
     }
     void* dst = out.emplace(info);
     try {

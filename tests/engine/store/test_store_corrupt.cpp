@@ -121,6 +121,33 @@ TEST_F(CorruptStore, FlippedBytesAreErrorsOrChangeNothing) {
   EXPECT_LE(silent.size(), 2u) << "first at byte " << (silent.empty() ? 0 : silent[0]);
 }
 
+// A chunk whose checksum fails is reported with the shard, the entity, the component and the
+// field it belongs to (`info --verify` printed only "read rows (... Fletcher32 ...)").
+TEST_F(CorruptStore, AFailingChunkIsNamedByShardComponentAndField) {
+  haddr_t address = 0;
+  hsize_t chunk_size = 0;
+  {
+    h5::Handle file(H5Fopen(shard_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    ASSERT_GE(file, 0);
+    h5::Handle values(H5Dopen2(file, "components/Cloud/points/values", H5P_DEFAULT));
+    ASSERT_GE(values, 0);
+    h5::Handle space(H5Dget_space(values));
+    unsigned filters = 0;
+    hsize_t offset[2];
+    ASSERT_GE(H5Dget_chunk_info(values, space, 0, offset, &filters, &address, &chunk_size), 0);
+  }
+  ASSERT_GT(chunk_size, 16u);
+  std::string bytes = original_;
+  for (hsize_t k = 4; k < 12; ++k)
+    bytes[address + k] = static_cast<char>(bytes[address + k] ^ 0xff);
+  write(bytes);
+  const std::string err = open_and_verify(dir_ / "s");
+  ASSERT_NE(err, "") << "a corrupt chunk went unnoticed";
+  for (const char* part :
+       {"shard-000000.h5", ": entity ", "component Cloud", "field points", "corrupt"})
+    EXPECT_NE(err.find(part), std::string::npos) << part << " not in: " << err;
+}
+
 TEST_F(CorruptStore, ForeignFilesAreErrors) {
   write("this is a text file, not HDF5\n");
   EXPECT_NE(open_and_verify(dir_ / "s").find("not an HDF5 file"), std::string::npos);

@@ -2,13 +2,17 @@
 // and directories that are not stores. Each ends in one clear error naming the store and the
 // cause; the shards finished before stay intact and a resumed run completes.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "engine/pipeline.hpp"
 #include "engine/store/hdf5.hpp"
+#include "engine/store/shard_file.hpp"
 #include "engine/store/store_reader.hpp"
 #include "engine/store/store_writer.hpp"
 #include "engine/test_catalog.hpp"
@@ -59,6 +63,63 @@ PipelineSummary write_big(const std::string& store, int n, OpenMode mode) {
   PipelineOptions po;
   po.progress = false;
   return run_to_store(nothing, src, w, po);
+}
+
+// The disk a store takes is its files' size: the space reserved before a shard is written is
+// given back when it is closed, on ext4 (the build tree) and on tmpfs. (A hole punched past
+// the file's end gave nothing back on ext4: a 7.5 MB store took 15 MB.)
+TEST(StoreErrors, DiskUsageIsTheShardsOwnSize) {
+  const test::TempDir tmp;  // under $TMPDIR or /tmp (ext4 on the CI machines)
+  std::vector<std::string> roots = {tmp.path()};
+  if (fs::is_directory("/dev/shm")) roots.push_back("/dev/shm");
+  for (const std::string& root : roots) {
+    const fs::path store = fs::path(root) / ("freehoi-du-" + std::to_string(::getpid()));
+    fs::remove_all(store);
+    StoreWriter w(store.string(), test_catalog(), OpenMode::kCreate, {});
+    std::mt19937 rng(5);
+    for (int i = 0; i < 12; ++i) {  // ~8 MB raw; low-entropy bytes deflate to about a third
+      EntityRecord e(entity_id_from_key("du/" + std::to_string(i)));
+      test::Notes n;
+      n.bytes.resize(700000);
+      for (auto& b : n.bytes) b = static_cast<std::uint8_t>(rng() % 6);
+      e.emplace(std::move(n));
+      w.add(e);
+    }
+    w.close();
+    std::uint64_t apparent = 0, used = 0;
+    for (const auto& f : fs::directory_iterator(store)) {
+      struct stat st {};
+      ASSERT_EQ(::stat(f.path().c_str(), &st), 0);
+      apparent += static_cast<std::uint64_t>(st.st_size);
+      used += static_cast<std::uint64_t>(st.st_blocks) * 512;
+    }
+    std::printf("%s: %llu bytes of files on %llu bytes of disk\n", root.c_str(),
+                static_cast<unsigned long long>(apparent), static_cast<unsigned long long>(used));
+    EXPECT_GT(apparent, 1u << 20) << root;
+    EXPECT_LE(used, apparent + apparent / 10 + 65536)
+        << root << ": the store's files take " << used << " bytes of disk for " << apparent;
+    fs::remove_all(store);
+  }
+}
+
+// The mechanism itself, on a plain file: 8 MiB reserved, 3 MiB written, the rest given back.
+TEST(StoreErrors, AReserveIsGivenBackPastTheFilesEnd) {
+  const test::TempDir tmp;
+  std::vector<std::string> roots = {tmp.path()};
+  if (fs::is_directory("/dev/shm")) roots.push_back("/dev/shm");
+  for (const std::string& root : roots) {
+    const std::string path = root + "/freehoi-reserve-" + std::to_string(::getpid());
+    { std::ofstream(path, std::ios::binary); }
+    reserve_disk_space(path, 8u << 20);
+    { std::ofstream(path, std::ios::binary | std::ios::in) << std::string(3u << 20, 'x'); }
+    release_disk_reserve(path);
+    struct stat st {};
+    ASSERT_EQ(::stat(path.c_str(), &st), 0);
+    EXPECT_EQ(st.st_size, 3 << 20) << root;
+    EXPECT_LE(static_cast<std::uint64_t>(st.st_blocks) * 512, (3u << 20) + 65536)
+        << root << ": " << st.st_blocks * 512 << " bytes of disk for a 3 MiB file";
+    fs::remove(path);
+  }
 }
 
 TEST(StoreErrors, DiskFullIsOneErrorThenResumeCompletes) {
