@@ -10,9 +10,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "engine/system.hpp"
+#include "engine/utf8.hpp"
 
 namespace freehoi {
 
@@ -61,6 +63,29 @@ void check_ply_header(const std::string& path) {
   bad(path + ": PLY header without end_header in its first 64 KiB");
 }
 
+// assimp 5.2.5's OBJ reader reads a coordinate "nan" or "inf" as 0, so such a vertex would
+// pass validate_mesh as a point at the origin: the text of every "v" line is checked here.
+// Hand-written because assimp has no strict mode for this and the format is one line a vertex.
+void check_obj_coordinates(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) bad("cannot open " + path);
+  std::string line;
+  std::size_t vertex = 0;
+  for (std::size_t n = 1; std::getline(in, line); ++n) {
+    if (line.size() < 2 || line[0] != 'v' || (line[1] != ' ' && line[1] != '\t')) continue;
+    std::istringstream words(line.substr(2));
+    std::string w;
+    for (int k = 0; k < 3 && words >> w; ++k) {
+      const double x = std::strtod(w.c_str(), nullptr);
+      if (!std::isfinite(x))
+        bad(path + ": line " + std::to_string(n) + ": vertex " + std::to_string(vertex) +
+            (std::isnan(x) ? " has a NaN coordinate ('" : " has an infinite coordinate ('") +
+            utf8_prefix(w, 32) + "')");
+    }
+    ++vertex;
+  }
+}
+
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -72,7 +97,9 @@ std::string lower_extension(const std::string& path) {
 
 ObjectMesh load_mesh_file(const std::string& path, const MeshLoadSettings& settings,
                           std::size_t* dropped_faces) {
-  if (lower_extension(path) == ".ply") check_ply_header(path);
+  const std::string ext = lower_extension(path);
+  if (ext == ".ply") check_ply_header(path);
+  if (ext == ".obj") check_obj_coordinates(path);
   Assimp::Importer importer;
   // Points and lines are removed so that only triangles remain; PreTransformVertices bakes the
   // node hierarchy's transforms into the vertices. No step that would hide problems
@@ -136,6 +163,12 @@ ObjectMesh load_mesh_file(const std::string& path, const MeshLoadSettings& setti
   std::size_t dropped = 0;
   if (settings.drop_degenerate_faces) dropped = drop_degenerate_faces(out);
   if (dropped_faces) *dropped_faces = dropped;
+  if (!settings.validate) return out;
+  try {
+    validate_mesh(out);
+  } catch (const ComponentError& e) {
+    bad(path + ": " + e.message());
+  }
   return out;
 }
 

@@ -15,15 +15,21 @@ struct MeshLoadSettings {
   // Faces with a repeated vertex or zero area: false = the mesh fails validation, true = they
   // are dropped and counted.
   bool drop_degenerate_faces = false;
+  // false: the mesh as read, unvalidated (for tests and tools that look at broken files).
+  bool validate = true;
 };
 
 // File extensions (lower case, with the dot) that import-meshes picks up.
 const std::vector<std::string>& mesh_file_extensions();
 
 // Loads every triangle of every mesh in the file, node transforms applied, into one mesh;
-// points and lines are ignored. Throws ComponentError("ObjectMesh", ...) when assimp cannot
-// read the file or it holds no triangles. `dropped_faces`, when given, receives how many
-// degenerate faces were dropped.
+// points and lines are ignored; then validates it (validate_mesh, after dropping degenerate
+// faces when the settings ask). This is how every mesh file enters freehoi (import-meshes,
+// reconstruct --meshes, synth-clips), so each refuses the same files with the same words.
+// Throws ComponentError("ObjectMesh", "PATH: problem") when assimp cannot read the file, it
+// holds no triangles, an OBJ coordinate is "nan" or "inf" (which assimp would read as 0), or
+// the mesh fails validation. `dropped_faces`, when given, receives how many degenerate faces
+// were dropped.
 ObjectMesh load_mesh_file(const std::string& path, const MeshLoadSettings& settings,
                           std::size_t* dropped_faces = nullptr);
 

@@ -1,6 +1,8 @@
 #include "systems/recon/recon_systems.hpp"
 
 #include <Eigen/Geometry>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -102,10 +104,18 @@ System make_pair_images_system(std::string depth_dir) {
     std::snprintf(name, sizeof name, "%05d", fp.hoi_frame);
     const fs::path base = fs::path(depth_dir) / meta.video_id / name;
     try {
-      if (fs::exists(base.string() + ".png")) {
-        const cv::Mat d = cv::imread(base.string() + ".png", cv::IMREAD_ANYDEPTH);
+      // A depth file that exists but cannot be read fails the clip, naming the file: taken
+      // as "no depth", the clip would fail later for a reason that hides this one.
+      const std::string png = base.string() + ".png";
+      if (fs::exists(png)) {
+        std::ifstream in(png, std::ios::binary);
+        if (!in)
+          throw std::runtime_error(png + ": cannot be opened (" + std::strerror(errno) + ")");
+        const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
+        const cv::Mat d = bytes.empty() ? cv::Mat() : cv::imdecode(bytes, cv::IMREAD_ANYDEPTH);
+        if (d.empty()) throw std::runtime_error(png + ": does not decode as a PNG (truncated?)");
         if (d.type() != CV_16U)
-          throw std::runtime_error(base.string() + ".png: not a 16-bit image");
+          throw std::runtime_error(png + ": not a 16-bit single-channel image (millimetres)");
         d.convertTo(out.depth, CV_32F, 1e-3);  // millimetres
       } else if (fs::exists(base.string() + ".npy")) {
         out.depth = read_npy(base.string() + ".npy");

@@ -19,6 +19,7 @@
 #include "engine/store/store_reader.hpp"
 #include "graphs/construct.hpp"
 #include "graphs/dsc_prompts.hpp"
+#include "graphs/import_meshes.hpp"
 #include "graphs/reconstruct.hpp"
 #include "graphs/split_store.hpp"
 #include "product_util.hpp"
@@ -59,6 +60,56 @@ EntityRecord reconstruct_one(const ReconstructOptions& o) {
   EntityRecord e;
   r.read(r.ids().at(0), e);
   return e;
+}
+
+// An adapter file that exists but cannot be used fails its clip with a message naming the
+// file: an object mesh with NaN vertices (as import-meshes says it, not "surface area is
+// zero"), a truncated depth PNG (not taken as "no depth", which failed the clip later for a
+// misleading reason).
+TEST(Reconstruct, UnusableAdapterFilesFailTheClipNamingTheFile) {
+  test::TempDir dir;
+  SyntheticDatasetOptions syn = push_of_the_bunny();
+  ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
+  ReconstructOptions o = synthetic_options(dir, syn);
+  auto failure_of = [&](const std::string& name) {
+    o.store_dir = dir / name;
+    const EntityRecord e = reconstruct_one(o);
+    const Failure* f = e.find<Failure>();
+    return f ? f->message : std::string("(reconstructed)");
+  };
+  // The mesh: its first vertex's coordinates become "nan", which assimp's OBJ reader takes as 0.
+  const std::string mesh = o.meshes_dir + "/synth-00000.obj";
+  std::ifstream in(mesh);
+  const std::string obj((std::istreambuf_iterator<char>(in)), {});
+  const auto v = obj.find("v ");
+  ASSERT_NE(v, std::string::npos);
+  std::ofstream(mesh) << obj.substr(0, v) << "v nan nan nan\n" << obj.substr(obj.find('\n', v) + 1);
+  const std::string bad_mesh = failure_of("nan-mesh");
+  EXPECT_NE(bad_mesh.find(mesh), std::string::npos) << bad_mesh;
+  EXPECT_NE(bad_mesh.find("has a NaN coordinate"), std::string::npos) << bad_mesh;
+  ImportMeshesOptions imp;
+  imp.input_dir = o.meshes_dir;
+  imp.store_dir = dir / "imported";
+  imp.progress = false;
+  ASSERT_EQ(import_meshes(imp).failed, 1u);
+  StoreReader imported(imp.store_dir, component_catalog());
+  EntityRecord e;
+  imported.read(imported.ids().at(0), e);
+  ASSERT_NE(e.find<Failure>(), nullptr);
+  const std::string said = e.find<Failure>()->message;
+  EXPECT_NE(bad_mesh.find(said.substr(said.find(mesh))), std::string::npos)
+      << "reconstruct: " << bad_mesh << "\nimport-meshes: " << said;
+  std::ofstream(mesh) << obj;
+  // The depth maps: cut to half their size.
+  int cut = 0;
+  for (const auto& f : std::filesystem::directory_iterator(o.depth_dir + "/synth-00000")) {
+    std::filesystem::resize_file(f.path(), std::filesystem::file_size(f.path()) / 2);
+    ++cut;
+  }
+  ASSERT_GT(cut, 0);
+  const std::string bad_depth = failure_of("cut-depth");
+  EXPECT_NE(bad_depth.find(o.depth_dir + "/synth-00000/"), std::string::npos) << bad_depth;
+  EXPECT_NE(bad_depth.find("does not decode as a PNG"), std::string::npos) << bad_depth;
 }
 
 TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {

@@ -105,7 +105,10 @@ TEST(MeshImport, StlFaceCountMatchesBinaryHeader) {
   EXPECT_GT(dropped, 0u);  // this real model has zero-area faces
   EXPECT_EQ(static_cast<std::size_t>(m.faces.rows()) + dropped, header_faces);
   // Without --drop-degenerate the same file is a clear failure.
-  const ObjectMesh raw = load_mesh_file(path, {});
+  MeshLoadSettings as_read;
+  as_read.validate = false;
+  const ObjectMesh raw = load_mesh_file(path, as_read);
+  EXPECT_THROW(load_mesh_file(path, {}), ComponentError);
   try {
     validate_mesh(raw);
     FAIL();
