@@ -132,6 +132,7 @@ function(freehoi_use_tcmalloc target)
 endfunction()
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio video)
 
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of checkpoint files
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # the review page's server
 
@@ -151,7 +152,7 @@ target_link_libraries(freehoi_pointcloud PUBLIC Eigen3::Eigen
 # Systems and graphs of the pipeline stages.
 add_library(freehoi_systems
   components/catalog.cpp
-  systems/data/data_dir.cpp systems/data/feature_file.cpp
+  systems/data/data_dir.cpp systems/data/feature_file.cpp systems/data/file_digest.cpp
   systems/mesh/mesh_file.cpp systems/mesh/import_mesh.cpp systems/mesh/sample_points.cpp
   systems/mesh/export_mesh.cpp systems/mesh/seal.cpp systems/mesh/mesh_distance.cpp
   systems/mesh/vertex_normals.cpp
@@ -187,7 +188,7 @@ add_library(freehoi_systems
   graphs/contacts.cpp graphs/demo.cpp graphs/reconstruct.cpp graphs/dsc_prompts.cpp
   graphs/split_store.cpp graphs/build_dataset.cpp graphs/object_actions.cpp graphs/synth_hoi.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
-  nanoflann::nanoflann Ceres::ceres freehoi_pointcloud PkgConfig::HTTPLIB)
+  nanoflann::nanoflann Ceres::ceres freehoi_pointcloud PkgConfig::HTTPLIB OpenSSL::Crypto)
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(freehoi_systems PRIVATE FREEHOI_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
@@ -200,7 +201,7 @@ add_library(freehoi_touch
   systems/touch/loss_curve.cpp systems/touch/touch_train.cpp systems/touch/touch_generator.cpp
   systems/touch/generate_system.cpp systems/touch/physics_autograd.cpp
   systems/touch/refiner_scene.cpp systems/touch/random_draws.cpp systems/touch/micro_batch.cpp
-  systems/touch/intra_op_threads.cpp graphs/generate.cpp)
+  systems/touch/intra_op_threads.cpp systems/touch/checkpoint_files.cpp graphs/generate.cpp)
 # OpenMP: intra_op_threads.cpp sets libtorch's and OpenBLAS's OpenMP threads per thread.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 target_link_libraries(freehoi_touch PUBLIC freehoi_systems PRIVATE ${TORCH_LIBRARIES}

@@ -1118,6 +1118,28 @@ int main(int argc, char** argv) {
       return r.interrupted ? kExitInterrupted : 0;
     }
     if (*train_cmd) {
+      // Which of the run's settings (config.json's keys) were given: --resume refuses a
+      // changed one instead of ignoring it.
+      const std::pair<const char*, const char*> run_settings[] = {
+          {"--data", "data"},
+          {"--stage", "stage"},
+          {"--from", "init_from"},
+          {"--baseline", "baseline"},
+          {"--epochs", "epochs"},
+          {"--batch", "batch"},
+          {"--micro-batches", "micro_batches"},
+          {"--lr", "lr"},
+          {"--refiner-lr", "refiner_lr"},
+          {"--text-features", "text_features"},
+          {"--refiner-physics", "model/refiner_physics"},
+          {"--seed", "seed"},
+          {"--hand", "hand"},
+          {"--latent", "model/latent"},
+          {"--layers", "model/layers"},
+          {"--first-local-block", "model/first_local_block"},
+          {"--points", "model/object_points"}};
+      for (const auto& [flag, key] : run_settings)
+        if (train_cmd->get_option(flag)->count() > 0) tr.given.push_back(key);
       const TouchTrainResult r = train_touch(tr);
       std::printf("train: %lld/%lld steps on %zu samples (%zu skipped)%s\n",
                   static_cast<long long>(r.steps_done), static_cast<long long>(r.total_steps),

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "systems/hand/hand_parts.hpp"
+#include "systems/touch/checkpoint_files.hpp"
 #include "systems/touch/intra_op_threads.hpp"
 #include "systems/touch/text_hash.hpp"
 #include "systems/touch/touch_batch.hpp"
@@ -55,6 +56,7 @@ TouchGenerator::TouchGenerator(const std::string& run_dir, const std::string& ha
                              impl_->hand->model.name + " has " +
                              std::to_string(impl_->hand->model.num_vertices()));
   impl_->net = touch::TouchNet(impl_->config);
+  verify_checkpoint_file(model.parent_path(), "model.pt", "generate");
   try {
     torch::load(impl_->net, model.string());
   } catch (const c10::Error& e) {

@@ -19,6 +19,7 @@
 #include "engine/store/shard_file.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/physics/hand_physics.hpp"
+#include "systems/touch/checkpoint_files.hpp"
 #include "systems/touch/loss_curve.hpp"
 #include "systems/touch/micro_batch.hpp"
 #include "systems/touch/refiner_scene.hpp"
@@ -106,6 +107,23 @@ void write_curve_files(const fs::path& run, const std::vector<TouchTrainStep>& c
   write_loss_curve_png(pts, (run / "loss.png").string());
 }
 
+// The run's settings as config.json keeps them.
+json run_config(const TouchTrainOptions& o) {
+  return {{"model", o.config},
+          {"stage", o.stage},
+          {"epochs", o.epochs},
+          {"batch", o.batch},
+          {"micro_batches", o.micro_batches},
+          {"lr", o.lr},
+          {"refiner_lr", o.refiner_lr},
+          {"seed", o.seed},
+          {"hand", o.hand},
+          {"data", o.data_store},
+          {"text_features", o.text_features},
+          {"init_from", o.init_from},
+          {"baseline", o.baseline}};
+}
+
 // checkpoints/step-N: written under a temporary name, flushed, renamed; then `latest`.
 void write_checkpoint(const fs::path& run, TouchNet& net, torch::optim::Optimizer& opt,
                       std::int64_t step, const std::string& stage,
@@ -121,7 +139,12 @@ void write_checkpoint(const fs::path& run, TouchNet& net, torch::optim::Optimize
   torch::save(rng_state(), (tmp / "rng.pt").string());
   {
     std::ofstream out(tmp / "state.json");
-    out << json{{"step", step}, {"stage", stage}, {"curve", curve_json(curve)}}.dump() << "\n";
+    out << json{{"step", step},
+                {"stage", stage},
+                {"sha256", checkpoint_checksums(tmp, {"model.pt", "optimizer.pt", "rng.pt"})},
+                {"curve", curve_json(curve)}}
+               .dump()
+        << "\n";
     if (!out.flush())
       throw std::runtime_error("train: cannot write " + (tmp / "state.json").string());
   }
@@ -150,15 +173,22 @@ std::string latest_name(const fs::path& run) {
   return name;
 }
 
-// `what` names the file's role in the error ("checkpoint", "--from model").
-void load_model(TouchNet& net, const fs::path& file, const std::string& what) {
+// Loads a checkpoint's file into `into` (a model, an optimizer, a tensor); `what` names the
+// file's role in errors ("checkpoint", "--from model"). Verify the file first
+// (verify_checkpoint_file).
+template <class T>
+void load_checkpoint_file(T& into, const fs::path& file, const std::string& what) {
   try {
-    torch::load(net, file.string());
+    torch::load(into, file.string());
   } catch (const c10::Error& e) {
     throw std::runtime_error(
         "train: " + what + " " + file.string() +
         " cannot be read (corrupt, or another model's): " + e.what_without_backtrace());
   }
+}
+
+void load_model(TouchNet& net, const fs::path& file, const std::string& what) {
+  load_checkpoint_file(net, file, what);
 }
 
 std::uint64_t epoch_seed(std::uint64_t seed, std::size_t stage, std::int64_t epoch) {
@@ -188,6 +218,18 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
   const bool resumed_config = o.resume && fs::exists(run / "config.json");
   if (resumed_config) {
     const json c = read_json(run / "config.json");
+    const json asked = run_config(o);
+    for (const std::string& key : o.given) {
+      const json::json_pointer at("/" + key);
+      if (!asked.contains(at) || !c.contains(at) || asked[at] == c[at]) continue;
+      if (key == "data" && fs::weakly_canonical(asked[at].get<std::string>()) ==
+                               fs::weakly_canonical(c[at].get<std::string>()))
+        continue;  // the same store, spelled another way
+      throw std::runtime_error("train: --resume continues the run with its own settings, and " +
+                               key + " was " + c[at].dump() + " there (" +
+                               (run / "config.json").string() + ") but is " + asked[at].dump() +
+                               " here: leave it out, or train a new run (another --out)");
+    }
     opt.config = c.at("model").get<TouchConfig>();
     opt.stage = c.at("stage").get<std::string>();
     opt.epochs = c.at("epochs").get<int>();
@@ -217,6 +259,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
       throw std::runtime_error("train: --from " + from.string() + " has no checkpoint (" +
                                (from / "latest").string() + " is missing)");
     init_model = from / "checkpoints" / name / "model.pt";
+    verify_checkpoint_file(init_model.parent_path(), "model.pt", "train: --from model");
   }
   const TouchConfig init_config = opt.config;  // what init_model was made with
   if (opt.baseline == "text2hoi") opt.config.first_local_block = opt.config.layers;
@@ -292,31 +335,22 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
   fs::path resume_dir;
   if (o.resume && fs::exists(run / "latest")) {
     resume_dir = run / "checkpoints" / latest_name(run);
+    // Every file, whether this run reads it or not (optimizer.pt is read only mid-stage): a
+    // corrupt checkpoint is refused as a whole.
+    for (const char* f : {"model.pt", "optimizer.pt", "rng.pt"})
+      verify_checkpoint_file(resume_dir, f, "train: checkpoint");
     load_model(net, resume_dir / "model.pt", "checkpoint");
     const json st = read_json(resume_dir / "state.json");
     step = st.at("step").get<std::int64_t>();
     ckpt_stage = st.at("stage").get<std::string>();
     curve = curve_from_json(st.at("curve"));
     torch::Tensor rng;
-    torch::load(rng, (resume_dir / "rng.pt").string());
+    load_checkpoint_file(rng, resume_dir / "rng.pt", "checkpoint");
     set_rng_state(rng);
     std::cerr << "train: resuming " << run.string() << " at step " << step << "/" << total << "\n";
   } else {
     fs::create_directories(run / "checkpoints");
-    json c{{"model", opt.config},
-           {"stage", opt.stage},
-           {"epochs", opt.epochs},
-           {"batch", opt.batch},
-           {"micro_batches", opt.micro_batches},
-           {"lr", opt.lr},
-           {"refiner_lr", opt.refiner_lr},
-           {"seed", opt.seed},
-           {"hand", opt.hand},
-           {"data", opt.data_store},
-           {"text_features", opt.text_features},
-           {"init_from", opt.init_from},
-           {"baseline", opt.baseline}};
-    write_file_atomic(run / "config.json", c.dump(2) + "\n");
+    write_file_atomic(run / "config.json", run_config(opt).dump(2) + "\n");
   }
 
   touch::NoiseSchedule schedule(opt.config.diffusion_steps);
@@ -344,7 +378,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     const std::vector<torch::Tensor> trained = touch::stage_parameters(*net, sp.name);
     torch::optim::Adam adam(trained, torch::optim::AdamOptions(lr));
     if (!resume_dir.empty() && ckpt_stage == sp.name && step > sp.first_step)
-      torch::load(adam, (resume_dir / "optimizer.pt").string());
+      load_checkpoint_file(adam, resume_dir / "optimizer.pt", "checkpoint");
 
     // The positions of step s's batch: its epoch's permutation from (seed, stage, epoch), then
     // its slice. A pure function of s, so steps can be read ahead.

@@ -77,6 +77,10 @@ struct TouchTrainOptions {
   std::string baseline;
   TouchConfig config;
   bool progress = true;
+  // The settings the caller gave explicitly, by their key in the run's config.json ("epochs",
+  // "model/latent"). With --resume the run keeps its config.json: a given setting that
+  // differs from it is refused, naming both values (no setting is ignored silently).
+  std::vector<std::string> given;
 };
 
 struct TouchTrainStep {

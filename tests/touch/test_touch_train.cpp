@@ -372,7 +372,7 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   const TouchTrainResult b1 = train_touch(cut);
   EXPECT_FALSE(b1.finished);
   cut.resume = true;
-  cut.epochs = 99;  // ignored: a resumed run keeps its own settings
+  cut.epochs = 99;  // not in `given`: a resumed run keeps its own settings
   cut.stop_after = 9;
   const TouchTrainResult b2 = train_touch(cut);
   EXPECT_FALSE(b2.finished);
@@ -476,8 +476,80 @@ TEST_F(TouchTrain, CorruptCheckpointIsAClearError) {
     FAIL() << "a truncated checkpoint was accepted";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("model.pt"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("cannot be read"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is corrupt"), std::string::npos) << e.what();
   }
+}
+
+// Bytes flipped inside a checkpoint's files load silently in libtorch (it does not check its
+// archive's CRCs): the checksums state.json records catch them, naming the file, for --resume
+// and for generate alike; an empty rng.pt is named too. A resumed run refuses a setting given
+// again with another value instead of ignoring it.
+TEST_F(TouchTrain, FlippedCheckpointBytesAndChangedSettingsAreRefused) {
+  test::TempDir run;
+  auto o = tiny(run / "run");
+  o.epochs = 1;
+  o.stage = "cvae";
+  train_touch(o);
+  std::ifstream in(run / "run/latest");
+  std::string name;
+  in >> name;
+  const fs::path ckpt = fs::path(run / "run/checkpoints") / name;
+  const nlohmann::json state = nlohmann::json::parse(std::ifstream(ckpt / "state.json"));
+  for (const char* f : {"model.pt", "optimizer.pt", "rng.pt"})
+    EXPECT_EQ(state["sha256"][f].get<std::string>().size(), 64u) << f;
+  auto read = [](const fs::path& p) {
+    std::ifstream i(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(i), {});
+  };
+  auto refused = [&](const std::function<void()>& run_it, const std::string& file,
+                     const std::string& why) {
+    try {
+      run_it();
+      ADD_FAILURE() << file << ": accepted (" << why << ")";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  auto resume = [&] {
+    auto r = o;
+    r.resume = true;
+    train_touch(r);
+  };
+  auto generate = [&] {
+    GenerateOptions g = every_sample(run / "run");
+    g.out_store = run / "gen";
+    g.samples = 1;
+    g.tta_iterations = 1;
+    fs::remove_all(g.out_store);
+    generate_store(g);
+  };
+  for (const char* f : {"model.pt", "optimizer.pt"}) {
+    const std::string original = read(ckpt / f);
+    std::string bytes = original;
+    for (std::size_t k = 0; k < 256; ++k) bytes[bytes.size() / 2 + k] ^= static_cast<char>(0x5a);
+    std::ofstream(ckpt / f, std::ios::binary) << bytes;
+    refused(resume, (ckpt / f).string(), "is corrupt");
+    if (std::string(f) == "model.pt") refused(generate, (ckpt / f).string(), "is corrupt");
+    std::ofstream(ckpt / f, std::ios::binary) << original;
+  }
+  const std::string rng = read(ckpt / "rng.pt");
+  std::ofstream(ckpt / "rng.pt", std::ios::trunc);  // empty
+  refused(resume, (ckpt / "rng.pt").string(), "is corrupt");
+  std::ofstream(ckpt / "rng.pt", std::ios::binary) << rng;
+  generate();  // restored: generation reads it again
+
+  // Settings given again on --resume: the same value is fine, another is refused by name.
+  auto again = o;
+  again.resume = true;
+  again.epochs = 1;
+  again.given = {"epochs", "model/latent", "data"};
+  EXPECT_NO_THROW(train_touch(again));
+  again.epochs = 5;
+  refused([&] { train_touch(again); }, "epochs", "was 1 there");
+  again.epochs = 1;
+  again.config.latent = 32;
+  refused([&] { train_touch(again); }, "model/latent", "but is 32 here");
 }
 
 // The refiner stage: it trains the refiner alone, started from a copy of the trained
