@@ -23,13 +23,33 @@ find_program(CCACHE ccache)
 if(CCACHE)
   # Paths relative to the source tree and the build directory left out of the hash, so that
   # another checkout of the same commit (a CI clone beside a working tree) hits the same cache.
+  # The sloppiness lets ccache cache the units that use a precompiled header (below).
   set(FREEHOI_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1
+                       CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
                        ${CCACHE})
   set(CMAKE_CXX_COMPILER_LAUNCHER ${FREEHOI_LAUNCHER})
   set(CMAKE_C_COMPILER_LAUNCHER ${FREEHOI_LAUNCHER})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-fpch-preprocess)  # what ccache needs to see GCC's precompiled headers
+  endif()
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Build time (CI builds the tree twice, release and sanitizers, on 2 cores): debug information
+# as line tables only, which backtraces and sanitizer reports need, at a fraction of full -g's
+# compile and link time; lld links where it is installed. FREEHOI_FULL_DEBUG_INFO=ON for a
+# debugger session.
+option(FREEHOI_FULL_DEBUG_INFO "full -g debug information" OFF)
+if(NOT FREEHOI_FULL_DEBUG_INFO)
+  add_compile_options(-g1)
+endif()
+find_program(FREEHOI_LLD ld.lld)
+if(FREEHOI_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
+# Debug builds (the sanitizer build's tests among them) check every component access a system
+# makes against its declaration (engine/declared_access.hpp).
+add_compile_definitions($<$<CONFIG:Debug>:FREEHOI_CHECK_ACCESS>)
 if(FREEHOI_SANITIZE STREQUAL "address")
   # vptr is off: oneTBB 2021.8 flow-graph tasks trip its downcast check although they are
   # valid objects (the allocator constructs them in place), so every graph run would abort.
@@ -64,12 +84,16 @@ add_library(freehoi_core
   engine/field.cpp engine/schema.cpp engine/registry.cpp engine/scheduler.cpp
   engine/cancellation.cpp engine/progress.cpp engine/query.cpp engine/catalog.cpp
   engine/entity_json.cpp engine/failure.cpp engine/pipeline.cpp engine/part.cpp
-  engine/step_pipeline.cpp engine/process_memory.cpp
+  engine/step_pipeline.cpp engine/process_memory.cpp engine/run_settings.cpp
   engine/store/hdf5.cpp engine/store/chunk_codec.cpp engine/store/dataset_writer.cpp
   engine/store/shard_buffer.cpp engine/store/shard_file.cpp engine/store/store_writer.cpp
   engine/store/store_reader.cpp engine/store/chunk_reader.cpp engine/store/index_table.cpp
   engine/store/merge_stores.cpp engine/store/review_shards.cpp)
 target_include_directories(freehoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+# Precompiled headers: the big headers nearly every unit includes, parsed once per target.
+set(FREEHOI_COMMON_HEADERS <algorithm> <functional> <map> <memory> <string> <unordered_map>
+    <vector> <Eigen/Core> <nlohmann/json.hpp>)
+target_precompile_headers(freehoi_core PRIVATE ${FREEHOI_COMMON_HEADERS})
 target_link_libraries(freehoi_core PUBLIC Eigen3::Eigen TBB::tbb ${HDF5_C_LIBRARIES}
   nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS})
 
@@ -111,7 +135,7 @@ freehoi_link_first(FREEHOI_OPENBLAS "libopenblas.so.0;openblas"
 # The allocator. libtorch has no caching allocator on the CPU: every op's result is a fresh
 # malloc. glibc serves the large ones (a batch's activations, tens of MB) with mmap and unmaps
 # them at free, so each training step page-faulted and zeroed its activations anew: half or
-# more of a step's time at the paper's sizes (bench/touch_bench.cpp, 2026-12-18). tcmalloc
+# more of a step's time at the paper's sizes (bench/touch_bench.cpp). tcmalloc
 # (libtcmalloc-minimal4, scripts/setup) keeps freed spans for reuse, but keeps them resident
 # too: a long build-dataset run's peak grew with its length on it, not on glibc. So freehoi
 # preloads it for its libtorch commands only (cli/allocator.hpp), and the executables that run
@@ -171,6 +195,7 @@ add_library(freehoi_systems
   systems/video/video_reader.cpp systems/video/select_clip.cpp systems/video/pair_o2hoi.cpp
   systems/video/contact_sheet.cpp
   systems/synth/synthetic_clip.cpp systems/synth/adapter_files.cpp systems/synth/recovery.cpp
+  systems/synth/input_profile.cpp
   systems/hand/hand_transform.cpp
   systems/recon/instantmesh_frame.cpp systems/recon/soft_silhouette.cpp
   systems/recon/elevation_search.cpp systems/recon/camera_alignment.cpp
@@ -186,10 +211,14 @@ add_library(freehoi_systems
   systems/touch/contact_fit.cpp  # the ContactGen-style baseline's hand placement: no torch
   graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp
   graphs/contacts.cpp graphs/demo.cpp graphs/reconstruct.cpp graphs/dsc_prompts.cpp
-  graphs/split_store.cpp graphs/build_dataset.cpp graphs/object_actions.cpp graphs/synth_hoi.cpp)
+  graphs/split_store.cpp graphs/build_dataset.cpp graphs/object_actions.cpp graphs/synth_hoi.cpp
+  graphs/inspect_store.cpp graphs/export_entity.cpp graphs/review.cpp graphs/merge.cpp
+  graphs/hand_info.cpp graphs/synth_clips.cpp graphs/slurm.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
   nanoflann::nanoflann Ceres::ceres freehoi_pointcloud PkgConfig::HTTPLIB OpenSSL::Crypto)
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_precompile_headers(freehoi_systems PRIVATE ${FREEHOI_COMMON_HEADERS} <Eigen/Geometry>
+  <opencv2/core.hpp>)
 target_compile_definitions(freehoi_systems PRIVATE FREEHOI_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # TOUCH (paper §4) on libtorch, in a library of its own: torch's headers (about 15 s and 1 GB
@@ -208,9 +237,16 @@ target_link_libraries(freehoi_touch PUBLIC freehoi_systems PRIVATE ${TORCH_LIBRA
   OpenMP::OpenMP_CXX)
 target_compile_options(freehoi_touch PRIVATE ${TORCH_CXX_FLAGS})
 target_include_directories(freehoi_touch SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+# torch/torch.h is about 15 s and 1 GB a unit: once for the library.
+target_precompile_headers(freehoi_touch PRIVATE <torch/torch.h> ${FREEHOI_COMMON_HEADERS})
 
-add_executable(freehoi cli/freehoi.cpp cli/allocator.cpp)
+# The command line: main, the command table, and one file per command (cli/commands/).
+file(GLOB FREEHOI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/commands/*.cpp)
+add_executable(freehoi cli/main.cpp cli/allocator.cpp cli/command_line.cpp cli/command_table.cpp
+  cli/run_flags.cpp cli/stage_flags.cpp cli/print.cpp cli/import_report.cpp ${FREEHOI_COMMANDS})
 target_link_libraries(freehoi PRIVATE freehoi_systems freehoi_touch CLI11::CLI11)
+# CLI11 is header-only and costs seconds a file: compiled once for every command.
+target_precompile_headers(freehoi PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
 if(FREEHOI_TCMALLOC)
   target_compile_definitions(freehoi PRIVATE FREEHOI_TCMALLOC_PATH="${FREEHOI_TCMALLOC}")
 endif()

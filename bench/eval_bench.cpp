@@ -51,12 +51,12 @@ int main(int argc, char** argv) {
     ImportMeshesOptions imp;
     imp.input_dir = data_path("open/meshes");
     imp.store_dir = dir + "/objects";
-    imp.progress = false;
+    imp.run.progress = false;
     import_meshes(imp);
     HoiDemoOptions h;
     h.objects_store = imp.store_dir;
     h.out_store = dir + "/gt";
-    h.progress = false;
+    h.run.progress = false;
     build_hoi_demo(h);
     h.samples_store = dir + "/gt";
     h.out_store = dir + "/pred";
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   EvaluateOptions o;
   o.prediction_store = pred;
   o.ground_truth_store = gt;
-  o.progress = false;
+  o.run.progress = false;
   const auto t0 = std::chrono::steady_clock::now();
   const EvaluationReport r = evaluate_stores(o);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "engine/process_memory.hpp"
+#include "graphs/command_support.hpp"
 
 namespace freehoi {
 

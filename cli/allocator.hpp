@@ -3,7 +3,7 @@
 // glibc's malloc serves every command but `train` and `generate`. It hands the memory of large
 // freed blocks back to the system (mmap'd blocks at free; the heap's free top at malloc_trim,
 // which a streaming run calls at each shard boundary, engine/process_memory.hpp), so a long
-// run's peak resident memory does not grow with its length. bench/recon-memory, 2026-12-22,
+// run's peak resident memory does not grow with its length. bench/recon-memory,
 // `build-dataset` on 1000 against 100 synthetic clips, same binary: glibc 342 / 335 MiB (1.02),
 // tcmalloc 386 / 361 MiB (1.07; its page heap grew in steps late in the run while it held
 // tens of MiB of free pages, docs/reconstruction.md).

@@ -19,7 +19,7 @@ class ComponentAccess {
 
   template <class T>
   T* find() const {
-    return static_cast<T*>(find(component_type_id<T>()));
+    return static_cast<T*>(find(component_info<T>().type));
   }
   template <class T>
   T& emplace() {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <typeinfo>
 #include <vector>
@@ -55,6 +56,32 @@ struct ComponentInfo {
   void (*unpack)(std::vector<FieldData>& fields, void* component) = nullptr;
 };
 
+namespace detail {
+// Every descriptor made so far, by type id (for messages that only have the id).
+inline std::vector<const ComponentInfo*>& info_table(std::mutex** lock) {
+  static std::mutex m;
+  static std::vector<const ComponentInfo*> table;
+  *lock = &m;
+  return table;
+}
+inline void register_info(const ComponentInfo& info) {
+  std::mutex* m = nullptr;
+  auto& table = info_table(&m);
+  std::lock_guard guard(*m);
+  if (table.size() <= info.type) table.resize(info.type + 1, nullptr);
+  table[info.type] = &info;
+}
+}  // namespace detail
+
+// The name of the component type with this id ("component type #N" when none was described).
+inline std::string component_name(ComponentTypeId type) {
+  std::mutex* m = nullptr;
+  auto& table = detail::info_table(&m);
+  std::lock_guard guard(*m);
+  return type < table.size() && table[type] ? table[type]->name
+                                            : "component type #" + std::to_string(type);
+}
+
 // The descriptor of T; one static object per type, alive for the whole process.
 template <class C>
 const ComponentInfo& component_info() {
@@ -84,6 +111,8 @@ const ComponentInfo& component_info() {
     }
     return i;
   }();
+  static const bool registered = (detail::register_info(info), true);
+  (void)registered;
   return info;
 }
 

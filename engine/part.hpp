@@ -29,6 +29,12 @@ struct Part {
     return z % static_cast<std::uint64_t>(count) == static_cast<std::uint64_t>(index);
   }
   std::string to_string() const { return std::to_string(index) + "/" + std::to_string(count); }
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("index", s.index, "I of --part I/N");
+    v("count", s.count, "N of --part I/N (1: the whole run)");
+  }
 };
 
 // "I/N" with 0 <= I < N; throws std::invalid_argument saying what is wrong.

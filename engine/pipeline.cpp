@@ -95,6 +95,20 @@ PipelineSummary run(Scheduler& graph, EntitySource& source,
 
 }  // namespace
 
+PipelineOptions pipeline_options(const std::string& name, const RunSettings& r, std::size_t batch) {
+  PipelineOptions o;
+  o.name = name;
+  o.progress = r.progress;
+  o.part = r.part;
+  o.run.threads = r.threads;
+  o.run.max_in_flight = r.max_in_flight;
+  o.run.batch = batch;
+  o.run.time_unix_s = r.provenance_time_s;
+  o.run.command = r.command;
+  o.run.command_settings = r.command_settings;
+  return o;
+}
+
 PipelineSummary run_to_store(Scheduler& graph, EntitySource& source, StoreWriter& store,
                              const PipelineOptions& o) {
   std::vector<std::string> duplicates;

@@ -26,6 +26,7 @@
 
 #include "engine/part.hpp"
 #include "engine/registry.hpp"
+#include "engine/run_settings.hpp"
 #include "engine/scheduler.hpp"
 #include "engine/store/store_writer.hpp"
 
@@ -54,6 +55,12 @@ struct PipelineSummary {
   std::map<std::string, std::size_t> failures;
   bool interrupted = false;
 };
+
+// The options of a run named `name` (its progress label) with the command's run settings:
+// progress, part, threads, entities in flight, Provenance's time and command; `batch`
+// consecutive entities travel as one message (1 for heavy entities such as clips).
+PipelineOptions pipeline_options(const std::string& name, const RunSettings& run,
+                                 std::size_t batch = 8);
 
 // Runs the graph over the source into the store and closes the store (errors of the store
 // are rethrown as h5::StoreError after the writer has been closed).

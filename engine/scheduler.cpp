@@ -13,6 +13,7 @@
 #include <deque>
 #include <sstream>
 
+#include "engine/declared_access.hpp"
 #include "engine/failure.hpp"
 #include "engine/provenance.hpp"
 
@@ -27,9 +28,12 @@ bool conflicts(const System& a, const System& b) {
     return false;
   };
   for (const ComponentInfo* w : a.writes)
-    if (touches(b.reads, w->type) || touches(b.writes, w->type)) return true;
-  for (const ComponentInfo* r : a.reads)
-    if (touches(b.writes, r->type)) return true;
+    if (touches(b.reads, w->type) || touches(b.optional_reads, w->type) ||
+        touches(b.writes, w->type))
+      return true;
+  for (const auto* list : {&a.reads, &a.optional_reads})
+    for (const ComponentInfo* r : *list)
+      if (touches(b.writes, r->type)) return true;
   return false;
 }
 
@@ -38,7 +42,7 @@ int thread_count(int requested) {
 }
 
 void stamp_provenance(ComponentAccess& e, const std::vector<System>& systems, std::uint64_t ran,
-                      std::int64_t time_s) {
+                      std::int64_t time_s, const RunOptions& options) {
   auto& p = e.emplace<Provenance>();
   for (std::size_t i = 0; i < systems.size(); ++i) {
     if (!(ran >> i & 1)) continue;
@@ -49,12 +53,19 @@ void stamp_provenance(ComponentAccess& e, const std::vector<System>& systems, st
     p.params.push_back(text);
   }
   p.time_unix_s = time_s;
+  p.command = options.command;
+  p.settings = options.command_settings;
 }
 
 // Runs system `sys` on one entity; on an exception fills *failure and returns false.
 bool run_one(const System& sys, ComponentAccess& e, Failure* failure) {
   try {
+#ifdef FREEHOI_CHECK_ACCESS
+    DeclaredAccess checked(e, sys);
+    sys.run(checked);
+#else
     sys.run(e);
+#endif
     return true;
   } catch (const ComponentError& ex) {
     *failure = Failure{sys.name, ex.component(), ex.message(), ex.category(), ex.detail().dump()};
@@ -121,6 +132,7 @@ RunStats Scheduler::run_batch(Registry& reg, const RunOptions& options) {
   // Sync point: every pool any system touches exists before anything runs in parallel.
   for (const System& s : systems_) {
     for (const ComponentInfo* r : s.reads) reg.prepare(*r);
+    for (const ComponentInfo* r : s.optional_reads) reg.prepare(*r);
     for (const ComponentInfo* w : s.writes) reg.prepare(*w);
   }
   Pool<Failure>& failures = reg.prepare<Failure>();
@@ -218,7 +230,7 @@ RunStats Scheduler::run_batch(Registry& reg, const RunOptions& options) {
       const std::uint64_t r = ran[s].load();
       if (!r) continue;
       RegistryAccess e(reg, s);
-      stamp_provenance(e, systems_, r, t);
+      stamp_provenance(e, systems_, r, t, options);
     }
   }
   return stats;
@@ -265,6 +277,7 @@ RunStats Scheduler::run_streaming(EntitySource& source, EntitySink& sink,
       std::max(component_info<Failure>().type, component_info<Provenance>().type);
   for (const System& s : systems_) {
     for (const ComponentInfo* c : s.reads) types = std::max(types, c->type);
+    for (const ComponentInfo* c : s.optional_reads) types = std::max(types, c->type);
     for (const ComponentInfo* c : s.writes) types = std::max(types, c->type);
   }
   ++types;
@@ -391,7 +404,8 @@ RunStats Scheduler::run_streaming(EntitySource& source, EntitySink& sink,
           ++stats.failed;
         }
         const std::uint64_t ran = it.ran.load();
-        if (options.record_provenance && ran) stamp_provenance(it.record, systems_, ran, t);
+        if (options.record_provenance && ran)
+          stamp_provenance(it.record, systems_, ran, t, options);
         sink.consume(it.record);
         ++stats.entities;
         it.record.clear();

@@ -68,6 +68,9 @@ struct RunOptions {
   std::function<bool()> should_stop;
   bool record_provenance = true;
   std::int64_t time_unix_s = 0;  // stamped into Provenance; 0 = now (or SOURCE_DATE_EPOCH)
+  // The command that runs the graph and its settings (canonical JSON text), stamped into
+  // Provenance; empty for a graph run from code.
+  std::string command, command_settings;
 };
 
 struct RunStats {

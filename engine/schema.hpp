@@ -24,6 +24,11 @@ struct FieldSchema {
 struct ComponentSchema {
   std::string name;
   int version = 1;
+  // The oldest schema version a store may hold and still be read (C::kOldestVersion, else
+  // C::kVersion). A newer version may only add fields to an older one: a file of an older
+  // version reads with the fields it lacks at their defaults (a default-constructed
+  // component's values).
+  int oldest_version = 1;
   std::vector<FieldSchema> fields;
 
   // JSON text stored as the component group's "schema" attribute.
@@ -46,6 +51,10 @@ ComponentSchema schema_of() {
   ComponentSchema s;
   s.name = C::kName;
   s.version = C::kVersion;
+  if constexpr (requires { C::kOldestVersion; })
+    s.oldest_version = C::kOldestVersion;
+  else
+    s.oldest_version = C::kVersion;
   C probe{};
   SchemaBuilder b{&s.fields};
   C::visit(probe, b);

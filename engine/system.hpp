@@ -2,8 +2,12 @@
 //
 // make_system derives the declaration from the function's signature, as EnTT's organizer does:
 //   const T&  -> reads T (the system runs only on entities that have T)
+//   const T*  -> reads T if the entity has it (nullptr when not): an optional input
 //   T&        -> writes T (default-constructed before the call if absent)
 //   EntityId  -> the entity's stable id (a seed for per-entity randomness, for instance)
+// A system may touch no other component: debug builds (FREEHOI_CHECK_ACCESS) check every
+// access against the declaration and abort on an undeclared one, naming the system and the
+// component (engine/declared_access.hpp).
 //
 //   auto sample = make_system("sample_points",
 //       [](EntityId id, const ObjectMesh& mesh, ObjectPoints& out) { ... });
@@ -23,6 +27,7 @@
 
 #include "engine/component_access.hpp"
 #include "engine/entity.hpp"
+#include "engine/settings.hpp"
 
 namespace freehoi {
 
@@ -53,7 +58,8 @@ struct System {
   std::string version = "1";
   // The system's parameters as a JSON value, recorded in Provenance as canonical text.
   nlohmann::json settings = nlohmann::json::object();
-  std::vector<const ComponentInfo*> reads, writes;
+  // reads: needed (an entity without one is skipped); optional_reads: read when present.
+  std::vector<const ComponentInfo*> reads, optional_reads, writes;
   std::function<void(ComponentAccess&)> run;  // one entity; may throw
 };
 
@@ -78,6 +84,10 @@ template <class A>
 void declare(System& s) {
   using T = std::remove_cvref_t<A>;
   if constexpr (std::is_same_v<T, EntityId>) {
+  } else if constexpr (std::is_pointer_v<T>) {
+    using C = std::remove_pointer_t<T>;
+    static_assert(std::is_const_v<C>, "an optional read is const T*");
+    s.optional_reads.push_back(&component_info<std::remove_const_t<C>>());
   } else if constexpr (std::is_const_v<std::remove_reference_t<A>>) {
     static_assert(std::is_lvalue_reference_v<A>, "read components as const T&");
     s.reads.push_back(&component_info<T>());
@@ -92,6 +102,8 @@ decltype(auto) fetch(ComponentAccess& e) {
   using T = std::remove_cvref_t<A>;
   if constexpr (std::is_same_v<T, EntityId>) {
     return e.id();
+  } else if constexpr (std::is_pointer_v<T>) {
+    return static_cast<T>(e.find<std::remove_const_t<std::remove_pointer_t<T>>>());
   } else if constexpr (std::is_const_v<std::remove_reference_t<A>>) {
     return static_cast<const T&>(*e.find<T>());
   } else {

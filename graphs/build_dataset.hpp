@@ -15,16 +15,25 @@
 namespace freehoi {
 
 struct BuildDatasetOptions {
-  ConstructOptions construct;      // input_dir, masks, matches, filter, pairing
-  ReconstructOptions reconstruct;  // adapters and stage settings (its stores are unused)
-  SplitSettings split;
+  std::string input_dir;  // as construct's
   std::string store_dir;  // the dataset; STORE.unsplit is kept beside it
-  bool resume = false;
-  // Only this part (engine/part.hpp): the part's unsplit samples go to store_dir itself and
-  // the split waits for `merge` of all parts (then `split`).
-  Part part;
-  int threads = 0;
-  bool progress = true;
+  ConstructStages construct;
+  ReconstructStages reconstruct;
+  SplitSettings split;
+  // run.resume continues STORE.unsplit and makes the split again; run.part: only this part,
+  // whose unsplit samples go to store_dir itself, the split waiting for `merge` of all parts
+  // (then `split`). run.write: the unsplit store's and the split's shards.
+  RunSettings run = clip_store_run_settings();
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("input_dir", s.input_dir, "labels.json, boxes.json, videos/, optional masks/");
+    v("store_dir", s.store_dir, "the dataset store (STORE.unsplit beside it)");
+    v("construct", s.construct, "");
+    v("reconstruct", s.reconstruct, "");
+    v("split", s.split, "");
+    v("run", s.run, "");
+  }
 };
 
 struct BuildDatasetResult {

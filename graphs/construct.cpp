@@ -126,24 +126,19 @@ ConstructResult construct(const ConstructOptions& o, const ConstructDownstream* 
   graph.add(make_pair_o2hoi_system(boxes, masks, matcher, o.pairing));
   if (downstream) downstream->add_systems(graph);
 
-  StoreWriter store(o.store_dir, component_catalog(),
-                    o.resume ? OpenMode::kAppend : OpenMode::kCreate, o.write);
+  StoreWriter store(o.store_dir, component_catalog(), o.run);
   ClipSource source(o, groups, result);
-  PipelineOptions run;
-  run.name = downstream ? downstream->name : "construct";
-  run.progress = o.progress;
-  run.part = o.part;
-  run.run.threads = o.threads;
-  run.run.max_in_flight = o.max_in_flight;
-  run.run.batch = 1;  // clips are heavy: one per message keeps all cores busy
+  // Clips are heavy: one a message keeps all cores busy.
+  PipelineOptions run = pipeline_options(downstream ? downstream->name : "construct", o.run, 1);
   run.on_entity = [&](EntityRecord& e) {
     const Failure* f = e.find<Failure>();
     const int passed = filter_steps_passed(f);
     for (int k = 0; k < passed; ++k) ++result.remaining[static_cast<std::size_t>(k)];
     const auto* fp = e.find<FramePair>();
     const auto* m = e.find<Masks>();
-    // Paired: construct's own systems did not fail it (a later stage may have).
-    if (fp && m && (!f || (f->system != "select_clip" && f->system != "pair_o2hoi"))) {
+    // Paired: pair_o2hoi wrote its frame pair (a failed system's writes are removed; a later
+    // stage may still have failed).
+    if (fp && m) {
       ++result.paired;
       if (!o.contact_sheets_dir.empty())
         write_contact_sheet(o.contact_sheets_dir + "/" + e.find<ClipMeta>()->video_id + ".png", *fp,
@@ -168,8 +163,8 @@ ConstructResult construct(const ConstructOptions& o, const ConstructDownstream* 
                         {"duplicates", result.duplicates},
                         {"unknown_templates", result.unknown_templates},
                         {"failures", s.failures},
-                        {"filter_settings", o.filter.to_json()},
-                        {"pairing_settings", o.pairing.to_json()}};
+                        {"filter_settings", settings_to_json(o.filter)},
+                        {"pairing_settings", settings_to_json(o.pairing)}};
   for (int k = 0; k < kClipFilterSteps; ++k)
     report["remaining_after_step"][kClipFilterStepNames[static_cast<std::size_t>(k)]] =
         result.remaining[static_cast<std::size_t>(k)];

@@ -15,29 +15,46 @@
 #include <string>
 #include <vector>
 
-#include "engine/part.hpp"
 #include "engine/pipeline.hpp"
-#include "engine/store/write_options.hpp"
+#include "engine/run_settings.hpp"
 #include "systems/video/clip_filter.hpp"
 #include "systems/video/o2hoi_pairing.hpp"
 
 namespace freehoi {
 
-struct ConstructOptions {
-  std::string input_dir;
-  std::string store_dir;
-  bool resume = false;
-  Part part;                       // only the entities of this part (engine/part.hpp)
+// What construct does to each clip: the stand-ins or adapters and the stages' settings
+// (build-dataset takes them as they are).
+struct ConstructStages {
   std::string action_groups;       // "" = the data directory's action_groups.json
   std::string masks = "grabcut";   // "grabcut", "files" (input_dir/masks) or a directory
   std::string matches = "sift";    // "sift" or a directory of correspondence files
   std::string contact_sheets_dir;  // "" = none
   ClipFilterSettings filter;
   PairingSettings pairing;
-  int threads = 0;
-  std::size_t max_in_flight = 0;
-  bool progress = true;
-  WriteOptions write = clip_store_write_options();  // engine/store/write_options.hpp
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("action_groups", s.action_groups, "action-group table; \"\" = the data directory's");
+    v("masks", s.masks, "grabcut (SAM2's stand-in), files (DIR/masks) or a mask directory");
+    v("matches", s.matches, "sift (RoMa's stand-in) or a directory of correspondence files");
+    v("contact_sheets_dir", s.contact_sheets_dir, "one PNG per paired clip here; \"\" = none");
+    v("filter", s.filter, "");
+    v("pairing", s.pairing, "");
+  }
+};
+
+struct ConstructOptions : ConstructStages {
+  std::string input_dir;
+  std::string store_dir;
+  RunSettings run = clip_store_run_settings();
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("input_dir", s.input_dir, "labels.json, boxes.json, videos/, optional masks/");
+    v("store_dir", s.store_dir, "the store written");
+    ConstructStages::visit(s, v);
+    v("run", s.run, "");
+  }
 };
 
 struct ConstructResult {

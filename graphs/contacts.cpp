@@ -14,13 +14,9 @@ ContactsResult compute_contacts(const ContactsOptions& o) {
   graph.add(make_part_contacts_system(nullptr, o.part_min_vertices));
   StoreReader reader(o.input_store, component_catalog());
   StoreSource source(reader);
-  StoreWriter store(o.out_store, component_catalog(),
-                    o.resume ? OpenMode::kAppend : OpenMode::kCreate, o.write);
+  StoreWriter store(o.out_store, component_catalog(), o.run);
   ContactsResult result;
-  PipelineOptions run;
-  run.name = "contacts";
-  run.progress = o.progress;
-  run.run.threads = o.threads;
+  PipelineOptions run = pipeline_options("contacts", o.run);
   run.on_entity = [&](EntityRecord& e) {
     result.with_contacts += e.find<ContactMaps>() && e.find<PartContacts>() && !e.find<Failure>();
   };

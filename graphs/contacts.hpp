@@ -10,19 +10,26 @@
 #include <string>
 #include <vector>
 
-#include "engine/store/write_options.hpp"
+#include "engine/run_settings.hpp"
 #include "systems/contact/contact_map.hpp"
 
 namespace freehoi {
 
 struct ContactsOptions {
-  std::string input_store, out_store;
-  bool resume = false;
+  std::string input_store;
+  std::string out_store;
   ContactMapSettings settings;
   int part_min_vertices = 1;  // vertices in contact for a part to count
-  int threads = 0;
-  bool progress = true;
-  WriteOptions write;
+  RunSettings run;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("input_store", s.input_store, "store of samples (ObjectPoints, HandVertices)");
+    v("out_store", s.out_store, "the store written");
+    v("settings", s.settings, "the contact-map algorithm's parameters");
+    v("part_min_vertices", s.part_min_vertices, "vertices in contact for a part to count");
+    v("run", s.run, "");
+  }
 };
 
 struct ContactsResult {

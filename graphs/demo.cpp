@@ -12,10 +12,13 @@ namespace freehoi {
 
 DemoResult run_demo(const DemoOptions& o) {
   DemoResult r;
-  ImportMeshesOptions imp = o.import;
-  if (imp.input_dir.empty()) imp.input_dir = data_path("open/meshes");
-  imp.threads = o.threads;
-  imp.progress = o.progress;
+  ImportMeshesOptions imp;
+  imp.input_dir = o.meshes_dir.empty() ? data_path("open/meshes") : o.meshes_dir;
+  imp.store_dir = o.store_dir;
+  imp.run = o.run;
+  imp.run.resume = false;  // the demo makes its stores anew
+  imp.load = o.load;
+  imp.sample = o.sample;
   r.objects = imp.store_dir;
   r.placed = imp.store_dir + "-hoi-placed";
   r.hoi = imp.store_dir + "-hoi";
@@ -30,8 +33,7 @@ DemoResult run_demo(const DemoOptions& o) {
 
   HoiDemoOptions h;
   h.objects_store = r.objects;
-  h.threads = o.threads;
-  h.progress = o.progress;
+  h.run = imp.run;
   h.out_store = r.placed;
   h.refine = false;
   r.placed_result = build_hoi_demo(h);
@@ -63,8 +65,7 @@ DemoResult run_demo(const DemoOptions& o) {
   }
 
   EvaluateOptions ev;
-  ev.threads = o.threads;
-  ev.progress = o.progress;
+  ev.run = imp.run;
   ev.prediction_store = ev.ground_truth_store = r.placed;
   ev.method = "scripted placement";
   r.placed_physics = evaluate_stores(ev);

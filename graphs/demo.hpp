@@ -17,9 +17,21 @@
 namespace freehoi {
 
 struct DemoOptions {
-  ImportMeshesOptions import;  // input_dir "" = the data directory's open/meshes
-  int threads = 0;
-  bool progress = true;
+  std::string meshes_dir;  // "" = the data directory's open/meshes
+  // The object store; the other stores and the PNG folder are named after it.
+  std::string store_dir = "out/demo-store";
+  RunSettings run;
+  MeshLoadSettings load;
+  SamplePointsSettings sample;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("meshes_dir", s.meshes_dir, "mesh directory; \"\" = open/meshes of the data directory");
+    v("store_dir", s.store_dir, "the object store (-hoi, -hoi-placed, -hoi-noisy, -png beside)");
+    v("run", s.run, "");
+    v("load", s.load, "");
+    v("sample", s.sample, "");
+  }
 };
 
 struct DemoResult {
@@ -32,7 +44,7 @@ struct DemoResult {
   bool interrupted = false;
 };
 
-// Removes and rewrites the stores it makes (STORE = options.import.store_dir).
+// Removes and rewrites the stores it makes (STORE = options.store_dir).
 DemoResult run_demo(const DemoOptions& options);
 
 }  // namespace freehoi

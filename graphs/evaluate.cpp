@@ -20,36 +20,14 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Ground-truth records of the entities in flight, shared with the metric workers.
-class GroundTruthCache {
- public:
-  void put(EntityId id, std::shared_ptr<const EntityRecord> r) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    map_[id] = std::move(r);
-  }
-  std::shared_ptr<const EntityRecord> get(EntityId id) const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = map_.find(id);
-    return it == map_.end() ? nullptr : it->second;
-  }
-  void drop(EntityId id) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    map_.erase(id);
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::unordered_map<EntityId, std::shared_ptr<const EntityRecord>> map_;
-};
-
-// Each prediction with its ground truth put in the cache. A prediction without HandVertices
-// has nothing to evaluate: it comes out of the source failed, and says why. Keeps references
-// to the readers, the cache and the report, which must outlive it.
+// Each prediction with its ground truth attached (GroundTruth, when the ground-truth store has
+// the id). A prediction without HandVertices has nothing to evaluate: it comes out of the
+// source failed, and says why. Keeps references to the readers and the report, which must
+// outlive it.
 class PredictionSource final : public EntitySource {
  public:
-  PredictionSource(StoreReader& pred, StoreReader& gt, GroundTruthCache& cache,
-                   EvaluationReport& report)
-      : pred_(pred), gt_(gt), cache_(cache), report_(report), ids_(pred.ids()) {}
+  PredictionSource(StoreReader& pred, StoreReader& gt, EvaluationReport& report)
+      : pred_(pred), gt_(gt), report_(report), ids_(pred.ids()) {}
   bool next(EntityRecord& out) override {
     if (next_ == ids_.size()) return false;
     const EntityId id = ids_[next_++];
@@ -57,7 +35,7 @@ class PredictionSource final : public EntitySource {
     if (gt_.contains(id)) {
       auto g = std::make_shared<EntityRecord>(id);
       gt_.read(id, *g);
-      cache_.put(id, std::move(g));
+      out.emplace(GroundTruth{std::move(g)});
       ++report_.matched;
     }
     if (!out.find<HandVertices>() && !out.find<Failure>())
@@ -69,7 +47,6 @@ class PredictionSource final : public EntitySource {
 
  private:
   StoreReader &pred_, &gt_;
-  GroundTruthCache& cache_;
   EvaluationReport& report_;
   std::vector<EntityId> ids_;
   std::size_t next_ = 0;
@@ -263,20 +240,16 @@ EvaluationReport evaluate_stores(const EvaluateOptions& o) {
   StoreReader gt(o.ground_truth_store, component_catalog());
   const std::shared_ptr<const PointFeatureExtractor> features = make_feature_extractor(o.features);
   report.features = features->name();
-  report.settings = {{"metrics", o.metrics.to_json()}, {"clusters", o.clusters}, {"seed", o.seed}};
+  report.settings = {
+      {"metrics", settings_to_json(o.metrics)}, {"clusters", o.clusters}, {"seed", o.seed}};
 
   // Per sample, streaming: the two metric systems are independent and run side by side.
-  GroundTruthCache cache;
-  auto lookup = [&cache](EntityId id) { return cache.get(id); };
   Scheduler per_sample;
-  per_sample.add(make_sample_metrics_system(lookup, o.metrics));
-  per_sample.add(make_hand_features_system(features, lookup));
-  PredictionSource source(pred, gt, cache, report);
+  per_sample.add(make_sample_metrics_system(o.metrics));
+  per_sample.add(make_hand_features_system(features));
+  PredictionSource source(pred, gt, report);
   Registry results;
-  PipelineOptions run;
-  run.name = "evaluate";
-  run.progress = o.progress;
-  run.run.threads = o.threads;
+  PipelineOptions run = pipeline_options("evaluate", o.run);
   run.run.record_provenance = false;
   // What the whole-set stage needs stays; meshes and the ground truth are dropped.
   const std::vector<ComponentTypeId> keep = {
@@ -288,8 +261,8 @@ EvaluationReport evaluate_stores(const EvaluateOptions& o) {
           .index_columns()[static_cast<std::size_t>(component_catalog().find_column("object"))];
   std::unordered_map<EntityId, std::string> categories;
   run.on_entity = [&](EntityRecord& e) {
-    const auto truth = cache.get(e.id());
-    cache.drop(e.id());
+    const GroundTruth* g = e.find<GroundTruth>();
+    const std::shared_ptr<const EntityRecord> truth = g ? g->record : nullptr;
     // The action group and object category come from the prediction, else its ground truth.
     if (truth && (!e.find<ClipMeta>() || e.find<ClipMeta>()->action_group.empty()))
       if (const auto* meta = truth->find<ClipMeta>()) e.emplace(*meta);
@@ -310,7 +283,7 @@ EvaluationReport evaluate_stores(const EvaluateOptions& o) {
     out.cm = canonical_keypoints_cm(j.joints);
   }));
   RunOptions batch;
-  batch.threads = o.threads;
+  batch.threads = o.run.threads;
   batch.record_provenance = false;
   whole_set.run_batch(results, batch);
 

@@ -13,19 +13,32 @@
 #include <string>
 #include <vector>
 
+#include "engine/run_settings.hpp"
 #include "systems/eval/sample_metrics.hpp"
 
 namespace freehoi {
 
 struct EvaluateOptions {
-  std::string prediction_store, ground_truth_store;
+  std::string prediction_store;
+  std::string ground_truth_store;
   std::string method = "prediction";  // row name in the table
   SampleMetricsSettings metrics;
   std::string features = "geometric";  // P-FID features: "geometric" or an HDF5 features file
   int clusters = 20;
   unsigned seed = 0;
-  int threads = 0;
-  bool progress = true;
+  RunSettings run;  // threads and progress
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("prediction_store", s.prediction_store, "store of predictions");
+    v("ground_truth_store", s.ground_truth_store, "store of ground truth, matched by entity id");
+    v("method", s.method, "the row's name in the table");
+    v("metrics", s.metrics, "");
+    v("features", s.features, "P-FID features: geometric (built-in D2) or an HDF5 file");
+    v("clusters", s.clusters, "K-means clusters of the diversity metrics");
+    v("seed", s.seed, "K-means seed");
+    v("run", s.run, "");
+  }
 };
 
 // One row of the table; NaN where a metric could not be computed (missing inputs).

@@ -115,7 +115,7 @@ GenerateResult generate_store(const GenerateOptions& o) {
   auto generator = std::make_shared<const TouchGenerator>(o.model_run, o.hand, o.checkpoint);
   auto model = std::make_shared<const HandModel>(load_hand_model(o.hand));
   Scheduler graph;
-  if (o.tta_iterations < 1)
+  if (o.tta_refinement.iterations < 1)
     throw std::runtime_error("generate: --tta-iterations must be at least 1");
   std::shared_ptr<CaptionFeatureHandoff> handoff;
   if (!o.text_features.empty()) {
@@ -130,10 +130,10 @@ GenerateResult generate_store(const GenerateOptions& o) {
                              o.baseline + "'");
   if (o.baseline == "contactgen") {
     graph.add(make_contactgen_system(generator, model, o.seed, handoff));
-    graph.add(make_tta_system(model, contactgen_settings(o.tta_iterations)));
+    graph.add(make_tta_system(model, contactgen_settings(o.tta_refinement.iterations)));
   } else {
     graph.add(make_touch_generate_system(generator, o.seed, handoff, o.refiner));
-    if (o.tta) graph.add(make_tta_system(model, tta_settings(o.tta_iterations)));
+    if (o.tta) graph.add(make_tta_system(model, o.tta_refinement));
   }
   graph.add(make_pose_hand_system(model));
   graph.add(make_contact_map_system());
@@ -142,13 +142,9 @@ GenerateResult generate_store(const GenerateOptions& o) {
   StoreReader reader(o.captions_store.empty() ? o.objects_store : o.captions_store,
                      component_catalog());
   GenerationSource source(reader, o, handoff);
-  StoreWriter store(o.out_store, component_catalog(), OpenMode::kCreate, o.write);
-  PipelineOptions run;
-  run.name = "generate";
-  run.progress = o.progress;
-  run.run.threads = o.threads;
-  run.run.batch = 1;
-  const PipelineSummary s = run_to_store(graph, source, store, run);
+  StoreWriter store(o.out_store, component_catalog(), o.run);
+  const PipelineSummary s =
+      run_to_store(graph, source, store, pipeline_options("generate", o.run, 1));
   GenerateResult result{s.stored, s.failed, s.interrupted};
   result.refined = o.baseline.empty() && o.refiner && generator->has_refiner();
   return result;

@@ -20,7 +20,8 @@
 #include <cstdint>
 #include <string>
 
-#include "engine/store/write_options.hpp"
+#include "engine/run_settings.hpp"
+#include "systems/touch/tta_system.hpp"
 
 namespace freehoi {
 
@@ -34,19 +35,38 @@ struct GenerateOptions {
   // For a run trained on text features from outside: the feature file (feature_file.hpp,
   // groups ssc and dsc) with a row for every captions-store sample generated from.
   std::string text_features;
-  int samples = 1;           // K generations per input
-  bool refiner = true;       // the refiner's pass, when the run trained one (--no-refiner)
-  bool tta = true;           // test-time adaptation of each generated hand ...
-  int tta_iterations = 500;  // ... over this many iterations
+  int samples = 1;      // K generations per input
+  bool refiner = true;  // the refiner's pass, when the run trained one (--no-refiner)
+  bool tta = true;      // test-time adaptation of each generated hand, with:
+  RefineHandSettings tta_refinement = tta_settings();
   // "contactgen": the ContactGen-style baseline (generate_system.hpp's make_contactgen_system,
-  // then the tta system with contactgen_settings(tta_iterations)); refiner and tta unused.
+  // then the tta system with contactgen_settings(tta_refinement.iterations)); refiner and tta
+  // unused.
   std::string baseline;
   std::string out_store;
   std::string hand = "builtin-right";
   std::uint64_t seed = 0;
-  int threads = 0;
-  bool progress = true;
-  WriteOptions write;
+  RunSettings run;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("model_run", s.model_run, "a freehoi train run directory");
+    v("checkpoint", s.checkpoint, "a folder of RUN/checkpoints; \"\" = RUN/latest");
+    v("captions_store", s.captions_store, "samples with ObjectPoints and Captions ...");
+    v("split", s.split, "... of this split: train, test or all");
+    v("objects_store", s.objects_store, "or: objects (ObjectPoints) ...");
+    v("text", s.text, "... and one caption for all of them");
+    v("text_features", s.text_features, "feature file for a run trained on outside features");
+    v("samples", s.samples, "generations per input");
+    v("refiner", s.refiner, "the refiner's pass, when the run trained one");
+    v("tta", s.tta, "test-time adaptation of each hand");
+    v("tta_refinement", s.tta_refinement, "the test-time adaptation's optimisation");
+    v("baseline", s.baseline, "contactgen: the ContactGen-style baseline; \"\": TOUCH");
+    v("out_store", s.out_store, "the store written");
+    v("hand", s.hand, "hand model");
+    v("seed", s.seed, "sampling seed");
+    v("run", s.run, "");
+  }
 };
 
 struct GenerateResult {

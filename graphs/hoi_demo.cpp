@@ -32,13 +32,10 @@ HoiDemoResult build_hoi_demo(const HoiDemoOptions& o) {
   StoreSource samples(
       reader, {"SourceFile", "ClipMeta", "ObjectMesh", "ObjectPoints", "ManoParams", "Failure"});
   EntitySource& source = place ? static_cast<EntitySource&>(objects) : samples;
-  StoreWriter store(o.out_store, component_catalog(), OpenMode::kCreate, o.write);
-  PipelineOptions run;
-  run.name = "hoi-demo";
-  run.progress = o.progress;
-  run.run.threads = o.threads;
-  run.run.batch = 1;  // refinement makes each sample ~0.5 s: spread them over the cores
-  const PipelineSummary s = run_to_store(graph, source, store, run);
+  StoreWriter store(o.out_store, component_catalog(), o.run);
+  // One sample a message: refinement makes each ~0.5 s, spread them over the cores.
+  const PipelineSummary s =
+      run_to_store(graph, source, store, pipeline_options("hoi-demo", o.run, 1));
   return {s.stored, s.failed, s.interrupted};
 }
 

@@ -13,7 +13,7 @@
 
 #include <string>
 
-#include "engine/store/write_options.hpp"
+#include "engine/run_settings.hpp"
 #include "systems/physics/refine_hand.hpp"
 
 namespace freehoi {
@@ -29,9 +29,22 @@ struct HoiDemoOptions {
   double pose_noise_rad = 0;  // per hand-pose value, uniform in [-x, x] (0: none)
   double translation_noise_m = 0;
   std::uint64_t seed = 0;
-  int threads = 0;
-  bool progress = true;
-  WriteOptions write;
+  RunSettings run;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("objects_store", s.objects_store, "import-meshes store (ObjectMesh, ObjectPoints)");
+    v("samples_store", s.samples_store, "or: samples with ManoParams (a store this graph wrote)");
+    v("out_store", s.out_store, "the store written");
+    v("hand", s.hand, "hand model");
+    v("object_size_m", s.object_size_m, "m: longest side of each object after rescaling");
+    v("refine", s.refine, "run refine_hand after the placement");
+    v("refinement", s.refinement, "");
+    v("pose_noise_rad", s.pose_noise_rad, "rad: per hand-pose value, uniform in [-x, x]");
+    v("translation_noise_m", s.translation_noise_m, "m: per axis, uniform in [-x, x]");
+    v("seed", s.seed, "noise seed");
+    v("run", s.run, "");
+  }
 };
 
 struct HoiDemoResult {

@@ -66,15 +66,9 @@ ImportMeshesResult import_meshes(const ImportMeshesOptions& o) {
   graph.add(make_import_mesh_system(o.load));
   graph.add(make_sample_points_system(o.sample));
   MeshDirectorySource source(o.input_dir, result);
-  StoreWriter store(o.store_dir, component_catalog(),
-                    o.resume ? OpenMode::kAppend : OpenMode::kCreate, o.write);
-  PipelineOptions run;
-  run.name = "import-meshes";
-  run.progress = o.progress;
-  run.part = o.part;
-  run.run.threads = o.threads;
-  run.run.max_in_flight = o.max_in_flight;
-  const PipelineSummary s = run_to_store(graph, source, store, run);
+  StoreWriter store(o.store_dir, component_catalog(), o.run);
+  const PipelineSummary s =
+      run_to_store(graph, source, store, pipeline_options("import-meshes", o.run));
   result.skipped = s.skipped;
   result.written = s.stored;
   result.failed = s.failed;

@@ -13,8 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/part.hpp"
-#include "engine/store/write_options.hpp"
+#include "engine/run_settings.hpp"
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/sample_points.hpp"
 
@@ -23,16 +22,20 @@ namespace freehoi {
 struct ImportMeshesOptions {
   std::string input_dir;
   std::string store_dir;
-  // false: the store must be new. true: skip the files whose key the store already holds
-  // (--resume), and add the rest as new shards.
-  bool resume = false;
-  Part part;                      // only the entities of this part (engine/part.hpp)
-  int threads = 0;                // 0 = all cores
-  std::size_t max_in_flight = 0;  // 0 = 4 x threads
+  // run.resume: skip the files whose key the store already holds, and add the rest as new
+  // shards; otherwise the store must be new.
+  RunSettings run;
   MeshLoadSettings load;
   SamplePointsSettings sample;
-  WriteOptions write;
-  bool progress = true;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("input_dir", s.input_dir, "directory of mesh files, searched recursively");
+    v("store_dir", s.store_dir, "the store written");
+    v("run", s.run, "");
+    v("load", s.load, "");
+    v("sample", s.sample, "");
+  }
 };
 
 struct ImportMeshesResult {

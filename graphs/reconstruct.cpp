@@ -31,7 +31,7 @@ std::string ReconstructResult::report_table() const {
 }
 
 std::shared_ptr<const HandModel> add_reconstruct_systems(Scheduler& graph,
-                                                         const ReconstructOptions& o) {
+                                                         const ReconstructStages& o) {
   std::shared_ptr<const ObjectMeshProvider> meshes;
   if (!o.meshes_dir.empty())
     meshes = std::make_shared<InstantMeshDirectory>(o.meshes_dir);
@@ -42,32 +42,30 @@ std::shared_ptr<const HandModel> add_reconstruct_systems(Scheduler& graph,
         "reconstruct: give --meshes DIR (InstantMesh) or --mesh-library STORE (stand-in)");
   auto model = std::make_shared<const HandModel>(load_hand_model(o.hand));
   graph.add(make_pair_images_system(o.depth_dir));
-  graph.add(make_object_init_system(meshes));
-  graph.add(make_elevation_system(o.elevation, o.object_scores));
-  HandInitSettings hands;
+  graph.add(make_object_init_system(meshes, o.object));
+  graph.add(make_elevation_system(o.elevation, o.object_scores, o.min_object_score));
+  HandInitSettings hands = o.hand_init;
   hands.hamer_dir = o.hands_dir;
   hands.keypoints_dir = o.keypoints_dir;
-  hands.focal_px = o.focal_px;
-  hands.replace_hamer_convention = o.replace_hamer_convention;
-  hands.focal_from_depth = o.focal_from_depth && o.hand_object.depth_metric;
+  hands.focal_from_depth = o.hand_init.focal_from_depth && o.hand_object.depth_metric;
   graph.add(make_hand_init_system(model, hands));
   graph.add(make_camera_alignment_system(o.alignment));
   graph.add(make_hand_object_system(model, o.hand_object));
-  graph.add(make_contact_map_system());
+  graph.add(make_contact_map_system(o.contacts));
   graph.add(make_part_contacts_system(model));
   graph.add(make_captions_system(o.dsc_dir));
   if (!o.contact_sheets_dir.empty()) std::filesystem::create_directories(o.contact_sheets_dir);
   return model;
 }
 
-void use_synthetic_clip_adapters(ReconstructOptions& o, const std::string& dir) {
+void use_synthetic_clip_adapters(ReconstructStages& o, const std::string& dir) {
   o.meshes_dir = dir + "/meshes";
   o.hands_dir = dir + "/hamer";
   o.keypoints_dir = dir + "/openpose";
   o.depth_dir = dir + "/depth";
 }
 
-void write_reconstruction_sheet(const EntityRecord& e, const ReconstructOptions& o,
+void write_reconstruction_sheet(const EntityRecord& e, const ReconstructStages& o,
                                 const HandModel& model) {
   if (o.contact_sheets_dir.empty()) return;
   if (const ClipMeta* meta = e.find<ClipMeta>(); meta && e.find<PairImages>())
@@ -76,10 +74,7 @@ void write_reconstruction_sheet(const EntityRecord& e, const ReconstructOptions&
 
 void ReconstructResult::count(const EntityRecord& e) {
   if (const Failure* f = e.find<Failure>())
-    ++failure_categories[!f->category.empty() ? f->category
-                         : f->system == "select_clip" || f->system == "pair_o2hoi"
-                             ? "filtered or unpaired (construct)"
-                             : kOtherFailure];
+    ++failure_categories[f->category.empty() ? kOtherFailure : f->category];
   else
     ++reconstructed;
 }
@@ -106,16 +101,9 @@ ReconstructResult reconstruct(const ReconstructOptions& o) {
   const auto model = add_reconstruct_systems(graph, o);
   StoreReader input(o.construct_store, component_catalog());
   StoreSource source(input);
-  StoreWriter store(o.store_dir, component_catalog(),
-                    o.resume ? OpenMode::kAppend : OpenMode::kCreate, o.write);
+  StoreWriter store(o.store_dir, component_catalog(), o.run);
   ReconstructResult r;
-  PipelineOptions run;
-  run.name = "reconstruct";
-  run.progress = o.progress;
-  run.part = o.part;
-  run.run.threads = o.threads;
-  run.run.batch = 1;  // a clip is seconds of work
-  run.run.max_in_flight = o.max_in_flight;
+  PipelineOptions run = pipeline_options("reconstruct", o.run, 1);  // a clip: seconds of work
   run.on_entity = [&](EntityRecord& e) {
     write_reconstruction_sheet(e, o, *model);
     r.count(e);

@@ -15,41 +15,68 @@
 #include <string>
 #include <vector>
 
-#include "engine/part.hpp"
 #include "engine/pipeline.hpp"
-#include "engine/store/write_options.hpp"
+#include "engine/run_settings.hpp"
+#include "systems/contact/contact_map.hpp"
 #include "systems/recon/recon_systems.hpp"
 
 namespace freehoi {
 
-struct ReconstructOptions {
-  std::string construct_store;  // input
-  std::string store_dir;        // output
-  bool resume = false;
-  Part part;                  // only the entities of this part (engine/part.hpp)
+// What reconstruct does to each clip: the adapters (or stand-ins) and the stages' settings
+// (build-dataset takes them as they are).
+struct ReconstructStages {
   std::string meshes_dir;     // InstantMesh adapter, or:
   std::string mesh_library;   // the retrieval stand-in's library store
   std::string hands_dir;      // HaMeR adapter, or:
   std::string keypoints_dir;  // OpenPose adapter
   std::string depth_dir;      // optional depth maps
-  double focal_px = 0;        // > 0: the camera's focal length, pixels (HandInitSettings)
-  // HandInitSettings: a HaMeR file's crop-convention focal taken as unknown.
-  bool replace_hamer_convention = true;
-  // HandInitSettings: with metric depth, that focal measured from the hand.
-  bool focal_from_depth = true;
   std::string object_scores;  // optional score file instead of the stand-in score
   std::string dsc_dir;        // optional VLM answers (dsc.hpp); "" = the rule-based DSC
   std::string hand = "builtin-right";
   std::string contact_sheets_dir;  // "" = none; else one PNG per clip (recon_sheet.hpp)
+  ObjectInitSettings object;
   ElevationSearchSettings elevation;
+  double min_object_score = 0.5;  // with object_scores: below it, Geometric Failure
+  HandInitSettings hand_init;     // its hamer_dir and keypoints_dir are hands_dir, keypoints_dir
   CameraAlignmentSystemSettings alignment;
   HandObjectSettings hand_object;
-  int threads = 0;
-  // Clips in the graph at once (0 = 4 x threads); a small bound makes finished clips reach
-  // the store before new ones start.
-  std::size_t max_in_flight = 0;
-  bool progress = true;
-  WriteOptions write = clip_store_write_options();  // engine/store/write_options.hpp
+  ContactMapSettings contacts;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("meshes_dir", s.meshes_dir, "InstantMesh outputs: DIR/<video_id>.obj");
+    v("mesh_library", s.mesh_library, "or: the retrieval stand-in's mesh store");
+    v("hands_dir", s.hands_dir, "HaMeR outputs: DIR/<video_id>.json");
+    v("keypoints_dir", s.keypoints_dir, "OpenPose JSON: DIR/<video_id>/*_keypoints.json");
+    v("depth_dir", s.depth_dir, "depth maps: DIR/<video_id>/<frame>.png (mm) or .npy (m)");
+    v("object_scores", s.object_scores, "JSON {video_id: score} instead of the stand-in score");
+    v("dsc_dir", s.dsc_dir, "VLM answers to dsc-prompts: DIR/<video_id>.json");
+    v("hand", s.hand, "hand model");
+    v("contact_sheets_dir", s.contact_sheets_dir, "one PNG per clip here; \"\" = none");
+    v("object", s.object, "");
+    v("elevation", s.elevation, "");
+    v("min_object_score", s.min_object_score, "with object_scores: below it, Geometric Failure");
+    v("hand_init", s.hand_init, "");
+    v("alignment", s.alignment, "");
+    v("hand_object", s.hand_object, "");
+    v("contacts", s.contacts, "");
+  }
+};
+
+struct ReconstructOptions : ReconstructStages {
+  std::string construct_store;  // input
+  std::string store_dir;        // output
+  // One clip a message; run.max_in_flight bounds the clips in the graph (a small bound makes
+  // finished clips reach the store before new ones start).
+  RunSettings run = clip_store_run_settings();
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("construct_store", s.construct_store, "the store freehoi construct wrote");
+    v("store_dir", s.store_dir, "the store written");
+    ReconstructStages::visit(s, v);
+    v("run", s.run, "");
+  }
 };
 
 struct ReconstructResult {
@@ -68,15 +95,15 @@ ReconstructResult reconstruct(const ReconstructOptions& options);
 // The reconstruct systems added to `graph` (build_dataset runs them after construct's); returns
 // the hand model they use. Throws std::invalid_argument when no object mesh source is given.
 std::shared_ptr<const HandModel> add_reconstruct_systems(Scheduler& graph,
-                                                         const ReconstructOptions& options);
+                                                         const ReconstructStages& stages);
 
-// A finished entity's sheet (recon_sheet.hpp) into options.contact_sheets_dir, if that is set;
+// A finished entity's sheet (recon_sheet.hpp) into stages.contact_sheets_dir, if that is set;
 // on the writer's thread, while the entity still holds the stages' transient components.
-void write_reconstruction_sheet(const EntityRecord& finished, const ReconstructOptions& options,
+void write_reconstruction_sheet(const EntityRecord& finished, const ReconstructStages& stages,
                                 const HandModel& model);
 
 // The adapter inputs `freehoi synth-clips` writes under clips_dir (meshes/, hamer/, openpose/,
 // depth/) as reconstruct's adapters.
-void use_synthetic_clip_adapters(ReconstructOptions& options, const std::string& clips_dir);
+void use_synthetic_clip_adapters(ReconstructStages& stages, const std::string& clips_dir);
 
 }  // namespace freehoi

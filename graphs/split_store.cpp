@@ -50,17 +50,12 @@ SplitStoreResult split_store(const SplitStoreOptions& o) {
       throw ComponentError("ClipMeta", "video id " + meta.video_id + " was not in the first pass");
     out = it->second;
   });
-  s.settings = {{"test_fraction", o.split.test_fraction},
-                {"min_category", o.split.min_category},
-                {"seed", o.split.seed}};
+  s.settings = settings_to_json(o.split);
   graph.add(std::move(s));
   StoreSource source(input);
-  StoreWriter store(o.output_store, component_catalog(), OpenMode::kCreate, o.write);
-  PipelineOptions run;
-  run.name = "split";
-  run.progress = o.progress;
-  run.run.threads = o.threads;
-  const PipelineSummary summary = run_to_store(graph, source, store, run);
+  StoreWriter store(o.output_store, component_catalog(), OpenMode::kCreate, o.run.write);
+  const PipelineSummary summary =
+      run_to_store(graph, source, store, pipeline_options("split", o.run));
   r.failed = summary.failed;
   r.interrupted = summary.interrupted;
   return r;

@@ -8,21 +8,29 @@
 #include <map>
 #include <string>
 
-#include "engine/store/write_options.hpp"
+#include "engine/run_settings.hpp"
 #include "systems/split/dataset_split.hpp"
 
 namespace freehoi {
 
 struct SplitStoreOptions {
-  std::string input_store, output_store;
+  std::string input_store;
+  std::string output_store;
   SplitSettings split;
   // The output may already be a store (an earlier split of the same samples, as --resume of
   // build-dataset and synth-hoi leaves it): it is removed and made again. Anything else at
   // the output path is refused, never removed.
   bool replace_output = false;
-  int threads = 0;
-  bool progress = true;
-  WriteOptions write = clip_store_write_options();  // of the output store
+  RunSettings run = clip_store_run_settings();  // resume: see replace_output
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("input_store", s.input_store, "store of reconstructed samples");
+    v("output_store", s.output_store, "the store written, with Split");
+    v("split", s.split, "");
+    v("replace_output", s.replace_output, "an earlier split at the output is made again");
+    v("run", s.run, "");
+  }
 };
 
 struct SplitStoreResult {

@@ -72,20 +72,15 @@ SynthHoiResult synth_hoi(const SynthHoiOptions& o) {
   graph.add(make_part_contacts_system(model));
   graph.add(make_captions_system());
 
-  const std::string unsplit = o.part.whole() ? o.out_store + ".unsplit" : o.out_store;
+  const std::string unsplit = o.run.part.whole() ? o.out_store + ".unsplit" : o.out_store;
   SynthHoiResult r;
   {
     StoreReader objects(o.objects_store, component_catalog());
     ObjectActionsSource source(objects, o.object_size_m, o.samples);
-    StoreWriter store(unsplit, component_catalog(),
-                      o.resume ? OpenMode::kAppend : OpenMode::kCreate, o.write);
-    PipelineOptions run;
-    run.name = "synth-hoi";
-    run.part = o.part;
-    run.progress = o.progress;
-    run.run.threads = o.threads;
-    run.run.batch = 1;  // each sample is a refinement (~0.1-1 s): spread them over the cores
-    const PipelineSummary s = run_to_store(graph, source, store, run);
+    StoreWriter store(unsplit, component_catalog(), o.run);
+    // One sample a message: each is a refinement (0.1-1 s), spread them over the cores.
+    const PipelineSummary s =
+        run_to_store(graph, source, store, pipeline_options("synth-hoi", o.run, 1));
     r.written = s.stored;
     r.failed = s.failed;
     r.skipped = s.skipped;
@@ -107,16 +102,14 @@ SynthHoiResult synth_hoi(const SynthHoiOptions& o) {
   }
   finish(r.placed);
   finish(r.refined);
-  if (!o.part.whole()) return r;  // a part: merge the parts, then split
+  if (!o.run.part.whole()) return r;  // a part: merge the parts, then split
 
   SplitStoreOptions split;
-  split.replace_output = o.resume;  // the split is made again from every sample
+  split.replace_output = o.run.resume;  // the split is made again from every sample
   split.input_store = unsplit;
   split.output_store = o.out_store;
   split.split = o.split;
-  split.threads = o.threads;
-  split.progress = o.progress;
-  split.write = o.write;
+  split.run = o.run;
   r.split = split_store(split);
   r.interrupted = r.split.interrupted;
   return r;

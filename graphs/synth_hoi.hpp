@@ -23,8 +23,7 @@
 #include <cstdint>
 #include <string>
 
-#include "engine/part.hpp"
-#include "engine/store/write_options.hpp"
+#include "engine/run_settings.hpp"
 #include "graphs/split_store.hpp"
 #include "systems/physics/refine_hand.hpp"
 
@@ -42,11 +41,22 @@ struct SynthHoiOptions {
   double max_pd_cm = 0.5;
   std::uint64_t seed = 0;  // placements; the split's seed is split.seed
   SplitSettings split;
-  bool resume = false;
-  Part part;
-  int threads = 0;
-  bool progress = true;
-  WriteOptions write;
+  // run.resume continues OUT.unsplit; run.part: only that part's samples, into OUT itself.
+  RunSettings run;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("objects_store", s.objects_store, "import-meshes store (ObjectMesh, ObjectPoints)");
+    v("out_store", s.out_store, "the split set; OUT.unsplit beside it");
+    v("samples", s.samples, "number of samples");
+    v("hand", s.hand, "hand model");
+    v("object_size_m", s.object_size_m, "m: longest side of each object after rescaling");
+    v("refinement", s.refinement, "");
+    v("max_pd_cm", s.max_pd_cm, "cm: refined samples deeper than this fail");
+    v("seed", s.seed, "placement seed");
+    v("split", s.split, "");
+    v("run", s.run, "");
+  }
 };
 
 // Means over the samples that passed, before (placed) and after (refined) the refinement.

@@ -7,6 +7,7 @@ add_subdirectory(engine)
 # The product's tests: components, systems, graphs and the CLI.
 set(FREEHOI_PRODUCT_TESTS
   cli/test_allocator.cpp
+  cli/test_commands.cpp
   components/test_catalog.cpp
   graphs/test_import_meshes.cpp
   graphs/test_import_crash.cpp
@@ -47,6 +48,8 @@ set(FREEHOI_PRODUCT_TESTS
 add_executable(freehoi_tests test_util.cpp product_util.cpp ${FREEHOI_PRODUCT_TESTS}
   ${PROJECT_SOURCE_DIR}/cli/allocator.cpp)
 target_link_libraries(freehoi_tests PRIVATE freehoi_systems GTest::gtest_main GTest::gmock)
+target_precompile_headers(freehoi_tests PRIVATE <gtest/gtest.h> ${FREEHOI_COMMON_HEADERS}
+  <Eigen/Geometry> <opencv2/core.hpp>)
 # What the product's tests know of the build (test_util.hpp): the binary, the trees, Python.
 function(freehoi_test_definitions target)
   target_compile_definitions(${target} PRIVATE
@@ -73,6 +76,12 @@ if(NOT FREEHOI_SANITIZE)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plots.py
             $<TARGET_FILE:freehoi> ${PROJECT_SOURCE_DIR})
 endif()
+
+# The include graph runs cli -> graphs -> systems -> components -> engine, and libtorch, PCL
+# and CLI11 stay out of the headers others include (tests/layering/check_includes.py).
+add_test(NAME Layering.IncludesRunOneWay
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.py
+          ${PROJECT_SOURCE_DIR})
 
 # The fuzz targets (tests/fuzz) replayed without libFuzzer over their seed corpus and the
 # inputs of the crashes fuzzing found (tests/fuzz/regressions/<target>), in every build: a
@@ -123,6 +132,8 @@ add_executable(freehoi_touch_tests test_util.cpp product_util.cpp
 target_link_libraries(freehoi_touch_tests PRIVATE freehoi_touch freehoi_systems ${TORCH_LIBRARIES}
   GTest::gtest_main)
 target_compile_options(freehoi_touch_tests PRIVATE ${TORCH_CXX_FLAGS})
+target_precompile_headers(freehoi_touch_tests PRIVATE <torch/torch.h> <gtest/gtest.h>
+  ${FREEHOI_COMMON_HEADERS})
 freehoi_use_tcmalloc(freehoi_touch_tests)
 target_include_directories(freehoi_touch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(freehoi_touch_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

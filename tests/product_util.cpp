@@ -187,7 +187,7 @@ std::size_t import_ball_store(const TempDir& dir, double radius_m, int levels, i
   ImportMeshesOptions imp;
   imp.input_dir = dir / "meshes";
   imp.store_dir = dir / "objects";
-  imp.progress = false;
+  imp.run.progress = false;
   imp.sample.num_points = points;
   return import_meshes(imp).failed;
 }
@@ -199,7 +199,7 @@ std::size_t construct_synthetic_clips(const TempDir& dir, SyntheticDatasetOption
   con.input_dir = syn.out_dir;
   con.store_dir = dir / "con";
   con.masks = "files";
-  con.progress = false;
+  con.run.progress = false;
   return construct(con).paired;
 }
 

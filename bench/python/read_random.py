@@ -21,7 +21,7 @@ def main(store, ids_path):
     where = {}
     for p in sorted(glob.glob(os.path.join(store, "shard-*.h5"))):
         f = h5py.File(p, "r", rdcc_nbytes=4 << 20, rdcc_nslots=521)
-        names = list(f["index"].attrs["component_names"])
+        names = [n.decode() for n in f["index"].attrs["component_names"]]
         comps = {}
         for cname in f["components"]:
             g = f["components"][cname]

@@ -68,6 +68,8 @@ void DatasetWriter::finish(const std::function<void(std::uint64_t)>& reserve) {
       row_bytes *= p.inner[k];
     }
     Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "dataset properties"));
+    // No modification times in the object headers: the same data gives the same bytes.
+    h5::check_status(H5Pset_obj_track_times(dcpl, false), p.name);
     Handle space;
     if (compress) {
       chunk_rows[i] =

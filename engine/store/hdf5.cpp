@@ -1,5 +1,7 @@
 #include "engine/store/hdf5.hpp"
 
+#include <algorithm>
+
 namespace freehoi::h5 {
 
 namespace {
@@ -102,15 +104,45 @@ Handle vlen_string_type() {
   check_status(H5Tset_cset(t, H5T_CSET_UTF8), "string type");
   return t;
 }
+
+// Strings are written fixed-length (UTF-8, NUL-padded to the longest): variable-length ones
+// live in HDF5's global heap, which has no checksum, and HDF5 1.10 copies a heap object by the
+// length the heap claims, so one flipped byte there crashed a reader (found by
+// CorruptStore.FlippedBytesAreErrorsOrChangeNothing). Fixed-length data sits in the
+// attribute's object header (checksummed) or the dataset's chunks (Fletcher-32). Files of
+// store format 1 hold variable-length strings: readers take both.
+Handle fixed_string_type(const std::vector<std::string>& values) {
+  std::size_t len = 1;
+  for (const auto& v : values) len = std::max(len, v.size());
+  Handle t(check(H5Tcopy(H5T_C_S1), "string type"));
+  check_status(H5Tset_size(t, len), "string type");
+  check_status(H5Tset_strpad(t, H5T_STR_NULLPAD), "string type");
+  check_status(H5Tset_cset(t, H5T_CSET_UTF8), "string type");
+  return t;
+}
+
+std::vector<char> packed(const std::vector<std::string>& values, std::size_t len) {
+  std::vector<char> buf(std::max<std::size_t>(1, values.size() * len), 0);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    std::copy(values[i].begin(), values[i].end(), buf.begin() + static_cast<long>(i * len));
+  return buf;
+}
+
+std::vector<std::string> unpacked(const std::vector<char>& buf, std::size_t n, std::size_t len) {
+  std::vector<std::string> out(n);
+  for (std::size_t i = 0; i < n; ++i)
+    out[i] = std::string(buf.data() + i * len, strnlen(buf.data() + i * len, len));
+  return out;
+}
 }  // namespace
 
 void write_attr_string(hid_t obj, const char* name, const std::string& value) {
-  Handle type = vlen_string_type();
+  Handle type = fixed_string_type({value});
   Handle space(check(H5Screate(H5S_SCALAR), "attribute space"));
   Handle attr(check(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT),
                     std::string("create attribute ") + name));
-  const char* p = value.c_str();
-  check_status(H5Awrite(attr, type, &p), std::string("write attribute ") + name);
+  const auto buf = packed({value}, H5Tget_size(type));
+  check_status(H5Awrite(attr, type, buf.data()), std::string("write attribute ") + name);
 }
 
 void write_attr_i64(hid_t obj, const char* name, std::int64_t value) {
@@ -121,14 +153,13 @@ void write_attr_i64(hid_t obj, const char* name, std::int64_t value) {
 }
 
 void write_attr_strings(hid_t obj, const char* name, const std::vector<std::string>& values) {
-  Handle type = vlen_string_type();
+  Handle type = fixed_string_type(values);
   const hsize_t n = values.size();
   Handle space(check(H5Screate_simple(1, &n, nullptr), "attribute space"));
   Handle attr(check(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT),
                     std::string("create attribute ") + name));
-  std::vector<const char*> ptrs;
-  for (auto& v : values) ptrs.push_back(v.c_str());
-  check_status(H5Awrite(attr, type, ptrs.data()), std::string("write attribute ") + name);
+  const auto buf = packed(values, H5Tget_size(type));
+  check_status(H5Awrite(attr, type, buf.data()), std::string("write attribute ") + name);
 }
 
 bool has_attr(hid_t obj, const char* name) { return H5Aexists(obj, name) > 0; }
@@ -155,9 +186,10 @@ std::vector<std::string> read_strings_attr(hid_t obj, const char* name) {
     std::vector<char> buf(len * out.size() + 1, 0);
     Handle mtype(check(H5Tcopy(H5T_C_S1), what));
     H5Tset_size(mtype, len);
+    H5Tset_cset(mtype, H5Tget_cset(ftype));  // HDF5 converts neither way between ASCII and UTF-8
+    H5Tset_strpad(mtype, H5Tget_strpad(ftype));
     check_status(H5Aread(attr, mtype, buf.data()), "read " + what);
-    for (std::size_t i = 0; i < out.size(); ++i)
-      out[i] = std::string(buf.data() + i * len, strnlen(buf.data() + i * len, len));
+    out = unpacked(buf, out.size(), len);
   }
   return out;
 }
@@ -258,32 +290,48 @@ void read_rows(hid_t dset, DType dtype, std::uint64_t begin, std::uint64_t end,
 }
 
 void write_string_table(hid_t loc, const char* name, const std::vector<std::string>& values) {
-  Handle type = vlen_string_type();
+  Handle type = fixed_string_type(values);
   const hsize_t n = values.size();
   Handle space(check(H5Screate_simple(1, &n, nullptr), "string table space"));
-  Handle d(check(H5Dcreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "dataset properties"));
+  check_status(H5Pset_obj_track_times(dcpl, false), name);  // same data, same bytes
+  if (n) {  // chunked, for Fletcher-32 (HDF5 filters need chunks)
+    const hsize_t chunk = n;
+    check_status(H5Pset_chunk(dcpl, 1, &chunk), name);
+    check_status(H5Pset_fletcher32(dcpl), name);
+  }
+  Handle d(check(H5Dcreate2(loc, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
                  std::string("create ") + name));
-  std::vector<const char*> ptrs;
-  for (auto& v : values) ptrs.push_back(v.c_str());
-  if (n) check_status(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), name);
+  const auto buf = packed(values, H5Tget_size(type));
+  if (n) check_status(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), name);
 }
 
 std::vector<std::string> read_string_table(hid_t loc, const char* name) {
   const std::string what = std::string("string table '") + name + "'";
   Handle d(check(H5Dopen2(loc, name, H5P_DEFAULT), "open " + what));
   Handle ftype(check(H5Dget_type(d), what));
-  if (H5Tget_class(ftype) != H5T_STRING || H5Tis_variable_str(ftype) <= 0)
-    throw StoreError(what + " is not a variable-length string dataset");
+  if (H5Tget_class(ftype) != H5T_STRING) throw StoreError(what + " is not a string dataset");
   Handle space(check(H5Dget_space(d), what));
   const hssize_t n = H5Sget_simple_extent_npoints(space);
   if (n < 0 || n > (1 << 26)) throw StoreError(what + " has a bad size");
-  std::vector<char*> ptrs(static_cast<std::size_t>(n), nullptr);
-  Handle mtype = vlen_string_type();
-  if (n) check_status(H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), what);
-  std::vector<std::string> out;
-  for (char* p : ptrs) out.emplace_back(p ? p : "");
-  if (n) H5Dvlen_reclaim(mtype, space, H5P_DEFAULT, ptrs.data());
-  return out;
+  if (H5Tis_variable_str(ftype) > 0) {  // store format 1
+    std::vector<char*> ptrs(static_cast<std::size_t>(n), nullptr);
+    Handle mtype = vlen_string_type();
+    if (n) check_status(H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), what);
+    std::vector<std::string> out;
+    for (char* p : ptrs) out.emplace_back(p ? p : "");
+    if (n) H5Dvlen_reclaim(mtype, space, H5P_DEFAULT, ptrs.data());
+    return out;
+  }
+  const std::size_t len = H5Tget_size(ftype);
+  if (len == 0 || len > (1u << 24)) throw StoreError(what + " has a bad string length");
+  std::vector<char> buf(len * static_cast<std::size_t>(n) + 1, 0);
+  Handle mtype(check(H5Tcopy(H5T_C_S1), what));
+  H5Tset_size(mtype, len);
+  H5Tset_cset(mtype, H5Tget_cset(ftype));
+  H5Tset_strpad(mtype, H5Tget_strpad(ftype));
+  if (n) check_status(H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), what);
+  return unpacked(buf, static_cast<std::size_t>(n), len);
 }
 
 }  // namespace freehoi::h5

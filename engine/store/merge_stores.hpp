@@ -21,10 +21,19 @@ struct MergeOptions {
   std::vector<std::string> inputs;  // store directories, at least one
   std::string output;               // must not exist, or be an empty directory
   bool verify = true;               // read every row of every input first
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("inputs", s.inputs, "store directories, at least one");
+    v("output", s.output, "must not exist, or be an empty directory");
+    v("verify", s.verify, "read every row of every input first");
+  }
 };
 
 struct MergeResult {
-  std::size_t stores = 0, shards = 0, entities = 0;
+  std::size_t stores = 0;
+  std::size_t shards = 0;
+  std::size_t entities = 0;
 };
 
 // Throws h5::StoreError (a bad input, duplicate ids, an output that is not empty, a write

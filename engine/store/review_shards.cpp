@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kFormat = "freehoi-review-shard";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: the note table fixed-length strings; 1 still read
 constexpr const char* kDir = "reviews";
 constexpr const char* kPrefix = "review-";
 constexpr const char* kSuffix = ".h5";
@@ -44,8 +44,10 @@ template <class T>
 void write_column(hid_t file, const char* name, hid_t type, const std::vector<T>& values) {
   const hsize_t n = values.size();
   h5::Handle space(h5::check(H5Screate_simple(1, &n, nullptr), name));
-  h5::Handle d(h5::check(H5Dcreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                         std::string("create ") + name));
+  std::string what = "create ";
+  what += name;
+  h5::Handle d(
+      h5::check(H5Dcreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), what));
   if (n) h5::check_status(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), name);
 }
 
@@ -173,7 +175,7 @@ std::unordered_map<EntityId, ReviewDecision> read_reviews(const std::string& sto
     if (!h5::has_attr(file, "freehoi_format") ||
         h5::read_attr_string(file, "freehoi_format") != kFormat)
       throw h5::StoreError(path + ": not a freehoi review shard");
-    if (h5::read_attr_i64(file, "format_version") != kVersion)
+    if (const auto v = h5::read_attr_i64(file, "format_version"); v < 1 || v > kVersion)
       throw h5::StoreError(path + ": review shard format version " +
                            std::to_string(h5::read_attr_i64(file, "format_version")) +
                            ", this freehoi reads " + std::to_string(kVersion));

@@ -80,11 +80,15 @@ void write_hdf5(const ShardBuffer& s, const std::string& name, int shard_number,
   using h5::Handle;
   Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "file access properties"));
   h5::check_status(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18), name);
-  // Chunk indexes of the 1.8 format are version-1 B-trees whose nodes have room for 2k
-  // chunks (k = 32 by default: ~2.6 KB per dataset, most of a small shard). k = 4 keeps a node
-  // to ~350 bytes; a dataset of a full shard (a few hundred chunks) is then 3 levels deep.
+  // No modification times in object headers (the root group's is the file's): a shard of the
+  // same entities written again is the same bytes (freehoi rerun). The chunk indexes keep
+  // HDF5's default node size (k = 32, ~2.3 KB a dataset: 3-8 % of a shard): a smaller k
+  // (H5Pset_istore_k) is kept in a superblock extension whose object header always records
+  // the time it was made, so two writes of the same data differed.
   Handle fcpl(check(H5Pcreate(H5P_FILE_CREATE), "file creation properties"));
-  h5::check_status(H5Pset_istore_k(fcpl, 4), name);
+  h5::check_status(H5Pset_obj_track_times(fcpl, false), name);
+  Handle gcpl(check(H5Pcreate(H5P_GROUP_CREATE), "group creation properties"));
+  h5::check_status(H5Pset_obj_track_times(gcpl, false), name);
   Handle file(check(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl, fapl), "create " + name));
   h5::write_attr_string(file, "freehoi_format", store_format::kFormatName);
   h5::write_attr_i64(file, "format_version", store_format::kFormatVersion);
@@ -94,7 +98,7 @@ void write_hdf5(const ShardBuffer& s, const std::string& name, int shard_number,
   DatasetWriter w(options);
   std::vector<Handle> groups;  // must outlive w.finish()
   auto group = [&](hid_t loc, const std::string& gname) -> hid_t {
-    groups.emplace_back(check(H5Gcreate2(loc, gname.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+    groups.emplace_back(check(H5Gcreate2(loc, gname.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT),
                               "create group " + gname));
     return groups.back();
   };

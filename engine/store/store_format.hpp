@@ -4,7 +4,9 @@
 namespace freehoi::store_format {
 
 inline constexpr const char* kFormatName = "freehoi-store-shard";
-inline constexpr int kFormatVersion = 1;
+// 2: strings (attributes, name tables) fixed-length, not in HDF5's unchecksummed global heap;
+// version 1 files read as before.
+inline constexpr int kFormatVersion = 2;
 inline constexpr const char* kShardPrefix = "shard-";
 inline constexpr const char* kShardSuffix = ".h5";
 inline constexpr const char* kTmpSuffix = ".tmp";

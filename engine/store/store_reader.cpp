@@ -26,6 +26,8 @@ struct FieldReader {
   std::vector<std::uint64_t> offsets;       // Ragged/String/StringList: rows + 1
   std::vector<std::uint64_t> item_offsets;  // StringList
   std::uint64_t value_rows = 0;
+  // The file's (older) schema version has no such field: its rows read as the default.
+  bool absent = false;
 };
 
 struct ComponentReader {
@@ -135,6 +137,7 @@ struct StoreReader::Shard {
   std::vector<int> bit_to_catalog;  // shard bit -> catalog index, -1 if unknown
   std::vector<std::string> unknown_components;
   std::vector<ComponentReader> comps;  // by catalog index
+  std::vector<int> versions;           // by catalog index: the file's schema version (0: none)
 };
 
 StoreReader::StoreReader(std::string dir, const ComponentCatalog& catalog)
@@ -196,6 +199,7 @@ StoreReader::StoreReader(std::string dir, const ComponentCatalog& catalog)
       if (c < 0) s->unknown_components.push_back(n);
     }
     s->comps.resize(catalog.size());
+    s->versions.assign(catalog.size(), 0);
     // Check the schema version of every component group now: a newer file must be refused
     // before anything is misread.
     if (h5::exists(s->file(), "components")) {
@@ -205,10 +209,12 @@ StoreReader::StoreReader(std::string dir, const ComponentCatalog& catalog)
         if (!h5::exists(s->file(), gpath)) continue;
         Handle g(check(H5Gopen2(s->file(), gpath.c_str(), H5P_DEFAULT), what + ": open " + gpath));
         const auto v = h5::read_attr_i64(g, "schema_version");
-        if (v != schema.version)
+        if (v < schema.oldest_version || v > schema.version)
           throw StoreError(what + ": component " + schema.name + " has schema version " +
-                           std::to_string(v) + ", this freehoi knows version " +
+                           std::to_string(v) + ", this freehoi reads versions " +
+                           std::to_string(schema.oldest_version) + " to " +
                            std::to_string(schema.version));
+        s->versions[c] = static_cast<int>(v);
       }
     }
     next_shard_ = std::max(next_shard_, number + 1);
@@ -283,11 +289,35 @@ void open_component(const std::string& shard_path, hid_t file, const ComponentSc
   cr.opened = true;
 }
 
+// One row of field f of a default-constructed component, as read_field would give it.
+FieldData default_field(const ComponentInfo& info, std::size_t f) {
+  const auto box = info.make_box();
+  std::vector<FieldColumn> columns(info.schema.fields.size());
+  info.pack(box->ptr, columns);
+  const FieldColumn& c = columns[f];
+  FieldData out;
+  out.data = c.data;
+  const FieldKind kind = info.schema.fields[f].kind;
+  if (kind == FieldKind::kFixed) {
+    out.rows = 1;
+  } else if (kind == FieldKind::kStringList) {
+    out.rows = c.offsets.back() - c.offsets.front();
+    out.item_offsets = c.item_offsets;
+  } else {
+    out.rows = c.offsets.back() - c.offsets.front();
+  }
+  return out;
+}
+
 void open_field(const std::string& what, ComponentReader& cr, const FieldSchema& f,
-                FieldReader& fr) {
+                int file_version, int schema_version, FieldReader& fr) {
   const std::uint64_t rows = cr.ids.size();
   const std::string fwhat = what + "." + f.name;
   static Handle dapl = dataset_access();
+  if (file_version < schema_version && H5Lexists(cr.group, f.name.c_str(), H5P_DEFAULT) <= 0) {
+    fr.absent = true;  // added after the file's version
+    return;
+  }
   if (f.kind == FieldKind::kFixed) {
     fr.values = Handle(check(H5Dopen2(cr.group, f.name.c_str(), dapl), fwhat + ": missing"));
     if (h5::dataset_dtype(fr.values, fwhat) != f.dtype)
@@ -370,8 +400,13 @@ void StoreReader::read(EntityId id, EntityRecord& out, const std::vector<std::st
     data.resize(info.schema.fields.size());
     for (std::size_t f = 0; f < info.schema.fields.size(); ++f) {
       if (!cr.field_open[f]) {
-        open_field(what, cr, info.schema.fields[f], cr.fields[f]);
+        open_field(what, cr, info.schema.fields[f], s.versions[static_cast<std::size_t>(c)],
+                   info.schema.version, cr.fields[f]);
         cr.field_open[f] = true;
+      }
+      if (cr.fields[f].absent) {
+        data[f] = default_field(info, f);
+        continue;
       }
       try {
         read_field(info.schema.fields[f], cr.fields[f], row_it->second, data[f]);

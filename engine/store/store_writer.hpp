@@ -26,6 +26,7 @@
 
 #include "engine/catalog.hpp"
 #include "engine/component_access.hpp"
+#include "engine/run_settings.hpp"
 #include "engine/store/shard_buffer.hpp"
 #include "engine/store/write_options.hpp"
 
@@ -42,6 +43,10 @@ class StoreWriter {
   // another process writes it.
   StoreWriter(std::string dir, const ComponentCatalog& catalog, OpenMode mode,
               WriteOptions options = {});
+  // A graph's output store: appended to when the run resumes, else new; run.write's shards.
+  StoreWriter(std::string dir, const ComponentCatalog& catalog, const RunSettings& run)
+      : StoreWriter(std::move(dir), catalog, run.resume ? OpenMode::kAppend : OpenMode::kCreate,
+                    run.write) {}
   ~StoreWriter();  // closes; an error not yet reported is printed as one line
   StoreWriter(const StoreWriter&) = delete;
   StoreWriter& operator=(const StoreWriter&) = delete;

@@ -21,6 +21,15 @@ struct WriteOptions {
   // fsync each finished shard and the directory (the crash-safety guarantee needs it; only
   // benchmarks of raw HDF5 speed turn it off).
   bool fsync = true;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("deflate_level", s.deflate_level, "zlib level 1-9; 0 = uncompressed");
+    v("chunk_bytes", s.chunk_bytes, "bytes of a chunk");
+    v("shard_entities", s.shard_entities, "a shard closes at this many entities");
+    v("shard_bytes", s.shard_bytes, "... or at this many bytes of column data");
+    v("fsync", s.fsync, "fsync finished shards (crash safety)");
+  }
 };
 
 // The write settings of stores of reconstructed clips (construct, reconstruct, build-dataset

@@ -9,7 +9,7 @@ import numpy as np
 from . import query as _query
 
 FORMAT_NAME = "freehoi-store-shard"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # engine/store/store_format.hpp; 1 reads the same here
 
 
 def _text(v):

@@ -182,11 +182,6 @@ ContactMapResult compute_contact_maps(const PointsXd& object_m, const PointsXd& 
   return r;
 }
 
-nlohmann::json ContactMapSettings::to_json() const {
-  return nlohmann::json{{"alpha", alpha}, {"beta", beta}, {"epsilon_m2", epsilon_m2},
-                        {"gamma", gamma}, {"knn", knn},   {"fallback_quantile", fallback_quantile}};
-}
-
 System make_contact_map_system(const ContactMapSettings& settings) {
   System s = make_system("contact_map", [settings](const ObjectPoints& obj,
                                                    const HandVertices& hand, ContactMaps& out) {
@@ -200,7 +195,7 @@ System make_contact_map_system(const ContactMapSettings& settings) {
     out.object = r.object;
     out.hand = r.hand;
   });
-  s.settings = settings.to_json();
+  s.settings = settings_to_json(settings);
   return s;
 }
 

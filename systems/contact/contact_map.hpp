@@ -35,13 +35,24 @@ struct ContactMapSettings {
   double gamma = 0.2;              // expansion radius, in units of the mean k-NN distance
   int knn = 8;                     // k of the mean k-NN distance
   double fallback_quantile = 0.1;  // used when no candidate passes the distance test
-  nlohmann::json to_json() const;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("alpha", s.alpha, "upper vote quantile kept as candidates");
+    v("beta", s.beta, "distance quantile");
+    v("epsilon_m2", s.epsilon_m2, "absolute squared-distance threshold, m^2 (~4.5 mm)");
+    v("gamma", s.gamma, "expansion radius, in units of the mean k-NN distance");
+    v("knn", s.knn, "k of the mean k-NN distance");
+    v("fallback_quantile", s.fallback_quantile, "used when no candidate passes the distance test");
+  }
 };
 
 struct ContactMapResult {
   std::vector<std::uint8_t> object, hand;  // 0/1 per point
-  std::size_t object_core = 0, hand_core = 0;
-  bool object_fallback = false, hand_fallback = false;
+  std::size_t object_core = 0;
+  std::size_t hand_core = 0;
+  bool object_fallback = false;
+  bool hand_fallback = false;
 };
 
 // Throws std::invalid_argument for empty clouds or non-finite points.

@@ -4,13 +4,11 @@
 
 namespace freehoi {
 
-System make_hand_features_system(std::shared_ptr<const PointFeatureExtractor> extractor,
-                                 GroundTruthLookup ground_truth) {
-  System s = make_system("hand_features", [extractor, ground_truth](EntityId id,
-                                                                    const HandVertices& hand,
-                                                                    HandFeatures& out) {
-    const auto gt = ground_truth(id);
-    const HandVertices* gt_hand = gt ? gt->find<HandVertices>() : nullptr;
+System make_hand_features_system(std::shared_ptr<const PointFeatureExtractor> extractor) {
+  System s = make_system("hand_features", [extractor](EntityId id, const HandVertices& hand,
+                                                      const GroundTruth* truth, HandFeatures& out) {
+    const HandVertices* gt_hand =
+        truth && truth->record ? truth->record->find<HandVertices>() : nullptr;
     if (!gt_hand) {
       out.error = "no ground-truth HandVertices";
       return;

@@ -20,8 +20,8 @@ struct HandFeatures {
   std::string error;
 };
 
-// HandVertices -> HandFeatures; the extractor is shared by the workers (read-only).
-System make_hand_features_system(std::shared_ptr<const PointFeatureExtractor> extractor,
-                                 GroundTruthLookup ground_truth);
+// HandVertices (+ GroundTruth) -> HandFeatures; the extractor is shared by the workers
+// (read-only).
+System make_hand_features_system(std::shared_ptr<const PointFeatureExtractor> extractor);
 
 }  // namespace freehoi

@@ -15,14 +15,6 @@
 
 namespace freehoi {
 
-nlohmann::json SampleMetricsSettings::to_json() const {
-  return nlohmann::json{
-      {"pv_convention", pv_convention == PvConvention::kHalo ? "halo" : "grasptta"},
-      {"pv_pitch_m", pitch()},
-      {"contact_threshold_m", contact_threshold_m},
-      {"part_min_vertices", part_min_vertices}};
-}
-
 namespace {
 
 std::shared_ptr<const LabelledHand> labelled_model(const std::string& name) {
@@ -54,17 +46,19 @@ bool part_contacts_of(const ComponentAccess& e, const LabelledHand& m, int min_v
 
 }  // namespace
 
-System make_sample_metrics_system(GroundTruthLookup ground_truth,
-                                  const SampleMetricsSettings& settings) {
+System make_sample_metrics_system(const SampleMetricsSettings& settings) {
   System s;
   s.name = "sample_metrics";
-  s.settings = settings.to_json();
+  s.settings = settings_to_json(settings);
   s.reads = {&component_info<HandVertices>()};
+  s.optional_reads = {&component_info<GroundTruth>(), &component_info<PartContacts>(),
+                      &component_info<ContactMaps>(), &component_info<ObjectMesh>()};
   s.writes = {&component_info<Quality>()};
-  s.run = [ground_truth, settings](ComponentAccess& e) {
-    const auto gt = ground_truth(e.id());
-    if (!gt)
+  s.run = [settings](ComponentAccess& e) {
+    const GroundTruth* truth = e.find<GroundTruth>();
+    if (!truth || !truth->record)
       throw ComponentError("HandVertices", "the ground-truth store has no entity with this id");
+    const EntityRecord* gt = truth->record.get();
     const auto& pred_hand = *e.find<HandVertices>();
     const auto* gt_hand = gt->find<HandVertices>();
     if (!gt_hand)

@@ -22,6 +22,11 @@ enum class PvConvention {
   kHalo,      // grid points over the boxes' intersection inside both meshes (default pitch 1 mm)
   kGraspTta,  // object surface voxels inside the hand (default pitch 5 mm)
 };
+// Its names in settings files and on the command line (evaluate --pv).
+inline const std::vector<std::string>& setting_names(PvConvention) {
+  static const std::vector<std::string> names = {"halo", "grasptta"};
+  return names;
+}
 
 struct SampleMetricsSettings {
   PvConvention pv_convention = PvConvention::kHalo;
@@ -31,13 +36,26 @@ struct SampleMetricsSettings {
   double pitch() const {
     return pv_pitch_m > 0 ? pv_pitch_m : pv_convention == PvConvention::kHalo ? 1e-3 : 5e-3;
   }
-  nlohmann::json to_json() const;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("pv_convention", s.pv_convention, "penetration volume: halo (1 mm grid) or grasptta");
+    v("pv_pitch_m", s.pv_pitch_m, "0: the convention's default");
+    v("contact_threshold_m", s.contact_threshold_m, "GraspTTA's contact distance");
+    v("part_min_vertices", s.part_min_vertices, "vertices in contact for a part to count");
+  }
 };
 
-// Returns the ground-truth entity of `id`, or null when the ground-truth store lacks it.
-using GroundTruthLookup = std::function<std::shared_ptr<const EntityRecord>(EntityId)>;
+// Transient: the ground-truth store's record of the entity a prediction is evaluated against,
+// attached to the prediction by evaluate's source (absent when the ground truth lacks it), so
+// that the metric systems read it as a declared input.
+struct GroundTruth {
+  std::shared_ptr<const EntityRecord> record;
+};
 
-System make_sample_metrics_system(GroundTruthLookup ground_truth,
-                                  const SampleMetricsSettings& settings = {});
+// HandVertices + GroundTruth (+ the prediction's PartContacts or ContactMaps, and ObjectMesh
+// when the ground truth has none) -> Quality: mpvpe_mm, p_iou, p_f1, pd_cm, pv_cm3, contact.
+// A prediction without its GroundTruth fails, saying so.
+System make_sample_metrics_system(const SampleMetricsSettings& settings = {});
 
 }  // namespace freehoi

@@ -11,8 +11,7 @@ System make_import_mesh_system(const MeshLoadSettings& settings) {
     mesh = load_mesh_file(src.path, settings);  // validated, errors naming the file
   });
   s.version = "1";
-  s.settings = {{"unit_scale_m", settings.unit_scale_m},
-                {"drop_degenerate_faces", settings.drop_degenerate_faces}};
+  s.settings = settings_to_json(settings);
   return s;
 }
 

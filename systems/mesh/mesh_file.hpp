@@ -17,6 +17,12 @@ struct MeshLoadSettings {
   bool drop_degenerate_faces = false;
   // false: the mesh as read, unvalidated (for tests and tools that look at broken files).
   bool validate = true;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("unit_scale_m", s.unit_scale_m, "m per file unit (0.001 for millimetres)");
+    v("drop_degenerate_faces", s.drop_degenerate_faces, "drop zero-area faces, else fail");
+  }
 };
 
 // File extensions (lower case, with the dot) that import-meshes picks up.

@@ -99,7 +99,7 @@ System make_sample_points_system(const SamplePointsSettings& settings) {
     quality.set("num_vertices", static_cast<double>(mesh.vertices.rows()));
     quality.set("num_faces", static_cast<double>(mesh.faces.rows()));
   });
-  s.settings = {{"num_points", settings.num_points}, {"seed", settings.seed}};
+  s.settings = settings_to_json(settings);
   return s;
 }
 

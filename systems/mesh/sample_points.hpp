@@ -19,6 +19,12 @@ namespace freehoi {
 struct SamplePointsSettings {
   int num_points = 3000;   // N_O
   std::uint64_t seed = 0;  // run seed; mixed with the entity id
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("num_points", s.num_points, "N_O surface points per object");
+    v("seed", s.seed, "sampling seed, mixed with the entity id");
+  }
 };
 
 // The sampling itself. Throws ComponentError if the mesh has no area. `surface_area_m2`, when

@@ -60,7 +60,7 @@ std::vector<std::uint8_t> inside_points(const PointsXf& vertices, const FacesXi&
 // point) vote so, two of three (the third ray is cast only when the first two disagree); points
 // outside the mesh's bounding box are outside. On a closed mesh every ray agrees; on one that
 // sealing left with a hole or a stray flap, one ray's parity is wrong near it, and the vote
-// outweighs it. On the reconstructions of 24 synthetic clips (2026-12-21), a single x ray put a
+// outweighs it. On the reconstructions of 24 synthetic clips, a single x ray put a
 // hand 1.4 cm deep in an object that the generalized winding number (|w| > 1/2) said it did not
 // enter.
 class InsideTest {

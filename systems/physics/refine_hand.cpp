@@ -8,21 +8,6 @@
 
 namespace freehoi {
 
-nlohmann::json RefineHandSettings::to_json() const {
-  return {{"iterations", iterations},
-          {"step_rad", step_rad},
-          {"step_m", step_m},
-          {"stop_when_free", stop_when_free},
-          {"move_global", move_global},
-          {"never_deeper", never_deeper},
-          {"weights",
-           {{"penetration", weights.penetration},
-            {"contact", weights.contact},
-            {"cycle", weights.cycle},
-            {"self", weights.self},
-            {"anatomy", weights.anatomy}}}};
-}
-
 RefineHandReport refine_hand(const HandModel& model, const HandPhysics& physics,
                              const ObjectMesh& object, const PointsXd& object_points,
                              ManoParams& params, const RefineHandSettings& s,
@@ -134,7 +119,7 @@ System make_refine_hand_system(std::shared_ptr<const HandModel> model,
                                                     ManoParams& params) {
                            refine_sample_hand(*model, *physics, mesh, pts, params, settings);
                          });
-  s.settings = settings.to_json();
+  s.settings = settings_to_json(settings);
   s.settings["model"] = model->name;
   return s;
 }

@@ -50,12 +50,25 @@ struct RefineHandSettings {
     w.contact = 0;
     return w;
   }();
-  nlohmann::json to_json() const;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("iterations", s.iterations, "Adam steps at most");
+    v("step_rad", s.step_rad, "rad: Adam step of the rotations");
+    v("step_m", s.step_m, "m: Adam step of the translation");
+    v("stop_when_free", s.stop_when_free, "stop at the first pose with nothing inside the object");
+    v("move_global", s.move_global, "optimise the global rotation and translation too (else only");
+    v("never_deeper", s.never_deeper, "keep only poses whose L_pen is at most the start's");
+    v("weights", s.weights, "");
+  }
 };
 
 struct RefineHandReport {
-  double initial_loss = 0, final_loss = 0;
-  double initial_penetration = 0, final_penetration = 0;  // L_pen, m^2
+  double initial_loss = 0;
+  double final_loss = 0;
+  // L_pen, m^2
+  double initial_penetration = 0;
+  double final_penetration = 0;
   int iterations = 0;
 };
 

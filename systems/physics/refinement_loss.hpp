@@ -23,6 +23,16 @@ struct PhysicsWeights {
   double self = 10000.0;
   double anatomy = 0.1;
   double cycle_tau_m2 = 1e-6;  // softmin temperature of L_cyc, m^2 (1 mm^2)
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("penetration", s.penetration, "L_pen's weight (lambda_pene, 1/m^2)");
+    v("contact", s.contact, "L_contact's weight (lambda_contact)");
+    v("cycle", s.cycle, "L_cyc's weight (lambda_cyc)");
+    v("self", s.self, "L_self's weight (lambda_self)");
+    v("anatomy", s.anatomy, "L_anatomy's weight (lambda_anatomy)");
+    v("cycle_tau_m2", s.cycle_tau_m2, "softmin temperature of L_cyc, m^2 (1 mm^2)");
+  }
 };
 
 // The object side of a sample and the contact maps the hand should realize.

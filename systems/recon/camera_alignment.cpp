@@ -9,19 +9,6 @@
 
 namespace freehoi {
 
-nlohmann::json CameraAlignmentSettings::to_json() const {
-  return {{"iterations", iterations},
-          {"sinkhorn_weight", sinkhorn_weight},
-          {"edge_weight", edge_weight},
-          {"sinkhorn_epsilon_px2", sinkhorn_epsilon_px2},
-          {"sinkhorn_points", sinkhorn_points},
-          {"sinkhorn_iterations", sinkhorn_iterations},
-          {"sinkhorn_warm_iterations", sinkhorn_warm_iterations},
-          {"fine_iou", fine_iou},
-          {"lambda_fine", lambda_fine},
-          {"optimize_focal", optimize_focal}};
-}
-
 ObjectPose initial_pose(const PointsXd& points, const Eigen::Matrix3d& R, const cv::Mat& mask,
                         double focal_px) {
   const cv::Rect box = cv::boundingRect(mask);

@@ -22,7 +22,7 @@
 // straight-edge estimate said 0.5-0.9 on the bench's 24 synthetic clips: surface samples crowd
 // the outline where the surface turns away from the camera. With the estimate, the fit drew
 // the object 2.8 % too small for its depth (mean of (1 + focal error)(1 + scale error) - 1),
-// and the focal made up for it; with the measured bias, 0.5 % (2026-12-21).
+// and the focal made up for it; with the measured bias, 0.5 %.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -40,27 +40,52 @@ struct ObjectPose {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t = Eigen::Vector3d(0, 0, 10);
   double focal_px = 500;
-  double cx = 0, cy = 0;  // principal point, pixels
+  // principal point, pixels
+  double cx = 0;
+  double cy = 0;
 };
 
 using Colours3d = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
 struct CameraAlignmentSettings {
   int iterations = 150;
-  double sinkhorn_weight = 1.0, edge_weight = 1e-3;
+  double sinkhorn_weight = 1.0;
+  double edge_weight = 1e-3;
   double sinkhorn_epsilon_px2 = 9;
   // Sinkhorn iterations: the first evaluation starts from zero potentials; later ones of an
   // align_camera run start from the previous step's (warm start), so fewer are needed.
-  int sinkhorn_points = 200, sinkhorn_iterations = 40, sinkhorn_warm_iterations = 10;
-  double fine_iou = 0.85, lambda_fine = 0.5;
+  int sinkhorn_points = 200;
+  int sinkhorn_iterations = 40;
+  int sinkhorn_warm_iterations = 10;
+  double fine_iou = 0.85;
+  double lambda_fine = 0.5;
   bool optimize_focal = true;
   // Adam's steps (t: of |t|). The focal length is barely observable from a silhouette (a
   // shorter focal and a larger object look alike), and Adam's steps are normalized, so at
   // 0.01 the focal wandered 0.4-6.5 % short of the true one it started from on every one of
   // 24 synthetic clips (mean -3.2 %); at 0.002, -0.7 %, and over the 150 iterations it can still
-  // move about 20 % (2026-12-21). Start it from a focal you trust (HaMeR's, EXIF).
-  double step_rad = 0.02, step_t = 0.01, step_log_f = 0.002;
-  nlohmann::json to_json() const;
+  // move about 20 %. Start it from a focal you trust (HaMeR's, EXIF).
+  double step_rad = 0.02;
+  double step_t = 0.01;
+  double step_log_f = 0.002;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("iterations", s.iterations, "Adam steps");
+    v("sinkhorn_weight", s.sinkhorn_weight, "L_sinkhorn's weight");
+    v("edge_weight", s.edge_weight, "L_edge's weight");
+    v("sinkhorn_epsilon_px2", s.sinkhorn_epsilon_px2, "px^2: Sinkhorn's entropic regularisation");
+    v("sinkhorn_points", s.sinkhorn_points, "boundary points matched by Sinkhorn");
+    v("sinkhorn_iterations", s.sinkhorn_iterations, "Sinkhorn iterations from zero potentials");
+    v("sinkhorn_warm_iterations", s.sinkhorn_warm_iterations,
+      "Sinkhorn iterations from the previous potentials");
+    v("fine_iou", s.fine_iou, "soft IoU at which the fine stage starts");
+    v("lambda_fine", s.lambda_fine, "the fine stage's weight");
+    v("optimize_focal", s.optimize_focal, "optimise the focal length too");
+    v("step_rad", s.step_rad, "rad: Adam step of the rotation");
+    v("step_t", s.step_t, "Adam step of the translation, a share of |t|");
+    v("step_log_f", s.step_log_f, "Adam step of log focal");
+  }
 };
 
 struct CameraAlignmentResult {

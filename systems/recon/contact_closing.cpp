@@ -9,14 +9,6 @@
 
 namespace freehoi {
 
-nlohmann::json ContactClosingSettings::to_json() const {
-  return {{"enabled", enabled},
-          {"touch_m", touch_m},
-          {"reach_m", reach_m},
-          {"band_m", band_m},
-          {"refine", refine.to_json()}};
-}
-
 namespace {
 
 // Each vertex's distance to the surface (unsigned).

@@ -13,7 +13,7 @@
 // only if it narrows the gap. A hand farther than reach_m is left as it is (the system calls it
 // Non-Interactive); one within touch_m already touches.
 //
-// Measured on the 24 synthetic clips (bench/recon_bench.cpp, 2026-12-18): the pokes whose
+// Measured on the 24 synthetic clips (bench/recon_bench.cpp): the pokes whose
 // fingertip stopped 5-8 mm short got hand contact-map IoUs of 0.75-1.0 instead of 0.02; mean
 // IoU 0.33 -> 0.44, MPVPE 7.97 -> 7.60 mm. With the finger pose alone (move_global false) it
 // did not help (0.31, 8.03 mm): the fingers were at the anatomy limits' edge or bent along the
@@ -46,13 +46,22 @@ struct ContactClosingSettings {
     r.weights.cycle = 0;
     return r;
   }();
-  nlohmann::json to_json() const;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("enabled", s.enabled, "pull a hand that stops short onto the object");
+    v("touch_m", s.touch_m, "a gap this small already touches (synth-clips' contact: 2 mm)");
+    v("reach_m", s.reach_m, "a gap larger than this is not closed");
+    v("band_m", s.band_m, "vertices within gap + band of the surface are attracted");
+    v("refine", s.refine, "");
+  }
 };
 
 struct ContactClosingResult {
   bool applied = false;  // the hand was changed
   // hand_object_gap_m before and after (after == before when not applied, disabled included).
-  double gap_before_m = 0, gap_after_m = 0;
+  double gap_before_m = 0;
+  double gap_after_m = 0;
   int attracted = 0;  // hand vertices pulled to the surface
 };
 

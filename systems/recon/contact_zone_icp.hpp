@@ -26,6 +26,13 @@ struct ContactZoneIcpSettings {
   double max_correspondence_m = 0.03;  // d_max: farther pairs are left out
   int iterations = 30;                 // ICP's outer iterations
   double max_shift_m = 0.06;           // |alpha*| above this: the shift is refused
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("max_correspondence_m", s.max_correspondence_m, "d_max: farther pairs are left out");
+    v("iterations", s.iterations, "ICP's outer iterations");
+    v("max_shift_m", s.max_shift_m, "|alpha*| above this: the shift is refused");
+  }
 };
 
 struct ContactZoneIcpResult {

@@ -21,11 +21,24 @@
 namespace freehoi {
 
 struct ElevationSearchSettings {
-  double lo_deg = -40, hi_deg = 60;
-  int coarse = 11, fine = 21;
+  double lo_deg = -40;
+  double hi_deg = 60;
+  int coarse = 11;
+  int fine = 21;
   double fine_half_deg = 10;
   int size = 96;         // side of the aligned images, pixels
   double min_iou = 0.6;  // stand-in quality threshold
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("lo_deg", s.lo_deg, "deg: lowest elevation searched");
+    v("hi_deg", s.hi_deg, "deg: highest elevation searched");
+    v("coarse", s.coarse, "elevations tried on the coarse grid");
+    v("fine", s.fine, "elevations tried around the best coarse one");
+    v("fine_half_deg", s.fine_half_deg, "deg: half-width of the fine grid");
+    v("size", s.size, "side of the aligned images, pixels");
+    v("min_iou", s.min_iou, "stand-in quality threshold");
+  }
 };
 
 struct ElevationResult {

@@ -49,12 +49,26 @@ struct FocalFromDepthSettings {
   double min_confidence = 0.1;
   int min_keypoints = 6;
   int min_depth_pixels = 20;
-  double min_factor = 0.25, max_factor = 4.0;
+  double min_factor = 0.25;
+  double max_factor = 4.0;
   // Step 1's fit; false sizes the hand by the observation's own pose, on the rays of its own
   // translation (the measurement the header compares against).
   bool fit_keypoints = true;
   double tolerance = 1e-3;  // relative change of f that ends the rounds
   int max_rounds = 10;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("min_confidence", s.min_confidence, "keypoints below this confidence are left out");
+    v("min_keypoints", s.min_keypoints, "confident keypoints needed");
+    v("min_depth_pixels", s.min_depth_pixels, "depth pixels under the hand needed");
+    v("min_factor", s.min_factor, "smallest focal accepted, a share of max(W, H)");
+    v("max_factor", s.max_factor, "largest focal accepted, a share of max(W, H)");
+    v("fit_keypoints", s.fit_keypoints,
+      "step 1 fits the hand to the keypoints (false: the observation's pose)");
+    v("tolerance", s.tolerance, "relative change of f that ends the rounds");
+    v("max_rounds", s.max_rounds, "rounds at most");
+  }
 };
 
 // frame: the frame's size and principal point (fx, fy unused); obs: the hand in the camera

@@ -35,15 +35,26 @@ struct KeypointFitOptions {
   // L_phy's anatomy limits (hand_physics.hpp) as residuals: this many pixels per radian beyond
   // a limit. Without them the fit followed the keypoints' noise by winding joints: on the 24
   // synthetic clips of bench/recon_bench.cpp half the fits had a joint at 4-34 rad of
-  // axis-angle (2026-12-21). With 30 px/rad: hand MPVPE 6.42 -> 4.64 mm, contact IoU
+  // axis-angle. With 30 px/rad: hand MPVPE 6.42 -> 4.64 mm, contact IoU
   // 0.40 -> 0.47 (48 clips: 7.08 -> 4.75 mm, 0.39 -> 0.44); 10 px/rad gave 4.64 mm, 0.40.
   // 0 turns them off. The fitted joints are also given back wound to angles in [0, pi].
   double anatomy_px_per_rad = 30;
   double min_confidence = 0.1;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("max_iterations", s.max_iterations, "Ceres iterations of the keypoint fit");
+    v("start_pose_prior", s.start_pose_prior,
+      "prior weight towards the start pose (HaMeR's) in 3a");
+    v("flat_pose_prior", s.flat_pose_prior, "prior weight towards the flat hand when initializing");
+    v("anatomy_px_per_rad", s.anatomy_px_per_rad, "px per rad beyond an anatomy limit; 0 = off");
+    v("min_confidence", s.min_confidence, "keypoints below this confidence are left out");
+  }
 };
 
 struct KeypointFitReport {
-  double initial_rms_px = 0, final_rms_px = 0;
+  double initial_rms_px = 0;
+  double final_rms_px = 0;
   int iterations = 0;
 };
 

@@ -14,24 +14,6 @@
 
 namespace freehoi {
 
-nlohmann::json HandRefinementSettings::to_json() const {
-  return {{"iterations", iterations},
-          {"mask_weight", mask_weight},
-          {"j2d_weight", j2d_weight},
-          {"icp_weight", icp_weight},
-          {"physics",
-           {{"penetration", physics.penetration},
-            {"self", physics.self},
-            {"anatomy", physics.anatomy}}},
-          {"step_rad", step_rad},
-          {"step_m", step_m},
-          {"depth_weight", depth_weight},
-          {"depth_visible_m", depth_visible_m},
-          {"depth_outlier_m", depth_outlier_m},
-          {"depth_min_facing", depth_min_facing},
-          {"pose_prior_weight", pose_prior_weight}};
-}
-
 PushOutReport push_out_in_image(const HandRefinementInputs& in, ManoParams& hand,
                                 const HandRefinementSettings& settings, int extra_passes,
                                 double growth, double max_depth_m) {

@@ -52,20 +52,41 @@ namespace freehoi {
 
 struct HandRefinementSettings {
   int iterations = 80;
-  double mask_weight = 0.05, j2d_weight = 1.0, icp_weight = 1e3;
+  double mask_weight = 0.05;
+  double j2d_weight = 1.0;
+  double icp_weight = 1e3;
   PhysicsWeights physics = [] {
     PhysicsWeights w;
     w.cycle = 0;
     w.contact = 0;
     return w;
   }();
-  double step_rad = 0.01, step_m = 1e-3;
+  double step_rad = 0.01;
+  double step_m = 1e-3;
   double depth_weight = 0;         // L_depth^H's weight (1 / m^2); needs inputs.depth
   double depth_visible_m = 0.003;  // metres: a vertex this far behind the hand's front is hidden
   double depth_outlier_m = 0.02;   // metres: |v_z - D| beyond this is left out
   double depth_min_facing = 0.5;   // |cos| of the normal to the ray below this: rim, left out
   double pose_prior_weight = 0;    // L_prior's weight (1 / rad^2); needs inputs.pose_prior
-  nlohmann::json to_json() const;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("iterations", s.iterations, "Adam steps");
+    v("mask_weight", s.mask_weight, "L_mask^H's weight");
+    v("j2d_weight", s.j2d_weight, "L_j2d's weight (1/px^2)");
+    v("icp_weight", s.icp_weight, "L_icp's weight (1/m^2)");
+    v("physics", s.physics, "");
+    v("step_rad", s.step_rad, "rad: Adam step of the rotations");
+    v("step_m", s.step_m, "m: Adam step of the translation");
+    v("depth_weight", s.depth_weight, "L_depth^H's weight (1 / m^2); needs inputs.depth");
+    v("depth_visible_m", s.depth_visible_m,
+      "metres: a vertex this far behind the hand's front is hidden");
+    v("depth_outlier_m", s.depth_outlier_m, "metres: |v_z - D| beyond this is left out");
+    v("depth_min_facing", s.depth_min_facing,
+      "|cos| of the normal to the ray below this: rim, left out");
+    v("pose_prior_weight", s.pose_prior_weight,
+      "L_prior's weight (1 / rad^2); needs inputs.pose_prior");
+  }
 };
 
 struct HandRefinementInputs {
@@ -90,8 +111,10 @@ struct HandRefinementInputs {
 };
 
 struct HandRefinementReport {
-  double initial_loss = 0, final_loss = 0;
-  double initial_mask_iou = 0, final_mask_iou = 0;
+  double initial_loss = 0;
+  double final_loss = 0;
+  double initial_mask_iou = 0;
+  double final_mask_iou = 0;
   double final_penetration = 0;  // L_pen, m^2
   int iterations = 0;
 };

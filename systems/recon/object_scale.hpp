@@ -23,6 +23,12 @@ namespace freehoi {
 struct ObjectScaleSettings {
   double hand_thickness_m = 0.015;  // palm and finger thickness, metres
   int near_px = 6;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("hand_thickness_m", s.hand_thickness_m, "palm and finger thickness, metres");
+    v("near_px", s.near_px, "px: with no covered pixel, the hand's pixels this near M_inpaint");
+  }
 };
 
 struct ObjectScaleResult {

@@ -146,7 +146,8 @@ System make_object_init_system(std::shared_ptr<const ObjectMeshProvider> provide
       throw ComponentError("ObjectMesh", "the mesh has no faces", {}, kGeometricFailure);
     out = make_canonical_object(std::move(mesh), provider->name(), set.num_points, set.seed ^ id);
   });
-  s.settings = {{"provider", provider->name()}, {"num_points", set.num_points}, {"seed", set.seed}};
+  s.settings = settings_to_json(set);
+  s.settings["provider"] = provider->name();
   return s;
 }
 
@@ -182,8 +183,9 @@ System make_elevation_system(const ElevationSearchSettings& set, std::string sco
                             {"silhouette_iou", out.result.silhouette_iou}},
                            kGeometricFailure);
   });
-  s.settings = {{"coarse", set.coarse},   {"fine", set.fine},         {"size", set.size},
-                {"min_iou", set.min_iou}, {"score_file", score_file}, {"min_score", min_score}};
+  s.settings = settings_to_json(set);
+  s.settings["score_file"] = score_file;
+  s.settings["min_score"] = min_score;
   return s;
 }
 
@@ -252,13 +254,10 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
       }
     }
   });
-  s.settings = {{"hamer_dir", set.hamer_dir},
-                {"keypoints_dir", set.keypoints_dir},
-                {"default_focal_factor", set.default_focal_factor},
-                {"focal_px", set.focal_px},
-                {"replace_hamer_convention", set.replace_hamer_convention},
-                {"focal_from_depth", set.focal_from_depth},
-                {"model", model->name}};
+  s.settings = settings_to_json(set);
+  s.settings["hamer_dir"] = set.hamer_dir;
+  s.settings["keypoints_dir"] = set.keypoints_dir;
+  s.settings["model"] = model->name;
   return s;
 }
 
@@ -291,7 +290,7 @@ System make_camera_alignment_system(const CameraAlignmentSystemSettings& set) {
           "the aligned object does not fit M_inpaint (soft IoU " + std::to_string(r.soft_iou) + ")",
           {{"soft_iou", r.soft_iou}, {"threshold", set.min_iou}}, kPoseFailure);
   });
-  s.settings = {{"alignment", set.alignment.to_json()}, {"min_iou", set.min_iou}};
+  s.settings = settings_to_json(set);
   return s;
 }
 
@@ -300,25 +299,8 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
   auto physics = std::make_shared<const HandPhysics>(make_hand_physics(*model));
   System s;
   s.name = "hand_object";
-  s.settings = {{"refinement", set.refinement.to_json()},
-                {"contact_m", set.contact_m},
-                {"depth_metric", set.depth_metric},
-                {"hand_depth", set.hand_depth},
-                {"final_pass", set.final_pass.to_json()},
-                {"final_pass_max_depth_m", set.final_pass_max_depth_m},
-                {"final_pass_extra", set.final_pass_extra},
-                {"final_pass_growth", set.final_pass_growth},
-                {"pose_prior_weight", set.pose_prior_weight},
-                {"contact_closing", set.closing.to_json()},
-                {"hand_thickness_m", set.scale.hand_thickness_m},
-                {"object_points", set.object_points},
-                {"model", model->name},
-                {"icp_init", set.icp_init},
-                {"zone_dilate_px", set.zone_dilate_px},
-                {"icp",
-                 {{"max_correspondence_m", set.icp.max_correspondence_m},
-                  {"iterations", set.icp.iterations},
-                  {"max_shift_m", set.icp.max_shift_m}}}};
+  s.settings = settings_to_json(set);
+  s.settings["model"] = model->name;
   s.reads = {&component_info<CanonicalObject>(), &component_info<ObjectInCamera>(),
              &component_info<PairImages>(), &component_info<HandInCamera>(),
              &component_info<ObjectElevation>()};

@@ -19,6 +19,7 @@
 #include <memory>
 #include <string>
 
+#include "components/failure_categories.hpp"
 #include "engine/system.hpp"
 #include "systems/hand/hand_model.hpp"
 #include "systems/recon/camera_alignment.hpp"
@@ -31,11 +32,6 @@
 
 namespace freehoi {
 
-inline constexpr const char* kGeometricFailure = "Geometric Reconstruction Failure";
-inline constexpr const char* kPoseFailure = "Pose Estimation Failure";
-inline constexpr const char* kNonInteractive = "Non-Interactive";
-inline constexpr const char* kOtherFailure = "Other";
-
 // depth_dir: "" or DIR with <video_id>/<frame:05d>.png (16-bit, millimetres) or .npy (float).
 System make_pair_images_system(std::string depth_dir);
 
@@ -45,6 +41,12 @@ System make_pair_images_system(std::string depth_dir);
 struct ObjectInitSettings {
   int num_points = 3000;
   std::uint64_t seed = 0;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("num_points", s.num_points, "N_O points sampled on the object mesh");
+    v("seed", s.seed, "sampling seed (with the entity id)");
+  }
 };
 System make_object_init_system(std::shared_ptr<const ObjectMeshProvider> provider,
                                const ObjectInitSettings& s = {});
@@ -72,12 +74,27 @@ struct HandInitSettings {
   // focal_px, the keypoint fit's guessed focal is measured the same way, and the hand refitted
   // at it. The graph sets it false for relative depth (HandObjectSettings::depth_metric).
   bool focal_from_depth = true;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("default_focal_factor", s.default_focal_factor, "without HaMeR: focal = factor * max(W, H)");
+    v("focal_px", s.focal_px, "px: the camera's focal; 0 = unknown");
+    v("replace_hamer_convention", s.replace_hamer_convention,
+      "a HaMeR file's crop-convention focal taken as unknown");
+    v("focal_from_depth", s.focal_from_depth, "measure the focal from the hand and metric depth");
+  }
 };
 System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandInitSettings& s);
 
 struct CameraAlignmentSystemSettings {
   CameraAlignmentSettings alignment;
   double min_iou = 0.6;  // below: Pose Estimation Failure
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("alignment", s.alignment, "");
+    v("min_iou", s.min_iou, "below: Pose Estimation Failure");
+  }
 };
 System make_camera_alignment_system(const CameraAlignmentSystemSettings& s = {});
 
@@ -92,24 +109,17 @@ struct HandObjectSettings {
   bool depth_metric = true;
   // With metric depth: the full refinement (3b) runs without L_icp, and after it the hand moves
   // along its ray to the depth the map sees (hand_depth.hpp), before the push out of the
-  // object. The depth then fixes the hand's distance, which L_icp only guessed: the contact
+  // object. The depth then fixes the hand's distance, which L_icp only guesses: the contact
   // zone is the surface behind the visible hand, which a hand touching with its fingertips
-  // does not lie on. On 24 synthetic clips (2026-12-18, with the ICP initialisation still on):
-  // MPVPE 15.5 -> 8.8 mm mean, 13.9 -> 9.1 median; 13 -> 17 reconstructed. With 3b's L_icp
-  // kept, 12.9 / 10.2; with the hand moved before 3b, 15.0 / 16.8 (3b pulls it back). Without
-  // the ICP initialisation, 8.2 / 8.1 (bench/recon_bench.cpp). freehoi's addition: the
-  // paper's stage 3 has no depth term.
+  // does not lie on (on 24 synthetic clips it halved MPVPE: docs/reconstruction.md, stage 3).
+  // freehoi's addition: the paper's stage 3 has no depth term.
   bool hand_depth = true;
   // With metric depth, 3c: after the depth places the hand, a short last L_align pass pushes it
   // out of the object: L_mask^H + L_j2d + L_phy with a heavy L_pen, and L_depth^H holding the
   // visible surface on the map (hand_refinement.hpp). Without metric depth the push out is
-  // refine_hand's, which has no image terms. Measured (bench/recon_bench.cpp, 2026-12-21):
-  // refine_hand's push out moved the hand off its keypoints (mean reprojection 3.9 -> 5.0 px,
-  // up to 8.4, against about 2.5 px of keypoint noise). With 3c, on synth-clips' 24 clips:
-  // contact IoU 0.38 -> 0.40 mean, 0.36 -> 0.39 median; MPVPE 8.6 -> 6.4 mm; PD 0 -> 0.16 cm
-  // mean. On 48: 46 -> 47 reconstructed, IoU 0.34 -> 0.39 (median 0.30 -> 0.40), MPVPE
-  // 8.9 -> 7.1 mm, PD 0.16 cm. Without L_depth^H the pass pushed hands back along their rays
-  // (24 clips: 3 Non-Interactive, MPVPE 11.1 mm).
+  // refine_hand's, which has no image terms and moves the hand off its keypoints (by more than
+  // their noise); without L_depth^H the pass pushes hands back along their rays. The figures:
+  // docs/reconstruction.md, stage 3.
   HandRefinementSettings final_pass = [] {
     HandRefinementSettings r;
     r.iterations = 20;
@@ -121,11 +131,8 @@ struct HandObjectSettings {
   // A hand still deeper than this inside the object after 3c's pass (its deepest vertex,
   // metres) gets up to final_pass_extra more passes, L_pen final_pass_growth times heavier
   // each (push_out_in_image, Quality push_out_passes); still deeper after those, refine_hand's
-  // push out after all (Quality push_out_without_image = 1). Measured on the bench's 24 clips
-  // (2026-12-21, one binary): without the extra passes 10 of 24 hands took refine_hand's push
-  // out, with them none; MPVPE 5.22 -> 3.67 mm mean (4.31 -> 3.56 median), object frame
-  // 5.96 -> 4.31, contact IoU 0.485 -> 0.489 (median 0.467 -> 0.486), PD 0.04 -> 0.08 cm mean
-  // (at most 0.19 both). With growth 4: 1 took it, MPVPE 3.71 mm.
+  // push out after all (Quality push_out_without_image = 1). The extra passes keep the image
+  // terms where refine_hand's push out would drop them (docs/reconstruction.md, stage 3).
   double final_pass_max_depth_m = 0.002;
   int final_pass_extra = 2;
   double final_pass_growth = 10;
@@ -136,8 +143,7 @@ struct HandObjectSettings {
   // before refine_hand's push out. freehoi's addition; measured with 3a's start prior
   // (hand_init.hpp) in docs/reconstruction.md, stage 3. Both priors only with hand_depth:
   // without it (the paper's stage 3, L_icp placing the hand) 3a keeps the weak
-  // flat_pose_prior and L_prior is off. There they were measured worse (24 clips: contact IoU
-  // 0.30 -> 0.23, MPVPE 15.0 -> 15.8 mm, a clip 0.71 cm deep).
+  // flat_pose_prior and L_prior is off, where they were measured worse.
   double pose_prior_weight = 0.1;
   bool drop_pose_prior_when_deep = true;  // false: no second 3b and 3c without L_prior
   // Last in stage 3: L_phy's contact term pulls a hand that stops short of the object onto it
@@ -152,6 +158,29 @@ struct HandObjectSettings {
   // the paper's zone. Growing it gives side contacts a zone: on 24 synthetic clips 4 px raised
   // the yield from 13 to 22 but pulled good hands off (MPVPE of the 13: 16 -> 25 mm), so 0.
   int zone_dilate_px = 0;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("refinement", s.refinement, "");
+    v("scale", s.scale, "");
+    v("contact_m", s.contact_m, "a hand farther than this from the object: Non-Interactive");
+    v("depth_metric", s.depth_metric, "the depth maps are metric (else relative: L_depth only)");
+    v("hand_depth", s.hand_depth, "place the hand at the depth the map sees (metric depth)");
+    v("final_pass", s.final_pass, "");
+    v("final_pass_max_depth_m", s.final_pass_max_depth_m,
+      "m: deeper than this after 3c: an extra pass");
+    v("final_pass_extra", s.final_pass_extra, "3c's extra passes at most");
+    v("final_pass_growth", s.final_pass_growth, "L_pen's growth per extra pass");
+    v("pose_prior_weight", s.pose_prior_weight, "L_prior's weight (1/rad^2) after 3a");
+    v("drop_pose_prior_when_deep", s.drop_pose_prior_when_deep,
+      "false: no second 3b and 3c without L_prior");
+    v("closing", s.closing, "");
+    v("object_points", s.object_points, "object points of the stored sample");
+    v("icp_init", s.icp_init, "PCL's ICP moves the hand to the contact zone first");
+    v("icp", s.icp, "");
+    v("zone_dilate_px", s.zone_dilate_px,
+      "px the hand mask grows for the contact zone; 0 = the paper");
+  }
 };
 System make_hand_object_system(std::shared_ptr<const HandModel> model,
                                const HandObjectSettings& s = {});

@@ -23,6 +23,12 @@ using Points2d = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 struct SplatSettings {
   double sigma_px = 1.0;  // Gaussian width s
   double opacity = 0.9;   // a: below 1 keeps log(1 - a_k) finite
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("sigma_px", s.sigma_px, "Gaussian width s");
+    v("opacity", s.opacity, "a: below 1 keeps log(1 - a_k) finite");
+  }
 };
 
 // The soft silhouette over `window` (pixels of the image; S is window-sized, CV_64F).

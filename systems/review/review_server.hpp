@@ -39,6 +39,18 @@ struct ReviewServerOptions {
   double request_seconds = 10;            // for a client to send its whole request (s)
   std::size_t max_body_bytes = 64 << 10;  // a larger request body is answered 413
   std::size_t max_note_bytes = 4096;      // a longer note is answered 400
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("host", s.host, "address to listen on; loopback by default");
+    v("port", s.port, "0: any free port (port() tells which)");
+    v("token", s.token, "\"\": 32 random hex digits");
+    v("view_size_px", s.view_size_px, "each of the three views of a render");
+    v("max_connections", s.max_connections, "served at once; more are answered 503");
+    v("request_seconds", s.request_seconds, "for a client to send its whole request (s)");
+    v("max_body_bytes", s.max_body_bytes, "a larger request body is answered 413");
+    v("max_note_bytes", s.max_note_bytes, "a longer note is answered 400");
+  }
 };
 
 class ReviewServer {

@@ -26,6 +26,19 @@ struct SlurmScriptOptions {
   std::string job_name = "freehoi";
   std::string partition;  // "" = the cluster's default
   std::string dir;        // where the scripts (and logs/) go
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("freehoi", s.freehoi, "the binary the tasks run (an absolute path is safest)");
+    v("command", s.command, "e.g. {\"reconstruct\", \"CON\", \"--meshes\", \"M\"}; no --out");
+    v("out", s.out, "the merged store; parts go to OUT.parts/part-I");
+    v("parts", s.parts, "N >= 1: the array's size");
+    v("cpus_per_task", s.cpus_per_task, "--threads of each task");
+    v("time_limit", s.time_limit, "time limit per task");
+    v("job_name", s.job_name, "the jobs' name");
+    v("partition", s.partition, "\"\" = the cluster's default");
+    v("dir", s.dir, "where the scripts (and logs/) go");
+  }
 };
 
 struct SlurmScripts {

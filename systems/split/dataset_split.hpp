@@ -27,6 +27,13 @@ struct SplitSettings {
   double test_fraction = 0.2;  // 4:1
   int min_category = 5;        // categories smaller than this are pooled
   std::uint64_t seed = 0;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("test_fraction", s.test_fraction, "4:1");
+    v("min_category", s.min_category, "categories smaller than this are pooled");
+    v("seed", s.seed, "split seed");
+  }
 };
 
 struct SplitSample {

@@ -50,7 +50,9 @@ struct TouchConfig {
 
   // Loss weights of the diffusion stage (L_total = lambda_simple L_diff + lambda_global
   // (|r^ - r| + |T^ - T|) + lambda_dmap |d^_map - d_map|).
-  double lambda_simple = 1.0, lambda_global = 0.1, lambda_dmap = 0.1;
+  double lambda_simple = 1.0;
+  double lambda_global = 0.1;
+  double lambda_dmap = 0.1;
 
   // Loss weights of the refiner stage (the paper's loss-weight table, "Refiner Network"):
   // L = refiner_simple |x_ref - x0|^2 + refiner_global (|r^ - r| + |T^ - T|)
@@ -60,9 +62,55 @@ struct TouchConfig {
   // refiner_physics is ours, not the paper's (1 reads its table literally): the paper does not
   // give its losses' units, and with ours (mean squared metres, L1 metres) at 1 the physical
   // term dominated and neither it nor the accuracy fell on the tests' tiny set (docs/touch.md).
-  double refiner_simple = 5.0, refiner_global = 0.1, refiner_physics = 0.1;
-  double refiner_pene = 100.0, refiner_contact = 100.0, refiner_cycle = 10.0,
-         refiner_self = 10000.0, refiner_anatomy = 0.1;
+  double refiner_simple = 5.0;
+  double refiner_global = 0.1;
+  double refiner_physics = 0.1;
+  double refiner_pene = 100.0;
+  double refiner_contact = 100.0;
+  double refiner_cycle = 10.0;
+  double refiner_self = 10000.0;
+  double refiner_anatomy = 0.1;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("object_points", s.object_points, "N_O");
+    v("hand_vertices", s.hand_vertices,
+      "N_H, from the hand model (never assumed to be MANO's 778)");
+    v("text_dim", s.text_dim, "text feature width");
+    v("hash_buckets", s.hash_buckets, "the built-in encoder's hashed vocabulary");
+    v("external_text_dim", s.external_text_dim,
+      "D of text features from outside; 0 = built-in encoder");
+    v("external_text_tokens", s.external_text_tokens,
+      "the outside features are per token (pooled by attention)");
+    v("text_pool_heads", s.text_pool_heads, "must divide external_text_dim");
+    v("point_width", s.point_width, "PointNet's width");
+    v("cvae_latent", s.cvae_latent, "z");
+    v("kl_weight", s.kl_weight, "beta of L_contact = L_focal + L_dice + beta L_KL");
+    v("latent", s.latent, "transformer width");
+    v("layers", s.layers, "transformer blocks");
+    v("heads", s.heads, "attention heads");
+    v("feed_forward", s.feed_forward, "transformer feed-forward width");
+    v("dropout", s.dropout, "transformer dropout");
+    v("local_object", s.local_object, "N_loc^O");
+    v("local_hand", s.local_hand, "N_loc^H");
+    v("first_local_block", s.first_local_block,
+      "blocks [0, 4) global only; [4, layers) global + local");
+    v("condition_drop", s.condition_drop, "probability a global condition is dropped in training");
+    v("diffusion_steps", s.diffusion_steps, "T of the cosine schedule (documented choice)");
+    v("lambda_simple", s.lambda_simple, "diffusion stage: L_diff's weight");
+    v("lambda_global", s.lambda_global,
+      "diffusion stage: global rotation and translation terms' weight");
+    v("lambda_dmap", s.lambda_dmap, "diffusion stage: |d_map| term's weight");
+    v("refiner_simple", s.refiner_simple, "refiner stage: |x_ref - x0|^2's weight");
+    v("refiner_global", s.refiner_global, "refiner stage: global terms' weight");
+    v("refiner_physics", s.refiner_physics,
+      "L_refiner's weight in the refiner's loss (ours: the paper's reads 1)");
+    v("refiner_pene", s.refiner_pene, "L_refiner's penetration weight");
+    v("refiner_contact", s.refiner_contact, "L_refiner's contact weight");
+    v("refiner_cycle", s.refiner_cycle, "L_refiner's L_cyc weight");
+    v("refiner_self", s.refiner_self, "L_refiner's self-penetration weight");
+    v("refiner_anatomy", s.refiner_anatomy, "L_refiner's anatomy weight");
+  }
 };
 
 // The hand tokens the transformer denoises: the 15 joint rotations (axis-angle, radians),

@@ -1,17 +1,18 @@
-// TouchConfig as JSON (a run's config.json), every field by its name.
+// TouchConfig as JSON (a run's config.json "model"), through its settings visit
+// (engine/settings.hpp), so that nlohmann's conversions (json{{"model", config}},
+// j.get<TouchConfig>()) read and write the same keys the settings files do.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
+#include "engine/settings.hpp"
 #include "systems/touch/touch_config.hpp"
 
 namespace freehoi {
 
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
-    TouchConfig, object_points, hand_vertices, text_dim, hash_buckets, external_text_dim,
-    external_text_tokens, text_pool_heads, point_width, cvae_latent, kl_weight, latent, layers,
-    heads, feed_forward, dropout, local_object, local_hand, first_local_block, condition_drop,
-    diffusion_steps, lambda_simple, lambda_global, lambda_dmap, refiner_simple, refiner_global,
-    refiner_physics, refiner_pene, refiner_contact, refiner_cycle, refiner_self, refiner_anatomy)
+inline void to_json(nlohmann::json& j, const TouchConfig& c) { j = settings_to_json(c); }
+inline void from_json(const nlohmann::json& j, TouchConfig& c) {
+  settings_from_json(c, j, "model");
+}
 
 }  // namespace freehoi

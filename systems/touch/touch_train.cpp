@@ -208,14 +208,14 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
   if (o.batch <= 0 || o.epochs < 0)
     throw std::runtime_error("train: --batch must be positive and --epochs not negative");
   const fs::path run(o.run_dir);
-  const int threads = std::max(1, o.threads);
+  const int threads = o.run.worker_threads();
   at::set_num_threads(threads);
   tbb::global_control tbb_threads(tbb::global_control::max_allowed_parallelism,
                                   static_cast<std::size_t>(threads));
 
   // The run's settings: from config.json when resuming, else from the options (written now).
   TouchTrainOptions opt = o;
-  const bool resumed_config = o.resume && fs::exists(run / "config.json");
+  const bool resumed_config = o.run.resume && fs::exists(run / "config.json");
   if (resumed_config) {
     const json c = read_json(run / "config.json");
     const json asked = run_config(o);
@@ -333,7 +333,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
   std::string ckpt_stage;
   std::vector<TouchTrainStep> curve;
   fs::path resume_dir;
-  if (o.resume && fs::exists(run / "latest")) {
+  if (o.run.resume && fs::exists(run / "latest")) {
     resume_dir = run / "checkpoints" / latest_name(run);
     // Every file, whether this run reads it or not (optimizer.pt is read only mid-stage): a
     // corrupt checkpoint is refused as a whole.
@@ -365,7 +365,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
   result.samples = data.size();
   result.skipped = data.skipped().size();
   result.total_steps = total;
-  Progress progress("train", total - step, 1.0, opt.progress);
+  Progress progress("train", total - step, 1.0, opt.run.progress);
   std::int64_t done_here = 0;
 
   for (std::size_t si = 0; si < plan.size(); ++si) {
@@ -455,7 +455,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
       const std::int64_t done = s + 1;
       if (done % opt.checkpoint_every != 0 && done != sp.first_step + sp.steps) return;
       write_checkpoint(run, net, adam, done, sp.name, curve);
-      if (opt.progress)
+      if (opt.run.progress)
         std::cerr << "\ntrain: step " << done << "/" << total << " " << sp.name << " loss "
                   << curve.back().loss << " (checkpoint written)\n";
     });

@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/run_settings.hpp"
 #include "systems/touch/touch_config.hpp"
 
 namespace freehoi {
@@ -55,9 +56,7 @@ struct TouchTrainOptions {
   // refiner starts from the trained diffusion's weights, and a rate that trains a fresh model
   // fast (3e-3 on the tests' tiny set) throws those away in its first steps.
   double refiner_lr = 0;
-  bool resume = false;
   std::uint64_t seed = 0;
-  int threads = 1;               // libtorch intra-op threads and oneTBB workers
   int checkpoint_every = 100;    // steps (and always at the end)
   std::int64_t stop_after = -1;  // stop after this many steps in this call (tests); -1: run all
   std::string hand = "builtin-right";
@@ -76,11 +75,33 @@ struct TouchTrainOptions {
   // transformer on the same contact model. "" (default): TOUCH.
   std::string baseline;
   TouchConfig config;
-  bool progress = true;
+  // run.threads: libtorch's intra-op threads and oneTBB's workers (0 = all cores); run.resume
+  // continues the run in run_dir from its last checkpoint; part and write are unused.
+  RunSettings run;
   // The settings the caller gave explicitly, by their key in the run's config.json ("epochs",
   // "model/latent"). With --resume the run keeps its config.json: a given setting that
   // differs from it is refused, naming both values (no setting is ignored silently).
   std::vector<std::string> given;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("data_store", s.data_store, "store of samples (the train split when it has Split)");
+    v("run_dir", s.run_dir, "run directory: checkpoints, loss.csv, loss.png");
+    v("stage", s.stage, "cvae, diffusion, refiner (with init_from) or all");
+    v("epochs", s.epochs, "epochs per stage");
+    v("batch", s.batch, "samples per step");
+    v("micro_batches", s.micro_batches, "micro-batches of a step computed side by side");
+    v("lr", s.lr, "Adam learning rate");
+    v("refiner_lr", s.refiner_lr, "the refiner stage's learning rate; 0 = lr");
+    v("seed", s.seed, "seed of weights, batches, noise");
+    v("checkpoint_every", s.checkpoint_every, "steps between checkpoints (and at the end)");
+    v("hand", s.hand, "hand model");
+    v("text_features", s.text_features, "HDF5 file of caption features computed outside");
+    v("init_from", s.init_from, "start from the latest model of this run");
+    v("baseline", s.baseline, "text2hoi: Table 1's Text2HOI-style baseline; \"\": TOUCH");
+    v("config", s.config, "the model's sizes and loss weights");
+    v("run", s.run, "threads (libtorch and oneTBB), progress, resume");
+  }
 };
 
 struct TouchTrainStep {
@@ -92,8 +113,10 @@ struct TouchTrainStep {
 };
 
 struct TouchTrainResult {
-  std::int64_t steps_done = 0, total_steps = 0;
-  std::size_t samples = 0, skipped = 0;
+  std::int64_t steps_done = 0;
+  std::int64_t total_steps = 0;
+  std::size_t samples = 0;
+  std::size_t skipped = 0;
   std::vector<TouchTrainStep> curve;  // the whole run's, from step 1
   bool finished = false;
   // The stages of the training graph the run used, each a list of system names.

@@ -36,7 +36,7 @@ System make_tta_system(std::shared_ptr<const HandModel> model, const RefineHandS
         targets.hand = predicted.hand;
         refine_sample_hand(*model, *physics, mesh, pts, params, settings, &targets);
       });
-  s.settings = settings.to_json();
+  s.settings = settings_to_json(settings);
   s.settings["model"] = model->name;
   return s;
 }

@@ -11,15 +11,6 @@ const std::array<const char*, kClipFilterSteps> kClipFilterStepNames = {
     "annotated",           "single hand",       "single object",
     "minimum object size", "object visibility", "frame stability"};
 
-nlohmann::json ClipFilterSettings::to_json() const {
-  return nlohmann::json{{"min_object_side_px", min_object_side_px},
-                        {"max_object_area_frac", max_object_area_frac},
-                        {"border_margin_px", border_margin_px},
-                        {"max_border_frac", max_border_frac},
-                        {"box_dilate_px", box_dilate_px},
-                        {"min_interaction_frames", min_interaction_frames}};
-}
-
 namespace {
 
 double median(std::vector<double> v) {

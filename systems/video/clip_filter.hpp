@@ -28,7 +28,21 @@ struct ClipFilterSettings {
   double max_border_frac = 0.25;
   double box_dilate_px = 6;
   int min_interaction_frames = 2;
-  nlohmann::json to_json() const;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("min_object_side_px", s.min_object_side_px,
+      "step 4: the object box's median shorter side, px, at least");
+    v("max_object_area_frac", s.max_object_area_frac,
+      "step 5: the object box's median area / image area, at most");
+    v("border_margin_px", s.border_margin_px,
+      "px from the image border that counts as touching it (step 5)");
+    v("max_border_frac", s.max_border_frac,
+      "step 5: share of the object's frames it may touch the border in");
+    v("box_dilate_px", s.box_dilate_px, "step 6: px the boxes grow to test hand-object overlap");
+    v("min_interaction_frames", s.min_interaction_frames,
+      "step 6: frames of hand-object overlap needed");
+  }
 };
 
 constexpr int kClipFilterSteps = 6;

@@ -18,7 +18,7 @@
 //     part's centroid is far from the whole object's: on the bench's two lifts of the small
 //     horse (about 700 pixels, 18-63 % hidden) the centroid start was 5-12 px off and ECC's
 //     first step failed in every frame ("the correlation is going to be minimized"); from the
-//     mask fit it reached rho 0.74-0.99 (measured 2026-12-23).
+//     mask fit it reached rho 0.74-0.99.
 // From a start, first a rigid (Euclidean) fit, then a full affine from it, one step at a time
 // while rho rises. The result is kept when rho is at least min_rho and A's linear part is a
 // plausible view change (scale within [1/2, 2]).
@@ -41,6 +41,14 @@ struct EccAffineSettings {
   double min_rho = 0.95;
   int iterations = 100;  // most steps per stage (rigid, then affine)
   int border_px = 4;     // the reference box grown by this much
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("min_rho", s.min_rho,
+      "correlation an alignment must reach (1: identical up to gain and offset)");
+    v("iterations", s.iterations, "most steps per stage (rigid, then affine)");
+    v("border_px", s.border_px, "the reference box grown by this much");
+  }
 };
 
 struct EccAffine {

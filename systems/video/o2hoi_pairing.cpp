@@ -12,20 +12,6 @@
 
 namespace freehoi {
 
-nlohmann::json PairingSettings::to_json() const {
-  return nlohmann::json{{"dilate_px", dilate_px},
-                        {"period_iou", period_iou},
-                        {"period_relative", period_relative},
-                        {"reference_before", reference_before},
-                        {"max_min_angle_deg", max_min_angle_deg},
-                        {"min_max_angle_deg", min_max_angle_deg},
-                        {"dt_iou_thres", dt_iou_thres},
-                        {"ransac_px", ransac_px},
-                        {"min_matches", min_matches},
-                        {"ecc_fallback", ecc_fallback},
-                        {"ecc_min_rho", ecc_min_rho}};
-}
-
 double mask_iou(const cv::Mat& a, const cv::Mat& b) {
   const double i = cv::countNonZero(a & b), u = cv::countNonZero(a | b);
   return u > 0 ? i / u : 0.0;

@@ -48,7 +48,7 @@ struct PairingSettings {
   // touching the object gives 0.015-0.02 on the synthetic clips).
   double period_iou = 0.01;
   // ... and the fraction of the clip's largest dilated-mask IoU that counts (0: period_iou
-  // alone, the reading before 2026-12-18). 0.5 puts T_HOI on the ground truth's contact frames
+  // alone, which takes in the approach frame). 0.5 puts T_HOI on the ground truth's contact frames
   // of the 24 synthetic clips (their mask files, measured with numpy) and of the six clips the
   // tests render.
   double period_relative = 0.5;
@@ -62,7 +62,23 @@ struct PairingSettings {
   // (ecc_affine.hpp) and keep the frames whose correlation reaches ecc_min_rho.
   bool ecc_fallback = true;
   double ecc_min_rho = 0.95;  // EccAffineSettings::min_rho
-  nlohmann::json to_json() const;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("dilate_px", s.dilate_px, "\"expanded by several pixels\"");
+    v("period_iou", s.period_iou, "dilated-mask IoU that counts as interaction");
+    v("period_relative", s.period_relative,
+      "... and its share of the clip's largest; 0 = period_iou alone");
+    v("reference_before", s.reference_before,
+      "step 1: prefer a reference before T_HOI (false: the closest)");
+    v("max_min_angle_deg", s.max_min_angle_deg, "MAX_MIN_ANGLE");
+    v("min_max_angle_deg", s.min_max_angle_deg, "MIN_MAX_ANGLE");
+    v("dt_iou_thres", s.dt_iou_thres, "DT_IOU_THRES");
+    v("ransac_px", s.ransac_px, "RANSAC reprojection threshold");
+    v("min_matches", s.min_matches, "correspondences a frame needs");
+    v("ecc_fallback", s.ecc_fallback, "align densely (ECC) where no frame has min_matches matches");
+    v("ecc_min_rho", s.ecc_min_rho, "EccAffineSettings::min_rho");
+  }
 };
 
 struct Correspondences {
@@ -109,8 +125,10 @@ class CorrespondenceFileProvider final : public CorrespondenceProvider {
 struct PairingResult {
   bool ok = false;
   std::string reason;  // why no pair, when !ok
-  int period_first = -1, period_last = -1;
-  int ref_frame = -1, hoi_frame = -1;
+  int period_first = -1;
+  int period_last = -1;
+  int ref_frame = -1;
+  int hoi_frame = -1;
   cv::Mat affine_hoi;           // 2x3 CV_64F, reference pixels -> interaction pixels
   std::vector<int> candidates;  // frames of T_HOI that got an affine
   std::vector<double> angle_deg, iou, diou;
@@ -121,7 +139,10 @@ struct PairingResult {
   bool dense_fallback = false;     // the affines are ECC's (no frame had matches enough)
   // Time spent per stage (seconds): computing masks (only those the pairing asked for), the
   // interaction period and reference frame, matching and affines, selection.
-  double masks_s = 0, period_s = 0, matching_s = 0, selection_s = 0;
+  double masks_s = 0;
+  double period_s = 0;
+  double matching_s = 0;
+  double selection_s = 0;
   int masks_computed = 0;  // hand and object masks the provider was asked for
 };
 

@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "components/clip_meta.hpp"
+#include "components/failure_categories.hpp"
 #include "components/frame_pair.hpp"
 #include "components/masks.hpp"
 #include "components/quality.hpp"
@@ -32,7 +33,7 @@ System make_pair_o2hoi_system(std::shared_ptr<const SomethingElseIndex> boxes,
     try {
       clip = decode_clip(src.path);
     } catch (const std::exception& e) {
-      throw ComponentError("SourceFile", e.what());
+      throw ComponentError("SourceFile", e.what(), {}, kOtherFailure);  // an unreadable video
     }
     const std::optional<ClipBoxes> b = boxes->find(meta.video_id);
     if (b && !b->frames.empty() && b->frames.back().index >= static_cast<int>(clip.frames.size()))
@@ -40,15 +41,16 @@ System make_pair_o2hoi_system(std::shared_ptr<const SomethingElseIndex> boxes,
           "ClipMeta",
           "boxes annotate frame " + std::to_string(b->frames.back().index + 1) +
               ", the video has " + std::to_string(clip.frames.size()) + " frames",
-          {{"annotated_frames", b->frames.back().index + 1}, {"video_frames", clip.frames.size()}});
+          {{"annotated_frames", b->frames.back().index + 1}, {"video_frames", clip.frames.size()}},
+          kOtherFailure);
     ClipMasks m(*masks, meta.video_id, clip.frames, b ? &*b : nullptr);
     PairingResult r;
     try {
       r = pair_frames(meta.video_id, clip.frames, m, *matcher, pairing);
     } catch (const std::runtime_error& e) {
-      throw ComponentError("Masks", e.what());  // an unreadable mask file
+      throw ComponentError("Masks", e.what(), {}, kOtherFailure);  // an unreadable mask file
     }
-    if (!r.ok) throw ComponentError("FramePair", r.reason);
+    if (!r.ok) throw ComponentError("FramePair", r.reason, {}, kNoO2hoiPair);
     fp.ref_frame = r.ref_frame;
     fp.hoi_frame = r.hoi_frame;
     fp.ref_png = png(clip.frames[static_cast<std::size_t>(r.ref_frame)]);
@@ -64,8 +66,9 @@ System make_pair_o2hoi_system(std::shared_ptr<const SomethingElseIndex> boxes,
     out.hoi_hand_png = png(m.hand(r.hoi_frame));
     out.inpaint_png = png(r.inpaint_mask);
   });
-  s.settings = {
-      {"pairing", pairing.to_json()}, {"masks", masks->name()}, {"matches", matcher->name()}};
+  s.settings = {{"pairing", settings_to_json(pairing)},
+                {"masks", masks->name()},
+                {"matches", matcher->name()}};
   return s;
 }
 

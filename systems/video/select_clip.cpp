@@ -1,6 +1,7 @@
 #include "systems/video/select_clip.hpp"
 
 #include "components/clip_meta.hpp"
+#include "components/failure_categories.hpp"
 #include "components/quality.hpp"
 #include "engine/failure.hpp"
 #include "engine/source_file.hpp"
@@ -29,7 +30,7 @@ System make_select_clip_system(std::shared_ptr<const SomethingElseIndex> boxes,
           try {
             size = clip_size(src.path);
           } catch (const std::exception& e) {
-            throw ComponentError("SourceFile", e.what(), step_detail(0), "filtered");
+            throw ComponentError("SourceFile", e.what(), step_detail(0), kClipFiltered);
           }
         }
         const ClipVerdict v = filter_clip(b, size.width, size.height, settings);
@@ -39,14 +40,14 @@ System make_select_clip_system(std::shared_ptr<const SomethingElseIndex> boxes,
                                "filtered out at step " + std::to_string(v.passed + 1) + " (" +
                                    kClipFilterStepNames[static_cast<std::size_t>(v.passed)] +
                                    "): " + v.reason,
-                               step_detail(v.passed), "filtered");
+                               step_detail(v.passed), kClipFiltered);
       });
-  s.settings = settings.to_json();
+  s.settings = settings_to_json(settings);
   return s;
 }
 
 int filter_steps_passed(const Failure* f) {
-  if (!f || f->system != "select_clip") return kClipFilterSteps;
+  if (!f || f->category != kClipFiltered) return kClipFilterSteps;
   const auto detail = nlohmann::json::parse(f->detail, nullptr, false);
   if (detail.is_object() && detail.contains("passed") && detail["passed"].is_number_integer())
     return detail["passed"].get<int>();

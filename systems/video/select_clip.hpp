@@ -1,6 +1,6 @@
 // The clip filter as a system: SourceFile + ClipMeta (+ the clip's Something-Else boxes) ->
 // Quality{filter_steps_passed}. A clip the filter stops fails with
-//   component "ClipMeta", category "filtered", detail {"step": S, "step_name": "...",
+//   component "ClipMeta", category kClipFiltered, detail {"step": S, "step_name": "...",
 //   "passed": S - 1}
 // (S is the 1-based step that rejected it; a video that cannot be opened stops at step 1 with
 // component "SourceFile"), so reports count the steps from fields, never from message text.

@@ -10,10 +10,11 @@ include(GoogleTest)
 add_executable(freehoi_core_tests
   ../test_util.cpp test_catalog.cpp
   test_registry.cpp test_query.cpp test_scheduler.cpp test_pipeline.cpp test_step_pipeline.cpp
-  test_progress.cpp test_utf8.cpp
+  test_progress.cpp test_utf8.cpp test_settings.cpp
   store/test_store_roundtrip.cpp store/test_store_corrupt.cpp
   store/test_store_errors.cpp store/test_review_shards.cpp)
 target_link_libraries(freehoi_core_tests PRIVATE freehoi_core GTest::gtest_main)
+target_precompile_headers(freehoi_core_tests PRIVATE <gtest/gtest.h> ${FREEHOI_COMMON_HEADERS})
 target_include_directories(freehoi_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(freehoi_core_tests PRIVATE
   FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

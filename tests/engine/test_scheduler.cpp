@@ -54,6 +54,67 @@ TEST(SchedulerGraph, DependenciesFollowReadsAndWrites) {
   EXPECT_NE(s.to_dot().find("s1 -> s2"), std::string::npos);
 }
 
+// Optional reads (const T*): a system runs with or without them, and the graph orders it after
+// their writers as it does for a read.
+TEST(SchedulerGraph, OptionalReadsAreReadsThatMayBeAbsent) {
+  Scheduler s;
+  const auto a = s.add(make_system("a", [](const X& x, Y& y) { y.v = x.v + 1; }));
+  const auto b =
+      s.add(make_system("b", [](const X& x, const Y* y, Z& z) { z.v = y ? 100 + y->v : x.v; }));
+  EXPECT_EQ(s.systems()[b].optional_reads.size(), 1u);
+  EXPECT_TRUE(s.depends_on(b, a));
+  Registry r;
+  const EntityId e = r.create();
+  r.emplace(e, X{5});
+  s.run_batch(r);
+  EXPECT_EQ(r.get<Z>(e).v, 106);
+  Scheduler alone;
+  alone.add(make_system("b", [](const X& x, const Y* y, Z& z) { z.v = y ? 100 + y->v : x.v; }));
+  Registry r2;
+  const EntityId e2 = r2.create();
+  r2.emplace(e2, X{5});
+  alone.run_batch(r2);
+  EXPECT_EQ(r2.get<Z>(e2).v, 5);
+}
+
+// In debug builds (FREEHOI_CHECK_ACCESS) a system that touches a component it did not declare
+// aborts, naming both: the graph was built from the declarations, so the access could race.
+TEST(SchedulerGraph, AnUndeclaredAccessAbortsInDebugBuilds) {
+#ifndef FREEHOI_CHECK_ACCESS
+  GTEST_SKIP() << "release build: accesses are checked in debug builds";
+#else
+  auto run = [](System sys) {
+    Scheduler s;
+    s.add(std::move(sys));
+    Registry r;
+    const EntityId e = r.create();
+    r.emplace(e, X{});
+    r.emplace(e, Y{});
+    s.run_batch(r);
+  };
+  System reads;
+  reads.name = "sneaky_reader";
+  reads.reads = {&component_info<X>()};
+  reads.run = [](ComponentAccess& e) { (void)e.find<Y>(); };
+  EXPECT_DEATH(run(reads), "system sneaky_reader reads .*Y.* without declaring it");
+  System writes;
+  writes.name = "sneaky_writer";
+  writes.reads = {&component_info<X>()};
+  writes.run = [](ComponentAccess& e) { e.emplace<Z>(); };
+  EXPECT_DEATH(run(writes), "system sneaky_writer writes .*Z.* without declaring it");
+  System fine;  // reads what it declared, and reads back what it writes
+  fine.name = "honest";
+  fine.reads = {&component_info<X>()};
+  fine.writes = {&component_info<Z>()};
+  fine.run = [](ComponentAccess& e) {
+    (void)e.find<X>();
+    e.emplace<Z>();
+    (void)e.find<Z>();
+  };
+  run(fine);
+#endif
+}
+
 TEST(SchedulerBatch, IndependentSystemsRunTogetherWritersNever) {
   Registry r;
   for (int i = 0; i < 2000; ++i) {

@@ -20,7 +20,7 @@ TEST(Contacts, CommandComputesMapsAndPartsAndCopiesTheRest) {
   HoiDemoOptions h;
   h.objects_store = dir / "objects";
   h.out_store = dir / "hoi";
-  h.progress = false;
+  h.run.progress = false;
   ASSERT_EQ(build_hoi_demo(h).written, 3u);
   // The input: the demo's samples without their contacts, a sample without a hand, and one
   // that failed before.

@@ -39,10 +39,10 @@ TEST(ImportMeshes, SameStoreWithOneAndTwoThreads) {
     ImportMeshesOptions o;
     o.input_dir = meshes;
     o.store_dir = dir / ("store" + std::to_string(threads));
-    o.threads = threads;
-    o.progress = false;
+    o.run.threads = threads;
+    o.run.progress = false;
     o.sample.num_points = 500;
-    o.write.shard_entities = 5;
+    o.run.write.shard_entities = 5;
     const auto res = import_meshes(o);
     EXPECT_EQ(res.written, 25u);
     EXPECT_EQ(res.failed, 1u);
@@ -69,7 +69,7 @@ TEST(ImportMeshes, SymlinkedInputsAreEntitiesOfTheirOwn) {
   ImportMeshesOptions o;
   o.input_dir = links;
   o.store_dir = dir / "store";
-  o.progress = false;
+  o.run.progress = false;
   o.sample.num_points = 200;
   const auto res = import_meshes(o);
   EXPECT_EQ(res.found, 301u);

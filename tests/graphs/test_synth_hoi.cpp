@@ -129,7 +129,7 @@ struct SynthSet {
     options.objects_store = dir / "objects";
     options.hand = kHand;
     options.samples = 7;  // 3 actions, 2 full passes and one more
-    options.progress = false;
+    options.run.progress = false;
     options.seed = 11;
   }
 };
@@ -138,7 +138,7 @@ TEST(SynthHoi, MakesASplitTrainingSetOfTouchingHands) {
   SynthSet set;
   SynthHoiOptions& o = set.options;
   o.out_store = set.dir / "synth";
-  o.threads = 2;
+  o.run.threads = 2;
   const SynthHoiResult r = synth_hoi(o);
   EXPECT_EQ(r.written, 7u);
   ASSERT_FALSE(r.interrupted);
@@ -193,10 +193,10 @@ TEST(SynthHoi, SameStoreWhateverTheThreadCount) {
   SynthSet set;
   set.options.samples = 4;
   set.options.out_store = set.dir / "one";
-  set.options.threads = 1;
+  set.options.run.threads = 1;
   synth_hoi(set.options);
   set.options.out_store = set.dir / "two";
-  set.options.threads = 2;
+  set.options.run.threads = 2;
   synth_hoi(set.options);
   unsetenv("SOURCE_DATE_EPOCH");
   std::string out;
@@ -218,15 +218,15 @@ TEST(SynthHoi, ResumeAddsTheMissingSamplesAndPartsMergeToTheWhole) {
   o.samples = 3;
   synth_hoi(o);
   o.samples = 6;
-  o.resume = true;
+  o.run.resume = true;
   const SynthHoiResult resumed = synth_hoi(o);
   EXPECT_EQ(resumed.skipped, 3u);
   EXPECT_EQ(resumed.written, 3u);
   EXPECT_EQ(resumed.split.train + resumed.split.test, whole.split.train + whole.split.test);
-  o.resume = false;
+  o.run.resume = false;
   MergeOptions merge;
   for (int i = 0; i < 2; ++i) {
-    o.part = Part{i, 2};
+    o.run.part = Part{i, 2};
     o.out_store = set.dir / ("part" + std::to_string(i));
     const SynthHoiResult r = synth_hoi(o);
     EXPECT_EQ(r.written + r.other_parts, 6u);

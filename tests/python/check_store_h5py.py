@@ -36,13 +36,14 @@ def main(store, expected_path):
     rows = {}
     files = [h5py.File(p, "r") for p in sorted(glob.glob(os.path.join(store, "shard-*.h5")))]
     for f in files:
-        assert f.attrs["freehoi_format"] == "freehoi-store-shard", "format attribute"
+        # Strings are fixed-length (store format 2): h5py gives them as bytes.
+        assert f.attrs["freehoi_format"] == b"freehoi-store-shard", "format attribute"
         for r, eid in enumerate(f["index/entity_id"][:]):
             rows[int(eid)] = (f, r)
     problems = 0
     for ent in expected:
         f, r = rows[int(ent["id"])]
-        names = list(f["index"].attrs["component_names"])
+        names = [n.decode() for n in f["index"].attrs["component_names"]]
         presence = int(f["index/presence"][r])
         for cname, want in ent["components"].items():
             if not presence >> names.index(cname) & 1:
@@ -60,6 +61,7 @@ def main(store, expected_path):
                         exp = exp.reshape((0,) + tuple(d for d in field["shape"][1:]))
                     ok = got.dtype == exp.dtype and got.shape == exp.shape and np.array_equal(got, exp)
                     unit = (g[field["name"]] if field["kind"] == "fixed" else g[field["name"]]["values"]).attrs.get("units")
+                    unit = unit.decode() if isinstance(unit, bytes) else unit
                     if field["unit"] and unit != field["unit"]:
                         print(ent["id"], cname, field["name"], "units attr", unit); problems += 1
                 else:

@@ -2,7 +2,8 @@
 however the entities are spread over stores and shards (a merged store against the store of
 one machine). h5py and numpy only, following docs/store-format.md.
 
-usage: compare_entities.py STORE_A[,STORE_A2...] STORE_B[,STORE_B2...] [--skip COMPONENT,...]
+usage: compare_entities.py STORE_A[,STORE_A2...] STORE_B[,STORE_B2...] [--skip WHAT,...]
+WHAT: a component, or a component's field (Provenance/command).
 Prints one JSON line: the entity count of each side and the first differences."""
 import glob
 import json
@@ -35,7 +36,7 @@ def entities(stores, skip):
                         continue
                     ids = comp["entity_id"][()]
                     for field, obj in comp.items():
-                        if field == "entity_id":
+                        if field == "entity_id" or name + "/" + field in skip:
                             continue
                         for i, b in zip(ids, rows(obj, len(ids))):
                             out.setdefault(int(i), {})[name + "/" + field] = b

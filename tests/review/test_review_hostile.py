@@ -12,6 +12,7 @@ every loop bounded):
 
 usage: test_review_hostile.py FREEHOI_BIN SOURCE_DIR WORK_DIR
 """
+import atexit
 import json
 import os
 import select
@@ -32,9 +33,20 @@ REQUEST_SECONDS = 10  # ReviewServerOptions::request_seconds
 MAX_CONNECTIONS = 64  # ReviewServerOptions::max_connections
 
 
+servers = []
+
+
+@atexit.register
+def kill_servers():  # a failed assertion leaves no server behind
+    for p in servers:
+        if p.poll() is None:
+            p.kill()
+
+
 def start(*args):
     p = subprocess.Popen([freehoi, "review", store, *args], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
+    servers.append(p)
     for _ in range(3):
         line = p.stdout.readline()
         if "http://" in line:
@@ -153,8 +165,8 @@ for s in extra:
         busy += 1
 assert busy >= 5, f"{busy} of {len(extra)} connections beyond the limit were told 503"
 t = time.monotonic()
-status, _ = get(port, samples)
-assert status == 503 and time.monotonic() - t < 3, status
+status, _ = get(port, samples)  # 503 at the limit (200 if a slot freed meanwhile): never a hang
+assert status in (503, 200) and time.monotonic() - t < 3, (status, time.monotonic() - t)
 
 # The slow connections are closed at their deadline; then everyone is served again.
 for s in slow:

@@ -181,7 +181,7 @@ stop_server(server)
 shards = sorted(os.listdir(os.path.join(store, "reviews")))
 assert shards == ["review-000000.h5", "review-000001.h5", "review-000002.h5"], shards
 with h5py.File(os.path.join(store, "reviews", shards[1]), "r") as f:
-    assert f.attrs["freehoi_format"] == "freehoi-review-shard"
+    assert f.attrs["freehoi_format"] == b"freehoi-review-shard"
     assert [str(x) for x in f["entity_id"][:]] == [chosen]
     assert list(f["verdict"][:]) == [1]
     assert f["note"][0].decode() == "grip looks right"

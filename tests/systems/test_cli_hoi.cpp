@@ -35,7 +35,7 @@ TEST(Cli, HandRenderAndEvaluate) {
   h.objects_store = dir / "objects";
   h.out_store = dir / "gt";
   h.hand = kHand;
-  h.progress = false;
+  h.run.progress = false;
   build_hoi_demo(h);
   h.out_store = dir / "pred";
   h.pose_noise_rad = 0.1;
@@ -94,12 +94,12 @@ TEST(Cli, HandRenderAndEvaluate) {
 
   // Several methods, one row each (Table 1's TOUCH / without TTA rows): each row is that
   // store's own evaluation; the ground truth against itself has MPVPE 0 and P-IoU 1.
-  ASSERT_EQ(test::run_command(kBin + " evaluate --no-progress --format json --pred " +
-                                  (dir / "pred") + " --name noisy --pred " + (dir / "gt") +
-                                  " --name truth --gt " + (dir / "gt") + " --out " +
-                                  (dir / "two.json"),
-                              &out),
-            0)
+  ASSERT_EQ(
+      test::run_command(kBin + " evaluate --no-progress --format json --pred " + (dir / "pred") +
+                            " --name noisy --pred " + (dir / "gt") + " --name truth --gt " +
+                            (dir / "gt") + " --out " + (dir / "two.json"),
+                        &out),
+      0)
       << out;
   std::ifstream two_file(dir / "two.json");
   const auto two = nlohmann::json::parse(two_file);
@@ -118,11 +118,11 @@ TEST(Cli, HandRenderAndEvaluate) {
       << out;
   EXPECT_NE(out.find("| noisy | 3 |"), std::string::npos) << out;
   EXPECT_NE(out.find("| truth | 3 | 1.000 |"), std::string::npos) << out;
-  EXPECT_NE(test::run_command(kBin + " evaluate --no-progress --pred " + (dir / "pred") +
-                                  " --pred " + (dir / "gt") + " --name one --gt " + (dir / "gt") +
-                                  " 2>&1",
-                              &out),
-            0);
+  EXPECT_NE(
+      test::run_command(kBin + " evaluate --no-progress --pred " + (dir / "pred") + " --pred " +
+                            (dir / "gt") + " --name one --gt " + (dir / "gt") + " 2>&1",
+                        &out),
+      0);
   EXPECT_NE(out.find("1 --name for 2 --pred"), std::string::npos) << out;
 }
 

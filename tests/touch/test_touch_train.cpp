@@ -59,13 +59,13 @@ class TouchTrain : public ::testing::Test {
       ImportMeshesOptions imp;
       imp.input_dir = d / "meshes";
       imp.store_dir = d / "objects";
-      imp.progress = false;
+      imp.run.progress = false;
       imp.sample.num_points = kPoints;
       if (import_meshes(imp).failed != 0) throw std::runtime_error("import of the spheres failed");
       HoiDemoOptions h;
       h.objects_store = d / "objects";
       h.out_store = d / "hoi";
-      h.progress = false;
+      h.run.progress = false;
       if (build_hoi_demo(h).written != 6u) throw std::runtime_error("the HOI demo wrote != 6");
     });
     return dir;
@@ -77,7 +77,7 @@ class TouchTrain : public ::testing::Test {
     g.model_run = run;
     g.captions_store = set() / "hoi";
     g.split = "all";
-    g.progress = false;
+    g.run.progress = false;
     return g;
   }
 
@@ -99,7 +99,7 @@ class TouchTrain : public ::testing::Test {
     o.batch = 3;
     o.lr = 3e-3;
     o.refiner_lr = 1e-4;  // at 3e-3 the refiner loses the diffusion's weights it starts from
-    o.progress = false;
+    o.run.progress = false;
     return o;
   }
 };
@@ -201,7 +201,7 @@ TEST_F(TouchTrain, TinySetIsLearned) {
   g.model_run = run / "run";
   g.captions_store = set() / "hoi";
   g.split = "all";
-  g.progress = false;
+  g.run.progress = false;
   g.tta = false;
   g.refiner = false;
   g.out_store = run / "generated-norefiner";
@@ -229,7 +229,7 @@ TEST_F(TouchTrain, TinySetIsLearned) {
   // near the targets; its lowering of PD and PV is tested on the bunny (test_refine_hand.cpp). The
   // contact CVAEs' maps are kept beside the computed ones.
   g.tta = true;
-  g.tta_iterations = 200;
+  g.tta_refinement.iterations = 200;
   g.out_store = run / "generated-tta";
   ASSERT_EQ(generate_store(g).written, 6u);
   StoreReader tta(g.out_store, component_catalog());
@@ -368,10 +368,10 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   cut.epochs = 3;
   cut.checkpoint_every = 4;
   cut.stop_after = 11;
-  cut.threads = 2;
+  cut.run.threads = 2;
   const TouchTrainResult b1 = train_touch(cut);
   EXPECT_FALSE(b1.finished);
-  cut.resume = true;
+  cut.run.resume = true;
   cut.epochs = 99;  // not in `given`: a resumed run keeps its own settings
   cut.stop_after = 9;
   const TouchTrainResult b2 = train_touch(cut);
@@ -410,10 +410,11 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
     g.captions_store = set() / "hoi";
     g.split = "all";
     g.samples = 2;
-    g.tta_iterations = 5;  // cheap under the sanitizers; TinySetIsLearned runs the paper's 500
-    g.threads = threads;
+    g.tta_refinement.iterations =
+        5;  // cheap under the sanitizers; TinySetIsLearned runs the paper's 500
+    g.run.threads = threads;
     g.out_store = run / ("gen" + std::to_string(threads));
-    g.progress = false;
+    g.run.progress = false;
     const GenerateResult gr = generate_store(g);
     ASSERT_EQ(gr.written, 12u);
     EXPECT_TRUE(gr.refined);  // the run trained its refiner
@@ -437,7 +438,7 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
     g.objects_store = set() / "objects";
     g.text = "press the ball with the index pad";
     g.out_store = run / "gen-text";
-    g.progress = false;
+    g.run.progress = false;
     ASSERT_EQ(generate_store(g).written, 2u);
     StoreReader r(g.out_store, component_catalog());
     for (EntityId id : r.ids()) {
@@ -470,7 +471,7 @@ TEST_F(TouchTrain, CorruptCheckpointIsAClearError) {
   in >> name;
   const std::string model = run / ("run/checkpoints/" + name + "/model.pt");
   fs::resize_file(model, fs::file_size(model) / 2);
-  o.resume = true;
+  o.run.resume = true;
   try {
     train_touch(o);
     FAIL() << "a truncated checkpoint was accepted";
@@ -513,14 +514,14 @@ TEST_F(TouchTrain, FlippedCheckpointBytesAndChangedSettingsAreRefused) {
   };
   auto resume = [&] {
     auto r = o;
-    r.resume = true;
+    r.run.resume = true;
     train_touch(r);
   };
   auto generate = [&] {
     GenerateOptions g = every_sample(run / "run");
     g.out_store = run / "gen";
     g.samples = 1;
-    g.tta_iterations = 1;
+    g.tta_refinement.iterations = 1;
     fs::remove_all(g.out_store);
     generate_store(g);
   };
@@ -541,7 +542,7 @@ TEST_F(TouchTrain, FlippedCheckpointBytesAndChangedSettingsAreRefused) {
 
   // Settings given again on --resume: the same value is fine, another is refused by name.
   auto again = o;
-  again.resume = true;
+  again.run.resume = true;
   again.epochs = 1;
   again.given = {"epochs", "model/latent", "data"};
   EXPECT_NO_THROW(train_touch(again));
@@ -615,7 +616,7 @@ TEST_F(TouchTrain, RefinerStageTrainsOnlyTheRefinerFromTheFrozenDiffusion) {
     g.tta = false;
     g.refiner = refiner;
     g.out_store = run / out;
-    g.progress = false;
+    g.run.progress = false;
     const GenerateResult res = generate_store(g);
     EXPECT_EQ(res.written, 6u);
     std::vector<ManoParams> hands;
@@ -680,7 +681,7 @@ TEST_F(TouchTrain, TextFeaturesFromOutsideTrainTheProjectionAndDriveGeneration) 
   auto o = tiny(run / "run");
   o.text_features = run / "text.h5";
   o.epochs = 2;
-  o.resume = true;  // on a new run folder, as a requeued job starts: a fresh run
+  o.run.resume = true;  // on a new run folder, as a requeued job starts: a fresh run
   testing::internal::CaptureStderr();
   const TouchTrainResult r = train_touch(o);
   const std::string err = testing::internal::GetCapturedStderr();
@@ -822,7 +823,7 @@ TEST_F(TouchTrain, TableOneBaselinesRunFromTheSameCode) {
   ASSERT_TRUE(train_touch(o).finished);
 
   GenerateOptions g = every_sample(run / "run");
-  g.tta_iterations = 40;
+  g.tta_refinement.iterations = 40;
   g.baseline = "contactgen";
   g.out_store = run / "contactgen";
   ASSERT_EQ(generate_store(g).written, 6u);

@@ -104,9 +104,9 @@ TEST(ReviewShards, H5pyReadsThemWithTheDocumentedLayout) {
   std::ofstream(script)
       << "import h5py, sys\n"
          "f = h5py.File(sys.argv[1], 'r')\n"
-         "assert f.attrs['freehoi_format'] == 'freehoi-review-shard'\n"
-         "assert int(f.attrs['format_version']) == 1\n"
-         "assert list(f['verdict'].attrs['values']) == ['none', 'accepted', 'rejected']\n"
+         "assert f.attrs['freehoi_format'] == b'freehoi-review-shard'\n"
+         "assert int(f.attrs['format_version']) == 2\n"
+         "assert list(f['verdict'].attrs['values']) == [b'none', b'accepted', b'rejected']\n"
          "print(int(f['entity_id'][0]), int(f['verdict'][0]), "
          "int(f['time_unix_s'][0]), f['note'][0].decode())\n";
   std::string out;

@@ -146,7 +146,7 @@ TEST(Evaluate, TableValuesAreExactOnConstructedStores) {
   o.prediction_store = dir / "pred";
   o.ground_truth_store = dir / "gt";
   o.method = "test";
-  o.progress = false;
+  o.run.progress = false;
   const EvaluationReport r = evaluate_stores(o);
   EXPECT_EQ(r.predictions, 7u);
   EXPECT_EQ(r.matched, 6u);
@@ -233,7 +233,7 @@ TEST(HoiDemo, SameStoreForOneAndTwoThreads) {
   ImportMeshesOptions imp;
   imp.input_dir = dir / "meshes";
   imp.store_dir = dir / "objects";
-  imp.progress = false;
+  imp.run.progress = false;
   imp.sample.num_points = 1000;
   ASSERT_EQ(import_meshes(imp).failed, 0u);
   setenv("SOURCE_DATE_EPOCH", "1700000000", 1);  // Provenance times equal too
@@ -242,8 +242,8 @@ TEST(HoiDemo, SameStoreForOneAndTwoThreads) {
     h.objects_store = dir / "objects";
     h.out_store = dir / ("hoi" + std::to_string(threads));
     h.hand = kHand;
-    h.threads = threads;
-    h.progress = false;
+    h.run.threads = threads;
+    h.run.progress = false;
     const HoiDemoResult r = build_hoi_demo(h);
     EXPECT_EQ(r.written, 6u);
     EXPECT_EQ(r.failed, 0u);

@@ -188,7 +188,7 @@ TEST(MeshImport, RunGoesOnPastBadFilesAndExportRoundTrips) {
   ImportMeshesOptions o;
   o.input_dir = dir / "in";
   o.store_dir = dir / "store";
-  o.progress = false;
+  o.run.progress = false;
   const auto res = import_meshes(o);
   EXPECT_EQ(res.found, 4u);
   EXPECT_EQ(res.written, 4u);

@@ -229,7 +229,7 @@ TEST(CameraAlignment, TheFocalStartedRightStaysNearIt) {
   o.image = &sc.image;
   o.depth = &sc.depth;
   o.mesh = &sc.cat;
-  // At the old step of 0.01 (log f) the focal ended 0.87 % long here (2026-12-21).
+  // At a step of 0.01 (log f) the focal ended 0.87 % long here.
   const CameraAlignmentResult r = align_camera(sc.obj.points, o, init, {});
   std::printf("focal / true focal %.4f\n", r.pose.focal_px / sc.truth.focal_px);
   EXPECT_NEAR(r.pose.focal_px / sc.truth.focal_px, 1.0, 0.005);

@@ -127,7 +127,7 @@ TEST(SplitStore, CopiesTheStoreWithSplitsAndKeepsFailures) {
   SplitStoreOptions o;
   o.input_store = dir / "in";
   o.output_store = dir / "out";
-  o.progress = false;
+  o.run.progress = false;
   const SplitStoreResult r = split_store(o);
   EXPECT_EQ(r.test, 8u);
   EXPECT_EQ(r.train, 30u);
@@ -166,12 +166,14 @@ TEST(SplitStore, TheCommandsShardLimitsReachTheWriter) {
   SplitStoreOptions o;
   o.input_store = dir / "in";
   o.output_store = dir / "api";
-  o.progress = false;
-  o.write.shard_bytes = static_cast<std::size_t>(0.001 * (1 << 20));
+  o.run.progress = false;
+  o.run.write.shard_bytes = static_cast<std::size_t>(0.001 * (1 << 20));
   split_store(o);
   const std::size_t api_shards = StoreReader(dir / "api", component_catalog()).shards();
   EXPECT_GT(api_shards, 1u);
-  EXPECT_EQ(StoreReader(dir / "by-size", component_catalog()).shards(), api_shards);
+  // The command's entities carry its settings in Provenance too (about 1 KB more each), so its
+  // shards close sooner than the library call's; without the limit there would be one.
+  EXPECT_GE(StoreReader(dir / "by-size", component_catalog()).shards(), api_shards);
   EXPECT_EQ(StoreReader(dir / "by-size", component_catalog()).entities(), 38u);
 }
 

@@ -1,0 +1,82 @@
+// freehoi generate --model RUN --out STORE: hands for objects and captions (graphs/generate.hpp).
+#include "graphs/generate.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "cli/command.hpp"
+#include "cli/run_flags.hpp"
+
+namespace freehoi {
+namespace {
+
+class Generate : public Command {
+ public:
+  std::string name() const override { return "generate"; }
+  std::string help() const override {
+    return "hands for objects and captions with a trained TOUCH run: contact maps from the "
+           "CVAEs, then DDPM sampling of the diffusion transformer, the refiner's pass (when "
+           "the run trained it), then test-time adaptation; the hands get contact maps and part "
+           "contacts, ready for `freehoi evaluate`";
+  }
+  void add_flags(CLI::App& c) override {
+    require(c.add_option("--model", o_.model_run, "run directory of `freehoi train`"),
+            "/model_run");
+    c.add_option("--checkpoint", o_.checkpoint, "a folder of RUN/checkpoints (\"\": RUN/latest)");
+    c.add_option("--captions", o_.captions_store,
+                 "store of samples (ObjectPoints, Captions): their objects and captions");
+    c.add_option("--split", o_.split, "with --captions: train, test or all")
+        ->check(CLI::IsMember({"train", "test", "all"}));
+    c.add_option("--objects", o_.objects_store, "or: a store of objects (ObjectPoints) ...");
+    c.add_option("--text", o_.text, "... and one caption for all of them");
+    c.add_option("--text-features", o_.text_features,
+                 "for a run trained with --text-features: the same kind of file, with rows for "
+                 "the --captions store's samples");
+    c.add_option("--samples", o_.samples, "generations per input");
+    c.add_flag("!--no-refiner", o_.refiner,
+               "leave out the refiner's pass (Table 1's \"w/o refiner\" row)");
+    c.add_flag("!--no-tta", o_.tta,
+               "no test-time adaptation (by default each hand's pose is optimised against L_phy "
+               "+ 10 L_cyc towards the contact CVAEs' maps)");
+    c.add_option("--baseline", o_.baseline,
+                 "contactgen: Table 1's ContactGen-style contact-only baseline from the same "
+                 "run: the contact CVAEs' maps, the hand placed on them by rigid ICP from 96 "
+                 "start rotations, then optimised (pose, rotation and translation) against L_phy "
+                 "+ 10 L_cyc towards the maps; no diffusion, no refiner, no separate TTA. Not "
+                 "ContactGen itself")
+        ->check(CLI::IsMember({"contactgen"}));
+    c.add_option("--tta-iterations", o_.tta_refinement.iterations,
+                 "test-time adaptation iterations (Adam)");
+    require(c.add_option("--out", o_.out_store, "store to write"), "/out_store");
+    c.add_option("--seed", o_.seed, "seed");
+    c.add_option("--hand", o_.hand, "hand model");
+    add_run_flags(c, o_.run, kRunFlags);
+  }
+  int run() override {
+    const GenerateResult r = generate_store(o_);
+    if (o_.baseline == "contactgen")
+      std::printf(
+          "generate: %zu samples written (%zu failed) to %s; ContactGen-style baseline: the "
+          "contact maps, the hand placed on them and optimised (no diffusion, no refiner)\n",
+          r.written, r.failed, o_.out_store.c_str());
+    else
+      std::printf(
+          "generate: %zu samples written (%zu failed) to %s; refiner %s, test-time adaptation "
+          "%s\n",
+          r.written, r.failed, o_.out_store.c_str(),
+          r.refined ? "applied" : (o_.refiner ? "not trained in this run" : "off"),
+          o_.tta ? "on" : "off");
+    return r.interrupted ? kExitInterrupted : 0;
+  }
+  CommandSettings* settings() override { return &settings_; }
+
+ private:
+  GenerateOptions o_;
+  SettingsOf<GenerateOptions> settings_{o_, "/out_store"};
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_generate_command() { return std::make_unique<Generate>(); }
+
+}  // namespace freehoi
