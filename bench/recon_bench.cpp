@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
   }
   fs::remove_all(dir);
   SyntheticDatasetOptions syn;
+  syn.inputs = input_profile("oracle");  // the baseline figures: exact inputs
   syn.out_dir = dir + "/clips";
   syn.clips = n;
   syn.mesh_files = open_clip_meshes();
@@ -78,17 +79,17 @@ int main(int argc, char** argv) {
   con.input_dir = syn.out_dir;
   con.store_dir = dir + "/con";
   con.masks = "files";
-  con.progress = false;
+  con.run.progress = false;
   const std::size_t paired = construct(con).paired;
   // The setup's files (3,000 PNGs, videos, the store) on disk before the first timed run. The
   // first 1-thread run after the setup took 101-103 s of CPU against 81 s for the others, in
-  // two runs of this bench (2026-12-21, the same results to the digit), with synth-clips and
+  // two runs of this bench (the same results to the digit), with synth-clips and
   // construct in this process or in a child; with this sync, 80.9 s.
   sync();
   ReconstructOptions o;
   o.construct_store = con.store_dir;
   use_synthetic_clip_adapters(o, syn.out_dir);
-  o.progress = false;
+  o.run.progress = false;
   std::map<int, std::vector<double>> seconds;  // threads -> wall time of each pair's run
   std::map<int, std::vector<double>> cpu;      // threads -> CPU time of each pair's run
   std::vector<double> speedups;                // per pair: 1-thread / 2-thread
@@ -96,7 +97,7 @@ int main(int argc, char** argv) {
   for (int pair = 0; pair < pairs; ++pair) {
     const int first = pair % 2 == 0 ? 1 : 2;
     for (int threads : {first, 3 - first}) {
-      o.threads = threads;
+      o.run.threads = threads;
       o.store_dir = dir + "/rec" + std::to_string(threads);
       fs::remove_all(o.store_dir);
       const auto t0 = std::chrono::steady_clock::now();

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1], dir = argv[2];
   if (cmd == "make") {
     SyntheticDatasetOptions o;
+    o.inputs = input_profile("oracle");  // the baseline figures: exact inputs
     o.out_dir = dir;
     o.mesh_files = {"data/open/meshes/bunny_viz.ply", "data/open/meshes/cat.3ds"};
     o.background_files = {"data/open/images/building.jpg", "data/open/images/home.jpg",
@@ -88,7 +89,7 @@ int main(int argc, char** argv) {
       char name[32];
       std::snprintf(name, sizeof name, "/%05d_object_amodal.png", r.hoi_frame);
       iou += mask_iou(r.inpaint_mask > 0,
-                      cv::imread(dir + "/masks/" + id + name, cv::IMREAD_GRAYSCALE) > 0);
+                      cv::imread(dir + "/gt/masks/" + id + name, cv::IMREAD_GRAYSCALE) > 0);
     }
     std::printf(
         "{\"bench\":\"split\",\"clips\":%d,\"decode_s\":%f,\"masks_s\":%f,\"period_s\":%f,"
@@ -122,7 +123,8 @@ int main(int argc, char** argv) {
             if (!m.has_box(t, kind).value_or(false)) continue;
             char name[32];
             std::snprintf(name, sizeof name, "/%05d_%s.png", t, k == 0 ? "hand" : "object");
-            const cv::Mat truth = cv::imread(dir + "/masks/" + id + name, cv::IMREAD_GRAYSCALE) > 0;
+            const cv::Mat truth =
+                cv::imread(dir + "/gt/masks/" + id + name, cv::IMREAD_GRAYSCALE) > 0;
             const double v = mask_iou(m.get(t, kind) > 0, truth);
             iou[k][0] += v, count[k][0] += 1;
             if (meet) iou[k][1] += v, count[k][1] += 1, clip_iou[k] += v, clip_n[k] += 1;
@@ -182,8 +184,8 @@ int main(int argc, char** argv) {
     o.input_dir = input;
     o.store_dir = input + "-store-" + std::to_string(threads);
     fs::remove_all(o.store_dir);
-    o.threads = threads;
-    o.progress = false;
+    o.run.threads = threads;
+    o.run.progress = false;
     if (const char* m = std::getenv("FREEHOI_BENCH_MASKS")) o.masks = m;
     const auto t = Clock::now();
     const ConstructResult r = construct(o);

@@ -1,6 +1,8 @@
 #include "systems/synth/adapter_files.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +11,7 @@
 
 #include "systems/hand/hand_transform.hpp"
 #include "systems/recon/instantmesh_frame.hpp"
+#include "systems/synth/input_profile.hpp"
 
 namespace freehoi {
 
@@ -46,13 +49,17 @@ Eigen::Matrix3d turn(std::mt19937_64& rng, double deg) {
 
 nlohmann::json write_adapter_files(const std::string& out, const std::string& id,
                                    const SyntheticClip& clip, const HandModel& model,
-                                   const AdapterNoise& noise, std::uint64_t seed) {
+                                   const AdapterNoise& noise, const InputProfile& profile,
+                                   std::uint64_t seed) {
   std::mt19937_64 rng(seed * 7919 + 17);
+  std::mt19937_64 input_rng(seed * 104729 + 3);  // the profile's errors: their own stream
   nlohmann::json gt;
-  // The mesh in the canonical frame: c = s Q (p - centre), p in the rest frame.
-  const ObjectMesh& o = clip.object;
-  const Eigen::RowVector3f lo = o.vertices.colwise().minCoeff(),
-                           hi = o.vertices.colwise().maxCoeff();
+  // The mesh in the canonical frame: c = s Q (p - centre), p in the rest frame, with centre and
+  // s those of the true mesh (the truth relates the file to the clip through them).
+  const ObjectMesh o = image_to_3d_mesh(clip.object, clip.frames.front(), clip.depth.front(),
+                                        clip.cameras.front(), profile, input_rng);
+  const Eigen::RowVector3f lo = clip.object.vertices.colwise().minCoeff(),
+                           hi = clip.object.vertices.colwise().maxCoeff();
   const Eigen::Vector3d centre = (0.5f * (lo + hi)).cast<double>().transpose();
   const double radius = 0.5 * (hi - lo).norm();
   std::uniform_real_distribution<double> u(0.8, 1.2);
@@ -83,27 +90,38 @@ nlohmann::json write_adapter_files(const std::string& out, const std::string& id
 
   nlohmann::json cams = nlohmann::json::array(), hamer = nlohmann::json::array();
   fs::create_directories(out + "/openpose/" + id);
-  fs::create_directories(out + "/depth/" + id);
+  if (profile.depth == "metric") fs::create_directories(out + "/depth/" + id);
+  if (profile.depth == "relative") fs::create_directories(out + "/depth-relative/" + id);
   std::normal_distribution<double> px(0, noise.keypoint_px);
   std::normal_distribution<double> n(0, 1);
   for (std::size_t t = 0; t < clip.frames.size(); ++t) {
     const PinholeCamera& cam = clip.cameras[t];
     cams.push_back({{"R", matrix_json(cam.R)}, {"t", {cam.t.x(), cam.t.y(), cam.t.z()}}});
     char name[96];
-    // Depth, millimetres.
-    cv::Mat mm;
-    clip.depth[t].convertTo(mm, CV_16U, 1000.0);
-    std::snprintf(name, sizeof name, "/depth/%s/%05zu.png", id.c_str(), t);
-    cv::imwrite(out + name, mm);
+    if (profile.depth == "metric") {  // millimetres
+      cv::Mat mm;
+      clip.depth[t].convertTo(mm, CV_16U, 1000.0);
+      std::snprintf(name, sizeof name, "/depth/%s/%05zu.png", id.c_str(), t);
+      cv::imwrite(out + name, mm);
+    } else if (profile.depth == "relative") {
+      std::snprintf(name, sizeof name, "/depth-relative/%s/%05zu.png", id.c_str(), t);
+      cv::imwrite(out + name, monocular_depth(clip.depth[t], profile, input_rng));
+    }
     if (cv::countNonZero(clip.hand_masks[t]) == 0) continue;
     // OpenPose: the true keypoints, projected, with pixel noise.
     const HandPose truth = pose_hand(model, clip.hand[t]);
     nlohmann::json k = nlohmann::json::array();
+    const std::array<bool, 21>& hidden = clip.joint_hidden[t];
     for (int j = 0; j < 21; ++j) {
       const Eigen::Vector2d p = cam.project(truth.joints.row(j).cast<double>().transpose());
-      k.push_back(p.x() + px(rng));
-      k.push_back(p.y() + px(rng));
-      k.push_back(0.9);
+      // A detector guesses a hidden joint from the rest of the hand: further off, less sure.
+      const double spread = hidden[static_cast<std::size_t>(j)]
+                                ? noise.hidden_keypoint_px / std::max(noise.keypoint_px, 1e-9)
+                                : 1.0;
+      k.push_back(p.x() + spread * px(rng));
+      k.push_back(p.y() + spread * px(rng));
+      k.push_back(hidden[static_cast<std::size_t>(j)] ? noise.hidden_confidence
+                                                      : noise.visible_confidence);
     }
     std::snprintf(name, sizeof name, "/openpose/%s/%s_%012zu_keypoints.json", id.c_str(),
                   id.c_str(), t);
@@ -124,26 +142,55 @@ nlohmann::json write_adapter_files(const std::string& out, const std::string& id
       pose.push_back(matrix_json(R));
     }
     const Eigen::Matrix3d G = turn(rng, noise.joint_deg) * rotation_of(h.global_rot.data());
-    set_axis_angle(h.global_rot.data(), G);
+    // The realistic profile's global orientation error: about the wrist (joint 0).
+    const Eigen::Vector3d wrist_before =
+        pose_hand(model, h).joints.row(0).cast<double>().transpose();
+    const Eigen::Matrix3d Gp = profile.hamer_orient_deg > 0
+                                   ? turn(input_rng, std::abs(std::normal_distribution<double>(
+                                                         0, profile.hamer_orient_deg)(input_rng))) *
+                                         G
+                                   : G;
+    set_axis_angle(h.global_rot.data(), Gp);
+    {  // turning the global rotation turns the hand about the model's origin: keep the wrist
+      const Eigen::Vector3d wrist_after =
+          pose_hand(model, h).joints.row(0).cast<double>().transpose();
+      for (int c = 0; c < 3; ++c)
+        h.transl[static_cast<std::size_t>(c)] +=
+            static_cast<float>(wrist_before[c] - wrist_after[c]);
+    }
     Eigen::Vector3d dir(n(rng), n(rng), n(rng));
     dir = dir.norm() > 0 ? dir.normalized() : Eigen::Vector3d::UnitX();
     for (int c = 0; c < 3; ++c)
       h.transl[static_cast<std::size_t>(c)] += static_cast<float>(noise.transl_m * dir[c]);
+    if (profile.hamer_prior_betas) h.beta.fill(0.0f);
+    // Depth along the ray through the wrist off by a fraction; then HaMeR's crop focal, with the
+    // hand moved along z so that its wrist projects where it did through the true focal.
+    const Eigen::Vector3d wrist = pose_hand(model, h).joints.row(0).cast<double>().transpose();
+    const double depth_factor =
+        profile.hamer_depth_sd > 0
+            ? 1 + std::normal_distribution<double>(0, profile.hamer_depth_sd)(input_rng)
+            : 1.0;
+    const double focal =
+        profile.hamer_crop_focal ? 5000.0 / 256.0 * std::max(cam.width, cam.height) : cam.fx;
+    Eigen::Vector3d shift = (depth_factor - 1) * wrist;
+    shift.z() += depth_factor * wrist.z() * (focal / cam.fx - 1);
+    for (int c = 0; c < 3; ++c)
+      h.transl[static_cast<std::size_t>(c)] += static_cast<float>(shift[c]);
     const HandPose seen = pose_hand(model, h);  // camera frame
     nlohmann::json kp = nlohmann::json::array();
     double x1 = 1e9, y1 = 1e9, x2 = -1e9, y2 = -1e9;
     for (int j = 0; j < 21; ++j) {
       const Eigen::Vector3d p = seen.joints.row(j).cast<double>().transpose();
-      const double x = cam.fx * p.x() / p.z() + cam.cx, y = cam.fy * p.y() / p.z() + cam.cy;
+      const double x = focal * p.x() / p.z() + cam.cx, y = focal * p.y() / p.z() + cam.cy;
       kp.push_back({x, y});
       x1 = std::min(x1, x), y1 = std::min(y1, y), x2 = std::max(x2, x), y2 = std::max(y2, y);
     }
     hamer.push_back({{"frame", t},
-                     {"global_orient", {matrix_json(G)}},
+                     {"global_orient", {matrix_json(Gp)}},
                      {"hand_pose", pose},
                      {"betas", h.beta},
                      {"pred_cam_t_full", h.transl},
-                     {"scaled_focal_length", cam.fx},
+                     {"scaled_focal_length", focal},
                      {"is_right", model.side == HandSide::kRight ? 1 : 0},
                      {"pred_keypoints_2d", kp},
                      {"box", {x1, y1, x2, y2}},

@@ -158,14 +158,16 @@ RecoveryTable recovery_table(const std::string& store_dir, const std::string& cl
     t.samples.push_back(recovery_of(e, clips_dir, model));
     t.video_ids.push_back(e.find<ClipMeta>() ? e.find<ClipMeta>()->video_id : std::to_string(id));
   }
+  for (const Recovery& r : t.samples) t.silent_failures += is_silent_failure(r);
+  // The hand relative to the object (what a sample stores) first, the camera frame beside it.
   const std::vector<std::pair<std::string, double Recovery::*>> fields = {
+      {"mpvpe_object_mm", &Recovery::mpvpe_object_mm},
+      {"mpvpe_mm", &Recovery::mpvpe_mm},
       {"elevation_err_deg", &Recovery::elevation_err_deg},
       {"rotation_err_deg", &Recovery::rotation_err_deg},
       {"translation_err_pct", &Recovery::translation_err},
       {"scale_err", &Recovery::scale_err},
-      {"mpvpe_mm", &Recovery::mpvpe_mm},
       {"mpvpe_init_mm", &Recovery::mpvpe_init_mm},
-      {"mpvpe_object_mm", &Recovery::mpvpe_object_mm},
       {"mpvpe_centred_mm", &Recovery::mpvpe_centred_mm},
       {"contact_iou", &Recovery::contact_iou},
       {"contact_iou_truth", &Recovery::contact_iou_truth},
@@ -186,10 +188,26 @@ RecoveryTable recovery_table(const std::string& store_dir, const std::string& cl
   return t;
 }
 
+bool is_silent_failure(const Recovery& r) {
+  return r.rotation_err_deg > kSilentRotationDeg || r.mpvpe_object_mm > kSilentObjectMpvpeMm;
+}
+
+double RecoveryTable::silent_failure_share() const {
+  return samples.empty()
+             ? 0.0
+             : static_cast<double>(silent_failures) / static_cast<double>(samples.size());
+}
+
 std::string RecoveryTable::markdown() const {
   std::string s = "| figure (" + std::to_string(samples.size()) + " reconstructed, " +
                   std::to_string(failed) + " failed) | mean | median |\n|---|---:|---:|\n";
-  char line[160];
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "| silent failures (accepted, rotation > %.0f deg or object-frame MPVPE > %.0f "
+                "mm) | %zu | %.1f %% |\n",
+                kSilentRotationDeg, kSilentObjectMpvpeMm, silent_failures,
+                100 * silent_failure_share());
+  s += line;
   for (const auto& [name, mm] : summary) {
     std::snprintf(line, sizeof line, "| %s | %.3f | %.3f |\n", name.c_str(), mm.first, mm.second);
     s += line;
@@ -198,7 +216,10 @@ std::string RecoveryTable::markdown() const {
 }
 
 nlohmann::json RecoveryTable::json() const {
-  nlohmann::json j{{"reconstructed", samples.size()}, {"failed", failed}};
+  nlohmann::json j{{"reconstructed", samples.size()},
+                   {"failed", failed},
+                   {"silent_failures", silent_failures},
+                   {"silent_failure_share", silent_failure_share()}};
   for (const auto& [name, mm] : summary)
     j["summary"][name] = {{"mean", mm.first}, {"median", mm.second}};
   j["samples"] = nlohmann::json::array();
@@ -216,7 +237,8 @@ nlohmann::json RecoveryTable::json() const {
                             {"contact_iou", r.contact_iou},
                             {"contact_iou_truth", r.contact_iou_truth},
                             {"pd_cm", r.pd_cm},
-                            {"pv_cm3", r.pv_cm3}});
+                            {"pv_cm3", r.pv_cm3},
+                            {"silent_failure", is_silent_failure(r)}});
   }
   return j;
 }

@@ -54,12 +54,21 @@ HandErrors hand_errors(const PointsXf& estimate_m, const PointsXf& truth_m,
 Recovery recovery_of(const EntityRecord& sample, const std::string& clips_dir,
                      const HandModel& model);
 
+// A silent failure: a sample the quality gate accepted whose camera is more than 15 degrees off
+// or whose hand is more than 30 mm off relative to the object: what the dataset stores is
+// wrong and nothing says so.
+constexpr double kSilentRotationDeg = 15;
+constexpr double kSilentObjectMpvpeMm = 30;
+bool is_silent_failure(const Recovery& r);
+
 // The recovery table of a reconstructed store: every sample without a Failure measured
-// against clips_dir's ground truth; per figure the mean and median.
+// against clips_dir's ground truth; per figure the mean and median, the object frame first.
 struct RecoveryTable {
   std::vector<std::string> video_ids;  // the samples measured
   std::vector<Recovery> samples;
-  std::size_t failed = 0;  // samples with a Failure (not measured)
+  std::size_t failed = 0;               // samples with a Failure (not measured)
+  std::size_t silent_failures = 0;      // accepted samples that are silent failures (above)
+  double silent_failure_share() const;  // of the accepted samples, 0..1
   // name -> (mean, median), names as Recovery's fields (translation in per cent)
   std::vector<std::pair<std::string, std::pair<double, double>>> summary;
   std::string markdown() const;

@@ -1,15 +1,19 @@
 #include "systems/synth/synthetic_clip.hpp"
 
 #include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <random>
 
+#include "engine/settings.hpp"
 #include "systems/data/data_dir.hpp"
 #include "systems/hand/hand_transform.hpp"
 #include "systems/hand/scripted_placement.hpp"
@@ -19,6 +23,7 @@
 #include "systems/mesh/solid_grid.hpp"
 #include "systems/render/rasterizer.hpp"
 #include "systems/synth/adapter_files.hpp"
+#include "systems/synth/input_profile.hpp"
 #include "systems/video/annotations.hpp"
 
 namespace freehoi {
@@ -235,6 +240,24 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
     clip.hand_masks.push_back((both.mesh_index == 1));
     clip.object_masks.push_back((both.mesh_index == 0));
     clip.object_amodal.push_back(alone.mask.clone());
+    // Joints the camera cannot see: the surface at the joint's pixel is the object's (mesh 0)
+    // or the table's (mesh 2) and nearer than the joint by more than 5 mm (a joint lies under
+    // the skin, so the hand's own surface is not counted), or the joint is outside the image.
+    std::array<bool, 21> hidden{};
+    for (int j = 0; j < 21; ++j) {
+      const Eigen::Vector3d X = pose.joints.row(j).cast<double>().transpose();
+      const double z = (cam.R * X + cam.t).z();
+      const Eigen::Vector2d p = cam.project(X);
+      const int u = static_cast<int>(std::lround(p.x())), v = static_cast<int>(std::lround(p.y()));
+      if (z <= 0 || u < 0 || v < 0 || u >= s.width || v >= s.height) {
+        hidden[static_cast<std::size_t>(j)] = true;
+        continue;
+      }
+      const int m = both.mesh_index.at<std::int16_t>(v, u);
+      hidden[static_cast<std::size_t>(j)] =
+          (m == 0 || m == 2) && both.depth.at<float>(v, u) < z - 5e-3;
+    }
+    clip.joint_hidden.push_back(hidden);
     // Ground-truth contact: some hand vertex within 2 mm of the (moved) object's surface,
     // queried in the object's own frame.
     bool touching = false;
@@ -294,26 +317,44 @@ std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& 
     s.action = actions[static_cast<std::size_t>(i) % actions.size()];
     s.seed = o.clip.seed * 1000003 + static_cast<std::uint64_t>(i);
     const std::size_t m = (static_cast<std::size_t>(i) / actions.size()) % meshes.size();
-    const SyntheticClip clip =
+    SyntheticClip clip =
         render_synthetic_clip(meshes[m], nouns[m], model,
                               backgrounds[static_cast<std::size_t>(i) % backgrounds.size()], s);
+    // What the camera and the segmenter would have given (input_profile.hpp; the oracle's
+    // profile leaves both as rendered). The truth's masks go to gt/masks/.
+    std::mt19937_64 input_rng(s.seed * 15485863 + 11);
+    const double gain = o.inputs.exposure_sd > 0
+                            ? std::max(0.3, 1 + std::normal_distribution<double>(
+                                                    0, o.inputs.exposure_sd)(input_rng))
+                            : 1.0;
+    std::vector<cv::Mat> seen_hand = clip.hand_masks, seen_object = clip.object_masks;
+    for (std::size_t t = 0; t < clip.frames.size(); ++t) {
+      if (gain != 1.0 || o.inputs.blur_px > 0 || o.inputs.noise_level > 0)
+        clip.frames[t] = camera_frame(clip.frames[t], gain, o.inputs, input_rng);
+      seen_hand[t] = seen_hand[t].clone(), seen_object[t] = seen_object[t].clone();
+      segmenter_masks(seen_hand[t], seen_object[t], o.inputs, input_rng);
+    }
     const std::string video = o.out_dir + "/videos/" + id + o.video_extension;
     cv::VideoWriter w(video, cv::CAP_FFMPEG, fourcc, s.fps, {s.width, s.height});
     if (!w.isOpened())
       throw std::runtime_error("cannot write " + video + " with OpenCV's FFmpeg backend");
     for (const auto& f : clip.frames) w.write(f);
     w.release();
-    const std::string mdir = o.out_dir + "/masks/" + id;
+    const std::string mdir = o.out_dir + "/masks/" + id, tdir = o.out_dir + "/gt/masks/" + id;
     fs::create_directories(mdir);
+    fs::create_directories(tdir);
     nlohmann::json frames = nlohmann::json::array();
     for (int t = 0; t < s.frames; ++t) {
+      const auto f = static_cast<std::size_t>(t);
       char name[48];
       std::snprintf(name, sizeof name, "/%05d_hand.png", t);
-      cv::imwrite(mdir + name, clip.hand_masks[static_cast<std::size_t>(t)]);
+      cv::imwrite(mdir + name, seen_hand[f]);
+      cv::imwrite(tdir + name, clip.hand_masks[f]);
       std::snprintf(name, sizeof name, "/%05d_object.png", t);
-      cv::imwrite(mdir + name, clip.object_masks[static_cast<std::size_t>(t)]);
+      cv::imwrite(mdir + name, seen_object[f]);
+      cv::imwrite(tdir + name, clip.object_masks[f]);
       std::snprintf(name, sizeof name, "/%05d_object_amodal.png", t);
-      cv::imwrite(mdir + name, clip.object_amodal[static_cast<std::size_t>(t)]);
+      cv::imwrite(tdir + name, clip.object_amodal[f]);
       const auto& af = clip.boxes.frames[static_cast<std::size_t>(t)];
       nlohmann::json labs = nlohmann::json::array();
       for (const auto& b : af.boxes)
@@ -363,13 +404,20 @@ std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& 
            {"hand_pose", h.hand_pose},
            {"global_rot", h.global_rot},
            {"transl", h.transl},
-           {"beta", h.beta}});
+           {"beta", h.beta},
+           {"joints_hidden", clip.joint_hidden[static_cast<std::size_t>(t)]}});
     }
     gt["per_frame"] = per;
     gt["camera_jitter_deg"] = s.camera_jitter_deg;
+    gt["inputs"] = settings_to_json(o.inputs);
     if (o.adapter_files) {
-      AdapterNoise noise{o.hand_noise_deg, o.hand_noise_m, o.keypoint_noise_px};
-      gt["adapters"] = write_adapter_files(o.out_dir, id, clip, model, noise, s.seed);
+      AdapterNoise noise;
+      noise.joint_deg = o.hand_noise_deg;
+      noise.transl_m = o.hand_noise_m;
+      noise.keypoint_px = o.keypoint_noise_px;
+      noise.hidden_keypoint_px =
+          o.inputs.hidden_keypoint_px > 0 ? o.inputs.hidden_keypoint_px : o.keypoint_noise_px;
+      gt["adapters"] = write_adapter_files(o.out_dir, id, clip, model, noise, o.inputs, s.seed);
     }
     std::ofstream(o.out_dir + "/gt/" + id + ".json") << gt.dump(1);
     ids.push_back(id);

@@ -7,12 +7,14 @@
 // a straight line with its grip; where that line would take it deeper into the object than the
 // grip itself (a lift's fingers under the horse's belly), the frame's hand is moved further out
 // along it, so no frame's true hand passes through the object. The object carries a patchwork
-// texture so feature matching has something to find. Ground truth: visible hand and object masks,
+// texture so feature matching has something to find. Joints the object or table hides are
+// marked (joint_hidden). Ground truth: visible hand and object masks,
 // the amodal object mask, boxes, the camera, the object pose and hand parameters per frame, and the
 // contact frames (some hand vertex within 2 mm of the object's surface, unsigned: open meshes have
 // no inside).
 #pragma once
 
+#include <array>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -21,33 +23,52 @@
 #include "components/object_mesh.hpp"
 #include "systems/hand/hand_model.hpp"
 #include "systems/render/camera.hpp"
+#include "systems/synth/input_profile.hpp"
 #include "systems/video/annotations.hpp"
 
 namespace freehoi {
 
 struct SyntheticClipSettings {
   std::string action = "push";  // poke, push, lift, spin
-  int width = 320, height = 240;
+  int width = 320;
+  int height = 240;
   int frames = 48;
   double fps = 12;
   double object_size_m = 0.10;     // the object is rescaled so its longest side is this
   double camera_jitter_deg = 0.2;  // per-frame random camera rotation, degrees
   std::uint64_t seed = 0;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("action", s.action, "poke, push, lift, spin");
+    v("width", s.width, "px");
+    v("height", s.height, "px");
+    v("frames", s.frames, "frames per clip");
+    v("fps", s.fps, "frames per second");
+    v("object_size_m", s.object_size_m, "the object is rescaled so its longest side is this");
+    v("camera_jitter_deg", s.camera_jitter_deg, "per-frame random camera rotation, degrees");
+    v("seed", s.seed, "seed of the clips (with the clip index)");
+  }
 };
 
 struct SyntheticClip {
   std::vector<cv::Mat> frames;                                   // BGR
   std::vector<cv::Mat> hand_masks, object_masks, object_amodal;  // CV_8U 0/255
-  ClipBoxes boxes;                            // Something-Else-style boxes from the visible masks
-  int contact_first = -1, contact_last = -1;  // ground-truth contact frames
-  PinholeCamera camera;                       // nominal camera (jitter excluded)
+  ClipBoxes boxes;  // Something-Else-style boxes from the visible masks
+  // ground-truth contact frames
+  int contact_first = -1;
+  int contact_last = -1;
+  PinholeCamera camera;  // nominal camera (jitter excluded)
   // Object pose per frame: world = object_rotation * p + object_offset_m (p in the object's
   // rest frame: centred, standing on y = 0, longest side object_size_m).
   std::vector<Eigen::Vector3d> object_offset_m;
   std::vector<Eigen::Matrix3d> object_rotation;
   std::vector<ManoParams> hand;        // hand parameters per frame
   std::vector<PinholeCamera> cameras;  // per frame, jitter included
-  std::vector<cv::Mat> depth;          // per frame, CV_32F camera z in metres, 0 = nothing
+  // Per frame, the 21 joints (OpenPose order) hidden from the camera by the object or the
+  // table, or outside the image.
+  std::vector<std::array<bool, 21>> joint_hidden;
+  std::vector<cv::Mat> depth;  // per frame, CV_32F camera z in metres, 0 = nothing
   // The object in its rest frame (centred on its box, standing on y = 0, longest side
   // object_size_m), with the patchwork texture as vertex colours.
   ObjectMesh object;
@@ -60,7 +81,7 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& object, const std::string&
                                     const SyntheticClipSettings& settings);
 
 struct SyntheticDatasetOptions {
-  std::string out_dir;
+  std::string out_dir = "out/synthetic-clips";
   std::vector<std::string> mesh_files;        // objects (cycled)
   std::vector<std::string> background_files;  // photos (cycled)
   std::string hand = "builtin-right";
@@ -76,10 +97,34 @@ struct SyntheticDatasetOptions {
   double hand_noise_deg = 10;    // HaMeR stand-in: rotation noise per joint (and global), deg
   double hand_noise_m = 0.02;    // HaMeR stand-in: translation noise, metres
   double keypoint_noise_px = 2;  // OpenPose stand-in: 2D keypoint noise (sd), pixels
+  // The real tools' errors in the video, masks/ and the adapters' inputs (input_profile.hpp).
+  InputProfile inputs = input_profile("realistic");
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("out_dir", s.out_dir, "output directory");
+    v("mesh_files", s.mesh_files, "objects (cycled)");
+    v("background_files", s.background_files, "photos (cycled)");
+    v("hand", s.hand, "hand model");
+    v("clips", s.clips, "number of clips");
+    v("first_clip", s.first_clip, "index of the first clip written");
+    v("clip", s.clip, "");
+    v("video_extension", s.video_extension, ".webm (VP9), .mp4 (MPEG-4) or .avi (MJPG)");
+    v("adapter_files", s.adapter_files,
+      "write the adapters' inputs (meshes/, hamer/, openpose/, depth/)");
+    v("hand_noise_deg", s.hand_noise_deg,
+      "HaMeR stand-in: rotation noise per joint (and global), deg");
+    v("hand_noise_m", s.hand_noise_m, "HaMeR stand-in: translation noise, metres");
+    v("keypoint_noise_px", s.keypoint_noise_px,
+      "OpenPose stand-in: 2D keypoint noise (sd), pixels");
+    v("inputs", s.inputs, "the inputs' error model (--inputs oracle|realistic sets it)");
+  }
 };
 
 // Writes OUT/videos/<id><ext>, OUT/labels.json (SSv2 format), OUT/boxes.json (Something-Else
-// format), OUT/masks/<id>/<frame>_{hand,object,object_amodal}.png, OUT/gt/<id>.json and, with
+// format), OUT/masks/<id>/<frame>_{hand,object}.png (what the segmenter gives: the truth with
+// the profile's errors), OUT/gt/<id>.json, the true masks OUT/gt/masks/<id>/<frame>_{hand,
+// object,object_amodal}.png and, with
 // adapter_files, the reconstruction adapters' inputs (adapter_files.hpp).
 // Returns the video ids.
 std::vector<std::string> write_synthetic_dataset(const SyntheticDatasetOptions& options);

@@ -8,14 +8,17 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
 
 #include "components/catalog.hpp"
 #include "components/quality.hpp"
 #include "engine/entity_json.hpp"
+#include "engine/provenance.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/construct.hpp"
 #include "graphs/dsc_prompts.hpp"
@@ -40,13 +43,14 @@ ReconstructOptions synthetic_options(const test::TempDir& dir, const SyntheticDa
   ReconstructOptions o;
   o.construct_store = dir / "con";
   use_synthetic_clip_adapters(o, syn.out_dir);
-  o.progress = false;
+  o.run.progress = false;
   return o;
 }
 
 // One synthetic clip: a push of the bunny in front of building.jpg.
 SyntheticDatasetOptions push_of_the_bunny() {
   SyntheticDatasetOptions syn;
+  syn.inputs = input_profile("oracle");  // the exact inputs these figures are for
   syn.clips = 1;
   syn.mesh_files = open_clip_meshes();
   syn.background_files = {data_path("open/images/building.jpg")};
@@ -90,7 +94,7 @@ TEST(Reconstruct, UnusableAdapterFilesFailTheClipNamingTheFile) {
   ImportMeshesOptions imp;
   imp.input_dir = o.meshes_dir;
   imp.store_dir = dir / "imported";
-  imp.progress = false;
+  imp.run.progress = false;
   ASSERT_EQ(import_meshes(imp).failed, 1u);
   StoreReader imported(imp.store_dir, component_catalog());
   EntityRecord e;
@@ -112,9 +116,56 @@ TEST(Reconstruct, UnusableAdapterFilesFailTheClipNamingTheFile) {
   EXPECT_NE(bad_depth.find("does not decode as a PNG"), std::string::npos) << bad_depth;
 }
 
+// Every setting of reconstruct's stages reaches a system: changed alone, it changes some
+// system's recorded parameters (Provenance), so none is settable and silently ignored.
+TEST(Reconstruct, EverySettingReachesASystem) {
+  test::TempDir dir;
+  ReconstructStages base;
+  base.meshes_dir = dir.path();
+  base.hands_dir = dir / "hamer";
+  auto systems_text = [](const ReconstructStages& st) {
+    Scheduler g;
+    add_reconstruct_systems(g, st);
+    std::string text;
+    for (const System& s : g.systems()) text += s.name + s.settings.dump() + "\n";
+    return text;
+  };
+  const std::string before = systems_text(base);
+  // Not a system's: where the graph writes its pictures.
+  const std::set<std::string> graph_only = {"contact_sheets_dir"};
+  int checked = 0;
+  for (const SettingDescription& d : describe_settings(base)) {
+    if (graph_only.count(d.path)) continue;
+    nlohmann::json j = settings_to_json(base);
+    std::string ptr = "/" + d.path;
+    std::replace(ptr.begin(), ptr.end(), '.', '/');
+    nlohmann::json& v = j[nlohmann::json::json_pointer(ptr)];
+    if (v.is_boolean())
+      v = !v.get<bool>();
+    else if (v.is_number_integer())
+      v = v.get<std::int64_t>() + 1;
+    else if (v.is_number())
+      v = v.get<double>() * 1.5 + 0.25;
+    else if (d.path == "hand")
+      v = "builtin-left";
+    else if (d.path == "meshes_dir" || d.path == "mesh_library" || d.path == "object_scores")
+      continue;  // files read as the graph is made: tried by the tests that reconstruct
+    else if (v.is_string())
+      v = v.get<std::string>() + "-changed";
+    else
+      continue;
+    ReconstructStages changed;
+    settings_from_json(changed, j);
+    EXPECT_NE(systems_text(changed), before) << d.path << " reaches no system";
+    ++checked;
+  }
+  EXPECT_GT(checked, 60);
+}
+
 TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   test::TempDir dir;
   SyntheticDatasetOptions syn;
+  syn.inputs = input_profile("oracle");   // the exact inputs these figures are for
   syn.clips = FREEHOI_SANITIZED ? 1 : 4;  // push (and poke, lift, spin)
   syn.mesh_files = open_clip_meshes();
   syn.background_files = {data_path("open/images/building.jpg"), data_path("open/images/home.jpg")};
@@ -130,7 +181,7 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   for (int threads : {2, 1}) {
     if (threads == 1 && FREEHOI_SANITIZED) break;
     o.store_dir = dir / ("rec" + std::to_string(threads));
-    o.threads = threads;
+    o.run.threads = threads;
     o.contact_sheets_dir = threads == 2 ? dir / "sheets" : "";
     const ReconstructResult r = reconstruct(o);
     EXPECT_EQ(r.written, static_cast<std::size_t>(syn.clips));
@@ -164,14 +215,23 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
     ASSERT_EQ(test::run_and_wait(args), 0);
     StoreReader resumed(killed, component_catalog()), clean(dir / "rec2", component_catalog());
     ASSERT_EQ(resumed.ids().size(), clean.ids().size());
+    std::set<std::string> recorded;  // the settings each resumed-store entity's Provenance holds
     for (EntityId id : clean.ids()) {
       ASSERT_TRUE(resumed.contains(id)) << id;
       EntityRecord a, b;
       resumed.read(id, a);
       clean.read(id, b);
+      // The clean run is a library call, the killed one the command line: only their
+      // Provenance's command and settings may differ.
+      Provenance& pa = *a.find<Provenance>();
+      EXPECT_EQ(pa.command, "reconstruct");
+      recorded.insert(pa.settings);
+      pa.command.clear();
+      pa.settings.clear();
       EXPECT_EQ(entity_to_json(a, component_catalog()), entity_to_json(b, component_catalog()))
           << id;
     }
+    EXPECT_EQ(recorded.size(), 1u) << "the run and its --resume recorded different settings";
   }
   unsetenv("SOURCE_DATE_EPOCH");
   // One contact sheet per clip (failed ones too): two rows of panels, the views below them.
@@ -242,9 +302,8 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   }
   EXPECT_GE(2 * elevation_ok, recovered);
   EXPECT_LT(mpvpe_sum, mpvpe_init_sum) << "mean MPVPE over " << recovered << " clips";
-  // With the metric depth maps placing the hand (hand_depth): 8.1 mm over these 4 clips
-  // (2026-12-18; before it, 3 of them were reconstructed, at 8.0 mm). Under the sanitizers the
-  // refinement is cut short, so only the ordering above is asserted there.
+  // With the metric depth maps placing the hand (hand_depth): 8.1 mm over these 4 clips. Under
+  // the sanitizers the refinement is cut short, so only the ordering above is asserted there.
   if (!FREEHOI_SANITIZED) {
     EXPECT_LT(mpvpe_sum / recovered, 10.0);
   }
@@ -263,7 +322,7 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
   SplitStoreOptions so;
   so.input_store = dir / "rec2";
   so.output_store = dir / "split";
-  so.progress = false;
+  so.run.progress = false;
   const SplitStoreResult sr = split_store(so);
   EXPECT_EQ(sr.train + sr.test, static_cast<std::size_t>(recovered));
 }
@@ -277,7 +336,7 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
 // paired and reconstructed, and on the means elevation within 2 degrees, camera rotation
 // within 3 degrees and translation within 3 % of the object's distance, hand MPVPE below
 // 10 mm and at most half the start's, contact-map IoU at least 0.6, and in every clip
-// penetration depth below 0.5 cm. Measured 2026-12-23: 1.38 deg, 1.26 deg, 0.14 %, 2.84 mm
+// penetration depth below 0.5 cm. Measured: 1.38 deg, 1.26 deg, 0.14 %, 2.84 mm
 // (start 25.6), IoU 0.631 (its bound: the true hand with a second sample of the object scores
 // 0.91), PD at most 0.20 cm. Contact IoU is the figure nearest its target.
 TEST(Reconstruct, TheIssuesTargetsOnTheTwentyFourClips) {
@@ -285,13 +344,14 @@ TEST(Reconstruct, TheIssuesTargetsOnTheTwentyFourClips) {
     GTEST_SKIP() << "release builds only (24 clips of full-length optimisation)";
   test::TempDir dir;
   SyntheticDatasetOptions syn;
+  syn.inputs = input_profile("oracle");  // the exact inputs these figures are for
   syn.clips = 24;
   syn.mesh_files = open_clip_meshes();
   syn.background_files = {data_path("open/images/building.jpg"), data_path("open/images/home.jpg")};
   ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 24u);
   ReconstructOptions o = synthetic_options(dir, syn);
   o.store_dir = dir / "rec";
-  o.threads = 2;
+  o.run.threads = 2;
   EXPECT_EQ(reconstruct(o).reconstructed, 24u);
   const RecoveryTable t =
       recovery_table(o.store_dir, syn.out_dir, load_hand_model("builtin-right"));
@@ -320,7 +380,8 @@ TEST(Reconstruct, AnOpenMeshIsPlacedByTheSurfaceItShows) {
   if (FREEHOI_SANITIZED) GTEST_SKIP() << "release builds only";
   test::TempDir dir;
   SyntheticDatasetOptions syn;
-  syn.clips = 1;  // a push
+  syn.inputs = input_profile("oracle");  // the exact inputs these figures are for
+  syn.clips = 1;                         // a push
   syn.mesh_files = {data_path("open/meshes/cat.3ds")};
   syn.background_files = {data_path("open/images/building.jpg")};
   ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
@@ -335,8 +396,8 @@ TEST(Reconstruct, AnOpenMeshIsPlacedByTheSurfaceItShows) {
 
 // L_prior (hand_refinement.hpp) can hold a finger inside the object where 3c's push out cannot
 // free it: the bench's clip synth-00022 (a lift of the horse) ended 0.79 cm deep with the prior
-// kept (2026-12-21). 3b and 3c then run again without it (HandObjectSettings). That clip's true
-// hand passed through the horse (synth-clips, fixed 2026-12-22) and no bench clip is that deep
+// kept. 3b and 3c then run again without it (HandObjectSettings). That clip's true hand passed
+// through the horse then (synth-clips no longer lets it) and no bench clip is that deep
 // now, so the test makes every depth too deep (final_pass_max_depth_m 0, no extra passes): with
 // the drop, 3b and 3c run again without the prior, which changes the hand; without it, the
 // image-blind push out follows the prior's pass directly.
@@ -344,6 +405,7 @@ TEST(Reconstruct, APosePriorThatHoldsAFingerInsideTheObjectIsDropped) {
   if (FREEHOI_SANITIZED) GTEST_SKIP() << "release builds only";  // full-length refinement
   test::TempDir dir;
   SyntheticDatasetOptions syn;
+  syn.inputs = input_profile("oracle");  // the exact inputs these figures are for
   syn.first_clip = 2;  // a lift of the bunny, written alone, the same clip as in the bench's 24
   syn.clips = 1;
   syn.mesh_files = open_clip_meshes();
@@ -388,8 +450,8 @@ TEST(Reconstruct, APosePriorThatHoldsAFingerInsideTheObjectIsDropped) {
 // max(W, H) = 6250 px here, and pred_cam_t_full places the hand for that focal (metres away).
 // synth-clips writes the camera's focal; the file is rewritten so, the translation's depth
 // scaled with the focal (the hand's root keeps its pixel). With --focal-px the camera's focal
-// replaces it; without, the object lands metres away (on the bench's 24 clips, 2026-12-21:
-// 13 reconstructed, MPVPE 90.6 mm, against 24 and 3.0 mm with --focal-px).
+// replaces it; without, the object lands metres away (on the bench's 24 clips: 13
+// reconstructed, MPVPE 90.6 mm, against 24 and 3.0 mm with --focal-px).
 TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
   if (FREEHOI_SANITIZED) GTEST_SKIP() << "release builds only";  // full-length refinement
   test::TempDir dir;
@@ -412,9 +474,9 @@ TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
   // MPVPE (mm), -1 for a failed clip; `q`: the clip's Quality.
   Quality q_with, q_estimated, q_guess;
   auto mpvpe_mm = [&](double focal_px, bool replace, bool from_depth, Quality* q = nullptr) {
-    o.focal_px = focal_px;
-    o.replace_hamer_convention = replace;
-    o.focal_from_depth = from_depth;
+    o.hand_init.focal_px = focal_px;
+    o.hand_init.replace_hamer_convention = replace;
+    o.hand_init.focal_from_depth = from_depth;
     o.store_dir = dir / ("rec" + std::to_string(static_cast<int>(focal_px)) + (replace ? "r" : "") +
                          (from_depth ? "d" : ""));
     const EntityRecord e = reconstruct_one(o);
@@ -460,7 +522,7 @@ TEST(Reconstruct, KeypointsAloneMeasureTheFocalFromTheDepthMap) {
   Quality q[2];
   double mpvpe[2] = {-1, -1};
   for (int measured : {1, 0}) {
-    o.focal_from_depth = measured == 1;
+    o.hand_init.focal_from_depth = measured == 1;
     o.store_dir = dir / ("rec" + std::to_string(measured));
     const EntityRecord e = reconstruct_one(o);
     ASSERT_EQ(e.find<Failure>(), nullptr) << e.find<Failure>()->message;

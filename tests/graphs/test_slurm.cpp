@@ -118,6 +118,7 @@ TEST(Slurm, ArrayWithARequeuedTaskMergesToTheOneMachineStore) {
 
   // 6 synthetic clips through construct; reconstruct is what the array runs, in 3 parts.
   SyntheticDatasetOptions syn;
+  syn.inputs = input_profile("oracle");  // the exact inputs these figures are for
   syn.clips = 6;
   syn.mesh_files = open_clip_meshes();
   syn.background_files = {data_path("open/images/building.jpg")};
@@ -127,8 +128,8 @@ TEST(Slurm, ArrayWithARequeuedTaskMergesToTheOneMachineStore) {
   one.construct_store = dir / "con";
   use_synthetic_clip_adapters(one, syn.out_dir);
   one.store_dir = dir / "one";
-  one.threads = 2;
-  one.progress = false;
+  one.run.threads = 2;
+  one.run.progress = false;
   reconstruct(one);
 
   SlurmScriptOptions so;
@@ -171,7 +172,14 @@ TEST(Slurm, ArrayWithARequeuedTaskMergesToTheOneMachineStore) {
   unsetenv("SOURCE_DATE_EPOCH");
   EXPECT_EQ(StoreReader(so.out, component_catalog()).entities(), 6u);
   std::string out;
-  EXPECT_EQ(test::run_python("compare_entities.py", so.out + " " + one.store_dir, &out), 0) << out;
+  // The one-machine store is written from code, the parts by the command line: their
+  // Provenance says how each was run (the command and its settings), the rest is the same.
+  EXPECT_EQ(
+      test::run_python(
+          "compare_entities.py",
+          so.out + " " + one.store_dir + " --skip Provenance/command,Provenance/settings", &out),
+      0)
+      << out;
 }
 
 }  // namespace

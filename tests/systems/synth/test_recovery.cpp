@@ -67,5 +67,23 @@ TEST(Recovery, HandErrorsSeparateTheCamerasErrorFromTheHandObjectRelation) {
   EXPECT_NEAR(d.camera_mm, want, 1e-3);
 }
 
+// A silent failure is an accepted sample more than 15 degrees off in its camera or more than
+// 30 mm off in the object frame; the camera-frame MPVPE does not enter (a camera error moves hand
+// and object together there).
+TEST(Recovery, SilentFailuresAreTheAcceptedSamplesFarOffInTheObjectFrame) {
+  Recovery r;
+  r.rotation_err_deg = 14.9, r.mpvpe_object_mm = 29.9, r.mpvpe_mm = 80;
+  EXPECT_FALSE(is_silent_failure(r));
+  r.rotation_err_deg = 15.1;
+  EXPECT_TRUE(is_silent_failure(r));
+  r.rotation_err_deg = 2, r.mpvpe_object_mm = 30.1, r.mpvpe_mm = 3;
+  EXPECT_TRUE(is_silent_failure(r));
+  RecoveryTable t;
+  t.samples = {r, Recovery{}, Recovery{}, Recovery{}};
+  t.silent_failures = 1;
+  EXPECT_DOUBLE_EQ(t.silent_failure_share(), 0.25);
+  EXPECT_NE(t.markdown().find("| silent failures"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace freehoi

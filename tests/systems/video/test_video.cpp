@@ -13,11 +13,13 @@
 
 #include "components/catalog.hpp"
 #include "components/clip_meta.hpp"
+#include "components/failure_categories.hpp"
 #include "components/frame_pair.hpp"
 #include "components/masks.hpp"
 #include "engine/failure.hpp"
 #include "engine/store/store_reader.hpp"
 #include "graphs/construct.hpp"
+#include "graphs/synth_clips.hpp"
 #include "systems/hand/hand_model.hpp"
 #include "systems/mesh/mesh_distance.hpp"
 #include "systems/mesh/mesh_file.hpp"
@@ -53,6 +55,7 @@ struct SynthSet {
   // The set's objects, backgrounds and hand (its out_dir and clip count left to the caller).
   static SyntheticDatasetOptions options() {
     SyntheticDatasetOptions o;
+    o.inputs = input_profile("oracle");  // the renderer's masks, the clean video
     o.mesh_files = {kData + "meshes/bunny_viz.ply"};
     o.background_files = {kData + "images/building.jpg", kData + "images/board.jpg"};
     o.hand = kData + "hand/right.glb";
@@ -96,7 +99,7 @@ nlohmann::json gt_of(const std::string& id) {
 
 cv::Mat read_mask(const std::string& id, int frame, const char* kind) {
   char name[64];
-  std::snprintf(name, sizeof name, "masks/%s/%05d_%s.png", id.c_str(), frame, kind);
+  std::snprintf(name, sizeof name, "gt/masks/%s/%05d_%s.png", id.c_str(), frame, kind);
   return cv::imread(synth().dir / name, cv::IMREAD_GRAYSCALE) > 0;
 }
 
@@ -608,7 +611,7 @@ TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
   o.input_dir = dir.path();
   o.store_dir = dir / "store";
   o.action_groups = kSrc + "/data/action_groups.json";
-  o.progress = false;
+  o.run.progress = false;
   const ConstructResult r = construct(o);
   EXPECT_EQ(r.labelled, 5u);
   EXPECT_EQ(r.label_errors.size(), 2u);
@@ -622,6 +625,10 @@ TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
     EntityRecord e(id);
     reader.read(id, e);
     why[e.find<ClipMeta>()->video_id] = e.find<Failure>() ? e.find<Failure>()->message : "";
+    if (const Failure* f = e.find<Failure>())  // every failure carries its category
+      EXPECT_TRUE(f->category == kClipFiltered || f->category == kNoO2hoiPair ||
+                  f->category == kOtherFailure)
+          << e.find<ClipMeta>()->video_id << ": '" << f->category << "'";
     if (!e.find<Failure>()) {
       EXPECT_EQ(e.find<ClipMeta>()->action_group, "Pushing");
       EXPECT_EQ(e.find<ClipMeta>()->label, "Pushing bunny from right to left");
@@ -638,7 +645,7 @@ TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
             std::string::npos)
       << why["short"];
   // Resume: nothing new to do, nothing lost.
-  o.resume = true;
+  o.run.resume = true;
   const ConstructResult again = construct(o);
   EXPECT_EQ(again.skipped, 5u);
   EXPECT_EQ(again.written, 0u);
@@ -660,7 +667,7 @@ TEST(Construct, RealVideoWithoutHandsIsFilteredWithAReason) {
   o.input_dir = dir.path();
   o.store_dir = dir / "store";
   o.action_groups = kSrc + "/data/action_groups.json";
-  o.progress = false;
+  o.run.progress = false;
   const ConstructResult r = construct(o);
   EXPECT_EQ(r.written, 1u);
   EXPECT_EQ(r.failed, 1u);
@@ -674,7 +681,7 @@ TEST(Construct, RealVideoWithoutHandsIsFilteredWithAReason) {
       << e.find<Failure>()->message;
   // The step is a field, not text to parse.
   EXPECT_EQ(e.find<Failure>()->system, "select_clip");
-  EXPECT_EQ(e.find<Failure>()->category, "filtered");
+  EXPECT_EQ(e.find<Failure>()->category, kClipFiltered);
   const auto detail = nlohmann::json::parse(e.find<Failure>()->detail);
   EXPECT_EQ(detail["step"], 2);
   EXPECT_EQ(detail["passed"], 1);
@@ -685,8 +692,8 @@ TEST(Construct, RealVideoWithoutHandsIsFilteredWithAReason) {
   EXPECT_EQ(filter_steps_passed(nullptr), kClipFilterSteps);
   const Failure other{"pair_o2hoi", "FramePair", "no pair", "", "{}"};
   EXPECT_EQ(filter_steps_passed(&other), kClipFilterSteps);
-  const Failure bare{"select_clip", "ClipMeta", "filtered out at step 3 with no passed word", "",
-                     "{}"};
+  const Failure bare{"select_clip", "ClipMeta", "filtered out at step 3 with no passed word",
+                     kClipFiltered, "{}"};
   EXPECT_EQ(filter_steps_passed(&bare), 0);
   EXPECT_EQ(e.find<ClipMeta>()->action_group, "Moving");
 }
@@ -700,8 +707,8 @@ TEST(Construct, SameStoreForOneAndTwoThreads) {
     o.input_dir = s.dir.path();
     o.store_dir = out / ("store" + std::to_string(threads));
     o.action_groups = kSrc + "/data/action_groups.json";
-    o.threads = threads;
-    o.progress = false;
+    o.run.threads = threads;
+    o.run.progress = false;
     o.contact_sheets_dir = out / ("sheets" + std::to_string(threads));
     const ConstructResult r = construct(o);
     EXPECT_EQ(r.paired, s.ids.size());
@@ -795,6 +802,113 @@ TEST(SyntheticClips, TheTrueHandNeverPassesThroughTheObject) {
     }
     EXPECT_LE(deepest, 2.2e-3) << "frame " << t << ": " << inside << " hand vertices inside";
   }
+}
+
+// The keypoint file marks what the truth hides: a joint the object or table hides from the camera
+// (SyntheticClip::joint_hidden, from the rendered depth) gets OpenPose confidence 0.2, a visible
+// one 0.9; and in a push clip some joint is hidden in some frame.
+TEST(SyntheticClips, HiddenJointsGetLowConfidenceInTheKeypointFiles) {
+  const test::TempDir dir;
+  SyntheticDatasetOptions o;
+  o.out_dir = dir.path();
+  o.clips = 2;  // push, then poke
+  o.clip.width = 160, o.clip.height = 120, o.clip.frames = 24;
+  o.video_extension = ".avi";
+  const std::vector<std::string> ids = synth_clips(o);
+  int hidden = 0, checked = 0;
+  for (const std::string& id : ids) {
+    const nlohmann::json gt = nlohmann::json::parse(std::ifstream(dir / ("gt/" + id + ".json")));
+    for (std::size_t t = 0; t < gt["per_frame"].size(); ++t) {
+      char name[96];
+      std::snprintf(name, sizeof name, "/openpose/%s/%s_%012zu_keypoints.json", id.c_str(),
+                    id.c_str(), t);
+      std::ifstream f(dir.path() + name);
+      if (!f) continue;  // no visible hand in this frame
+      const nlohmann::json k = nlohmann::json::parse(f)["people"][0]["hand_right_keypoints_2d"];
+      for (int j = 0; j < 21; ++j) {
+        const bool h = gt["per_frame"][t]["joints_hidden"][static_cast<std::size_t>(j)];
+        EXPECT_DOUBLE_EQ(k[static_cast<std::size_t>(3 * j + 2)].get<double>(), h ? 0.2 : 0.9)
+            << id << " frame " << t << " joint " << j;
+        hidden += h, ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 0);
+  EXPECT_GT(hidden, 0) << "no joint hidden in any frame of a push and a poke";
+}
+
+// The realistic profile's files carry the real tools' errors, against the oracle's from the
+// same clip (same seed): HaMeR's focal convention 5000/256 * max(W, H) with the hand's depth
+// scaled to match it and prior betas; no depth maps; SAM2-like masks a few pixels off the truth
+// (IoU well above a wrong mask's, below 1); a smoothed, rescaled mesh with the same topology; a
+// degraded video.
+TEST(SyntheticClips, RealisticInputsCarryTheToolsErrors) {
+  const test::TempDir dir;
+  auto make = [&](const char* profile) {
+    SyntheticDatasetOptions o;
+    o.out_dir = dir / profile;
+    o.clips = 1;  // a push
+    o.clip.frames = 24;
+    o.video_extension = ".avi";
+    o.inputs = input_profile(profile);
+    synth_clips(o);
+    return o.out_dir + "/";
+  };
+  const std::string oracle = make("oracle"), real = make("realistic");
+  const std::string id = "synth-00000";
+  auto json = [](const std::string& f) { return nlohmann::json::parse(std::ifstream(f)); };
+  const nlohmann::json ho = json(oracle + "hamer/" + id + ".json")["frames"],
+                       hr = json(real + "hamer/" + id + ".json")["frames"];
+  ASSERT_EQ(ho.size(), hr.size());
+  ASSERT_GT(ho.size(), 5u);
+  const double f_true = ho[0]["scaled_focal_length"];
+  EXPECT_NEAR(f_true, 289.7, 0.1);
+  for (std::size_t i = 0; i < hr.size(); ++i) {
+    EXPECT_DOUBLE_EQ(hr[i]["scaled_focal_length"].get<double>(), 5000.0 / 256.0 * 320);
+    for (const auto& b : hr[i]["betas"]) EXPECT_EQ(b.get<double>(), 0.0);
+    // Depth scaled by HaMeR's focal over the true one, within the depth error (8 % sd).
+    const double ratio =
+        hr[i]["pred_cam_t_full"][2].get<double>() / ho[i]["pred_cam_t_full"][2].get<double>();
+    EXPECT_NEAR(ratio, 5000.0 / 256.0 * 320 / f_true, 0.35 * 5000.0 / 256.0 * 320 / f_true)
+        << "frame " << i;
+  }
+  EXPECT_TRUE(std::filesystem::exists(oracle + "depth/" + id));
+  EXPECT_FALSE(std::filesystem::exists(real + "depth/" + id));
+  // Masks: the oracle's are the truth; the realistic ones near it.
+  double iou_sum = 0;
+  int n = 0;
+  for (int t = 0; t < 24; ++t) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/%05d_object.png", t);
+    const cv::Mat truth = cv::imread(oracle + "gt/masks/" + id + name, cv::IMREAD_GRAYSCALE) > 0;
+    EXPECT_EQ(cv::countNonZero(
+                  truth != (cv::imread(oracle + "masks/" + id + name, cv::IMREAD_GRAYSCALE) > 0)),
+              0);
+    const cv::Mat seen = cv::imread(real + "masks/" + id + name, cv::IMREAD_GRAYSCALE) > 0;
+    const int uni = cv::countNonZero(truth | seen);
+    if (uni == 0) continue;
+    iou_sum += static_cast<double>(cv::countNonZero(truth & seen)) / uni, ++n;
+  }
+  ASSERT_GT(n, 0);
+  EXPECT_GT(iou_sum / n, 0.75);
+  EXPECT_LT(iou_sum / n, 0.99);
+  // The mesh: same vertex count, moved.
+  MeshLoadSettings load;
+  const ObjectMesh mo = load_mesh_file(oracle + "meshes/" + id + ".obj", load),
+                   mr = load_mesh_file(real + "meshes/" + id + ".obj", load);
+  ASSERT_EQ(mo.vertices.rows(), mr.vertices.rows());
+  const double moved = (mo.vertices - mr.vertices).rowwise().norm().mean();
+  const double size = (mo.vertices.colwise().maxCoeff() - mo.vertices.colwise().minCoeff()).norm();
+  EXPECT_GT(moved, 0.005 * size);
+  EXPECT_LT(moved, 0.2 * size);
+  // The video: the same scene, degraded.
+  const DecodedClip a = decode_clip(oracle + "videos/" + id + ".avi", 1),
+                    b = decode_clip(real + "videos/" + id + ".avi", 1);
+  ASSERT_FALSE(a.frames.empty() || b.frames.empty());
+  const cv::Mat &fa = a.frames[0], &fb = b.frames[0];
+  const double diff = cv::norm(fa, fb, cv::NORM_L1) / static_cast<double>(fa.total() * 3);
+  EXPECT_GT(diff, 1.0);
+  EXPECT_LT(diff, 40.0);
 }
 
 }  // namespace
