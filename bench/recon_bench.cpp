@@ -5,7 +5,9 @@
 // of the reconstructed clips;
 // the process's peak resident memory; and, in the same run, the recovery of the paper's stage 3
 // (2 threads, hand_depth off: L_icp and the contact zone's ICP initialisation place the hand,
-// not the depth map) as its baseline. Usage:
+// not the depth map) as its baseline; and the recovery of the same clips with realistic inputs
+// (synth-clips --inputs realistic, GrabCut masks), without depth and with relative depth, beside
+// the oracle's. Usage:
 //   freehoi_recon_bench DIR N [PAIRS]   prints one JSON object (the tables on stderr);
 //                                        PAIRS defaults to 3
 // The timings exclude synth-clips and construct. "speedup_1_to_2" is the median over the pairs
@@ -122,6 +124,36 @@ int main(int argc, char** argv) {
   std::fprintf(stderr,
                "%s\nthe paper's stage 3 (no hand depth: L_icp and the contact zone's ICP):\n%s",
                table.markdown().c_str(), paper.markdown().c_str());
+  // The same clips as the real tools would give them (synth-clips --inputs realistic) on the
+  // default path (GrabCut masks), without depth and with relative depth: the rows the oracle's
+  // figures stand beside. 2 threads; not timed.
+  auto realistic = [&](const std::string& name, const std::string& depth) {
+    SyntheticDatasetOptions r = syn;
+    r.inputs = input_profile("realistic");
+    r.inputs.depth = depth;
+    r.out_dir = dir + "/clips-" + name;
+    write_synthetic_dataset(r);
+    ConstructOptions c = con;
+    c.input_dir = r.out_dir;
+    c.store_dir = dir + "/con-" + name;
+    c.masks = "grabcut";
+    construct(c);
+    ReconstructOptions ro;
+    ro.construct_store = c.store_dir;
+    use_synthetic_clip_adapters(ro, r.out_dir);
+    ro.run.progress = false;
+    ro.run.threads = 2;
+    ro.store_dir = dir + "/rec-" + name;
+    reconstruct(ro);
+    const RecoveryTable t = recovery_table(ro.store_dir, r.out_dir, model);
+    std::fprintf(stderr, "\nrealistic inputs, GrabCut masks, %s:\n%s", name.c_str(),
+                 t.markdown().c_str());
+    nlohmann::json j = t.json();
+    j["reconstructed_share"] = static_cast<double>(t.samples.size()) / n;
+    return j;
+  };
+  const nlohmann::json no_depth = realistic("no-depth", "none");
+  const nlohmann::json relative_depth = realistic("relative-depth", "relative");
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   const nlohmann::json out{
@@ -141,7 +173,9 @@ int main(int argc, char** argv) {
       {"peak_rss_mb", static_cast<double>(ru.ru_maxrss) / 1024.0},
       {"recovery", table.json()},
       {"reconstructed_paper_stage3", reconstructed_paper},
-      {"recovery_paper_stage3", paper.json()}};
+      {"recovery_paper_stage3", paper.json()},
+      {"realistic_no_depth", no_depth},
+      {"realistic_relative_depth", relative_depth}};
   std::printf("%s\n", out.dump().c_str());
   return 0;
 }

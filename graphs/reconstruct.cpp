@@ -62,7 +62,14 @@ void use_synthetic_clip_adapters(ReconstructStages& o, const std::string& dir) {
   o.meshes_dir = dir + "/meshes";
   o.hands_dir = dir + "/hamer";
   o.keypoints_dir = dir + "/openpose";
-  o.depth_dir = dir + "/depth";
+  // The depth the clips' input profile wrote: metric, relative (a monocular network's), or none.
+  o.depth_dir.clear();
+  if (std::filesystem::is_directory(dir + "/depth")) {
+    o.depth_dir = dir + "/depth";
+  } else if (std::filesystem::is_directory(dir + "/depth-relative")) {
+    o.depth_dir = dir + "/depth-relative";
+    o.hand_object.depth_metric = false;
+  }
 }
 
 void write_reconstruction_sheet(const EntityRecord& e, const ReconstructStages& o,

@@ -103,7 +103,8 @@ void write_reconstruction_sheet(const EntityRecord& finished, const ReconstructS
                                 const HandModel& model);
 
 // The adapter inputs `freehoi synth-clips` writes under clips_dir (meshes/, hamer/, openpose/,
-// depth/) as reconstruct's adapters.
+// and depth/ (metric) or depth-relative/ (relative: hand_object.depth_metric off) where the
+// clips' input profile wrote depth) as reconstruct's adapters.
 void use_synthetic_clip_adapters(ReconstructStages& stages, const std::string& clips_dir);
 
 }  // namespace freehoi

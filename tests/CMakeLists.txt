@@ -45,11 +45,6 @@ set(FREEHOI_PRODUCT_TESTS
   systems/synth/test_recovery.cpp
   systems/touch/test_contact_fit.cpp)
 
-add_executable(freehoi_tests test_util.cpp product_util.cpp ${FREEHOI_PRODUCT_TESTS}
-  ${PROJECT_SOURCE_DIR}/cli/allocator.cpp)
-target_link_libraries(freehoi_tests PRIVATE freehoi_systems GTest::gtest_main GTest::gmock)
-target_precompile_headers(freehoi_tests PRIVATE <gtest/gtest.h> ${FREEHOI_COMMON_HEADERS}
-  <Eigen/Geometry> <opencv2/core.hpp>)
 # What the product's tests know of the build (test_util.hpp): the binary, the trees, Python.
 function(freehoi_test_definitions target)
   target_compile_definitions(${target} PRIVATE
@@ -60,6 +55,18 @@ function(freehoi_test_definitions target)
     FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache"
     FREEHOI_SANITIZED=$<BOOL:${FREEHOI_SANITIZE}>)
 endfunction()
+
+# The product tests' helpers (test_util, product_util), compiled once for both test binaries.
+add_library(freehoi_test_support OBJECT test_util.cpp product_util.cpp)
+target_link_libraries(freehoi_test_support PUBLIC freehoi_systems GTest::gtest)
+target_include_directories(freehoi_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+freehoi_test_definitions(freehoi_test_support)
+
+add_executable(freehoi_tests ${FREEHOI_PRODUCT_TESTS} ${PROJECT_SOURCE_DIR}/cli/allocator.cpp)
+target_link_libraries(freehoi_tests PRIVATE freehoi_test_support freehoi_systems GTest::gtest_main
+  GTest::gmock)
+target_precompile_headers(freehoi_tests PRIVATE <gtest/gtest.h> ${FREEHOI_COMMON_HEADERS}
+  <Eigen/Geometry> <opencv2/core.hpp>)
 freehoi_test_definitions(freehoi_tests)
 target_include_directories(freehoi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(freehoi_tests freehoi)
@@ -126,11 +133,11 @@ add_test(NAME ReviewServer.WithstandsHostileClients
 
 # TOUCH on libtorch (systems/touch): an executable of its own, so torch's headers and
 # libraries stay out of freehoi_tests.
-add_executable(freehoi_touch_tests test_util.cpp product_util.cpp
+add_executable(freehoi_touch_tests
   touch/test_touch_model.cpp touch/test_touch_losses.cpp touch/test_touch_train.cpp
   touch/test_micro_batch.cpp)
-target_link_libraries(freehoi_touch_tests PRIVATE freehoi_touch freehoi_systems ${TORCH_LIBRARIES}
-  GTest::gtest_main)
+target_link_libraries(freehoi_touch_tests PRIVATE freehoi_test_support freehoi_touch freehoi_systems
+  ${TORCH_LIBRARIES} GTest::gtest_main)
 target_compile_options(freehoi_touch_tests PRIVATE ${TORCH_CXX_FLAGS})
 target_precompile_headers(freehoi_touch_tests PRIVATE <torch/torch.h> <gtest/gtest.h>
   ${FREEHOI_COMMON_HEADERS})

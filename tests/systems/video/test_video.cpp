@@ -625,10 +625,11 @@ TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
     EntityRecord e(id);
     reader.read(id, e);
     why[e.find<ClipMeta>()->video_id] = e.find<Failure>() ? e.find<Failure>()->message : "";
-    if (const Failure* f = e.find<Failure>())  // every failure carries its category
+    if (const Failure* f = e.find<Failure>()) {  // every failure carries its category
       EXPECT_TRUE(f->category == kClipFiltered || f->category == kNoO2hoiPair ||
                   f->category == kOtherFailure)
           << e.find<ClipMeta>()->video_id << ": '" << f->category << "'";
+    }
     if (!e.find<Failure>()) {
       EXPECT_EQ(e.find<ClipMeta>()->action_group, "Pushing");
       EXPECT_EQ(e.find<ClipMeta>()->label, "Pushing bunny from right to left");
