@@ -41,7 +41,7 @@
 namespace freehoi {
 
 struct InputProfile {
-  std::string name = "realistic";  // oracle or realistic (input_profile() sets the rest)
+  std::string name = "oracle";  // oracle or realistic: input_profile(name) gives the preset
   // object mesh
   int mesh_smoothing = 0;      // Taubin passes
   double mesh_scale_sd = 0;    // per-axis relative scale error (sd)
