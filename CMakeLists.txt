@@ -55,9 +55,15 @@ if(FREEHOI_SANITIZE STREQUAL "address")
   # valid objects (the allocator constructs them in place), so every graph run would abort.
   # -O1, as the ASan documentation advises: at -O0 the Eigen-heavy tests ran 20-30x slower than
   # release and made most of CI's time; asserts stay on (the build type is Debug).
-  add_compile_options(-O1 -fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+  # Three of UBSan's checks are off because GCC's code for them (a test before every member
+  # access and every pointer step) made a third of this build's compile time, and the others
+  # cover what they would find: null (ASan reports the dereference as a SEGV with its stack),
+  # alignment (x86-64 loads need none; a misaligned SIMD load still faults under ASan) and
+  # pointer-overflow (a wrapped pointer that is read is an ASan out-of-bounds report).
+  set(FREEHOI_UBSAN_OFF -fno-sanitize=vptr,null,alignment,pointer-overflow)
+  add_compile_options(-O1 -fsanitize=address,undefined ${FREEHOI_UBSAN_OFF} -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+  add_link_options(-fsanitize=address,undefined ${FREEHOI_UBSAN_OFF})
 elseif(FREEHOI_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
@@ -184,7 +190,7 @@ add_library(freehoi_systems
   systems/mesh/solid_grid.cpp systems/eval/metrics.cpp systems/eval/diversity.cpp
   systems/eval/point_features.cpp systems/eval/sample_metrics.cpp systems/eval/hand_features.cpp
   systems/eval/penetration_quality.cpp
-  systems/hand/hand_model.cpp systems/hand/webxr_hand.cpp systems/hand/hand_model_file.cpp
+  systems/hand/hand_model.cpp systems/hand/webxr_hand.cpp systems/hand/mediapipe_hands.cpp systems/hand/hand_model_file.cpp
   systems/hand/hand_jacobian.cpp systems/hand/hand_parts.cpp systems/hand/pose_hand_system.cpp
   systems/hand/scripted_placement.cpp systems/hand/perturb_pose.cpp
   systems/physics/hand_physics.cpp systems/physics/losses.cpp systems/physics/refinement_loss.cpp

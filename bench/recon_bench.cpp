@@ -127,7 +127,10 @@ int main(int argc, char** argv) {
   // The same clips as the real tools would give them (synth-clips --inputs realistic) on the
   // default path (GrabCut masks), without depth and with relative depth: the rows the oracle's
   // figures stand beside. 2 threads; not timed.
-  auto realistic = [&](const std::string& name, const std::string& depth) {
+  // With "mediapipe", the hand comes from MediaPipe Hands on the interaction frame alone (the
+  // default without --hands and --keypoints), not from the HaMeR and OpenPose files.
+  auto realistic = [&](const std::string& name, const std::string& depth,
+                       const std::string& hands = "files") {
     SyntheticDatasetOptions r = syn;
     r.inputs = input_profile("realistic");
     r.inputs.depth = depth;
@@ -141,19 +144,25 @@ int main(int argc, char** argv) {
     ReconstructOptions ro;
     ro.construct_store = c.store_dir;
     use_synthetic_clip_adapters(ro, r.out_dir);
+    if (hands == "mediapipe") ro.hands_dir.clear(), ro.keypoints_dir = kMediapipeKeypoints;
     ro.run.progress = false;
     ro.run.threads = 2;
     ro.store_dir = dir + "/rec-" + name;
+    const auto t0 = std::chrono::steady_clock::now();
     reconstruct(ro);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const RecoveryTable t = recovery_table(ro.store_dir, r.out_dir, model);
     std::fprintf(stderr, "\nrealistic inputs, GrabCut masks, %s:\n%s", name.c_str(),
                  t.markdown().c_str());
     nlohmann::json j = t.json();
     j["reconstructed_share"] = static_cast<double>(t.samples.size()) / n;
+    j["seconds_2_threads"] = wall;
     return j;
   };
   const nlohmann::json no_depth = realistic("no-depth", "none");
   const nlohmann::json relative_depth = realistic("relative-depth", "relative");
+  const nlohmann::json mediapipe = realistic("mediapipe-no-depth", "none", "mediapipe");
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   const nlohmann::json out{
@@ -175,7 +184,8 @@ int main(int argc, char** argv) {
       {"reconstructed_paper_stage3", reconstructed_paper},
       {"recovery_paper_stage3", paper.json()},
       {"realistic_no_depth", no_depth},
-      {"realistic_relative_depth", relative_depth}};
+      {"realistic_relative_depth", relative_depth},
+      {"realistic_mediapipe_no_depth", mediapipe}};
   std::printf("%s\n", out.dump().c_str());
   return 0;
 }

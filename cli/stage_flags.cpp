@@ -44,7 +44,10 @@ void add_reconstruct_flags(CLI::App& cmd, ReconstructStages& rec) {
   cmd.add_option("--hands", rec.hands_dir,
                  "HaMeR outputs: DIR/<video_id>.json (scripts/hamer-to-freehoi)");
   cmd.add_option("--keypoints", rec.keypoints_dir,
-                 "OpenPose JSON: DIR/<video_id>/*_<frame>_keypoints.json");
+                 "OpenPose JSON: DIR/<video_id>/*_<frame>_keypoints.json, or \"mediapipe\": "
+                 "MediaPipe Hands (data/open/mediapipe-hands, run in headless Chromium) on the "
+                 "interaction frame, the default without --hands and --keypoints (a few seconds "
+                 "to start, then about 0.5 s a sample; docs/reconstruction.md)");
   cmd.add_option("--focal-px", rec.hand_init.focal_px,
                  "the camera's focal length, pixels (0: unknown): replaces HaMeR's "
                  "scaled_focal_length (its crop convention, 5000/256 * max(W, H), not the "

@@ -26,6 +26,7 @@ set(FREEHOI_PRODUCT_TESTS
   systems/eval/test_evaluate.cpp
   systems/hand/test_hand_model.cpp
   systems/hand/test_hand_parts.cpp
+  systems/hand/test_mediapipe_hands.cpp
   systems/render/test_rasterizer.cpp
   systems/physics/test_losses.cpp
   systems/physics/test_refine_hand.cpp

@@ -190,18 +190,23 @@ System make_elevation_system(const ElevationSearchSettings& set, std::string sco
 }
 
 System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandInitSettings& set) {
-  if (set.hamer_dir.empty() && set.keypoints_dir.empty())
-    throw std::invalid_argument(
-        "hand init: give --hands (HaMeR files) or --keypoints (OpenPose files), or both");
-  System s = make_system("hand_init", [model, set](const ClipMeta& meta, const FramePair& fp,
-                                                   const PairImages& pair, HandInCamera& out) {
+  // One browser for the run's samples, started at the first (mediapipe_hands.hpp).
+  std::shared_ptr<MediapipeHands> detector;
+  if (set.uses_mediapipe()) detector = std::make_shared<MediapipeHands>(set.mediapipe);
+  const std::string keypoints_dir = detector ? "" : set.keypoints_dir;
+  System s = make_system("hand_init", [model, set, detector, keypoints_dir](
+                                          const ClipMeta& meta, const FramePair& fp,
+                                          const PairImages& pair, HandInCamera& out) {
     const int W = pair.hoi.cols, H = pair.hoi.rows;
     out.camera.width = W, out.camera.height = H;
     out.camera.cx = 0.5 * (W - 1), out.camera.cy = 0.5 * (H - 1);
     std::optional<HandObservation> keypoints;
     try {
-      if (!set.keypoints_dir.empty()) {
-        const std::string file = find_openpose_file(set.keypoints_dir, meta.video_id, fp.hoi_frame);
+      if (detector) {
+        keypoints = MediapipeHands::hand_to_fit(detector->detect({pair.hoi}).front());
+        if (!keypoints) throw std::runtime_error("MediaPipe Hands found no hand");
+      } else if (!keypoints_dir.empty()) {
+        const std::string file = find_openpose_file(keypoints_dir, meta.video_id, fp.hoi_frame);
         if (file.empty())
           throw std::runtime_error("no OpenPose file for frame " + std::to_string(fp.hoi_frame));
         keypoints = read_openpose_file(file);
@@ -256,7 +261,7 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
   });
   s.settings = settings_to_json(set);
   s.settings["hamer_dir"] = set.hamer_dir;
-  s.settings["keypoints_dir"] = set.keypoints_dir;
+  s.settings["keypoints_dir"] = detector ? kMediapipeKeypoints : set.keypoints_dir;
   s.settings["model"] = model->name;
   return s;
 }

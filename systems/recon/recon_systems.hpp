@@ -22,6 +22,7 @@
 #include "components/failure_categories.hpp"
 #include "engine/system.hpp"
 #include "systems/hand/hand_model.hpp"
+#include "systems/hand/mediapipe_hands.hpp"
 #include "systems/recon/camera_alignment.hpp"
 #include "systems/recon/contact_closing.hpp"
 #include "systems/recon/contact_zone_icp.hpp"
@@ -55,8 +56,10 @@ System make_elevation_system(const ElevationSearchSettings& s = {}, std::string 
 
 struct HandInitSettings {
   // HaMeR initializes; OpenPose's keypoints are the 2D evidence of L_j2d (with HaMeR) or are
-  // fitted to initialize (alone). At least one.
+  // fitted to initialize (alone). keypoints_dir "mediapipe" (kMediapipeKeypoints), or neither
+  // given: the keypoints are MediaPipe Hands' on the interaction frame (mediapipe_hands.hpp).
   std::string hamer_dir, keypoints_dir;
+  MediapipeHandsSettings mediapipe;
   double default_focal_factor = 1.0;  // without HaMeR: focal = factor * max(W, H)
   // > 0: the camera's focal length (pixels), in place of HaMeR's scaled_focal_length (the
   // hand refocused to it, refocus_hand) and of default_focal_factor. Camera alignment starts
@@ -82,6 +85,10 @@ struct HandInitSettings {
     v("replace_hamer_convention", s.replace_hamer_convention,
       "a HaMeR file's crop-convention focal taken as unknown");
     v("focal_from_depth", s.focal_from_depth, "measure the focal from the hand and metric depth");
+    v("mediapipe", s.mediapipe, "MediaPipe Hands, the keypoints without HaMeR or OpenPose files");
+  }
+  bool uses_mediapipe() const {
+    return keypoints_dir == kMediapipeKeypoints || (hamer_dir.empty() && keypoints_dir.empty());
   }
 };
 System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandInitSettings& s);

@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <random>
 #include <system_error>
 #include <thread>
 
@@ -196,6 +197,14 @@ void GuardedHttpServer::serve_connection(int fd) {
   std::lock_guard lock(mutex_);
   --active_;
   idle_.notify_all();
+}
+
+std::string random_hex_token() {
+  std::random_device rd;
+  static const char* kHex = "0123456789abcdef";
+  std::string t;
+  for (int i = 0; i < 32; ++i) t += kHex[rd() % 16];
+  return t;
 }
 
 }  // namespace freehoi

@@ -33,6 +33,9 @@ struct ListenerLimits {
   double write_seconds = 30;    // to send the response (s)
 };
 
+// 32 random hex digits (std::random_device): a per-run token for a local server's URLs.
+std::string random_hex_token();
+
 class PortInUse : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

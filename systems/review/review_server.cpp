@@ -6,7 +6,6 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <random>
 #include <stdexcept>
 
 #include "components/catalog.hpp"
@@ -24,14 +23,6 @@
 namespace freehoi {
 
 namespace {
-
-std::string random_token() {
-  std::random_device rd;
-  std::string t;
-  static const char* kHex = "0123456789abcdef";
-  for (int i = 0; i < 32; ++i) t += kHex[rd() % 16];
-  return t;
-}
 
 // Arrays longer than this are summarised ("[3000 values]") in the sample's JSON: the page
 // shows captions, metrics and reasons, not point clouds.
@@ -98,7 +89,7 @@ struct ReviewServer::Impl {
 
   Impl(const std::string& d, const ReviewServerOptions& o)
       : dir(d), options(o), http(listener_limits(o)), reader(d, component_catalog()) {
-    token = options.token.empty() ? random_token() : options.token;
+    token = options.token.empty() ? random_hex_token() : options.token;
     reviews = read_reviews(dir);
     reader.for_each_index_row([&](EntityId id, const std::string& key) { keys[id] = key; });
   }
