@@ -541,3 +541,36 @@ TEST(Reconstruct, KeypointsAloneMeasureTheFocalFromTheDepthMap) {
 
 }  // namespace
 }  // namespace freehoi
+
+namespace freehoi {
+namespace {
+
+// Without HaMeR or OpenPose files the hand comes from MediaPipe Hands on the interaction frame
+// (the default): the push of the bunny is reconstructed, its Provenance says where the hand's
+// keypoints came from, and the hand lands near the truth once centred: 26 mm when this was
+// written (the landmarks are 4-11 px off and carry no per-joint confidence; with the OpenPose
+// files' 2 px the same clip's hand is a few mm off), under a 30 mm bound.
+TEST(Reconstruct, WithoutHandFilesTheHandComesFromMediapipe) {
+  test::TempDir dir;
+  SyntheticDatasetOptions syn = push_of_the_bunny();
+  ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
+  ReconstructOptions o = synthetic_options(dir, syn);
+  o.hands_dir.clear();
+  o.keypoints_dir.clear();
+  o.store_dir = dir / "rec";
+  const EntityRecord e = reconstruct_one(o);
+  const Failure* f = e.find<Failure>();
+  ASSERT_EQ(f, nullptr) << f->category << ": " << f->message;
+  const Provenance& p = *e.find<Provenance>();
+  const auto at = std::find(p.systems.begin(), p.systems.end(), "hand_init");
+  ASSERT_NE(at, p.systems.end());
+  const nlohmann::json params = nlohmann::json::parse(p.params[at - p.systems.begin()]);
+  EXPECT_EQ(params["keypoints_dir"], kMediapipeKeypoints);
+  const Recovery x = recovery_of(e, syn.out_dir, load_hand_model("builtin-right"));
+  std::printf("MediaPipe hand: MPVPE %.1f mm, centred %.1f mm, object frame %.1f mm\n", x.mpvpe_mm,
+              x.mpvpe_centred_mm, x.mpvpe_object_mm);
+  EXPECT_LT(x.mpvpe_centred_mm, 30.0);
+}
+
+}  // namespace
+}  // namespace freehoi
