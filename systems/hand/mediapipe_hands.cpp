@@ -121,6 +121,7 @@ struct MediapipeHands::Impl {
   std::mutex m;  // guards what follows
   std::condition_variable changed;
   bool started = false, ready = false, stopping = false;
+  std::string start_error;  // why the browser could not start: every later call says it too
   int job_id = 0, job_frames = 0;
   bool job_sent = true, have_result = false;
   std::vector<std::vector<unsigned char>> pngs;
@@ -309,7 +310,15 @@ std::vector<std::vector<DetectedHand>> MediapipeHands::detect(const std::vector<
                                   " is not a BGR image (CV_8UC3)");
     cv::imencode(".png", images[i], pngs[i]);
   }
-  if (!d.started) d.start();
+  if (!d.start_error.empty()) throw std::runtime_error(d.start_error);
+  if (!d.started) {
+    try {
+      d.start();
+    } catch (const std::exception& e) {
+      d.start_error = e.what();  // the server stays up until the destructor stops it
+      throw;
+    }
+  }
   {
     std::lock_guard lock(d.m);
     ++d.job_id;

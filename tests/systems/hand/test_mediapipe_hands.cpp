@@ -100,11 +100,13 @@ TEST(MediapipeHands, AMissingPackageOrBrowserIsNamed) {
   MediapipeHandsSettings b;
   b.chromium = "/nonexistent/chromium";
   MediapipeHands d(b);
-  try {
-    d.detect({cv::Mat(48, 64, CV_8UC3, cv::Scalar(1, 2, 3))});
-    ADD_FAILURE() << "no error for a missing browser";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/chromium"), std::string::npos) << e.what();
+  for (int call = 0; call < 2; ++call) {  // a later call says the same, starting nothing again
+    try {
+      d.detect({cv::Mat(48, 64, CV_8UC3, cv::Scalar(1, 2, 3))});
+      ADD_FAILURE() << "no error for a missing browser, call " << call;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("/nonexistent/chromium"), std::string::npos) << e.what();
+    }
   }
 }
 
