@@ -225,7 +225,10 @@ target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_precompile_headers(freehoi_systems PRIVATE ${FREEHOI_COMMON_HEADERS} <Eigen/Geometry>
   <opencv2/core.hpp>)
-target_compile_definitions(freehoi_systems PRIVATE FREEHOI_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+# The source tree's path on data_dir.cpp alone: a path in every unit's flags would make each
+# clone's units miss the compiler cache (ccache hashes -D values as they are).
+set_source_files_properties(systems/data/data_dir.cpp PROPERTIES
+  COMPILE_DEFINITIONS FREEHOI_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # TOUCH (paper §4) on libtorch, in a library of its own: torch's headers (about 15 s and 1 GB
 # a file to compile) stay in systems/touch/*.cpp; the CLI sees only torch-free headers.
