@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
                table.markdown().c_str(), paper.markdown().c_str());
   // The same clips as the real tools would give them (synth-clips --inputs realistic) on the
   // default path (GrabCut masks), without depth and with relative depth: the rows the oracle's
-  // figures stand beside. 2 threads; not timed.
+  // figures stand beside. 2 threads; each row's wall time is reported, not its thread scaling.
   // With "mediapipe", the hand comes from MediaPipe Hands on the interaction frame alone (the
   // default without --hands and --keypoints), not from the HaMeR and OpenPose files.
   auto realistic = [&](const std::string& name, const std::string& depth,

@@ -193,8 +193,7 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
   // One browser for the run's samples, started at the first (mediapipe_hands.hpp).
   std::shared_ptr<MediapipeHands> detector;
   if (set.uses_mediapipe()) detector = std::make_shared<MediapipeHands>(set.mediapipe);
-  const std::string keypoints_dir = detector ? "" : set.keypoints_dir;
-  System s = make_system("hand_init", [model, set, detector, keypoints_dir](
+  System s = make_system("hand_init", [model, set, detector](
                                           const ClipMeta& meta, const FramePair& fp,
                                           const PairImages& pair, HandInCamera& out) {
     const int W = pair.hoi.cols, H = pair.hoi.rows;
@@ -205,8 +204,8 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
       if (detector) {
         keypoints = MediapipeHands::hand_to_fit(detector->detect({pair.hoi}).front());
         if (!keypoints) throw std::runtime_error("MediaPipe Hands found no hand");
-      } else if (!keypoints_dir.empty()) {
-        const std::string file = find_openpose_file(keypoints_dir, meta.video_id, fp.hoi_frame);
+      } else if (!set.keypoints_dir.empty()) {
+        const std::string file = find_openpose_file(set.keypoints_dir, meta.video_id, fp.hoi_frame);
         if (file.empty())
           throw std::runtime_error("no OpenPose file for frame " + std::to_string(fp.hoi_frame));
         keypoints = read_openpose_file(file);
