@@ -35,6 +35,18 @@ if(CCACHE)
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Unity builds: CMake compiles each target's units in batches of 8, each batch one file that
+# includes its units. The big headers (Eigen, OpenCV, CLI11, nlohmann-json, libtorch) are then
+# parsed, and their inline code generated, once a batch instead of once a unit. CLI11 2.1 is
+# header-only, so every command file generated the whole of CLI11 again. The ASan build of
+# freehoi, freehoi_tests and freehoi_core_tests took 531 s instead of 1004 s (2 cores, no
+# compiler cache, one after the other). A clash of two units' file-local names is a compile
+# error: rename one. FREEHOI_UNITY_BUILD=OFF compiles each unit alone: faster to rebuild after
+# editing one file, and it shows a unit that does not include what it uses (the TSan build,
+# scripts/build tsan, is built so).
+option(FREEHOI_UNITY_BUILD "compile each target's units in batches of 8 (faster full builds)" ON)
+set(CMAKE_UNITY_BUILD ${FREEHOI_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 # Build time (CI builds the tree twice, release and sanitizers, on 2 cores): debug information
 # as line tables only, which backtraces and sanitizer reports need, at a fraction of full -g's
 # compile and link time; lld links where it is installed. FREEHOI_FULL_DEBUG_INFO=ON for a

@@ -39,11 +39,12 @@ target_compile_options(freehoi_touch_bench PRIVATE ${TORCH_CXX_FLAGS})
 freehoi_use_tcmalloc(freehoi_touch_bench)
 target_include_directories(freehoi_touch_bench SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 # The Python step runs on the allocator the C++ one has (LD_PRELOAD), so the two compare code.
-target_compile_definitions(freehoi_touch_bench PRIVATE FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+# FREEHOI_BENCH_DIR: where bench/python/touch_step.py is (the one bench unit with a source path
+# in its flags, so the one that misses the compiler cache in a second clone).
+target_compile_definitions(freehoi_touch_bench PRIVATE FREEHOI_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   FREEHOI_PRELOAD="${FREEHOI_TCMALLOC}")
 
 # Test-time adaptation alone (generation issue): seconds per sample for 500 iterations and the
 # time of each loss term.
 add_executable(freehoi_tta_bench tta_bench.cpp)
 target_link_libraries(freehoi_tta_bench PRIVATE freehoi_systems)
-target_compile_definitions(freehoi_tta_bench PRIVATE FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

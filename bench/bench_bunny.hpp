@@ -4,14 +4,14 @@
 
 #include <string>
 
+#include "systems/data/data_dir.hpp"
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/seal.hpp"
 
 namespace freehoi::bench {
 
 inline ObjectMesh bench_bunny() {
-  ObjectMesh bunny = seal_mesh(
-      load_mesh_file(std::string(FREEHOI_SOURCE_DIR) + "/data/open/meshes/bunny.obj", {}));
+  ObjectMesh bunny = seal_mesh(load_mesh_file(data_path("open/meshes/bunny.obj"), {}));
   const Eigen::RowVector3f lo = bunny.vertices.colwise().minCoeff(),
                            hi = bunny.vertices.colwise().maxCoeff();
   bunny.vertices = (bunny.vertices.rowwise() - 0.5f * (lo + hi)) * (0.15f / (hi - lo).maxCoeff());

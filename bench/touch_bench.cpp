@@ -83,7 +83,7 @@ nlohmann::json python_steps(int batch, int steps, int threads, int n_hand) {
   const std::string preload = FREEHOI_PRELOAD;  // tcmalloc, as the C++ binary has it linked
   const std::string cmd =
       (preload.empty() ? "" : "LD_PRELOAD=" + preload + " ") + std::string("/usr/bin/python3 ") +
-      FREEHOI_SOURCE_DIR + "/bench/python/touch_step.py " + std::to_string(batch) + " " +
+      FREEHOI_BENCH_DIR "/python/touch_step.py " + std::to_string(batch) + " " +
       std::to_string(steps) + " " + std::to_string(threads) + " " + std::to_string(n_hand);
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;

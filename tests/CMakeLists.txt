@@ -46,22 +46,25 @@ set(FREEHOI_PRODUCT_TESTS
   systems/synth/test_recovery.cpp
   systems/touch/test_contact_fit.cpp)
 
-# What the product's tests know of the build (test_util.hpp): the binary, the trees, Python.
+# What the product's tests know of the build (build_paths.hpp): the binary, the trees and
+# Python, defined on build_paths.cpp alone so that the test units' flags hold no path (a second
+# clone's units then hit the compiler cache); whether the build is sanitized, on every test unit.
+add_library(freehoi_test_paths OBJECT build_paths.cpp)
+target_compile_definitions(freehoi_test_paths PRIVATE
+  FREEHOI_BIN="$<TARGET_FILE:freehoi>"
+  FREEHOI_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FREEHOI_PYTHON="/usr/bin/python3"
+  FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache")
 function(freehoi_test_definitions target)
-  target_compile_definitions(${target} PRIVATE
-    FREEHOI_BIN="$<TARGET_FILE:freehoi>"
-    FREEHOI_BUILD_DIR="${PROJECT_BINARY_DIR}"
-    FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    FREEHOI_PYTHON="/usr/bin/python3"
-    FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache"
-    FREEHOI_SANITIZED=$<BOOL:${FREEHOI_SANITIZE}>)
+  target_compile_definitions(${target} PRIVATE FREEHOI_SANITIZED=$<BOOL:${FREEHOI_SANITIZE}>)
+  target_link_libraries(${target} PRIVATE freehoi_test_paths)
 endfunction()
 
 # The product tests' helpers (test_util, product_util), compiled once for both test binaries.
 add_library(freehoi_test_support OBJECT test_util.cpp product_util.cpp)
 target_link_libraries(freehoi_test_support PUBLIC freehoi_systems GTest::gtest)
 target_include_directories(freehoi_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-freehoi_test_definitions(freehoi_test_support)
 
 add_executable(freehoi_tests ${FREEHOI_PRODUCT_TESTS} ${PROJECT_SOURCE_DIR}/cli/allocator.cpp)
 target_link_libraries(freehoi_tests PRIVATE freehoi_test_support freehoi_systems GTest::gtest_main
@@ -148,3 +151,6 @@ target_include_directories(freehoi_touch_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DI
 freehoi_test_definitions(freehoi_touch_tests)
 add_dependencies(freehoi_tests freehoi_touch_tests)  # built wherever the tests are
 gtest_discover_tests(freehoi_touch_tests DISCOVERY_TIMEOUT 120)
+
+# The longest tests' COST and the full-length label, set once the tests above are listed.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/test_costs.cmake)

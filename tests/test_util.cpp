@@ -35,7 +35,7 @@ std::string build_once(const std::string& name,
   namespace fs = std::filesystem;
   const fs::path exe = fs::read_symlink("/proc/self/exe");
   const auto stamp = fs::last_write_time(exe).time_since_epoch().count();
-  const fs::path root = FREEHOI_TEST_CACHE_DIR;
+  const fs::path root = test_cache_dir();
   const std::string prefix = name + "-";
   const fs::path dir =
       root / (prefix + std::to_string(fs::file_size(exe)) + "-" + std::to_string(stamp));
@@ -87,9 +87,8 @@ bool TmpfsMount::read_only(bool ro) {
 }
 
 int run_python(const std::string& script, const std::string& args, std::string* output) {
-  return run_command(std::string(FREEHOI_PYTHON) + " " + FREEHOI_SOURCE_DIR + "/tests/python/" +
-                         script + " " + args,
-                     output);
+  return run_command(
+      test::python() + " " + test::source_dir() + "/tests/python/" + script + " " + args, output);
 }
 
 pid_t spawn(const std::vector<std::string>& args) {

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "build_paths.hpp"
+
 namespace freehoi::test {
 
 // A fresh directory under $TMPDIR (or /tmp), removed with everything in it on destruction.
@@ -40,7 +42,7 @@ class TmpfsMount {
 
 // A directory made once per build of the running test binary and shared by its processes
 // (ctest runs every test in a process of its own; under AddressSanitizer some sets take a minute
-// to make). It lives under FREEHOI_TEST_CACHE_DIR as NAME-<binary size>-<binary time>, so a
+// to make). It lives under test_cache_dir() as NAME-<binary size>-<binary time>, so a
 // rebuilt binary makes a fresh one and older ones are removed. `build` writes into the
 // temporary folder it is given, which is then renamed into place: a process running beside
 // never sees half a set; when two build at once, the first rename wins and the other's copy

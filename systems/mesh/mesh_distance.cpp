@@ -48,7 +48,7 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
   return done(1 - v - w, v, w);
 }
 
-using Box = Eigen::AlignedBox<double, 3>;
+using FaceBox = Eigen::AlignedBox<double, 3>;
 using VertexTree = nanoflann::KDTreeEigenMatrixAdaptor<PointsXd, 3, nanoflann::metric_L2_Simple>;
 
 // What stays when the vertices move (moved_to): faces, welding, edges.
@@ -88,7 +88,7 @@ struct Minimizer {
   Eigen::Vector3d p;
   double best = std::numeric_limits<double>::max();
   int best_face = -1;
-  double minimumOnVolume(const Box& box) const {
+  double minimumOnVolume(const FaceBox& box) const {
     const double d = box.squaredExteriorDistance(p);
     return d < best ? d : std::numeric_limits<double>::max();
   }
@@ -162,7 +162,7 @@ void MeshDistance::Impl::build_geometry(bool vertex_tree) {
   m.edge_normal.assign(static_cast<std::size_t>(t.edge_count), Eigen::Vector3d::Zero());
   m.face_normal.resize(static_cast<std::size_t>(faces.rows()));
   std::vector<int> objects(static_cast<std::size_t>(faces.rows()));
-  std::vector<Box> boxes(static_cast<std::size_t>(faces.rows()));
+  std::vector<FaceBox> boxes(static_cast<std::size_t>(faces.rows()));
   for (Eigen::Index f = 0; f < faces.rows(); ++f) {
     std::array<Eigen::Vector3d, 3> x;
     for (int k = 0; k < 3; ++k)
@@ -183,7 +183,7 @@ void MeshDistance::Impl::build_geometry(bool vertex_tree) {
       m.edge_normal[static_cast<std::size_t>(t.face_edge[static_cast<std::size_t>(3 * f + k)])] +=
           u;
     }
-    Box box(x[0]);
+    FaceBox box(x[0]);
     box.extend(x[1]);
     box.extend(x[2]);
     objects[static_cast<std::size_t>(f)] = static_cast<int>(f);

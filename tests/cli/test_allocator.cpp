@@ -31,7 +31,7 @@ TEST(Allocator, LibtorchCommandsRunOnTcmallocTheRestOnGlibc) {
 
 // `freehoi --version` says which allocator serves the process it runs in.
 TEST(Allocator, TheBinaryRunsAgainOnTcmallocWhenAsked) {
-  const std::string bin = FREEHOI_BIN;
+  const std::string bin = test::freehoi_bin();
   std::string out;
   ASSERT_EQ(test::run_command("env -u FREEHOI_ALLOCATOR " + bin + " --version", &out), 0) << out;
   EXPECT_NE(out.find("allocator: glibc"), std::string::npos) << out;

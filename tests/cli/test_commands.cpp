@@ -22,7 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBin = FREEHOI_BIN;
+const std::string kBin = test::freehoi_bin();
 
 int freehoi(const std::string& args, std::string* out = nullptr) {
   return test::run_command(kBin + " " + args, out);

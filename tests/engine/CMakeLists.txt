@@ -16,8 +16,11 @@ add_executable(freehoi_core_tests
 target_link_libraries(freehoi_core_tests PRIVATE freehoi_core GTest::gtest_main)
 target_precompile_headers(freehoi_core_tests PRIVATE <gtest/gtest.h> ${FREEHOI_COMMON_HEADERS})
 target_include_directories(freehoi_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_compile_definitions(freehoi_core_tests PRIVATE
+# The trees and Python on build_paths.cpp alone (tests/build_paths.hpp says why).
+add_library(freehoi_core_test_paths OBJECT ../build_paths.cpp)
+target_compile_definitions(freehoi_core_test_paths PRIVATE
   FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FREEHOI_PYTHON="/usr/bin/python3"
   FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache")
+target_link_libraries(freehoi_core_tests PRIVATE freehoi_core_test_paths)
 gtest_discover_tests(freehoi_core_tests PROPERTIES LABELS engine DISCOVERY_TIMEOUT 120)

@@ -44,7 +44,7 @@ TEST(Contacts, CommandComputesMapsAndPartsAndCopiesTheRest) {
     w.add(failed);
   }
   std::string out;
-  ASSERT_EQ(test::run_command(std::string(FREEHOI_BIN) + " contacts " + (dir / "in") + " --out " +
+  ASSERT_EQ(test::run_command(test::freehoi_bin() + " contacts " + (dir / "in") + " --out " +
                                   (dir / "out") + " --no-progress",
                               &out),
             0)

@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 constexpr int kMeshes = 300;
 
 pid_t spawn_import(const std::string& meshes, const std::string& store) {
-  return test::spawn({FREEHOI_BIN, "import-meshes", meshes, "--out", store, "--resume",
+  return test::spawn({test::freehoi_bin(), "import-meshes", meshes, "--out", store, "--resume",
                       "--shard-entities", "8", "--threads", "2", "--no-progress"});
 }
 

@@ -16,7 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string bin() { return FREEHOI_BIN; }
+std::string bin() { return test::freehoi_bin(); }
 
 int lines(const std::string& s) {
   int n = 0;

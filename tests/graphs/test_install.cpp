@@ -16,8 +16,7 @@ TEST(Install, InstalledBinaryRunsFromAnEmptyDirectory) {
   test::TempDir dir;
   const std::string prefix = dir / "prefix", work = dir / "work";
   std::string out;
-  ASSERT_EQ(test::run_command(
-                "cmake --install " + std::string(FREEHOI_BUILD_DIR) + " --prefix " + prefix, &out),
+  ASSERT_EQ(test::run_command("cmake --install " + test::build_dir() + " --prefix " + prefix, &out),
             0)
       << out;
   ASSERT_TRUE(fs::exists(prefix + "/bin/freehoi"));

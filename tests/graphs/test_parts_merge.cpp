@@ -41,8 +41,9 @@ TEST(Parts, PartsMergedEqualOneRun) {
   setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
   const std::string meshes = data_path("open/meshes");
   auto import = [&](const std::string& out, const std::string& part) {
-    std::vector<std::string> args = {FREEHOI_BIN, "import-meshes", meshes, "--out",
-                                     out,         "--threads",     "2",    "--no-progress"};
+    std::vector<std::string> args = {
+        test::freehoi_bin(), "import-meshes", meshes, "--out", out, "--threads", "2",
+        "--no-progress"};
     if (!part.empty()) args.insert(args.end(), {"--part", part});
     return test::run_and_wait(args);
   };
@@ -60,7 +61,7 @@ TEST(Parts, PartsMergedEqualOneRun) {
   EXPECT_EQ(sum, entities_of(dir / "whole"));
   EXPECT_GE(entities_of(dir / "whole"), 5u);
 
-  std::vector<std::string> merge = {FREEHOI_BIN, "merge"};
+  std::vector<std::string> merge = {test::freehoi_bin(), "merge"};
   merge.insert(merge.end(), parts.begin(), parts.end());
   merge.insert(merge.end(), {"--out", dir / "merged"});
   ASSERT_EQ(test::run_and_wait(merge), 0);
@@ -72,28 +73,27 @@ TEST(Parts, PartsMergedEqualOneRun) {
       << out;
   EXPECT_EQ(StoreReader(dir / "merged", component_catalog()).shards(), 3u);
   // info and query over the parts at once.
-  ASSERT_EQ(
-      test::run_command(
-          std::string(FREEHOI_BIN) + " info " + parts[0] + " " + parts[1] + " " + parts[2], &out),
-      0);
+  ASSERT_EQ(test::run_command(
+                test::freehoi_bin() + " info " + parts[0] + " " + parts[1] + " " + parts[2], &out),
+            0);
   EXPECT_NE(out.find("total      3 stores: " + std::to_string(sum) + " entities"),
             std::string::npos)
       << out;
-  ASSERT_EQ(test::run_command(std::string(FREEHOI_BIN) + " query " + parts[0] + " " + parts[1] +
-                                  " " + parts[2] + " --where 'has:SourceFile'",
+  ASSERT_EQ(test::run_command(test::freehoi_bin() + " query " + parts[0] + " " + parts[1] + " " +
+                                  parts[2] + " --where 'has:SourceFile'",
                               &out),
             0);
   EXPECT_EQ(static_cast<std::size_t>(std::count(out.begin(), out.end(), '\n')), sum) << out;
 
   // Refusals leave nothing behind: an id in two inputs, an output that holds a store, a
   // corrupt input.
-  ASSERT_EQ(test::run_command(std::string(FREEHOI_BIN) + " merge " + parts[0] + " " + parts[0] +
+  ASSERT_EQ(test::run_command(test::freehoi_bin() + " merge " + parts[0] + " " + parts[0] +
                                   " --out " + (dir / "twice") + " 2>&1",
                               &out),
             1);
   EXPECT_NE(out.find("in more than one input store"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir / "twice"));
-  EXPECT_NE(test::run_command(std::string(FREEHOI_BIN) + " merge " + parts[0] + " --out " +
+  EXPECT_NE(test::run_command(test::freehoi_bin() + " merge " + parts[0] + " --out " +
                               (dir / "whole") + " 2>&1"),
             0);
   EXPECT_EQ(entities_of(dir / "whole"), sum);
@@ -107,8 +107,8 @@ TEST(Parts, PartsMergedEqualOneRun) {
       f.put('\x5a');
     }
   }
-  EXPECT_NE(test::run_command(std::string(FREEHOI_BIN) + " merge " + parts[0] + " " +
-                              (dir / "bad") + " --out " + (dir / "m_bad") + " 2>&1"),
+  EXPECT_NE(test::run_command(test::freehoi_bin() + " merge " + parts[0] + " " + (dir / "bad") +
+                              " --out " + (dir / "m_bad") + " 2>&1"),
             0);
   EXPECT_FALSE(std::filesystem::exists(dir / "m_bad"));
 }

@@ -198,10 +198,10 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
     // machine the writer could otherwise get its turn only after the last clip.)
     const std::string killed = dir / "killed";
     std::vector<std::string> args = {
-        FREEHOI_BIN,        "reconstruct", dir / "con",     "--out",           killed,
-        "--meshes",         o.meshes_dir,  "--hands",       o.hands_dir,       "--keypoints",
-        o.keypoints_dir,    "--depth",     o.depth_dir,     "--threads",       "2",
-        "--shard-entities", "1",           "--no-progress", "--max-in-flight", "2"};
+        test::freehoi_bin(), "reconstruct", dir / "con",     "--out",           killed,
+        "--meshes",          o.meshes_dir,  "--hands",       o.hands_dir,       "--keypoints",
+        o.keypoints_dir,     "--depth",     o.depth_dir,     "--threads",       "2",
+        "--shard-entities",  "1",           "--no-progress", "--max-in-flight", "2"};
     const pid_t pid = test::spawn(args);
     const bool running =
         test::wait_until(pid, [&] { return test::count_files(killed, ".h5") >= 1; });
@@ -294,8 +294,9 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
     }
     if (zone->points_m.rows() > 0) {
       const std::string pcd = dir / ("zone" + std::to_string(id) + ".pcd");
-      ASSERT_EQ(test::run_and_wait({FREEHOI_BIN, "export", dir / "rec2", "--id", std::to_string(id),
-                                    "--format", "pcd", "--cloud", "zone", "--out", pcd}),
+      ASSERT_EQ(test::run_and_wait({test::freehoi_bin(), "export", dir / "rec2", "--id",
+                                    std::to_string(id), "--format", "pcd", "--cloud", "zone",
+                                    "--out", pcd}),
                 0);
       EXPECT_EQ(read_pcd(pcd).points, zone->points_m);
     }

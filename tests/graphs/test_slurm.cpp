@@ -77,6 +77,10 @@ class LocalSlurm {
                             "SelectType=select/cons_tres\nSelectTypeParameters=CR_Core\n"
                             "JobAcctGatherType=jobacct_gather/none\nMpiDefault=none\n"
                             "ReturnToService=2\nKillWait=5\nMinJobAge=600\n"
+                            // A requeued job waits cred_expire seconds before it starts
+                            // again (slurm.conf(5)); the default 120 s was most of this
+                            // test's time.
+                            "AuthInfo=cred_expire=10\n"
                             "StateSaveLocation="
                          << dir_ << "/state\nSlurmdSpoolDir=" << dir_
                          << "/spool\nSlurmctldPidFile=" << dir_
@@ -133,7 +137,7 @@ TEST(Slurm, ArrayWithARequeuedTaskMergesToTheOneMachineStore) {
   reconstruct(one);
 
   SlurmScriptOptions so;
-  so.freehoi = FREEHOI_BIN;
+  so.freehoi = test::freehoi_bin();
   so.command = {"reconstruct", dir / "con",   "--meshes",         one.meshes_dir,
                 "--hands",     one.hands_dir, "--keypoints",      one.keypoints_dir,
                 "--depth",     one.depth_dir, "--shard-entities", "1"};

@@ -26,8 +26,6 @@
 namespace freehoi {
 namespace {
 
-const std::string kHand = std::string(FREEHOI_SOURCE_DIR) + "/data/open/hand/right.glb";
-
 Eigen::Matrix3d rotation_of(const ManoParams& p) {
   const Eigen::Vector3d r(p.global_rot[0], p.global_rot[1], p.global_rot[2]);
   return r.norm() > 0 ? Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix()
@@ -81,7 +79,7 @@ TEST(ScriptedPlacement, VariedPokeTouchesTheSphereWhereItIsAimed) {
   test::TempDir dir;
   const ObjectMesh ball = sphere(0.05, dir);
   const ObjectMesh sealed = seal_mesh(ball);
-  const HandModel model = load_hand_model(kHand);
+  const HandModel model = load_hand_model(test::right_hand_file());
   for (int s = 0; s < 6; ++s) {
     const PlacementVariation v = random_placement_variation("poke", 100 + s);
     const ManoParams p = scripted_placement(model, ball, "poke", v);
@@ -98,7 +96,7 @@ TEST(ScriptedPlacement, RollTurnsTheHandAboutTheSurfaceNormal) {
   // about the normal there (on a sphere, the radial direction of the target vertex).
   test::TempDir dir;
   const ObjectMesh ball = sphere(0.05, dir);
-  const HandModel model = load_hand_model(kHand);
+  const HandModel model = load_hand_model(test::right_hand_file());
   for (const std::string action : {"lift", "push"}) {
     PlacementVariation v;
     v.approach = Eigen::Vector3d(0.3, 1.0, 0.2);
@@ -127,7 +125,7 @@ struct SynthSet {
   SynthSet() {
     EXPECT_EQ(test::import_ball_store(dir, 0.04, 3, 3000), 0u);
     options.objects_store = dir / "objects";
-    options.hand = kHand;
+    options.hand = test::right_hand_file();
     options.samples = 7;  // 3 actions, 2 full passes and one more
     options.run.progress = false;
     options.seed = 11;
@@ -174,7 +172,7 @@ TEST(SynthHoi, MakesASplitTrainingSetOfTouchingHands) {
     params.push_back(*e.find<ManoParams>());
     // The stored hand is the stored parameters' hand, and it touches: some object point within
     // a few mm is marked in contact.
-    const HandModel model = load_hand_model(kHand);
+    const HandModel model = load_hand_model(test::right_hand_file());
     const HandPose h = pose_hand(model, *e.find<ManoParams>());
     EXPECT_LT((h.vertices - e.find<HandVertices>()->vertices).cwiseAbs().maxCoeff(), 1e-6);
     const auto& om = e.find<ContactMaps>()->object;

@@ -14,13 +14,12 @@
 namespace freehoi {
 namespace {
 
-const std::string kBin = FREEHOI_BIN;
-const std::string kHand = std::string(FREEHOI_SOURCE_DIR) + "/data/open/hand/right.glb";
+const std::string kBin = test::freehoi_bin();
 
 TEST(Cli, HandRenderAndEvaluate) {
   test::TempDir dir;
   std::string out;
-  ASSERT_EQ(test::run_command(kBin + " hand --model " + kHand + " --parts-png " +
+  ASSERT_EQ(test::run_command(kBin + " hand --model " + test::right_hand_file() + " --parts-png " +
                                   (dir / "parts.png") + " --save " + (dir / "m.h5"),
                               &out),
             0)
@@ -34,7 +33,7 @@ TEST(Cli, HandRenderAndEvaluate) {
   HoiDemoOptions h;
   h.objects_store = dir / "objects";
   h.out_store = dir / "gt";
-  h.hand = kHand;
+  h.hand = test::right_hand_file();
   h.run.progress = false;
   build_hoi_demo(h);
   h.out_store = dir / "pred";

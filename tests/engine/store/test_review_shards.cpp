@@ -110,8 +110,7 @@ TEST(ReviewShards, H5pyReadsThemWithTheDocumentedLayout) {
          "print(int(f['entity_id'][0]), int(f['verdict'][0]), "
          "int(f['time_unix_s'][0]), f['note'][0].decode())\n";
   std::string out;
-  ASSERT_EQ(test::run_command(std::string(FREEHOI_PYTHON) + " " + script + " " + path, &out), 0)
-      << out;
+  ASSERT_EQ(test::run_command(test::python() + " " + script + " " + path, &out), 0) << out;
   EXPECT_EQ(out, std::to_string(ids[1]) + " 2 1765800000 pénétration \xe2\x9c\x8b\n");
 }
 

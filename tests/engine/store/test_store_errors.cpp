@@ -208,8 +208,7 @@ TEST(StoreErrors, DirectoriesThatAreNotStores) {
 // shuffled, deflated, Fletcher-32 datasets with the values h5py reads: the shards are in the
 // HDF5 1.8 format (tests/js/read_shard.mjs; scripts/setup installs jsfive).
 TEST(Store, JsfiveReadsTheSameValuesAsH5py) {
-  const std::string jsfive =
-      std::string(FREEHOI_SOURCE_DIR) + "/data/cache/node/node_modules/jsfive";
+  const std::string jsfive = test::source_dir() + "/data/cache/node/node_modules/jsfive";
   if (!fs::exists(jsfive)) GTEST_SKIP() << "jsfive is not installed (scripts/setup installs it)";
   test::TempDir dir;
   WriteOptions wo;
@@ -224,8 +223,8 @@ TEST(Store, JsfiveReadsTheSameValuesAsH5py) {
   }
   const std::string shard = dir / "s/shard-000000.h5";
   std::string out;
-  ASSERT_EQ(test::run_command("NODE_PATH=" + std::string(FREEHOI_SOURCE_DIR) +
-                                  "/data/cache/node/node_modules node " + FREEHOI_SOURCE_DIR +
+  ASSERT_EQ(test::run_command("NODE_PATH=" + test::source_dir() +
+                                  "/data/cache/node/node_modules node " + test::source_dir() +
                                   "/tests/js/read_shard.cjs " + shard + " > " + (dir / "js.json"),
                               &out),
             0)

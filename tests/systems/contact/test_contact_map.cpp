@@ -11,8 +11,6 @@
 namespace freehoi {
 namespace {
 
-const std::string kData = std::string(FREEHOI_SOURCE_DIR) + "/data/open/";
-
 void write_f64(const std::string& path, const PointsXd& p) {
   std::ofstream(path, std::ios::binary)
       .write(reinterpret_cast<const char*>(p.data()), static_cast<std::streamsize>(p.size() * 8));
@@ -21,13 +19,13 @@ void write_f64(const std::string& path, const PointsXd& p) {
 // The Stanford bunny (3000 sampled points, metres) and the built-in hand's vertices moved so
 // that the hand's lowest vertex sits `overlap_m` below the bunny's highest point.
 void bunny_and_hand(double overlap_m, double shift_x_m, PointsXd& object, PointsXd& hand) {
-  const ObjectMesh bunny = load_mesh_file(kData + "meshes/bunny.obj", {});
+  const ObjectMesh bunny = load_mesh_file(test::open_data_dir() + "meshes/bunny.obj", {});
   const ObjectPoints p = sample_surface_points(bunny, 3000, 11);
   object = (p.points.cast<double>() * p.scale_m).rowwise() + p.centre_m.cast<double>().transpose();
   // glmark2's bunny is about 1.6 units across: scale it to 0.15 m, a graspable size next to
   // the 0.18 m hand.
   object *= 0.15 / (object.colwise().maxCoeff() - object.colwise().minCoeff()).maxCoeff();
-  const ObjectMesh h = load_mesh_file(kData + "hand/right.glb", {});
+  const ObjectMesh h = load_mesh_file(test::open_data_dir() + "hand/right.glb", {});
   hand = h.vertices.cast<double>();
   Eigen::Index top, low;
   object.col(1).maxCoeff(&top);
@@ -40,7 +38,8 @@ void bunny_and_hand(double overlap_m, double shift_x_m, PointsXd& object, Points
 class ContactMapVsNumpy : public ::testing::TestWithParam<std::pair<double, double>> {};
 
 TEST_P(ContactMapVsNumpy, IdenticalMapsOnTheBunnyWithAHand) {
-  ASSERT_TRUE(std::filesystem::exists(kData + "hand/right.glb")) << "run scripts/fetch-data";
+  ASSERT_TRUE(std::filesystem::exists(test::open_data_dir() + "hand/right.glb"))
+      << "run scripts/fetch-data";
   PointsXd object, hand;
   bunny_and_hand(GetParam().first, GetParam().second, object, hand);
   const ContactMapResult r = compute_contact_maps(object, hand);

@@ -28,8 +28,6 @@
 namespace freehoi {
 namespace {
 
-const std::string kHand = std::string(FREEHOI_SOURCE_DIR) + "/data/open/hand/right.glb";
-
 TEST(Diversity, MatchesSklearnKMeansOnSeparatedClusters) {
   std::mt19937 rng(8);
   std::normal_distribution<double> n(0, 1);
@@ -65,7 +63,7 @@ TEST(Diversity, MatchesSklearnKMeansOnSeparatedClusters) {
 }
 
 TEST(Diversity, CanonicalKeypointsIgnoreWhereTheHandIs) {
-  const HandModel h = load_webxr_hand(kHand);
+  const HandModel h = load_webxr_hand(test::right_hand_file());
   ManoParams p;
   p.hand_pose[5] = 0.4f;
   const Joints21f a = pose_hand(h, p).joints;
@@ -99,7 +97,7 @@ void write_store(const std::string& dir, std::vector<EntityRecord>& entities) {
 }
 
 TEST(Evaluate, TableValuesAreExactOnConstructedStores) {
-  const HandModel h = load_webxr_hand(kHand);
+  const HandModel h = load_webxr_hand(test::right_hand_file());
   test::TempDir dir;
   std::vector<EntityRecord> gt, pred;
   const std::vector<std::string> verbs = {"poke", "poke", "push", "push", "push", "lift"};
@@ -241,7 +239,7 @@ TEST(HoiDemo, SameStoreForOneAndTwoThreads) {
     HoiDemoOptions h;
     h.objects_store = dir / "objects";
     h.out_store = dir / ("hoi" + std::to_string(threads));
-    h.hand = kHand;
+    h.hand = test::right_hand_file();
     h.run.threads = threads;
     h.run.progress = false;
     const HoiDemoResult r = build_hoi_demo(h);

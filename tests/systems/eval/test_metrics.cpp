@@ -81,7 +81,7 @@ TEST(Metrics, PointTriangleDistanceRegions) {
 }
 
 TEST(Metrics, SealedBuiltInHandIsClosedAndItsVoxelVolumeMatchesItsVolume) {
-  const std::string path = std::string(FREEHOI_SOURCE_DIR) + "/data/open/hand/right.glb";
+  const std::string path = test::source_dir() + "/data/open/hand/right.glb";
   ASSERT_TRUE(std::filesystem::exists(path)) << "run scripts/fetch-data";
   // The WebXR hand is closed at the wrist already once its UV-seam duplicates are welded.
   std::size_t loops = 0;
@@ -131,7 +131,7 @@ TEST(Metrics, FrechetDistanceMatchesScipySqrtm) {
 
 // The bunny (holes sealed, 0.15 m) with the WebXR hand pressed `depth_m` into its top.
 void bunny_and_hand_meshes(double depth_m, ObjectMesh& bunny, ObjectMesh& hand) {
-  const std::string data = std::string(FREEHOI_SOURCE_DIR) + "/data/open/";
+  const std::string data = test::source_dir() + "/data/open/";
   bunny = seal_mesh(load_mesh_file(data + "meshes/bunny.obj", {}));
   const Eigen::RowVector3f lo = bunny.vertices.colwise().minCoeff();
   const float extent = (bunny.vertices.colwise().maxCoeff() - lo).maxCoeff();

@@ -13,12 +13,10 @@
 namespace freehoi {
 namespace {
 
-const std::string kHand = std::string(FREEHOI_SOURCE_DIR) + "/data/open/hand/right.glb";
-
 TEST(HandModel, LoadsTheBuiltInHandWithSizesFromTheFile) {
-  ASSERT_TRUE(std::filesystem::exists(kHand)) << "run scripts/fetch-data";
-  const HandModel h = load_webxr_hand(kHand);
-  const ObjectMesh mesh = load_mesh_file(kHand, {});
+  ASSERT_TRUE(std::filesystem::exists(test::right_hand_file())) << "run scripts/fetch-data";
+  const HandModel h = load_webxr_hand(test::right_hand_file());
+  const ObjectMesh mesh = load_mesh_file(test::right_hand_file(), {});
   EXPECT_EQ(h.faces.rows(), mesh.faces.rows());
   EXPECT_GT(h.v_template.rows(), 1000);
   EXPECT_TRUE((h.weights.rowwise().sum().array() - 1.0).abs().maxCoeff() < 1e-9);
@@ -28,7 +26,7 @@ TEST(HandModel, LoadsTheBuiltInHandWithSizesFromTheFile) {
 }
 
 TEST(HandModel, ZeroPoseIsTheRestPoseAndTranslationMovesEverything) {
-  const HandModel h = load_webxr_hand(kHand);
+  const HandModel h = load_webxr_hand(test::right_hand_file());
   ManoParams p;
   const HandPose rest = pose_hand(h, p);
   EXPECT_LT((rest.vertices.cast<double>() - h.v_template).cwiseAbs().maxCoeff(), 1e-6);
@@ -41,7 +39,7 @@ TEST(HandModel, ZeroPoseIsTheRestPoseAndTranslationMovesEverything) {
 }
 
 TEST(HandModel, BendingOneJointMovesOnlyItsFingerAndKeepsBoneLengths) {
-  const HandModel h = load_webxr_hand(kHand);
+  const HandModel h = load_webxr_hand(test::right_hand_file());
   ManoParams p;
   p.hand_pose[3 * 0 + 0] = 0.8f;  // index MCP (joint 1) about x
   const HandPose bent = pose_hand(h, p), rest = pose_hand(h, ManoParams{});
@@ -55,7 +53,7 @@ TEST(HandModel, BendingOneJointMovesOnlyItsFingerAndKeepsBoneLengths) {
 }
 
 TEST(HandModel, MatchesAnIndependentNumpyLbsOfTheGlb) {
-  const HandModel h = load_webxr_hand(kHand);
+  const HandModel h = load_webxr_hand(test::right_hand_file());
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> angle(-0.6f, 0.6f);
   test::TempDir dir;
@@ -73,8 +71,9 @@ TEST(HandModel, MatchesAnIndependentNumpyLbsOfTheGlb) {
         .write(reinterpret_cast<const char*>(params.data()),
                static_cast<std::streamsize>(params.size() * 8));
     std::string out;
-    ASSERT_EQ(test::run_python("hand_lbs_reference.py",
-                               kHand + " " + (dir / "p.f64") + " " + (dir / "out.f64"), &out),
+    ASSERT_EQ(test::run_python(
+                  "hand_lbs_reference.py",
+                  test::right_hand_file() + " " + (dir / "p.f64") + " " + (dir / "out.f64"), &out),
               0)
         << out;
     std::ifstream in(dir / "out.f64", std::ios::binary);
@@ -154,7 +153,7 @@ std::vector<ManoParams> random_params(int n, unsigned seed) {
 TEST(HandModel, BuiltInShapeSpaceAndSavedFileMatchNumpyMano) {
   // The built-in hand with shape, saved as a model file, posed by freehoi and by an
   // independent numpy implementation of MANO's equations reading that file.
-  const HandModel h = load_webxr_hand(kHand);
+  const HandModel h = load_webxr_hand(test::right_hand_file());
   test::TempDir dir;
   save_hand_model(h, dir / "builtin.h5");
   const HandModel back = load_hand_model_file(dir / "builtin.h5");
@@ -169,7 +168,7 @@ TEST(HandModel, BuiltInShapeSpaceAndSavedFileMatchNumpyMano) {
 }
 
 TEST(HandModel, ShapeDirectionsDoWhatTheyAreNamed) {
-  const HandModel h = load_webxr_hand(kHand);
+  const HandModel h = load_webxr_hand(test::right_hand_file());
   const HandPose rest = pose_hand(h, ManoParams{});
   auto length = [](const HandPose& p, int a, int b) {
     return (p.joints.row(a) - p.joints.row(b)).norm();
@@ -196,7 +195,7 @@ TEST(HandModel, ShapeDirectionsDoWhatTheyAreNamed) {
 }
 
 TEST(HandModel, PcaPosesUseTheModelsBasis) {
-  const HandModel h = load_webxr_hand(kHand);
+  const HandModel h = load_webxr_hand(test::right_hand_file());
   // The built-in basis is the identity with zero mean (documented): coefficient i is pose i.
   const auto pose = hand_pose_from_pca(h, {0.1, -0.2, 0.3});
   EXPECT_FLOAT_EQ(pose[0], 0.1f);
@@ -220,7 +219,7 @@ TEST(HandModel, MatchesNumpyOnAConvertedSyntheticManoPickle) {
               0)
         << out;
     const std::string h5 = dir / (side + ".h5");
-    ASSERT_EQ(test::run_command("/usr/bin/python3 " + std::string(FREEHOI_SOURCE_DIR) +
+    ASSERT_EQ(test::run_command("/usr/bin/python3 " + test::source_dir() +
                                     "/scripts/convert-mano " + pkl + " " + h5,
                                 &out),
               0)
@@ -242,7 +241,7 @@ TEST(HandModel, MatchesNumpyOnAConvertedSyntheticManoPickle) {
 
 TEST(HandModel, ModelFileErrorsNameTheDataset) {
   test::TempDir dir;
-  const HandModel h = load_webxr_hand(kHand);
+  const HandModel h = load_webxr_hand(test::right_hand_file());
   save_hand_model(h, dir / "m.h5");
   ASSERT_EQ(test::run_command("/usr/bin/python3 -c \"import h5py; f = h5py.File('" +
                                   (dir / "m.h5") + "', 'a'); del f['weights']\"",
@@ -258,7 +257,7 @@ TEST(HandModel, ModelFileErrorsNameTheDataset) {
 }
 
 TEST(HandModel, JacobianMatchesFiniteDifferences) {
-  const HandModel h = load_webxr_hand(kHand);
+  const HandModel h = load_webxr_hand(test::right_hand_file());
   ManoParams p = random_params(1, 21)[0];
   const Eigen::MatrixXd J = hand_jacobian(h, p);
   const HandParameterVector x0 = pack_hand_parameters(p);
@@ -285,7 +284,7 @@ TEST(HandModel, JacobianMatchesFiniteDifferences) {
 }
 
 TEST(HandModel, VectorJacobianProductIsTheJacobianTransposedTimesG) {
-  const HandModel h = load_webxr_hand(kHand);
+  const HandModel h = load_webxr_hand(test::right_hand_file());
   const HandParameterVector x = pack_hand_parameters(random_params(1, 33)[0]);
   const Eigen::MatrixXd J = hand_jacobian(h, x);
   const Eigen::Index nv = h.num_vertices();
@@ -309,7 +308,7 @@ TEST(HandModel, VectorJacobianProductIsTheJacobianTransposedTimesG) {
 }
 
 TEST(HandModel, CeresRecoversAPoseFromItsVertices) {
-  const HandModel h = load_webxr_hand(kHand);
+  const HandModel h = load_webxr_hand(test::right_hand_file());
   ManoParams truth = random_params(1, 9)[0];
   truth.beta = {};
   for (auto& a : truth.hand_pose) a *= 0.5f;
@@ -322,7 +321,7 @@ TEST(HandModel, CeresRecoversAPoseFromItsVertices) {
 }
 
 TEST(HandModel, BatchedForwardEqualsOneHandAtATime) {
-  HandModel h = load_webxr_hand(kHand);
+  HandModel h = load_webxr_hand(test::right_hand_file());
   std::mt19937 rng(2);
   std::normal_distribution<double> n(0.0, 1e-3);
   h.pose_dirs.resize(3 * h.num_vertices(), HandModel::kPoseFeatures);

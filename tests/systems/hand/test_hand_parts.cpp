@@ -10,11 +10,11 @@
 namespace freehoi {
 namespace {
 
-const std::string kData = std::string(FREEHOI_SOURCE_DIR) + "/data/open/hand/";
+const std::string kHandDir = test::source_dir() + "/data/open/hand/";
 
 TEST(HandParts, EveryPartIsPresentOnBothBuiltInHands) {
   for (const char* file : {"right.glb", "left.glb"}) {
-    const HandModel h = load_webxr_hand(kData + file);
+    const HandModel h = load_webxr_hand(kHandDir + file);
     const std::vector<int> labels = label_hand_parts(h);
     ASSERT_EQ(labels.size(), static_cast<std::size_t>(h.num_vertices()));
     std::array<int, 17> count{};
@@ -23,7 +23,9 @@ TEST(HandParts, EveryPartIsPresentOnBothBuiltInHands) {
       ASSERT_LT(l, 17);
       ++count[static_cast<std::size_t>(l)];
     }
-    for (int p = 0; p < 17; ++p) EXPECT_GT(count[static_cast<std::size_t>(p)], 10) << file << " " << kHandPartNames[static_cast<std::size_t>(p)];
+    for (int p = 0; p < 17; ++p)
+      EXPECT_GT(count[static_cast<std::size_t>(p)], 10)
+          << file << " " << kHandPartNames[static_cast<std::size_t>(p)];
     // Fingertip keypoint vertices sit on their finger's distal segment (pad or nail).
     for (int f = 0; f < 5; ++f) {
       const int l = labels[static_cast<std::size_t>(h.tip_vertices[static_cast<std::size_t>(f)])];
@@ -35,7 +37,8 @@ TEST(HandParts, EveryPartIsPresentOnBothBuiltInHands) {
 TEST(HandParts, LeftHandIsLabelledAsTheMirrorOfTheRight) {
   // The WebXR left hand is (nearly) the right one mirrored, vertex for vertex: a side error in
   // the palmar direction would swap pads and nails on one of them.
-  const HandModel r = load_webxr_hand(kData + "right.glb"), l = load_webxr_hand(kData + "left.glb");
+  const HandModel r = load_webxr_hand(kHandDir + "right.glb"),
+                  l = load_webxr_hand(kHandDir + "left.glb");
   ASSERT_EQ(r.num_vertices(), l.num_vertices());
   const auto a = label_hand_parts(r), b = label_hand_parts(l);
   int same = 0;
@@ -62,9 +65,9 @@ TEST(HandParts, ContactAggregatesToPartsAndTheSevenBitLabel) {
   std::vector<int> labels(170);
   for (std::size_t v = 0; v < labels.size(); ++v) labels[v] = static_cast<int>(v % 17);
   std::vector<std::uint8_t> contact(170, 0);
-  contact[1] = 1;        // index pad -> bit 1
-  contact[15] = 1;       // palm -> bit 5
-  contact[17 + 7] = 1;   // middle nail -> bit 6 (dorsal)
+  contact[1] = 1;       // index pad -> bit 1
+  contact[15] = 1;      // palm -> bit 5
+  contact[17 + 7] = 1;  // middle nail -> bit 6 (dorsal)
   const PartContacts pc = part_contacts_from_map(labels, contact);
   EXPECT_EQ(pc.parts[1], 1);
   EXPECT_EQ(pc.parts[7], 1);
@@ -77,7 +80,7 @@ TEST(HandParts, ContactAggregatesToPartsAndTheSevenBitLabel) {
 }
 
 TEST(HandParts, PngShowsPalmarAndDorsalViews) {
-  const HandModel h = load_webxr_hand(kData + "right.glb");
+  const HandModel h = load_webxr_hand(kHandDir + "right.glb");
   test::TempDir dir;
   write_png(dir / "parts.png", render_hand_parts(h, 240));
   const cv::Mat img = cv::imread(dir / "parts.png");

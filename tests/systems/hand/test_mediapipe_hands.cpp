@@ -14,18 +14,17 @@
 namespace freehoi {
 namespace {
 
-const std::string kData = std::string(FREEHOI_SOURCE_DIR) + "/data/open/";
-
 // A push of the bunny in front of the building, 320 x 240: the hand seen from the side.
 const SyntheticClip& push_clip() {
   static const SyntheticClip clip = [] {
     MeshLoadSettings load;
     load.drop_degenerate_faces = true;
-    const HandModel hand = load_hand_model(kData + "hand/right.glb");
+    const HandModel hand = load_hand_model(test::open_data_dir() + "hand/right.glb");
     SyntheticClipSettings set;
     set.action = "push";
-    return render_synthetic_clip(load_mesh_file(kData + "meshes/bunny_viz.ply", load), "bunny",
-                                 hand, cv::imread(kData + "images/building.jpg"), set);
+    return render_synthetic_clip(
+        load_mesh_file(test::open_data_dir() + "meshes/bunny_viz.ply", load), "bunny", hand,
+        cv::imread(test::open_data_dir() + "images/building.jpg"), set);
   }();
   return clip;
 }
@@ -35,7 +34,7 @@ const SyntheticClip& push_clip() {
 // 4-7 px; the keypoint files' realistic noise is 2 px on a visible joint).
 TEST(MediapipeHands, FindsTheRenderedRightHandWhereTheTruthProjects) {
   const SyntheticClip& clip = push_clip();
-  const HandModel hand = load_hand_model(kData + "hand/right.glb");
+  const HandModel hand = load_hand_model(test::open_data_dir() + "hand/right.glb");
   ASSERT_GE(clip.contact_first, 0);
   std::vector<int> frames;
   std::vector<cv::Mat> images;
@@ -78,7 +77,7 @@ TEST(MediapipeHands, FindsTheRenderedRightHandWhereTheTruthProjects) {
 // first frame (before the hand enters) neither.
 TEST(MediapipeHands, AnImageWithoutAHandHasNone) {
   MediapipeHands detector({});
-  cv::Mat background = cv::imread(kData + "images/building.jpg");
+  cv::Mat background = cv::imread(test::open_data_dir() + "images/building.jpg");
   cv::resize(background, background, cv::Size(320, 240));
   const auto found = detector.detect({background, push_clip().frames.front()});
   ASSERT_EQ(found.size(), 2u);

@@ -17,7 +17,7 @@ namespace freehoi {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kData = std::string(FREEHOI_SOURCE_DIR) + "/data/open/meshes/";
+const std::string kMeshDir = test::source_dir() + "/data/open/meshes/";
 
 std::size_t count_lines(const std::string& path, const std::string& prefix) {
   std::ifstream in(path);
@@ -38,7 +38,7 @@ std::size_t ply_count(const std::string& path, const std::string& element) {
 }
 
 TEST(MeshImport, ObjBunnyMatchesTheFile) {
-  const std::string path = kData + "bunny.obj";
+  const std::string path = kMeshDir + "bunny.obj";
   ASSERT_TRUE(fs::exists(path)) << "run scripts/fetch-data";
   const ObjectMesh m = load_mesh_file(path, {});
   validate_mesh(m);
@@ -48,7 +48,7 @@ TEST(MeshImport, ObjBunnyMatchesTheFile) {
 
 TEST(MeshImport, PlyMatchesItsHeader) {
   for (const char* name : {"bunny_viz.ply", "wuson.ply"}) {
-    const std::string path = kData + name;
+    const std::string path = kMeshDir + name;
     const ObjectMesh m = load_mesh_file(path, {});
     validate_mesh(m);
     EXPECT_EQ(static_cast<std::size_t>(m.faces.rows()), ply_count(path, "face")) << name;
@@ -61,8 +61,7 @@ TEST(MeshImport, PlyMatchesItsHeader) {
 // both with an error that says why.
 TEST(MeshImport, MalformedPlyIsAClearErrorNotAHangOrAbort) {
   test::TempDir dir;
-  const std::string regressions =
-      std::string(FREEHOI_SOURCE_DIR) + "/tests/fuzz/regressions/mesh_import/";
+  const std::string regressions = test::source_dir() + "/tests/fuzz/regressions/mesh_import/";
   const std::pair<const char*, const char*> cases[] = {
       {"ply-no-end-header-hang", "without end_header"},
       {"ply-truncated-faces-assert", "has no vertices"}};
@@ -83,7 +82,7 @@ TEST(MeshImport, MalformedPlyIsAClearErrorNotAHangOrAbort) {
 }
 
 TEST(MeshImport, GlbBoxIsTheUnitCube) {
-  const ObjectMesh m = load_mesh_file(kData + "box.glb", {});
+  const ObjectMesh m = load_mesh_file(kMeshDir + "box.glb", {});
   validate_mesh(m);
   EXPECT_EQ(m.faces.rows(), 12);
   EXPECT_EQ(m.vertices.rows(), 24);  // 4 per side: the UV seams keep corners apart
@@ -92,7 +91,7 @@ TEST(MeshImport, GlbBoxIsTheUnitCube) {
 }
 
 TEST(MeshImport, StlFaceCountMatchesBinaryHeader) {
-  const std::string path = kData + "spider.stl";
+  const std::string path = kMeshDir + "spider.stl";
   std::ifstream in(path, std::ios::binary);
   in.seekg(80);
   std::uint32_t header_faces = 0;
@@ -122,7 +121,7 @@ TEST(MeshImport, FbxAnd3dsLoad) {
   MeshLoadSettings s;
   s.drop_degenerate_faces = true;
   for (const char* name : {"spider.fbx", "cat.3ds", "horse.3ds"}) {
-    const ObjectMesh m = load_mesh_file(kData + name, s);
+    const ObjectMesh m = load_mesh_file(kMeshDir + name, s);
     EXPECT_NO_THROW(validate_mesh(m)) << name;
     EXPECT_GT(m.faces.rows(), 100) << name;
   }
@@ -181,8 +180,8 @@ TEST(MeshImport, BadMeshesGiveClearErrors) {
 TEST(MeshImport, RunGoesOnPastBadFilesAndExportRoundTrips) {
   test::TempDir dir;
   fs::create_directories(dir / "in");
-  fs::copy_file(kData + "box.glb", dir / "in/box.glb");
-  fs::copy_file(kData + "bunny_viz.ply", dir / "in/bunny.ply");
+  fs::copy_file(kMeshDir + "box.glb", dir / "in/box.glb");
+  fs::copy_file(kMeshDir + "bunny_viz.ply", dir / "in/bunny.ply");
   std::ofstream(dir / "in/inf.obj") << "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n";
   std::ofstream(dir / "in/empty.stl") << "";
   ImportMeshesOptions o;

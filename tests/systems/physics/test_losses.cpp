@@ -10,8 +10,6 @@
 namespace freehoi {
 namespace {
 
-const std::string kData = std::string(FREEHOI_SOURCE_DIR) + "/data/open/";
-
 void cube(double s, const Eigen::Vector3d& c, PointsXd& V, FacesXi& F) {
   V.resize(8, 3);
   for (int i = 0; i < 8; ++i)
@@ -26,16 +24,16 @@ void cube(double s, const Eigen::Vector3d& c, PointsXd& V, FacesXi& F) {
 
 // The bunny (sealed, 0.15 m) and the built-in hand posed so that its palm presses ~8 mm into
 // the bunny's top: shared by the tests below.
-struct Scene {
-  HandModel model = load_webxr_hand(kData + "hand/right.glb");
+struct LossScene {
+  HandModel model = load_webxr_hand(test::open_data_dir() + "hand/right.glb");
   HandPhysics physics = make_hand_physics(model);
   PointsXd bunny_v;
   FacesXi bunny_f;
   std::unique_ptr<MeshDistance> bunny;
   PointsXd object_points;
   ManoParams params;
-  Scene() {
-    const ObjectMesh m = seal_mesh(load_mesh_file(kData + "meshes/bunny.obj", {}));
+  LossScene() {
+    const ObjectMesh m = seal_mesh(load_mesh_file(test::open_data_dir() + "meshes/bunny.obj", {}));
     PointsXd v = m.vertices.cast<double>();
     const Eigen::RowVector3d lo = v.colwise().minCoeff(), hi = v.colwise().maxCoeff();
     v = ((v.rowwise() - 0.5 * (lo + hi)) * (0.15 / (hi - lo).maxCoeff()));
@@ -66,8 +64,8 @@ struct Scene {
   }
   PointsXd hand() const { return pose_hand(model, params).vertices.cast<double>(); }
 };
-const Scene& scene() {
-  static const Scene s;
+const LossScene& scene() {
+  static const LossScene s;
   return s;
 }
 
@@ -116,7 +114,7 @@ TEST(MeshDistance, MovedToAPosedHandEqualsOneBuiltForThatPose) {
   // The sealed hand at rest, moved to the scene's pose, against a MeshDistance built from the
   // posed positions and a pass over every face: the same closest points and signs, around and
   // inside the hand.
-  const Scene& s = scene();
+  const LossScene& s = scene();
   const PointsXd posed = sealed_positions(s.physics.seal, s.hand());
   ASSERT_TRUE(s.physics.sealed_surface);
   const MeshDistance moved = s.physics.sealed_surface->moved_to(posed);
@@ -140,7 +138,7 @@ TEST(MeshDistance, MovedToAPosedHandEqualsOneBuiltForThatPose) {
 }
 
 TEST(MeshDistance, MatchesBruteForceAndRayParityOnTheBunny) {
-  const Scene& s = scene();
+  const LossScene& s = scene();
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-0.09, 0.09);
   int inside = 0;
@@ -190,7 +188,7 @@ TEST(PhysicalLosses, PenetrationOfTwoCubesIsClosedForm) {
 }
 
 TEST(PhysicalLosses, PenetrationGradientMatchesFiniteDifferences) {
-  const Scene& s = scene();
+  const LossScene& s = scene();
   const PointsXd V = s.hand();
   const LossTerm t = penetration_loss(V, s.physics, *s.bunny, s.object_points);
   ASSERT_GT(t.value, 0);
@@ -204,7 +202,7 @@ TEST(PhysicalLosses, PenetrationGradientMatchesFiniteDifferences) {
 }
 
 TEST(PhysicalLosses, ContactAndCycleGradientsMatchFiniteDifferences) {
-  const Scene& s = scene();
+  const LossScene& s = scene();
   const PointsXd V = s.hand();
   std::vector<std::uint8_t> hc(static_cast<std::size_t>(V.rows()), 0),
       oc(static_cast<std::size_t>(s.object_points.rows()), 0);
@@ -241,7 +239,7 @@ TEST(PhysicalLosses, ContactAndCycleGradientsMatchFiniteDifferences) {
 // L_cyc against a plain dense softmin over every point (no cut-off, no k-d tree), for the
 // temperature the refiner uses (1 mm^2), a wider one, and one where every point has weight.
 TEST(PhysicalLosses, CycleLossMatchesADenseSoftmin) {
-  const Scene& s = scene();
+  const LossScene& s = scene();
   const PointsXd& O = s.object_points;
   auto soft = [](const Eigen::Vector3d& y, const PointsXd& P, double tau) {
     Eigen::VectorXd d = (P.rowwise() - y.transpose()).rowwise().squaredNorm();
@@ -290,7 +288,7 @@ TEST(PhysicalLosses, CycleLossIsZeroForMatchingPointSets) {
 }
 
 TEST(PhysicalLosses, AnatomyLimitsAreClosedFormWithFiniteDifferenceGradient) {
-  const Scene& s = scene();
+  const LossScene& s = scene();
   const AnatomyLimits& a = s.physics.anatomy;
   std::array<double, 45> pose{};
   EXPECT_EQ(anatomy_loss(a, pose).value, 0.0);
@@ -330,7 +328,7 @@ TEST(PhysicalLosses, AnatomyLimitsAreClosedFormWithFiniteDifferenceGradient) {
 }
 
 TEST(PhysicalLosses, SelfPenetrationIsZeroAtRestAndCatchesCrossedFingers) {
-  const Scene& s = scene();
+  const LossScene& s = scene();
   const HandPose rest = pose_hand(s.model, ManoParams{});
   EXPECT_EQ(self_penetration_loss(s.physics.self, rest.vertices.cast<double>(),
                                   rest.joints.cast<double>())
@@ -366,7 +364,7 @@ TEST(PhysicalLosses, SelfPenetrationIsZeroAtRestAndCatchesCrossedFingers) {
 }
 
 TEST(PhysicalLosses, RefinementGradientMatchesFiniteDifferencesAndDescentSeparates) {
-  const Scene& s = scene();
+  const LossScene& s = scene();
   HoiScene hoi;
   hoi.object_surface = s.bunny.get();
   hoi.object_points = s.object_points;

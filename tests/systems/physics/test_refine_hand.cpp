@@ -14,14 +14,12 @@
 namespace freehoi {
 namespace {
 
-const std::string kData = std::string(FREEHOI_SOURCE_DIR) + "/data/open/";
-
 // The bunny, 15 cm across, centred at the origin; its points (800, metres).
 struct Bunny {
   ObjectMesh mesh;
   PointsXd points;
   Bunny() {
-    mesh = seal_mesh(load_mesh_file(kData + "meshes/bunny.obj", {}));
+    mesh = seal_mesh(load_mesh_file(test::open_data_dir() + "meshes/bunny.obj", {}));
     const Eigen::RowVector3f lo = mesh.vertices.colwise().minCoeff(),
                              hi = mesh.vertices.colwise().maxCoeff();
     mesh.vertices = (mesh.vertices.rowwise() - 0.5f * (lo + hi)) * (0.15f / (hi - lo).maxCoeff());
@@ -50,7 +48,7 @@ ManoParams hand_on_top(const HandModel& model, const ObjectMesh& bunny, float de
 }
 
 TEST(RefineHand, RemovesPenetrationAndKeepsContact) {
-  const HandModel model = load_webxr_hand(kData + "hand/right.glb");
+  const HandModel model = load_webxr_hand(test::open_data_dir() + "hand/right.glb");
   const HandPhysics physics = make_hand_physics(model);
   const Bunny b;
   const ObjectMesh& bunny = b.mesh;
@@ -83,7 +81,7 @@ TEST(RefineHand, RemovesPenetrationAndKeepsContact) {
 // the bunny's top (pressed 2 cm in, then refined out); its contact maps are the targets. Only
 // the finger pose moves (the placement stays), and no pose deeper than the start is kept.
 struct FingerScene {
-  HandModel model = load_webxr_hand(kData + "hand/right.glb");
+  HandModel model = load_webxr_hand(test::open_data_dir() + "hand/right.glb");
   HandPhysics physics = make_hand_physics(model);
   Bunny b;
   ManoParams truth_params;

@@ -17,11 +17,9 @@
 namespace freehoi {
 namespace {
 
-const std::string kData = std::string(FREEHOI_SOURCE_DIR) + "/data/open/";
-
 // The cat (a mesh that is not symmetric), z up, unit radius, with a colour per height band.
 ObjectMesh canonical_cat() {
-  ObjectMesh m = load_mesh_file(kData + "meshes/cat.3ds", {1.0f, true});
+  ObjectMesh m = load_mesh_file(test::open_data_dir() + "meshes/cat.3ds", {1.0f, true});
   const Eigen::RowVector3f lo = m.vertices.colwise().minCoeff(),
                            hi = m.vertices.colwise().maxCoeff();
   m.vertices = (m.vertices.rowwise() - 0.5f * (lo + hi)) / (0.5f * (hi - lo).norm());

@@ -16,8 +16,6 @@
 namespace freehoi {
 namespace {
 
-const std::string kData = std::string(FREEHOI_SOURCE_DIR) + "/data/open/";
-
 struct PokeScene {
   HandModel model = load_hand_model("builtin-right");
   HandPhysics physics = make_hand_physics(model);
@@ -27,11 +25,11 @@ struct PokeScene {
   PokeScene() {
     MeshLoadSettings load;
     load.drop_degenerate_faces = true;
-    const ObjectMesh bunny = load_mesh_file(kData + "meshes/bunny_viz.ply", load);
+    const ObjectMesh bunny = load_mesh_file(test::open_data_dir() + "meshes/bunny_viz.ply", load);
     SyntheticClipSettings set;
     set.action = "poke";
     const SyntheticClip clip = render_synthetic_clip(
-        bunny, "bunny", model, cv::imread(kData + "images/building.jpg"), set);
+        bunny, "bunny", model, cv::imread(test::open_data_dir() + "images/building.jpg"), set);
     const int t = (clip.contact_first + clip.contact_last) / 2;
     const auto ti = static_cast<std::size_t>(t);
     object = seal_mesh(clip.object);

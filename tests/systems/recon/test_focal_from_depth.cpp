@@ -17,7 +17,7 @@
 namespace freehoi {
 namespace {
 
-struct Scene {
+struct FocalScene {
   HandModel model = load_hand_model("builtin-right");
   PinholeCamera cam;
   ManoParams truth;
@@ -25,7 +25,7 @@ struct Scene {
   Keypoints2d keypoints = Keypoints2d::Zero();
   std::array<double, 21> confidence{};
 
-  Scene(double focal_px, double noise_px) {
+  FocalScene(double focal_px, double noise_px) {
     cam.fx = cam.fy = focal_px;
     cam.cx = 159.5, cam.cy = 119.5;
     cam.width = 320, cam.height = 240;
@@ -73,7 +73,7 @@ struct Scene {
 
 TEST(FocalFromDepth, RecoversTheCamerasFocalWhateverHamersTranslationError) {
   for (double focal : {289.7, 450.0}) {
-    const Scene s(focal, 0);
+    const FocalScene s(focal, 0);
     for (const Eigen::Vector3f& error :
          {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.01f, -0.01f, 0.03f),
           Eigen::Vector3f(-0.01f, 0, -0.03f)}) {
@@ -97,7 +97,7 @@ TEST(FocalFromDepth, TheKeypointFitKeepsAWrongFingerPoseFromTheFocal) {
   // HaMeR's fingers bent 0.25 rad more than the truth's (0.4). Sized by that pose, a hand whose
   // fingers look shorter, the focal comes out long (measured: 329.5 px, 14 %); the fit to the
   // keypoints (step 1) bends them back first (294.0 px, 1.5 %).
-  const Scene s(289.7, 0);
+  const FocalScene s(289.7, 0);
   HandObservation obs = s.hamer_observation(Eigen::Vector3f(0.01f, -0.01f, 0.03f));
   obs.hand.hand_pose = s.bent(0.65);
   const FocalFromDepth r =
@@ -118,7 +118,7 @@ TEST(FocalFromDepth, TheKeypointFitKeepsAWrongFingerPoseFromTheFocal) {
 TEST(FocalFromDepth, NoisyKeypointsGiveANoisyFocal) {
   // 2 px of noise in x and y, as synth-clips' OpenPose files have: the estimate scatters by
   // about 1 % (this draw: 1.6 %); the residual is the noise's (2.8 px expected).
-  const Scene s(289.7, 2.0);
+  const FocalScene s(289.7, 2.0);
   const FocalFromDepth r =
       focal_from_hand_depth(s.model, s.hamer_observation(Eigen::Vector3f(0.01f, -0.01f, 0.03f)),
                             s.keypoints, s.confidence, s.cam, s.mask, s.depth);
@@ -129,7 +129,7 @@ TEST(FocalFromDepth, NoisyKeypointsGiveANoisyFocal) {
 }
 
 TEST(FocalFromDepth, GivesNothingWithoutDepthOrKeypoints) {
-  const Scene s(289.7, 0);
+  const FocalScene s(289.7, 0);
   const HandObservation obs = s.hamer_observation(Eigen::Vector3f::Zero());
   const FocalFromDepth no_depth = focal_from_hand_depth(
       s.model, obs, s.keypoints, s.confidence, s.cam, s.mask, cv::Mat::zeros(240, 320, CV_32F));

@@ -17,8 +17,6 @@
 namespace freehoi {
 namespace {
 
-const std::string kHand = std::string(FREEHOI_SOURCE_DIR) + "/data/open/hand/right.glb";
-
 TEST(HandInit, HamerTorchFilesConvertAndRead) {
   test::TempDir dir;
   // HaMeR's layout: pred_mano_params with rotation matrices, batch dimension 1.
@@ -43,7 +41,7 @@ TEST(HandInit, HamerTorchFilesConvertAndRead) {
   std::ofstream(dir / "make.py") << make;
   std::string out;
   ASSERT_EQ(test::run_command("/usr/bin/python3 " + (dir / "make.py"), &out), 0) << out;
-  const std::string script = std::string(FREEHOI_SOURCE_DIR) + "/scripts/hamer-to-freehoi";
+  const std::string script = test::source_dir() + "/scripts/hamer-to-freehoi";
   ASSERT_EQ(test::run_command(script + " clip7 " + (dir / "frame_0017.pt") + " " +
                                   (dir / "left_0003.pt") + " --out " + (dir / "hands"),
                               &out),
@@ -86,7 +84,7 @@ TEST(HandInit, HamerTorchFilesConvertAndRead) {
 }
 
 TEST(HandInit, OpenPoseFileAndKeypointFit) {
-  const HandModel model = load_webxr_hand(kHand);
+  const HandModel model = load_webxr_hand(test::right_hand_file());
   // A known hand in front of a camera, its keypoints projected: the fit from the keypoints
   // alone finds a hand that projects onto them, at about the right depth.
   PinholeCamera cam = PinholeCamera::look_at({0, 0, 0}, {0, 0, 1}, {0, -1, 0}, 45, 320, 240);

@@ -17,7 +17,7 @@
 namespace freehoi {
 namespace {
 
-struct Scene {
+struct RefinementScene {
   HandModel model = load_hand_model("builtin-right");
   HandPhysics physics = make_hand_physics(model);
   PinholeCamera cam;
@@ -26,7 +26,7 @@ struct Scene {
   cv::Mat depth, mask;
   HandObservation keypoints;
 
-  Scene() {
+  RefinementScene() {
     cam.fx = cam.fy = 290;
     cam.cx = 159.5, cam.cy = 119.5;
     cam.width = 320, cam.height = 240;
@@ -82,7 +82,7 @@ HandRefinementSettings with_depth(double weight) {
 }
 
 TEST(HandRefinement, TheDepthTermAloneBringsTheHandToTheSurfaceTheMapSees) {
-  const Scene scene;
+  const RefinementScene scene;
   ASSERT_NEAR(scene.error_m(scene.start), 0.015, 1e-3);
   HandRefinementSettings only_depth = with_depth(100);
   only_depth.mask_weight = 0;   // no keypoints, no object: L_depth^H alone
@@ -114,7 +114,7 @@ TEST(HandRefinement, TheDepthTermAloneBringsTheHandToTheSurfaceTheMapSees) {
 
 TEST(HandRefinement, WithTheImageTermsTheDepthTermStillHelps) {
   // The mask and noisy keypoints see the 15 mm along the ray only through the hand's size.
-  Scene scene;
+  RefinementScene scene;
   scene.with_keypoints = true;
   ManoParams blind = scene.start, seen = scene.start;
   refine_hand_in_image(scene.inputs(nullptr), blind, with_depth(100));
@@ -124,7 +124,7 @@ TEST(HandRefinement, WithTheImageTermsTheDepthTermStillHelps) {
 }
 
 TEST(HandRefinement, ADepthMapOfAnotherSizeIsRefused) {
-  const Scene scene;
+  const RefinementScene scene;
   const cv::Mat small = cv::Mat::zeros(10, 10, CV_32F);
   ManoParams hand = scene.start;
   EXPECT_THROW(refine_hand_in_image(scene.inputs(&small), hand, with_depth(100)),
@@ -138,7 +138,7 @@ TEST(HandRefinement, ADepthMapOfAnotherSizeIsRefused) {
 // the visible side where it is. One pass of 3c's weights leaves it deeper than 2 mm; the extra
 // passes, L_pen heavier each time, bring it out.
 TEST(HandRefinement, ExtraPassesWithAHeavierPenetrationTermPushTheHandOut) {
-  Scene scene;
+  RefinementScene scene;
   scene.with_keypoints = true;
   const Eigen::RowVector3f lo = scene.truth_vertices.colwise().minCoeff(),
                            hi = scene.truth_vertices.colwise().maxCoeff();
@@ -170,7 +170,7 @@ TEST(HandRefinement, ExtraPassesWithAHeavierPenetrationTermPushTheHandOut) {
 
 // L_prior: its value in closed form at the start, and alone it brings the fingers to its pose.
 TEST(HandRefinement, ThePosePriorIsItsClosedFormAndPullsTheFingersToItsPose) {
-  Scene scene;
+  RefinementScene scene;
   ManoParams start = scene.truth;  // the fingers 0.1 rad off per component, deterministic
   double sum_sq = 0;
   for (int i = 0; i < 45; ++i) {
@@ -199,7 +199,7 @@ TEST(HandRefinement, ThePosePriorIsItsClosedFormAndPullsTheFingersToItsPose) {
 // the prior holds the start. The mask and the keypoints see some joints well and others barely:
 // without the prior, Adam's normalised steps turn the barely seen ones as far as the seen ones.
 TEST(HandRefinement, ThePosePriorKeepsTheBarelySeenJointsFromDrifting) {
-  Scene scene;
+  RefinementScene scene;
   scene.with_keypoints = true;
   ManoParams start = scene.truth;
   for (int j = 0; j < 15; ++j) {

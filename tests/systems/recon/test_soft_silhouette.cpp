@@ -13,12 +13,12 @@
 namespace freehoi {
 namespace {
 
-struct Scene {
+struct SilhouetteScene {
   Points2d u, a, b;
   cv::Mat mask = cv::Mat::zeros(40, 50, CV_8U);
   cv::Rect window{5, 3, 36, 30};
   SplatSettings s{1.3, 0.9};
-  Scene() {
+  SilhouetteScene() {
     std::mt19937 rng(4);
     std::uniform_real_distribution<double> x(12, 34), y(9, 28);
     u.resize(120, 2);
@@ -49,7 +49,7 @@ double worst_gradient_error(F f, Points2d x, const Points2d& grad, double h, dou
 }
 
 TEST(SoftSilhouette, ValuesMatchNumpy) {
-  const Scene sc;
+  const SilhouetteScene sc;
   nlohmann::json in;
   for (Eigen::Index k = 0; k < sc.u.rows(); ++k) in["u"].push_back({sc.u(k, 0), sc.u(k, 1)});
   for (Eigen::Index k = 0; k < sc.a.rows(); ++k) in["a"].push_back({sc.a(k, 0), sc.a(k, 1)});
@@ -77,7 +77,7 @@ TEST(SoftSilhouette, ValuesMatchNumpy) {
 }
 
 TEST(SoftSilhouette, GradientsMatchFiniteDifferences) {
-  const Scene sc;
+  const SilhouetteScene sc;
   Points2d g;
   double largest = 0;
   soft_iou_loss(sc.u, sc.mask, sc.window, sc.s, &g);

@@ -159,7 +159,7 @@ TEST(SplitStore, TheCommandsShardLimitsReachTheWriter) {
     add_samples(w);
   }
   const std::string split =
-      std::string(FREEHOI_BIN) + " split " + (dir / "in") + " --no-progress --out ";
+      test::freehoi_bin() + " split " + (dir / "in") + " --no-progress --out ";
   ASSERT_EQ(std::system((split + (dir / "by-count") + " --shard-entities 10").c_str()), 0);
   EXPECT_EQ(StoreReader(dir / "by-count", component_catalog()).shards(), 4u);
   ASSERT_EQ(std::system((split + (dir / "by-size") + " --shard-mib 0.001").c_str()), 0);

@@ -12,7 +12,7 @@
 namespace freehoi {
 namespace {
 
-struct Scene {
+struct ContactFitScene {
   std::shared_ptr<const LabelledHand> hand = labelled_hand("builtin-right");
   std::vector<std::uint8_t> hand_contact;
   PointsXd object;
@@ -21,8 +21,8 @@ struct Scene {
 
 // The thumb pad, index pad and index nail vertices in contact, moved by (rot, t); 200 far
 // points without contact around them (the fit must leave those out).
-Scene make_scene(const Eigen::Matrix3d& rot, const Eigen::Vector3d& t) {
-  Scene s;
+ContactFitScene make_scene(const Eigen::Matrix3d& rot, const Eigen::Vector3d& t) {
+  ContactFitScene s;
   const auto& m = s.hand->model;
   s.hand_contact.assign(static_cast<std::size_t>(m.num_vertices()), 0);
   std::vector<Eigen::Index> touching;
@@ -56,7 +56,7 @@ TEST(ContactFit, RecoversTheRigidPlacementOfTheWholeHand) {
   for (const auto& [axis, angle] : cases) {
     const Eigen::Matrix3d rot = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
     const Eigen::Vector3d t(0.05, -0.1, 0.3);
-    const Scene s = make_scene(rot, t);
+    const ContactFitScene s = make_scene(rot, t);
     ASSERT_GT(std::count(s.hand_contact.begin(), s.hand_contact.end(), 1), 20);
     const ContactFit fit =
         fit_hand_to_contacts(s.hand->model, s.object, s.object_contact, s.hand_contact);
@@ -74,7 +74,7 @@ TEST(ContactFit, RecoversTheRigidPlacementOfTheWholeHand) {
 }
 
 TEST(ContactFit, EmptyMapsUseEverythingAndBadSizesAreErrors) {
-  const Scene s = make_scene(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  const ContactFitScene s = make_scene(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
   const std::vector<std::uint8_t> none(s.hand_contact.size(), 0),
       no_points(s.object_contact.size(), 0);
   const ContactFit fit = fit_hand_to_contacts(s.hand->model, s.object, no_points, none);

@@ -38,8 +38,7 @@ namespace freehoi {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kSrc = FREEHOI_SOURCE_DIR;
-const std::string kData = kSrc + "/data/open/";
+const std::string kSrc = test::source_dir();
 
 // Four synthetic clips (push, poke, lift, spin) of OpenCV's viz bunny, read-only for the tests;
 // under AddressSanitizer one set takes minutes to render, so it is made once per build of this
@@ -56,9 +55,10 @@ struct SynthSet {
   static SyntheticDatasetOptions options() {
     SyntheticDatasetOptions o;
     o.inputs = input_profile("oracle");  // the renderer's masks, the clean video
-    o.mesh_files = {kData + "meshes/bunny_viz.ply"};
-    o.background_files = {kData + "images/building.jpg", kData + "images/board.jpg"};
-    o.hand = kData + "hand/right.glb";
+    o.mesh_files = {test::open_data_dir() + "meshes/bunny_viz.ply"};
+    o.background_files = {test::open_data_dir() + "images/building.jpg",
+                          test::open_data_dir() + "images/board.jpg"};
+    o.hand = test::open_data_dir() + "hand/right.glb";
     return o;
   }
   SynthSet() {
@@ -83,12 +83,12 @@ const ObjectMesh& horse_mesh() {
   static const ObjectMesh m = [] {
     MeshLoadSettings load;
     load.drop_degenerate_faces = true;
-    return load_mesh_file(kData + "meshes/horse.3ds", load);
+    return load_mesh_file(test::open_data_dir() + "meshes/horse.3ds", load);
   }();
   return m;
 }
 const HandModel& webxr_right_hand() {
-  static const HandModel h = load_hand_model(kData + "hand/right.glb");
+  static const HandModel h = load_hand_model(test::open_data_dir() + "hand/right.glb");
   return h;
 }
 
@@ -168,9 +168,9 @@ TEST(O2hoiPairing, SyntheticClipsWithGroundTruthMasks) {
 TEST(O2hoiPairing, ThePeriodStartsAtContactNotAtTheApproach) {
   MeshLoadSettings load;
   load.drop_degenerate_faces = true;
-  const ObjectMesh cat = load_mesh_file(kData + "meshes/cat.3ds", load);
-  const HandModel hand = load_hand_model(kData + "hand/right.glb");
-  const cv::Mat background = cv::imread(kData + "images/building.jpg");
+  const ObjectMesh cat = load_mesh_file(test::open_data_dir() + "meshes/cat.3ds", load);
+  const HandModel hand = load_hand_model(test::open_data_dir() + "hand/right.glb");
+  const cv::Mat background = cv::imread(test::open_data_dir() + "images/building.jpg");
   const SiftMatcher sift;
   PairingSettings absolute;
   absolute.period_relative = 0;
@@ -345,7 +345,7 @@ TEST(Annotations, SomethingElseIndexReadsWhatTheWholeFileHolds) {
 
 // Angle of a known affine warp of box.png recovered from SIFT matches within 0.5 degrees.
 TEST(O2hoiPairing, RecoversTheRotationOfAKnownWarp) {
-  const cv::Mat box = cv::imread(kData + "images/box.png", cv::IMREAD_COLOR);
+  const cv::Mat box = cv::imread(test::open_data_dir() + "images/box.png", cv::IMREAD_COLOR);
   ASSERT_FALSE(box.empty());
   for (double angle : {-12.0, 3.0, 25.0}) {
     const cv::Mat A = cv::getRotationMatrix2D({box.cols / 2.0f, box.rows / 2.0f}, angle, 0.9);
@@ -440,8 +440,8 @@ TEST(O2hoiPairing, AHalfHiddenSmallObjectIsPairedFromTheMaskFit) {
   set.action = "lift";
   set.frames = 24;
   set.seed = 10;
-  const SyntheticClip clip =
-      render_synthetic_clip(horse, "horse", hand, cv::imread(kData + "images/building.jpg"), set);
+  const SyntheticClip clip = render_synthetic_clip(
+      horse, "horse", hand, cv::imread(test::open_data_dir() + "images/building.jpg"), set);
   std::vector<FrameMasks> masks;
   for (std::size_t t = 0; t < clip.frames.size(); ++t)
     masks.push_back({clip.hand_masks[t], clip.object_masks[t]});
@@ -490,9 +490,9 @@ TEST(O2hoiPairing, GrafPairRotationMatchesItsHomography) {
   // OpenCV's graf1/graf3 with the ground-truth homography H1to3p: the rotation of the affine
   // fitted to the SIFT inliers matches the rotation of H's own best affine fit over those
   // points within 0.5 degrees.
-  const cv::Mat a = cv::imread(kData + "images/graf1.png"),
-                b = cv::imread(kData + "images/graf3.png");
-  cv::FileStorage fs(kData + "images/H1to3p.xml", cv::FileStorage::READ);
+  const cv::Mat a = cv::imread(test::open_data_dir() + "images/graf1.png"),
+                b = cv::imread(test::open_data_dir() + "images/graf3.png");
+  cv::FileStorage fs(test::open_data_dir() + "images/H1to3p.xml", cv::FileStorage::READ);
   cv::Mat H;
   fs["H13"] >> H;
   ASSERT_FALSE(H.empty());
@@ -653,7 +653,7 @@ TEST(Construct, BadInputsBecomeFailuresAndTheRunGoesOn) {
 }
 
 TEST(Construct, RealVideoWithoutHandsIsFilteredWithAReason) {
-  const std::string vtest = kData + "videos/vtest.avi";
+  const std::string vtest = test::open_data_dir() + "videos/vtest.avi";
   const DecodedClip clip = decode_clip(vtest, 60);  // a real video nobody here made
   EXPECT_EQ(clip.frames.size(), 60u);
   EXPECT_EQ(clip.width, 768);
