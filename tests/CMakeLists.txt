@@ -49,16 +49,11 @@ set(FREEHOI_PRODUCT_TESTS
 # What the product's tests know of the build (build_paths.hpp): the binary, the trees and
 # Python, defined on build_paths.cpp alone so that the test units' flags hold no path (a second
 # clone's units then hit the compiler cache); whether the build is sanitized, on every test unit.
-add_library(freehoi_test_paths OBJECT build_paths.cpp)
-target_compile_definitions(freehoi_test_paths PRIVATE
-  FREEHOI_BIN="$<TARGET_FILE:freehoi>"
-  FREEHOI_BUILD_DIR="${PROJECT_BINARY_DIR}"
-  FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FREEHOI_PYTHON="/usr/bin/python3"
-  FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache")
+freehoi_test_paths(freehoi_product_test_paths  # tests/engine/CMakeLists.txt
+  FREEHOI_BIN="$<TARGET_FILE:freehoi>" FREEHOI_BUILD_DIR="${PROJECT_BINARY_DIR}")
 function(freehoi_test_definitions target)
   target_compile_definitions(${target} PRIVATE FREEHOI_SANITIZED=$<BOOL:${FREEHOI_SANITIZE}>)
-  target_link_libraries(${target} PRIVATE freehoi_test_paths)
+  target_link_libraries(${target} PRIVATE freehoi_product_test_paths)
 endfunction()
 
 # The product tests' helpers (test_util, product_util), compiled once for both test binaries.

@@ -16,11 +16,18 @@ add_executable(freehoi_core_tests
 target_link_libraries(freehoi_core_tests PRIVATE freehoi_core GTest::gtest_main)
 target_precompile_headers(freehoi_core_tests PRIVATE <gtest/gtest.h> ${FREEHOI_COMMON_HEADERS})
 target_include_directories(freehoi_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-# The trees and Python on build_paths.cpp alone (tests/build_paths.hpp says why).
-add_library(freehoi_core_test_paths OBJECT ../build_paths.cpp)
-target_compile_definitions(freehoi_core_test_paths PRIVATE
-  FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FREEHOI_PYTHON="/usr/bin/python3"
-  FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache")
+# freehoi_test_paths(NAME [DEFINITION...]): an object library of tests/build_paths.cpp with the
+# trees, Python and the caller's test cache defined on it alone (tests/build_paths.hpp says why),
+# plus the given definitions. Defined here, the first test directory read in every build; the
+# product's tests add the binary and the build tree (tests/CMakeLists.txt).
+function(freehoi_test_paths name)
+  add_library(${name} OBJECT ${PROJECT_SOURCE_DIR}/tests/build_paths.cpp)
+  target_compile_definitions(${name} PRIVATE
+    FREEHOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FREEHOI_PYTHON="/usr/bin/python3"
+    FREEHOI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-cache"
+    ${ARGN})
+endfunction()
+freehoi_test_paths(freehoi_core_test_paths)
 target_link_libraries(freehoi_core_tests PRIVATE freehoi_core_test_paths)
 gtest_discover_tests(freehoi_core_tests PROPERTIES LABELS engine DISCOVERY_TIMEOUT 120)
