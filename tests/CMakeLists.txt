@@ -138,8 +138,12 @@ add_executable(freehoi_touch_tests
 target_link_libraries(freehoi_touch_tests PRIVATE freehoi_test_support freehoi_touch freehoi_systems
   ${TORCH_LIBRARIES} GTest::gtest_main)
 target_compile_options(freehoi_touch_tests PRIVATE ${TORCH_CXX_FLAGS})
-target_precompile_headers(freehoi_touch_tests PRIVATE <torch/torch.h> <gtest/gtest.h>
-  ${FREEHOI_COMMON_HEADERS})
+# Its four units are one batch in a unity build: there a precompiled header would be compiled
+# for that one batch alone (54 s, more than the batch itself).
+if(NOT FREEHOI_UNITY_BUILD)
+  target_precompile_headers(freehoi_touch_tests PRIVATE <torch/torch.h> <gtest/gtest.h>
+    ${FREEHOI_COMMON_HEADERS})
+endif()
 freehoi_use_tcmalloc(freehoi_touch_tests)
 target_include_directories(freehoi_touch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(freehoi_touch_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
