@@ -10,6 +10,7 @@
 
 #include "components/object_mesh.hpp"
 #include "engine/field.hpp"
+#include "systems/recon/alignment_starts.hpp"
 #include "systems/recon/camera_alignment.hpp"
 #include "systems/recon/elevation_search.hpp"
 #include "systems/recon/focal_from_depth.hpp"
@@ -50,6 +51,7 @@ struct HandInCamera {
 struct ObjectInCamera {
   ObjectPose pose;
   double soft_iou = 0;
+  AlignmentStartsResult starts;  // which start won, and the best distinct pose's fit
 };
 
 }  // namespace freehoi

@@ -285,7 +285,8 @@ System make_camera_alignment_system(const CameraAlignmentSystemSettings& set) {
     o.depth = pair.depth.empty() ? nullptr : &pair.depth;
     o.occluder = &pair.hoi_hand_mask;
     o.mesh = &obj.mesh;
-    const CameraAlignmentResult r = align_camera(obj.points, o, init, set.alignment);
+    out.starts = align_from_starts(obj.points, o, init, set.alignment, set.starts);
+    const CameraAlignmentResult& r = out.starts.best;
     out.pose = r.pose;
     out.soft_iou = r.soft_iou;
     if (r.soft_iou < set.min_iou)
@@ -293,6 +294,16 @@ System make_camera_alignment_system(const CameraAlignmentSystemSettings& set) {
           "Camera",
           "the aligned object does not fit M_inpaint (soft IoU " + std::to_string(r.soft_iou) + ")",
           {{"soft_iou", r.soft_iou}, {"threshold", set.min_iou}}, kPoseFailure);
+    if (set.reject_ambiguous && out.starts.ambiguous)
+      throw ComponentError(
+          "Camera",
+          "two poses " + std::to_string(out.starts.runner_up_deg) +
+              " deg apart fit M_inpaint alike (soft IoU " + std::to_string(r.soft_iou) + " and " +
+              std::to_string(out.starts.runner_up_iou) + "): the image does not say which",
+          {{"soft_iou", r.soft_iou},
+           {"runner_up_soft_iou", out.starts.runner_up_iou},
+           {"runner_up_deg", out.starts.runner_up_deg}},
+          kPoseFailure);
   });
   s.settings = settings_to_json(set);
   return s;
@@ -480,6 +491,11 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     q.set("object_silhouette_iou", elev.silhouette_iou);
     q.set("object_colour_agreement", elev.colour_agreement);
     q.set("camera_soft_iou", placed.soft_iou);
+    q.set("camera_first_start_soft_iou", placed.starts.first_iou);
+    q.set("camera_best_start", placed.starts.best_start);
+    q.set("camera_runner_up_soft_iou", placed.starts.runner_up_iou);
+    q.set("camera_runner_up_deg", placed.starts.runner_up_deg);
+    q.set("camera_full_runs", placed.starts.full_runs);
     q.set("focal_px", pose.focal_px);
     q.set("hamer_focal_convention_replaced", hic.hamer_convention_replaced ? 1.0 : 0.0);
     q.set("focal_from_hand_depth", hic.focal_estimate.applied ? 1.0 : 0.0);

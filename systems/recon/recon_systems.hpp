@@ -95,12 +95,19 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
 
 struct CameraAlignmentSystemSettings {
   CameraAlignmentSettings alignment;
-  double min_iou = 0.6;  // below: Pose Estimation Failure
+  AlignmentStartsSettings starts;  // the other starts (alignment_starts.hpp)
+  double min_iou = 0.6;            // below: Pose Estimation Failure
+  // Two distinct poses that fit alike (AlignmentStartsSettings::ambiguity_iou): Pose
+  // Estimation Failure, since the stored hand-object relation would be a guess.
+  bool reject_ambiguous = true;
 
   template <class Self, class V>
   static void visit(Self& s, V& v) {
     v("alignment", s.alignment, "");
+    v("starts", s.starts, "");
     v("min_iou", s.min_iou, "below: Pose Estimation Failure");
+    v("reject_ambiguous", s.reject_ambiguous,
+      "two distinct poses that fit alike: Pose Estimation Failure");
   }
 };
 System make_camera_alignment_system(const CameraAlignmentSystemSettings& s = {});

@@ -6,7 +6,9 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "product_util.hpp"
 #include "systems/mesh/mesh_file.hpp"
+#include "systems/recon/alignment_starts.hpp"
 #include "systems/recon/camera_alignment.hpp"
 #include "systems/recon/elevation_search.hpp"
 #include "systems/recon/instantmesh_frame.hpp"
@@ -231,6 +233,73 @@ TEST(CameraAlignment, TheFocalStartedRightStaysNearIt) {
   const CameraAlignmentResult r = align_camera(sc.obj.points, o, init, {});
   std::printf("focal / true focal %.4f\n", r.pose.focal_px / sc.truth.focal_px);
   EXPECT_NEAR(r.pose.focal_px / sc.truth.focal_px, 1.0, 0.005);
+}
+
+// A start turned 90 degrees about the cat's up axis from the truth: one alignment from it ends
+// several degrees off (the mask alone, 7.0 deg when written), while the other starts include
+// one turned back, which fits better and wins.
+TEST(AlignmentStarts, AStartTurnedAwayFromTheTruthLosesToAnotherStart) {
+  const AlignmentScene sc;
+  const Eigen::Matrix3d R0 =
+      sc.truth.R * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const ObjectPose init = initial_pose(sc.obj.points, R0, sc.mask, sc.truth.focal_px);
+  AlignmentObservations o;
+  o.mask = &sc.mask;
+  o.mesh = &sc.cat;
+  CameraAlignmentSettings s;
+  s.optimize_focal = false;
+  const double one = rotation_angle_deg(align_camera(sc.obj.points, o, init, s).pose.R, sc.truth.R);
+  const AlignmentStartsResult r = align_from_starts(sc.obj.points, o, init, s, {});
+  const double several = rotation_angle_deg(r.best.pose.R, sc.truth.R);
+  std::printf("rotation error: one start %.1f deg, several %.1f deg (start %d, %d full runs)\n",
+              one, several, r.best_start, r.full_runs);
+  EXPECT_GT(one, 5.0);
+  EXPECT_LT(several, 3.0);
+  EXPECT_LT(several, one / 2);
+  EXPECT_NE(r.best_start, 0);
+  EXPECT_GT(r.best.soft_iou, r.first_iou + 0.01);
+}
+
+// A box with a square footprint looks the same turned 90 degrees about its up axis: the
+// alignment from the true pose is ambiguous (a second pose about 90 degrees away fits alike),
+// while the cat's, from its true pose, is not.
+TEST(AlignmentStarts, PosesThatFitAlikeFlagTheAlignmentAmbiguous) {
+  auto run = [](const ObjectMesh& mesh, double turn_deg) {
+    const CanonicalObject obj = make_canonical_object(mesh, "test", 3000, 5);
+    ObjectPose truth;
+    truth.R = instantmesh_camera(20, 64, 64).R *
+              Eigen::AngleAxisd(turn_deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    truth.t = Eigen::Vector3d(0.2, -0.1, 9.0);
+    truth.focal_px = 300, truth.cx = 159.5, truth.cy = 119.5;
+    PinholeCamera cam;
+    cam.fx = cam.fy = truth.focal_px, cam.cx = truth.cx, cam.cy = truth.cy, cam.width = 320,
+    cam.height = 240;
+    ObjectMesh placed = mesh;
+    placed.vertices =
+        ((mesh.vertices.cast<double>() * truth.R.transpose()).rowwise() + truth.t.transpose())
+            .cast<float>();
+    RenderMesh rm;
+    rm.vertices = &placed.vertices;
+    rm.faces = &placed.faces;
+    const cv::Mat mask = render(cam, {rm}).mask;
+    AlignmentObservations o;
+    o.mask = &mask;
+    o.mesh = &mesh;
+    CameraAlignmentSettings s;
+    s.optimize_focal = false;
+    const AlignmentStartsResult r = align_from_starts(
+        obj.points, o, initial_pose(obj.points, truth.R, mask, truth.focal_px), s, {});
+    std::printf("best soft IoU %.4f, runner-up %.4f at %.1f deg, ambiguous %d\n", r.best.soft_iou,
+                r.runner_up_iou, r.runner_up_deg, r.ambiguous);
+    return r;
+  };
+  const AlignmentStartsResult box =
+      run(test::box_mesh({-0.6f, -0.6f, -0.35f}, {0.6f, 0.6f, 0.35f}), 25);
+  EXPECT_TRUE(box.ambiguous);
+  EXPECT_NEAR(box.runner_up_deg, 90, 10);
+  const AlignmentStartsResult cat = run(canonical_cat(), 0);
+  EXPECT_FALSE(cat.ambiguous);
+  EXPECT_GT(cat.best.soft_iou, 0.85);
 }
 
 }  // namespace

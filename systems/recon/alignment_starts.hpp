@@ -1,0 +1,66 @@
+// Stage 2 from several starts. A silhouette seen from one side can be fitted by a pose turned
+// tens of degrees from the true one (an object turned about its up axis changes its outline
+// little), and the one start of the paper's stage 2 (the reference view at the found
+// elevation, turned as A_hoi turns) cannot tell: with realistic inputs camera errors of 35-63
+// degrees passed a soft-IoU gate at 0.82-0.84. So the alignment also runs from starts turned
+// about the object's up axis (canonical z, InstantMesh's frame) and tilted about the camera's
+// x axis through the object's centre, each a short run first; the best few of those are run
+// to the end. The pose that fits best wins (the first start keeps its pose unless another
+// fits better by `win_iou`); a second pose at least `distinct_deg` from the winner that fits
+// within `ambiguity_iou` of it makes the alignment ambiguous: the image does not say which.
+#pragma once
+
+#include <vector>
+
+#include "systems/recon/camera_alignment.hpp"
+
+namespace freehoi {
+
+struct AlignmentStartsSettings {
+  std::vector<double> turn_deg = {-90, -45, 45, 90, 180};  // about the object's up axis
+  std::vector<double> tilt_deg = {-30, 30};                // about the camera's x axis
+  int screen_iterations = 40;                              // each other start's short run
+  double win_iou = 0.01;       // soft IoU by which another start must beat the first
+  double finalist_iou = 0.03;  // a distinct short run this close to the first runs to the end
+  double ambiguity_iou = 0.01;
+  double distinct_deg = 20;
+
+  template <class Self, class V>
+  static void visit(Self& s, V& v) {
+    v("turn_deg", s.turn_deg, "deg: other starts turned about the object's up axis");
+    v("tilt_deg", s.tilt_deg, "deg: other starts tilted about the camera's x axis");
+    v("screen_iterations", s.screen_iterations, "Adam steps of each other start's short run");
+    v("win_iou", s.win_iou, "soft IoU by which another start must beat the first");
+    v("finalist_iou", s.finalist_iou,
+      "a distinct short run within this soft IoU of the first start runs to the end");
+    v("ambiguity_iou", s.ambiguity_iou,
+      "a distinct pose within this soft IoU of the best makes the alignment ambiguous");
+    v("distinct_deg", s.distinct_deg, "deg: poses at least this far apart are distinct");
+  }
+};
+
+struct AlignmentStartsResult {
+  CameraAlignmentResult best;
+  int best_start = 0;        // 0: the first start; k > 0: the k-th other start
+  double first_iou = 0;      // the first start's soft IoU at the end
+  double runner_up_iou = 0;  // the best distinct pose's soft IoU (0 when none)
+  double runner_up_deg = 0;  // its rotation from the best pose, degrees
+  int full_runs = 1;         // alignments run to the end (the first start's included)
+  bool ambiguous = false;
+};
+
+// The geodesic angle between two rotations, degrees.
+double rotation_angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
+
+// The other starts of `init` (turns, then tilts, in the settings' order), each placed as
+// initial_pose places the first: its projected box on the mask's (M_inpaint, CV_8U).
+std::vector<ObjectPose> other_starts(const PointsXd& points, const ObjectPose& init,
+                                     const cv::Mat& mask, const AlignmentStartsSettings& settings);
+
+// align_camera from `init` and from other_starts(init); obs and settings as align_camera's.
+AlignmentStartsResult align_from_starts(const PointsXd& points, const AlignmentObservations& obs,
+                                        const ObjectPose& init,
+                                        const CameraAlignmentSettings& alignment,
+                                        const AlignmentStartsSettings& starts);
+
+}  // namespace freehoi
