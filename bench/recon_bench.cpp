@@ -129,8 +129,10 @@ int main(int argc, char** argv) {
   // figures stand beside. 2 threads; each row's wall time is reported, not its thread scaling.
   // With "mediapipe", the hand comes from MediaPipe Hands on the interaction frame alone (the
   // default without --hands and --keypoints), not from the HaMeR and OpenPose files.
+  // With several_starts, camera alignment runs from several starts and rejects an ambiguous
+  // pose (alignment_starts.hpp; off by default): against the default row on the same clips.
   auto realistic = [&](const std::string& name, const std::string& depth,
-                       const std::string& hands = "files") {
+                       const std::string& hands = "files", bool several_starts = false) {
     SyntheticDatasetOptions r = syn;
     r.inputs = input_profile("realistic");
     r.inputs.depth = depth;
@@ -145,6 +147,7 @@ int main(int argc, char** argv) {
     ro.construct_store = c.store_dir;
     use_synthetic_clip_adapters(ro, r.out_dir);
     if (hands == "mediapipe") ro.hands_dir.clear(), ro.keypoints_dir = kMediapipeKeypoints;
+    ro.alignment.several_starts = several_starts;
     ro.run.progress = false;
     ro.run.threads = 2;
     ro.store_dir = dir + "/rec-" + name;
@@ -161,6 +164,8 @@ int main(int argc, char** argv) {
     return j;
   };
   const nlohmann::json no_depth = realistic("no-depth", "none");
+  const nlohmann::json no_depth_several_starts =
+      realistic("no-depth-several-starts", "none", "files", true);
   const nlohmann::json relative_depth = realistic("relative-depth", "relative");
   const nlohmann::json mediapipe = realistic("mediapipe-no-depth", "none", "mediapipe");
   rusage ru{};
@@ -184,6 +189,7 @@ int main(int argc, char** argv) {
       {"reconstructed_paper_stage3", reconstructed_paper},
       {"recovery_paper_stage3", paper.json()},
       {"realistic_no_depth", no_depth},
+      {"realistic_no_depth_several_starts", no_depth_several_starts},
       {"realistic_relative_depth", relative_depth},
       {"realistic_mediapipe_no_depth", mediapipe}};
   std::printf("%s\n", out.dump().c_str());

@@ -50,7 +50,7 @@ AlignmentStartsResult align_from_starts(const PointsXd& points, const AlignmentO
   int distinct = -1;
   for (std::size_t k = 0; k < screened.size(); ++k) {
     const double iou = screened[k].soft_iou;
-    if (iou > r.first_iou + s.win_iou) {
+    if (!s.keep_first && iou > r.first_iou + s.win_iou) {
       done.push_back(align_camera(points, obs, screened[k].pose, alignment));
       start_of.push_back(static_cast<int>(k) + 1);
     } else if (rotation_angle_deg(screened[k].pose.R, done[0].pose.R) >= s.distinct_deg &&
@@ -65,8 +65,9 @@ AlignmentStartsResult align_from_starts(const PointsXd& points, const AlignmentO
     start_of.push_back(distinct + 1);
   }
   std::size_t best = 0;
-  for (std::size_t i = 1; i < done.size(); ++i)
-    if (done[i].soft_iou > done[best].soft_iou + (best == 0 ? s.win_iou : 0.0)) best = i;
+  if (!s.keep_first)
+    for (std::size_t i = 1; i < done.size(); ++i)
+      if (done[i].soft_iou > done[best].soft_iou + (best == 0 ? s.win_iou : 0.0)) best = i;
   r.best = done[best];
   r.best_start = start_of[best];
   r.full_runs = static_cast<int>(done.size());

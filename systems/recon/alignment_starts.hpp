@@ -18,8 +18,13 @@ namespace freehoi {
 
 struct AlignmentStartsSettings {
   std::vector<double> turn_deg = {-90, -45, 45, 90, 180};  // about the object's up axis
-  std::vector<double> tilt_deg = {-30, 30};                // about the camera's x axis
-  int screen_iterations = 40;                              // each other start's short run
+  std::vector<double> tilt_deg;  // about the camera's x axis (none by default)
+  int screen_iterations = 25;    // each other start's short run
+  // The other starts only test the first start's pose; with keep_first false, one that fits
+  // better by win_iou replaces it. On 72 realistic clips the one start that fitted better was
+  // further off (camera rotation 35.9 deg against 18.5): with a made-up back and a segmenter's
+  // masks, a better silhouette is not a better pose.
+  bool keep_first = true;
   double win_iou = 0.01;       // soft IoU by which another start must beat the first
   double finalist_iou = 0.03;  // a distinct short run this close to the first runs to the end
   double ambiguity_iou = 0.01;
@@ -30,7 +35,9 @@ struct AlignmentStartsSettings {
     v("turn_deg", s.turn_deg, "deg: other starts turned about the object's up axis");
     v("tilt_deg", s.tilt_deg, "deg: other starts tilted about the camera's x axis");
     v("screen_iterations", s.screen_iterations, "Adam steps of each other start's short run");
-    v("win_iou", s.win_iou, "soft IoU by which another start must beat the first");
+    v("keep_first", s.keep_first, "the other starts only test the first start's pose");
+    v("win_iou", s.win_iou,
+      "without keep_first: soft IoU by which another start must beat the first to replace it");
     v("finalist_iou", s.finalist_iou,
       "a distinct short run within this soft IoU of the first start runs to the end");
     v("ambiguity_iou", s.ambiguity_iou,

@@ -28,6 +28,7 @@
 #include "systems/physics/refine_hand.hpp"
 #include "systems/recon/contact_closing.hpp"
 #include "systems/recon/hand_depth.hpp"
+#include "systems/recon/hand_image_agreement.hpp"
 #include "systems/recon/hand_init.hpp"
 #include "systems/recon/instantmesh_frame.hpp"
 #include "systems/recon/object_scale.hpp"
@@ -285,7 +286,12 @@ System make_camera_alignment_system(const CameraAlignmentSystemSettings& set) {
     o.depth = pair.depth.empty() ? nullptr : &pair.depth;
     o.occluder = &pair.hoi_hand_mask;
     o.mesh = &obj.mesh;
-    out.starts = align_from_starts(obj.points, o, init, set.alignment, set.starts);
+    if (set.several_starts) {
+      out.starts = align_from_starts(obj.points, o, init, set.alignment, set.starts);
+    } else {
+      out.starts.best = align_camera(obj.points, o, init, set.alignment);
+      out.starts.first_iou = out.starts.best.soft_iou;
+    }
     const CameraAlignmentResult& r = out.starts.best;
     out.pose = r.pose;
     out.soft_iou = r.soft_iou;
@@ -294,7 +300,7 @@ System make_camera_alignment_system(const CameraAlignmentSystemSettings& set) {
           "Camera",
           "the aligned object does not fit M_inpaint (soft IoU " + std::to_string(r.soft_iou) + ")",
           {{"soft_iou", r.soft_iou}, {"threshold", set.min_iou}}, kPoseFailure);
-    if (set.reject_ambiguous && out.starts.ambiguous)
+    if (set.several_starts && set.reject_ambiguous && out.starts.ambiguous)
       throw ComponentError(
           "Camera",
           "two poses " + std::to_string(out.starts.runner_up_deg) +
@@ -461,6 +467,30 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
                            "the refined hand does not touch the object (" +
                                std::to_string(nearest * 1e3) + " mm away)",
                            {{"nearest_mm", nearest * 1e3}}, kNonInteractive);
+    // The final hand against the image it was fitted to.
+    const HandPose final_pose = pose_hand(*model, hand);
+    const HandImageAgreement agreement =
+        keypoint_agreement(final_pose.joints, cam, hic.observation.keypoints,
+                           hic.observation.confidence, set.keypoint_min_confidence);
+    const double visible_iou = visible_hand_mask_iou(
+        ObjectMesh{final_pose.vertices, model->faces, {}}, seen, cam, pair.hoi_hand_mask);
+    if (agreement.keypoint_relative > set.max_keypoint_relative)
+      throw ComponentError("ManoParams",
+                           "the refined hand's joints are " +
+                               std::to_string(agreement.keypoint_median_px) +
+                               " px (median) from the keypoints, " +
+                               std::to_string(agreement.keypoint_relative) + " of the hand's size",
+                           {{"keypoint_median_px", agreement.keypoint_median_px},
+                            {"keypoint_relative", agreement.keypoint_relative},
+                            {"threshold", set.max_keypoint_relative}},
+                           kPoseFailure);
+    if (visible_iou < set.min_visible_hand_iou)
+      throw ComponentError(
+          "ManoParams",
+          "the refined hand's visible pixels do not fit the hand mask (IoU " +
+              std::to_string(visible_iou) + ")",
+          {{"visible_mask_iou", visible_iou}, {"threshold", set.min_visible_hand_iou}},
+          kPoseFailure);
     // Object-centric world: w = lambda c; the camera x = R w + lambda t.
     Camera& camera = e.emplace<Camera>();
     camera.K << static_cast<float>(cam.fx), 0, static_cast<float>(cam.cx), 0,
@@ -505,6 +535,9 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     q.set("hand_mask_iou_init", r1.initial_mask_iou);
     q.set("hand_mask_iou", r2.final_mask_iou);
     q.set("hand_object_gap_mm", nearest * 1e3);
+    q.set("hand_keypoint_median_px", agreement.keypoint_median_px);
+    q.set("hand_keypoint_relative", agreement.keypoint_relative);
+    q.set("hand_visible_mask_iou", visible_iou);
     q.set("contact_zone_points", icp.zone_points);
     q.set("contact_zone_icp_applied", icp.applied ? 1.0 : 0.0);
     q.set("contact_zone_icp_shift_mm", icp.applied ? icp.shift_m * 1e3 : 0.0);

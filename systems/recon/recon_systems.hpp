@@ -95,19 +95,25 @@ System make_hand_init_system(std::shared_ptr<const HandModel> model, const HandI
 
 struct CameraAlignmentSystemSettings {
   CameraAlignmentSettings alignment;
-  AlignmentStartsSettings starts;  // the other starts (alignment_starts.hpp)
-  double min_iou = 0.6;            // below: Pose Estimation Failure
-  // Two distinct poses that fit alike (AlignmentStartsSettings::ambiguity_iou): Pose
-  // Estimation Failure, since the stored hand-object relation would be a guess.
+  // Camera alignment from several starts (alignment_starts.hpp), and then two distinct poses
+  // that fit alike are a Pose Estimation Failure (reject_ambiguous). Off by default: on 72
+  // realistic synthetic clips (no depth) the check rejected 3 of the 26 accepted silent
+  // failures and 3 correct samples, so the silhouette does not tell those poses apart well
+  // enough to gate on (docs/reconstruction.md).
+  bool several_starts = false;
+  AlignmentStartsSettings starts;
   bool reject_ambiguous = true;
+  double min_iou = 0.6;  // below: Pose Estimation Failure
 
   template <class Self, class V>
   static void visit(Self& s, V& v) {
     v("alignment", s.alignment, "");
+    v("several_starts", s.several_starts,
+      "align from several starts and test the pose for ambiguity (alignment_starts.hpp)");
     v("starts", s.starts, "");
-    v("min_iou", s.min_iou, "below: Pose Estimation Failure");
     v("reject_ambiguous", s.reject_ambiguous,
-      "two distinct poses that fit alike: Pose Estimation Failure");
+      "with several_starts: two distinct poses that fit alike are a Pose Estimation Failure");
+    v("min_iou", s.min_iou, "below: Pose Estimation Failure");
   }
 };
 System make_camera_alignment_system(const CameraAlignmentSystemSettings& s = {});
@@ -116,6 +122,13 @@ struct HandObjectSettings {
   HandRefinementSettings refinement;
   ObjectScaleSettings scale;
   double contact_m = 0.01;  // a hand farther than this from the object: Non-Interactive
+  // The final hand against the image (hand_image_agreement.hpp): keypoints of at least this
+  // confidence are compared.
+  double keypoint_min_confidence = 0.5;
+  // Past either bound the final hand has left its evidence: Pose Estimation Failure. Generous:
+  // on 51 accepted realistic clips the figures were at most 0.18 and at least 0.36.
+  double max_keypoint_relative = 0.25;  // median keypoint error / the keypoints' box diagonal
+  double min_visible_hand_iou = 0.25;   // the final hand's visible pixels against the hand mask
   // The depth adapter's maps are metric (16-bit PNG in millimetres, .npy in metres): they then
   // give the object's scale (object_scale_from_depth) and, with hand_depth, the hand's
   // distance. False for relative depth (a monocular estimator): only camera alignment's
@@ -178,6 +191,14 @@ struct HandObjectSettings {
     v("refinement", s.refinement, "");
     v("scale", s.scale, "");
     v("contact_m", s.contact_m, "a hand farther than this from the object: Non-Interactive");
+    v("keypoint_min_confidence", s.keypoint_min_confidence,
+      "keypoints compared with the final hand's joints: at least this confidence");
+    v("max_keypoint_relative", s.max_keypoint_relative,
+      "the final hand's median keypoint error / the keypoints' box diagonal above this: Pose "
+      "Estimation Failure");
+    v("min_visible_hand_iou", s.min_visible_hand_iou,
+      "the final hand's visible pixels against the hand mask, IoU below this: Pose Estimation "
+      "Failure");
     v("depth_metric", s.depth_metric, "the depth maps are metric (else relative: L_depth only)");
     v("hand_depth", s.hand_depth, "place the hand at the depth the map sees (metric depth)");
     v("final_pass", s.final_pass, "");

@@ -249,7 +249,9 @@ TEST(AlignmentStarts, AStartTurnedAwayFromTheTruthLosesToAnotherStart) {
   CameraAlignmentSettings s;
   s.optimize_focal = false;
   const double one = rotation_angle_deg(align_camera(sc.obj.points, o, init, s).pose.R, sc.truth.R);
-  const AlignmentStartsResult r = align_from_starts(sc.obj.points, o, init, s, {});
+  AlignmentStartsSettings starts;
+  starts.keep_first = false;
+  const AlignmentStartsResult r = align_from_starts(sc.obj.points, o, init, s, starts);
   const double several = rotation_angle_deg(r.best.pose.R, sc.truth.R);
   std::printf("rotation error: one start %.1f deg, several %.1f deg (start %d, %d full runs)\n",
               one, several, r.best_start, r.full_runs);
