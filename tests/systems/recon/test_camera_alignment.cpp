@@ -61,6 +61,26 @@ TEST(ElevationSearch, FindsTheElevationOfTheReferenceView) {
       std::invalid_argument);
 }
 
+// The canonical mesh at `pose` in a 320 x 240 camera with the pose's focal and principal
+// point, unshaded (its vertex colours, when it has them).
+RenderImages render_at(const ObjectMesh& mesh, const ObjectPose& pose) {
+  PinholeCamera cam;
+  cam.fx = cam.fy = pose.focal_px, cam.cx = pose.cx, cam.cy = pose.cy, cam.width = 320,
+  cam.height = 240;
+  ObjectMesh placed = mesh;
+  placed.vertices =
+      ((mesh.vertices.cast<double>() * pose.R.transpose()).rowwise() + pose.t.transpose())
+          .cast<float>();
+  const ColorsXf colours = mesh.colors.cast<float>() / 255.0f;
+  RenderMesh rm;
+  rm.vertices = &placed.vertices;
+  rm.faces = &placed.faces;
+  if (mesh.colors.rows() == mesh.vertices.rows()) rm.vertex_colors = &colours;
+  RenderSettings rs;
+  rs.shade = false;
+  return render(cam, {rm}, rs);
+}
+
 struct AlignmentScene {
   ObjectMesh cat = canonical_cat();
   CanonicalObject obj = make_canonical_object(cat, "test", 3000, 5);
@@ -73,21 +93,7 @@ struct AlignmentScene {
     truth.t = Eigen::Vector3d(0.4, -0.2, 9.0);
     truth.focal_px = 300;
     truth.cx = 159.5, truth.cy = 119.5;
-    PinholeCamera cam;
-    cam.fx = cam.fy = truth.focal_px, cam.cx = truth.cx, cam.cy = truth.cy, cam.width = 320,
-    cam.height = 240;
-    ObjectMesh placed = cat;
-    placed.vertices =
-        ((cat.vertices.cast<double>() * truth.R.transpose()).rowwise() + truth.t.transpose())
-            .cast<float>();
-    ColorsXf colours = cat.colors.cast<float>() / 255.0f;
-    RenderMesh rm;
-    rm.vertices = &placed.vertices;
-    rm.faces = &placed.faces;
-    rm.vertex_colors = &colours;
-    RenderSettings rs;
-    rs.shade = false;
-    const RenderImages img = render(cam, {rm}, rs);
+    const RenderImages img = render_at(cat, truth);
     mask = img.mask;
     image = img.color;
     depth = img.depth;
@@ -273,17 +279,7 @@ TEST(AlignmentStarts, PosesThatFitAlikeFlagTheAlignmentAmbiguous) {
               Eigen::AngleAxisd(turn_deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     truth.t = Eigen::Vector3d(0.2, -0.1, 9.0);
     truth.focal_px = 300, truth.cx = 159.5, truth.cy = 119.5;
-    PinholeCamera cam;
-    cam.fx = cam.fy = truth.focal_px, cam.cx = truth.cx, cam.cy = truth.cy, cam.width = 320,
-    cam.height = 240;
-    ObjectMesh placed = mesh;
-    placed.vertices =
-        ((mesh.vertices.cast<double>() * truth.R.transpose()).rowwise() + truth.t.transpose())
-            .cast<float>();
-    RenderMesh rm;
-    rm.vertices = &placed.vertices;
-    rm.faces = &placed.faces;
-    const cv::Mat mask = render(cam, {rm}).mask;
+    const cv::Mat mask = render_at(mesh, truth).mask;
     AlignmentObservations o;
     o.mask = &mask;
     o.mesh = &mesh;
