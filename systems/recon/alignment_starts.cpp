@@ -35,8 +35,8 @@ AlignmentStartsResult align_from_starts(const PointsXd& points, const AlignmentO
   std::vector<CameraAlignmentResult> done{align_camera(points, obs, init, alignment)};
   r.first_iou = done[0].soft_iou;
   const std::vector<ObjectPose> starts = other_starts(points, init, *obs.mask, s);
-  // The short runs: the silhouette terms alone (the Sinkhorn pull is for masks that do not
-  // overlap yet, and these starts overlap by construction), a third of the cost of a step.
+  // The short runs: the silhouette terms alone, without Sinkhorn's pull (it is for masks that
+  // do not overlap yet, and these starts overlap by construction) or the fine terms.
   CameraAlignmentSettings screen = alignment;
   screen.iterations = s.screen_iterations;
   screen.sinkhorn_weight = 0;

@@ -3,11 +3,13 @@
 // little), and the one start of the paper's stage 2 (the reference view at the found
 // elevation, turned as A_hoi turns) cannot tell: with realistic inputs camera errors of 35-63
 // degrees passed a soft-IoU gate at 0.82-0.84. So the alignment also runs from starts turned
-// about the object's up axis (canonical z, InstantMesh's frame) and tilted about the camera's
-// x axis through the object's centre, each a short run first; the best few of those are run
-// to the end. The pose that fits best wins (the first start keeps its pose unless another
-// fits better by `win_iou`); a second pose at least `distinct_deg` from the winner that fits
-// within `ambiguity_iou` of it makes the alignment ambiguous: the image does not say which.
+// about the object's up axis (canonical z, InstantMesh's frame), and optionally tilted about
+// the camera's x axis, each a short run first. The best short run at least `distinct_deg`
+// from the first start's pose that comes near its fit is run to the end; if it ends within
+// `ambiguity_iou` of the first start's fit, the alignment is ambiguous: the image does not say
+// which. The first start's pose is kept unless keep_first is false (then a start that fits
+// better by `win_iou` replaces it). Where this was measured and why it is off by default:
+// CameraAlignmentSystemSettings::several_starts, docs/reconstruction.md.
 #pragma once
 
 #include <vector>
