@@ -19,10 +19,8 @@ HandImageAgreement keypoint_agreement(const Joints21f& joints_m, const PinholeCa
     if (confidence[static_cast<std::size_t>(k)] < min_confidence) continue;
     const Eigen::Vector3d x = joints_m.row(k).cast<double>().transpose();
     if (!(x.z() > 0)) continue;
-    const Eigen::Vector2d u(camera.fx * x.x() / x.z() + camera.cx,
-                            camera.fy * x.y() / x.z() + camera.cy);
     const Eigen::Vector2d o = keypoints.row(k).transpose();
-    err.push_back((u - o).norm());
+    err.push_back((camera.project(x) - o).norm());
     lo = lo.cwiseMin(o), hi = hi.cwiseMax(o);
   }
   a.keypoints = static_cast<int>(err.size());

@@ -28,8 +28,9 @@ struct HandImageAgreement {
   double mask_iou = std::numeric_limits<double>::quiet_NaN();
 };
 
-// joints_m: camera frame, metres, the keypoints' order; keypoints, confidence: the 2D
-// observation (pixels, 0..1). NaN figures when fewer than 4 keypoints pass min_confidence.
+// joints_m: camera frame (camera's R, t identity), metres, the keypoints' order; keypoints,
+// confidence: the 2D observation (pixels, 0..1). NaN figures when fewer than 4 keypoints pass
+// min_confidence.
 HandImageAgreement keypoint_agreement(const Joints21f& joints_m, const PinholeCamera& camera,
                                       const Keypoints2d& keypoints,
                                       const std::array<double, 21>& confidence,

@@ -84,7 +84,7 @@ cv::Mat reconstruction_sheet(const ComponentAccess& e, const HandModel& model) {
   const CanonicalObject* obj = e.find<CanonicalObject>();
   const ObjectInCamera* placed = e.find<ObjectInCamera>();
   if (pair && obj && placed) {
-    const ObjectPose& p = placed->pose;
+    const ObjectPose& p = placed->pose();
     const PointsXf v =
         ((obj->mesh.vertices.cast<double>() * p.R.transpose()).rowwise() + p.t.transpose())
             .cast<float>();
@@ -94,7 +94,7 @@ cv::Mat reconstruction_sheet(const ComponentAccess& e, const HandModel& model) {
     om.color = {0.4f, 0.6f, 0.9f};
     panels[3] = overlay(pair->hoi, image_camera(pair->hoi, p.focal_px, p.cx, p.cy), {om});
     outline(panels[3], pair->inpaint_mask, kYellow);
-    label(panels[3], cv::format("2: camera, soft IoU %.2f", placed->soft_iou));
+    label(panels[3], cv::format("2: camera, soft IoU %.2f", placed->soft_iou()));
   }
   const Camera* cam = e.find<Camera>();
   const ObjectMesh* mesh = e.find<ObjectMesh>();

@@ -49,9 +49,9 @@ struct HandInCamera {
 
 // Stage 2's object in the camera frame (canonical units).
 struct ObjectInCamera {
-  ObjectPose pose;
-  double soft_iou = 0;
-  AlignmentStartsResult starts;  // which start won, and the best distinct pose's fit
+  AlignmentStartsResult starts;  // the chosen alignment (best), and what the other starts found
+  const ObjectPose& pose() const { return starts.best.pose; }
+  double soft_iou() const { return starts.best.soft_iou; }
 };
 
 }  // namespace freehoi

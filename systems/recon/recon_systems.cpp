@@ -293,8 +293,6 @@ System make_camera_alignment_system(const CameraAlignmentSystemSettings& set) {
       out.starts.first_iou = out.starts.best.soft_iou;
     }
     const CameraAlignmentResult& r = out.starts.best;
-    out.pose = r.pose;
-    out.soft_iou = r.soft_iou;
     if (r.soft_iou < set.min_iou)
       throw ComponentError(
           "Camera",
@@ -334,7 +332,7 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     const auto& placed = *e.find<ObjectInCamera>();
     const auto& pair = *e.find<PairImages>();
     const auto& hic = *e.find<HandInCamera>();
-    const ObjectPose& pose = placed.pose;
+    const ObjectPose& pose = placed.pose();
     PinholeCamera cam = hic.camera;
     cam.fx = cam.fy = pose.focal_px;  // the camera alignment's focal length
     const bool metric_depth = set.depth_metric && !pair.depth.empty();
@@ -520,7 +518,7 @@ System make_hand_object_system(std::shared_ptr<const HandModel> model,
     q.set("elevation_deg", elev.elevation_deg);
     q.set("object_silhouette_iou", elev.silhouette_iou);
     q.set("object_colour_agreement", elev.colour_agreement);
-    q.set("camera_soft_iou", placed.soft_iou);
+    q.set("camera_soft_iou", placed.soft_iou());
     q.set("camera_first_start_soft_iou", placed.starts.first_iou);
     q.set("camera_best_start", placed.starts.best_start);
     q.set("camera_runner_up_soft_iou", placed.starts.runner_up_iou);
