@@ -219,7 +219,8 @@ add_library(freehoi_systems
   systems/recon/elevation_search.cpp systems/recon/camera_alignment.cpp
   systems/recon/alignment_starts.cpp systems/recon/hand_image_agreement.cpp
   systems/recon/hand_files.cpp systems/recon/hand_init.cpp systems/recon/hand_refinement.cpp systems/recon/object_source.cpp
-  systems/recon/object_scale.cpp systems/recon/hand_depth.cpp systems/recon/focal_from_depth.cpp systems/recon/contact_closing.cpp systems/recon/recon_systems.cpp systems/recon/recon_sheet.cpp
+  systems/recon/object_scale.cpp systems/recon/hand_depth.cpp systems/recon/focal_from_depth.cpp systems/recon/contact_closing.cpp systems/recon/recon_systems.cpp
+  systems/recon/hand_object_systems.cpp systems/recon/recon_sheet.cpp
   systems/caption/dsc.cpp systems/caption/captions_system.cpp systems/split/dataset_split.cpp
   systems/scale/slurm_script.cpp
   systems/review/review_server.cpp systems/review/review_page.cpp

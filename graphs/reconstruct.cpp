@@ -50,7 +50,7 @@ std::shared_ptr<const HandModel> add_reconstruct_systems(Scheduler& graph,
   hands.focal_from_depth = o.hand_init.focal_from_depth && o.hand_object.depth_metric;
   graph.add(make_hand_init_system(model, hands));
   graph.add(make_camera_alignment_system(o.alignment));
-  graph.add(make_hand_object_system(model, o.hand_object));
+  for (System& s : make_hand_object_systems(model, o.hand_object)) graph.add(std::move(s));
   graph.add(make_contact_map_system(o.contacts));
   graph.add(make_part_contacts_system(model));
   graph.add(make_captions_system(o.dsc_dir));

@@ -3,7 +3,8 @@
 //
 //   StoreSource (construct store: ClipMeta, FramePair, Masks, ...)
 //     -> pair_images -> object_init -> elevation_search -> hand_init -> camera_alignment
-//     -> hand_object (scale, hand refinement, object-centric world)
+//     -> hand_fit -> metric_object -> hand_refine -> contact_closing -> hand_agreement
+//     -> object_world (stage 3: hand_object_systems.hpp)
 //     -> contact_map -> part_contacts -> captions -> store
 //
 // Clips that failed in construct pass through with their Failure. Adapters (the real tools'
@@ -18,6 +19,7 @@
 #include "engine/pipeline.hpp"
 #include "engine/run_settings.hpp"
 #include "systems/contact/contact_map.hpp"
+#include "systems/recon/hand_object_systems.hpp"
 #include "systems/recon/recon_systems.hpp"
 
 namespace freehoi {

@@ -36,6 +36,7 @@ set(FREEHOI_PRODUCT_TESTS
   systems/recon/test_soft_silhouette.cpp
   systems/recon/test_hand_init.cpp
   systems/recon/test_camera_alignment.cpp systems/recon/test_hand_image_agreement.cpp
+  systems/recon/test_hand_object_systems.cpp
   systems/recon/test_contact_zone_icp.cpp
   systems/recon/test_hand_depth.cpp
   systems/recon/test_focal_from_depth.cpp

@@ -123,7 +123,7 @@ struct HandRefinementReport {
 HandRefinementReport refine_hand_in_image(const HandRefinementInputs& in, ManoParams& hand,
                                           const HandRefinementSettings& settings = {});
 
-// 3c's push out (recon_systems.hpp): refine_hand_in_image with `settings`, then, while the
+// 3c's push out (hand_object_systems.hpp): refine_hand_in_image with `settings`, then, while the
 // hand's deepest vertex lies more than max_depth_m (metres) inside in.object (the mesh's
 // inside test), up to `extra_passes` more passes, each with L_pen `growth` times heavier than
 // the one before. in.object is required (std::invalid_argument without it).
