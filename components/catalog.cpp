@@ -55,7 +55,7 @@ const ComponentCatalog& component_catalog() {
       catalog_entries<SourceFile, ClipMeta, FramePair, Masks, ObjectMesh, ObjectPoints, Camera,
                       ManoParams, HandVertices, Joints21, ContactZone, ContactMaps, PartContacts,
                       Captions, TextFeatures, Split, Quality, Failure, Provenance,
-                      PredictedContacts>(),
+                      PredictedContacts, ReconstructionQuality>(),
       index_columns());
   return catalog;
 }

@@ -26,6 +26,7 @@
 #include "components/part_contacts.hpp"
 #include "components/predicted_contacts.hpp"
 #include "components/quality.hpp"
+#include "components/reconstruction_quality.hpp"
 #include "components/split.hpp"
 #include "components/text_features.hpp"
 #include "engine/catalog.hpp"

@@ -10,7 +10,7 @@
 #include "components/joints21.hpp"
 #include "components/mano_params.hpp"
 #include "components/object_points.hpp"
-#include "components/quality.hpp"
+#include "components/reconstruction_quality.hpp"
 #include "engine/settings.hpp"
 #include "systems/hand/hand_transform.hpp"
 #include "systems/mesh/point_normals.hpp"
@@ -294,47 +294,49 @@ System make_hand_agreement_system(std::shared_ptr<const HandModel> model,
   return s;
 }
 
-void write_quality(Quality& q, const ObjectElevation& elevation, const ObjectInCamera& placed,
-                   const HandInCamera& hic, const HandFit& fit, const MetricObject& obj,
-                   const RefinedHand& refined, const ClosedHand& closed,
-                   const HandAgreement& agreement) {
+ReconstructionQuality quality_of(const ObjectElevation& elevation, const ObjectInCamera& placed,
+                                 const HandInCamera& hic, const HandFit& fit,
+                                 const MetricObject& obj, const RefinedHand& refined,
+                                 const ClosedHand& closed, const HandAgreement& agreement) {
+  ReconstructionQuality q;
   const ElevationResult& elev = elevation.result;
-  q.set("elevation_deg", elev.elevation_deg);
-  q.set("object_silhouette_iou", elev.silhouette_iou);
-  q.set("object_colour_agreement", elev.colour_agreement);
-  q.set("camera_soft_iou", placed.soft_iou());
-  q.set("camera_first_start_soft_iou", placed.starts.first_iou);
-  q.set("camera_best_start", placed.starts.best_start);
-  q.set("camera_runner_up_soft_iou", placed.starts.runner_up_iou);
-  q.set("camera_runner_up_deg", placed.starts.runner_up_deg);
-  q.set("camera_full_runs", placed.starts.full_runs);
-  q.set("focal_px", placed.pose().focal_px);
-  q.set("hamer_focal_convention_replaced", hic.hamer_convention_replaced ? 1.0 : 0.0);
-  q.set("focal_from_hand_depth", hic.focal_estimate.applied ? 1.0 : 0.0);
-  q.set("focal_from_hand_depth_px", hic.focal_estimate.focal_px);
-  q.set("metres_per_canonical_unit", obj.scale.lambda);
-  q.set("scale_from_covered_pixels", obj.scale.covered ? 1.0 : 0.0);
-  q.set("hand_mask_iou_init", fit.mask_iou_init);
-  q.set("hand_mask_iou", refined.mask_iou);
-  q.set("hand_object_gap_mm", closed.closing.gap_after_m * 1e3);
-  q.set("hand_keypoint_median_px", agreement.keypoints.keypoint_median_px);
-  q.set("hand_keypoint_relative", agreement.keypoints.keypoint_relative);
-  q.set("hand_visible_mask_iou", agreement.visible_mask_iou);
+  q.elevation_deg = elev.elevation_deg;
+  q.object_silhouette_iou = elev.silhouette_iou;
+  q.object_colour_agreement = elev.colour_agreement;
+  q.camera_soft_iou = placed.soft_iou();
+  q.camera_first_start_soft_iou = placed.starts.first_iou;
+  q.camera_best_start = placed.starts.best_start;
+  q.camera_runner_up_soft_iou = placed.starts.runner_up_iou;
+  q.camera_runner_up_deg = placed.starts.runner_up_deg;
+  q.camera_full_runs = placed.starts.full_runs;
+  q.focal_px = placed.pose().focal_px;
+  q.hamer_focal_convention_replaced = hic.hamer_convention_replaced;
+  q.focal_from_hand_depth = hic.focal_estimate.applied;
+  q.focal_from_hand_depth_px = hic.focal_estimate.focal_px;
+  q.metres_per_canonical_unit = obj.scale.lambda;
+  q.scale_from_covered_pixels = obj.scale.covered;
+  q.hand_mask_iou_init = fit.mask_iou_init;
+  q.hand_mask_iou = refined.mask_iou;
+  q.hand_object_gap_m = closed.closing.gap_after_m;
+  q.hand_keypoint_median_px = agreement.keypoints.keypoint_median_px;
+  q.hand_keypoint_relative = agreement.keypoints.keypoint_relative;
+  q.hand_visible_mask_iou = agreement.visible_mask_iou;
   const ContactZoneIcpResult& icp = refined.icp;
-  q.set("contact_zone_points", icp.zone_points);
-  q.set("contact_zone_icp_applied", icp.applied ? 1.0 : 0.0);
-  q.set("contact_zone_icp_shift_mm", icp.applied ? icp.shift_m * 1e3 : 0.0);
-  q.set("contact_zone_rms_before_mm", icp.rms_before_m * 1e3);
-  q.set("contact_zone_rms_after_mm", icp.rms_after_m * 1e3);
-  q.set("hand_depth_applied", refined.depth_shift.applied ? 1.0 : 0.0);
-  q.set("hand_depth_shift_mm", refined.depth_shift.shift_m * 1e3);
-  q.set("hand_depth_pixels", refined.depth_shift.pixels);
-  q.set("push_out_without_image", refined.pushed_blind ? 1.0 : 0.0);
-  q.set("push_out_passes", refined.push.passes);
-  q.set("pose_prior_dropped", refined.prior_dropped ? 1.0 : 0.0);
-  q.set("contact_closing_applied", closed.closing.applied ? 1.0 : 0.0);
-  q.set("contact_closing_gap_before_mm", closed.closing.gap_before_m * 1e3);
-  q.set("contact_closing_attracted", closed.closing.attracted);
+  q.contact_zone_points = icp.zone_points;
+  q.contact_zone_icp_applied = icp.applied;
+  q.contact_zone_icp_shift_m = icp.applied ? icp.shift_m : 0.0;
+  q.contact_zone_rms_before_m = icp.rms_before_m;
+  q.contact_zone_rms_after_m = icp.rms_after_m;
+  q.hand_depth_applied = refined.depth_shift.applied;
+  q.hand_depth_shift_m = refined.depth_shift.shift_m;
+  q.hand_depth_pixels = refined.depth_shift.pixels;
+  q.push_out_without_image = refined.pushed_blind;
+  q.push_out_passes = refined.push.passes;
+  q.pose_prior_dropped = refined.prior_dropped;
+  q.contact_closing_applied = closed.closing.applied;
+  q.contact_closing_gap_before_m = closed.closing.gap_before_m;
+  q.contact_closing_attracted = closed.closing.attracted;
+  return q;
 }
 
 System make_object_world_system(std::shared_ptr<const HandModel> model,
@@ -348,7 +350,7 @@ System make_object_world_system(std::shared_ptr<const HandModel> model,
   s.writes = {&component_info<Camera>(),       &component_info<ObjectMesh>(),
               &component_info<ObjectPoints>(), &component_info<ManoParams>(),
               &component_info<HandVertices>(), &component_info<Joints21>(),
-              &component_info<ContactZone>(),  &component_info<Quality>()};
+              &component_info<ContactZone>(),  &component_info<ReconstructionQuality>()};
   s.run = [model, set](ComponentAccess& e) {
     const ObjectPose& pose = e.find<ObjectInCamera>()->pose();
     const auto& pair = *e.find<PairImages>();
@@ -381,9 +383,9 @@ System make_object_world_system(std::shared_ptr<const HandModel> model,
         ((obj.contact_zone.rowwise() - (lambda * pose.t).transpose()) * pose.R).cast<float>();
     zone.normals = (zone_normals * pose.R).cast<float>();
     zone.icp_shift_m = refined.icp.applied ? static_cast<float>(-refined.icp.shift_m) : 0.f;
-    write_quality(e.emplace<Quality>(), *e.find<ObjectElevation>(), *e.find<ObjectInCamera>(),
-                  *e.find<HandInCamera>(), fit, obj, refined, *e.find<ClosedHand>(),
-                  *e.find<HandAgreement>());
+    e.emplace<ReconstructionQuality>() =
+        quality_of(*e.find<ObjectElevation>(), *e.find<ObjectInCamera>(), *e.find<HandInCamera>(),
+                   fit, obj, refined, *e.find<ClosedHand>(), *e.find<HandAgreement>());
   };
   return s;
 }

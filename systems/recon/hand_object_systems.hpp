@@ -19,7 +19,7 @@
 //                    Failure past the bounds
 //   object_world     all of the above + ObjectElevation -> Camera, ObjectMesh, ObjectPoints,
 //                    ManoParams, HandVertices, Joints21, ContactZone (object-centric world,
-//                    metres), Quality
+//                    metres), ReconstructionQuality
 //
 // One settings struct for the stage (HandObjectSettings, `hand_object` in a settings file);
 // each system records in Provenance the part it reads.
@@ -76,19 +76,20 @@ struct HandObjectSettings {
   }();
   // A hand still deeper than this inside the object after 3c's pass (its deepest vertex,
   // metres) gets up to final_pass_extra more passes, L_pen final_pass_growth times heavier
-  // each (push_out_in_image, Quality push_out_passes); still deeper after those, refine_hand's
-  // push out after all (Quality push_out_without_image = 1). The extra passes keep the image
-  // terms where refine_hand's push out would drop them (docs/reconstruction.md, stage 3).
+  // each (push_out_in_image, ReconstructionQuality push_out_passes); still deeper after those,
+  // refine_hand's push out after all (ReconstructionQuality push_out_without_image = 1). The extra
+  // passes keep the image terms where refine_hand's push out would drop them
+  // (docs/reconstruction.md, stage 3).
   double final_pass_max_depth_m = 0.002;
   int final_pass_extra = 2;
   double final_pass_growth = 10;
   // L_prior's weight (1 / rad^2, hand_refinement.hpp) in every pass after 3a (the first, with
   // the mask and keypoints only; 3b; 3c): the finger pose is held near 3a's fit, which holds
   // HaMeR's pose and the keypoints together. When 3c then leaves the hand deeper than
-  // final_pass_max_depth_m, 3b and 3c run again without it (Quality pose_prior_dropped = 1),
-  // before refine_hand's push out. freehoi's addition; measured with 3a's start prior
-  // (hand_init.hpp) in docs/reconstruction.md, stage 3. Both priors only with hand_depth:
-  // without it (the paper's stage 3, L_icp placing the hand) 3a keeps the weak
+  // final_pass_max_depth_m, 3b and 3c run again without it (ReconstructionQuality
+  // pose_prior_dropped = 1), before refine_hand's push out. freehoi's addition; measured with 3a's
+  // start prior (hand_init.hpp) in docs/reconstruction.md, stage 3. Both priors only with
+  // hand_depth: without it (the paper's stage 3, L_icp placing the hand) 3a keeps the weak
   // flat_pose_prior and L_prior is off, where they were measured worse.
   double pose_prior_weight = 0.1;
   bool drop_pose_prior_when_deep = true;  // false: no second 3b and 3c without L_prior

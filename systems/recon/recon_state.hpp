@@ -1,6 +1,7 @@
 // What the reconstruction stages hand each other (transient components: they live in the
 // records of a reconstruct run and are never stored; the stored results are the product's
-// components: ObjectMesh, ObjectPoints, Camera, ManoParams, HandVertices, Joints21, Quality).
+// components: ObjectMesh, ObjectPoints, Camera, ManoParams, HandVertices, Joints21, ContactZone,
+// ReconstructionQuality).
 //
 // Frames: "canonical" is InstantMesh's object frame (instantmesh_frame.hpp, its own unknown
 // scale); "camera" is the interaction frame's camera (OpenCV convention, metres for the hand).

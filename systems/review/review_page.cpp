@@ -53,6 +53,8 @@ function summary(j) {
   if (c.Split) lines.push("split: " + JSON.stringify(c.Split));
   if (c.Captions) lines.push("SSC: " + (c.Captions.ssc || ""), "DSC: " + (c.Captions.dsc_physical || ""));
   if (c.Quality) lines.push("quality: " + JSON.stringify(c.Quality).slice(0, 200));
+  const r = c.ReconstructionQuality;
+  if (r) lines.push("camera soft IoU " + r.camera_soft_iou + ", hand gap " + r.hand_object_gap_m + " m, keypoints " + r.hand_keypoint_relative);
   if (c.Failure) lines.push("failed: " + JSON.stringify(c.Failure).slice(0, 200));
   return lines.join("\n");
 }

@@ -15,6 +15,7 @@
 #include "components/mano_params.hpp"
 #include "components/object_mesh.hpp"
 #include "components/quality.hpp"
+#include "components/reconstruction_quality.hpp"
 #include "engine/store/store_reader.hpp"
 #include "systems/contact/contact_map.hpp"
 #include "systems/eval/metrics.hpp"
@@ -81,8 +82,11 @@ Recovery recovery_of(const EntityRecord& e, const std::string& dir, const HandMo
   const auto* cam = e.find<Camera>();
   const auto* mano = e.find<ManoParams>();
   const auto* mesh = e.find<ObjectMesh>();
+  // The stage reports: ReconstructionQuality, or in a store written before it, Quality's
+  // names and values.
+  const auto* rq = e.find<ReconstructionQuality>();
   const auto* q = e.find<Quality>();
-  if (!meta || !fp || !cam || !mano || !mesh || !q)
+  if (!meta || !fp || !cam || !mano || !mesh || (!rq && !q))
     throw std::runtime_error("the sample has no reconstruction");
   std::ifstream in(dir + "/gt/" + meta->video_id + ".json");
   if (!in) throw std::runtime_error("no ground truth for " + meta->video_id);
@@ -100,11 +104,13 @@ Recovery recovery_of(const EntityRecord& e, const std::string& dir, const HandMo
   const Eigen::Vector3d t_true = Rc * (Ro * centre + off) + tc;
   const double lambda_true = 1 / s;
   Recovery r;
-  r.elevation_err_deg = std::abs(q->get("elevation_deg") - canon["elevation_deg"].get<double>());
+  const double elevation_deg = rq ? rq->elevation_deg : q->get("elevation_deg");
+  const double lambda = rq ? rq->metres_per_canonical_unit : q->get("metres_per_canonical_unit");
+  r.elevation_err_deg = std::abs(elevation_deg - canon["elevation_deg"].get<double>());
   const Eigen::Matrix3d R = cam->R.cast<double>();
   r.rotation_err_deg = Eigen::AngleAxisd(R.transpose() * R_true).angle() * 180 / M_PI;
   r.translation_err = (cam->t.cast<double>() - t_true).norm() / t_true.norm();
-  r.scale_err = std::abs(q->get("metres_per_canonical_unit") / lambda_true - 1);
+  r.scale_err = std::abs(lambda / lambda_true - 1);
   // Hands in the camera frame.
   const HandPose truth =
       pose_hand(model, transform_hand(model, hand_of(gt["per_frame"][t]), Rc, tc));

@@ -272,7 +272,7 @@ TEST(Reconstruct, SyntheticClipsAgainstGroundTruth) {
     mpvpe_sum += x.mpvpe_mm;
     mpvpe_init_sum += x.mpvpe_init_mm;
     EXPECT_LT(x.pd_cm, 0.5);
-    EXPECT_EQ(e.find<Quality>()->get("hand_depth_applied"), 1.0);
+    EXPECT_EQ(e.find<ReconstructionQuality>()->hand_depth_applied, 1.0);
     // The stored sample is a WildO2 one: contact maps, part contacts, an object-centric world.
     EXPECT_NE(e.find<ContactMaps>(), nullptr);
     EXPECT_NE(e.find<PartContacts>(), nullptr);
@@ -388,11 +388,22 @@ TEST(Reconstruct, AnOpenMeshIsPlacedByTheSurfaceItShows) {
   ASSERT_EQ(test::construct_synthetic_clips(dir, syn), 1u);
   ReconstructOptions o = synthetic_options(dir, syn);
   o.store_dir = dir / "rec";
-  const EntityRecord e = reconstruct_one(o);
+  EntityRecord e = reconstruct_one(o);
   if (const auto* f = e.find<Failure>()) FAIL() << f->system << ": " << f->message;
   const Recovery x = recovery_of(e, syn.out_dir, load_hand_model("builtin-right"));
   EXPECT_LT(x.translation_err, 0.03);  // the bound: 3 % of the object's distance
   EXPECT_LT(x.scale_err, 0.05);
+  // A store written before ReconstructionQuality held its figures in Quality's names and
+  // values: recovery reads them alike.
+  const ReconstructionQuality rq = *e.find<ReconstructionQuality>();
+  e.remove(component_type_id<ReconstructionQuality>());
+  Quality& old = e.emplace<Quality>();
+  old.set("elevation_deg", rq.elevation_deg);
+  old.set("metres_per_canonical_unit", rq.metres_per_canonical_unit);
+  const Recovery y = recovery_of(e, syn.out_dir, load_hand_model("builtin-right"));
+  EXPECT_EQ(y.scale_err, x.scale_err);
+  EXPECT_EQ(y.elevation_err_deg, x.elevation_err_deg);
+  EXPECT_GT(x.scale_err, 0);  // a real comparison, not two NaNs or zeros
 }
 
 // L_prior (hand_refinement.hpp) can hold a finger inside the object where 3c's push out cannot
@@ -431,8 +442,8 @@ TEST(Reconstruct, APosePriorThatHoldsAFingerInsideTheObjectIsDropped) {
       return r;
     }
     r.pd_cm = recovery_of(e, syn.out_dir, model).pd_cm;
-    r.dropped = e.find<Quality>()->get("pose_prior_dropped");
-    r.blind = e.find<Quality>()->get("push_out_without_image");
+    r.dropped = e.find<ReconstructionQuality>()->pose_prior_dropped;
+    r.blind = e.find<ReconstructionQuality>()->push_out_without_image;
     r.hand = *e.find<ManoParams>();
     return r;
   };
@@ -472,9 +483,10 @@ TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
   std::ofstream(file) << hamer.dump();
   ASSERT_NEAR(camera_focal, 289.7, 0.1);  // synth-clips' camera
   const HandModel model = load_hand_model("builtin-right");
-  // MPVPE (mm), -1 for a failed clip; `q`: the clip's Quality.
-  Quality q_with, q_estimated, q_guess;
-  auto mpvpe_mm = [&](double focal_px, bool replace, bool from_depth, Quality* q = nullptr) {
+  // MPVPE (mm), -1 for a failed clip; `q`: the clip's ReconstructionQuality.
+  ReconstructionQuality q_with, q_estimated, q_guess;
+  auto mpvpe_mm = [&](double focal_px, bool replace, bool from_depth,
+                      ReconstructionQuality* q = nullptr) {
     o.hand_init.focal_px = focal_px;
     o.hand_init.replace_hamer_convention = replace;
     o.hand_init.focal_from_depth = from_depth;
@@ -485,7 +497,7 @@ TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
       std::printf("focal %.1f px: %s, %s\n", focal_px, f->category.c_str(), f->message.c_str());
       return -1.0;  // Pose Estimation Failure or Non-Interactive
     }
-    if (q) *q = *e.find<Quality>();
+    if (q) *q = *e.find<ReconstructionQuality>();
     return recovery_of(e, syn.out_dir, model).mpvpe_mm;
   };
   const double with = mpvpe_mm(camera_focal, true, true, &q_with);
@@ -495,20 +507,20 @@ TEST(Reconstruct, HamersFocalConventionIsReplacedByTheCamerasFocal) {
   std::printf(
       "MPVPE %.1f mm with --focal-px, %.1f mm with the focal from the depth map (%.1f px), "
       "%.1f mm with max(W, H), %.1f mm with HaMeR's focal (-1: failed)\n",
-      with, estimated, q_estimated.get("focal_from_hand_depth_px"), guess, kept);
+      with, estimated, q_estimated.focal_from_hand_depth_px, guess, kept);
   EXPECT_GE(with, 0);
   EXPECT_LT(with, 10.0);  // the bound
-  EXPECT_EQ(q_with.get("hamer_focal_convention_replaced"), 0.0);
-  EXPECT_EQ(q_with.get("focal_from_hand_depth"), 0.0);
+  EXPECT_EQ(q_with.hamer_focal_convention_replaced, 0.0);
+  EXPECT_EQ(q_with.focal_from_hand_depth, 0.0);
   EXPECT_GE(estimated, 0);
   EXPECT_LT(estimated, 10.0);
-  EXPECT_EQ(q_estimated.get("hamer_focal_convention_replaced"), 1.0);
-  EXPECT_EQ(q_estimated.get("focal_from_hand_depth"), 1.0);
-  EXPECT_NEAR(q_estimated.get("focal_from_hand_depth_px"), camera_focal, 0.05 * camera_focal);
+  EXPECT_EQ(q_estimated.hamer_focal_convention_replaced, 1.0);
+  EXPECT_EQ(q_estimated.focal_from_hand_depth, 1.0);
+  EXPECT_NEAR(q_estimated.focal_from_hand_depth_px, camera_focal, 0.05 * camera_focal);
   EXPECT_GE(guess, 0);
   EXPECT_LT(guess, 20.0);
-  EXPECT_EQ(q_guess.get("hamer_focal_convention_replaced"), 1.0);
-  EXPECT_EQ(q_guess.get("focal_from_hand_depth"), 0.0);
+  EXPECT_EQ(q_guess.hamer_focal_convention_replaced, 1.0);
+  EXPECT_EQ(q_guess.focal_from_hand_depth, 0.0);
   EXPECT_TRUE(kept < 0 || kept > 30) << kept;
 }
 
@@ -520,22 +532,22 @@ TEST(Reconstruct, KeypointsAloneMeasureTheFocalFromTheDepthMap) {
   ReconstructOptions o = synthetic_options(dir, syn);
   o.hands_dir.clear();  // the OpenPose keypoint fit initializes, at a guessed focal
   const HandModel model = load_hand_model("builtin-right");
-  Quality q[2];
+  ReconstructionQuality q[2];
   double mpvpe[2] = {-1, -1};
   for (int measured : {1, 0}) {
     o.hand_init.focal_from_depth = measured == 1;
     o.store_dir = dir / ("rec" + std::to_string(measured));
     const EntityRecord e = reconstruct_one(o);
     ASSERT_EQ(e.find<Failure>(), nullptr) << e.find<Failure>()->message;
-    q[measured] = *e.find<Quality>();
+    q[measured] = *e.find<ReconstructionQuality>();
     mpvpe[measured] = recovery_of(e, syn.out_dir, model).mpvpe_mm;
   }
   std::printf("MPVPE %.1f mm with the focal measured (%.1f px), %.1f mm with max(W, H)\n", mpvpe[1],
-              q[1].get("focal_from_hand_depth_px"), mpvpe[0]);
-  EXPECT_EQ(q[1].get("focal_from_hand_depth"), 1.0);
-  EXPECT_NEAR(q[1].get("focal_from_hand_depth_px"), 289.7, 0.05 * 289.7);  // synth-clips' camera
-  EXPECT_EQ(q[0].get("focal_from_hand_depth"), 0.0);
-  EXPECT_NEAR(q[0].get("focal_px"), 320, 0.05 * 320);  // the guess, which stage 2 barely moves
+              q[1].focal_from_hand_depth_px, mpvpe[0]);
+  EXPECT_EQ(q[1].focal_from_hand_depth, 1.0);
+  EXPECT_NEAR(q[1].focal_from_hand_depth_px, 289.7, 0.05 * 289.7);  // synth-clips' camera
+  EXPECT_EQ(q[0].focal_from_hand_depth, 0.0);
+  EXPECT_NEAR(q[0].focal_px, 320, 0.05 * 320);  // the guess, which stage 2 barely moves
   EXPECT_LT(mpvpe[1], 10.0);
   EXPECT_LT(mpvpe[1], mpvpe[0]);
 }
