@@ -14,6 +14,7 @@
 
 #include "engine/settings.hpp"
 #include "systems/data/data_dir.hpp"
+#include "systems/hand/hand_parts.hpp"
 #include "systems/hand/hand_transform.hpp"
 #include "systems/hand/scripted_placement.hpp"
 #include "systems/mesh/mesh_distance.hpp"
@@ -99,7 +100,70 @@ Box2D box_of(const cv::Mat& mask, const std::string& category, bool* present) {
   return b;
 }
 
+double lowest_point_m(const HandModel& model, const ManoParams& h) {
+  return static_cast<double>(pose_hand(model, h).vertices.col(1).minCoeff());
+}
+
 }  // namespace
+
+ManoParams grip_above_table(const HandModel& model, const ObjectMesh& object,
+                            const std::string& action) {
+  constexpr double kClearance = -0.5e-3;  // metres: skin may press on the table top a little
+  ManoParams best = scripted_placement(model, object, action);
+  double best_y = lowest_point_m(model, best);
+  if (best_y >= kClearance) return best;
+  // A variation may not reach deeper than 2 mm into the object: the
+  // deepest hand vertex inside (InsideTest's parity vote) from the surface.
+  const ObjectMesh sealed = seal_mesh(object);
+  const MeshDistance surface(sealed.vertices.cast<double>(), sealed.faces);
+  const InsideTest inside(sealed.vertices, sealed.faces);
+  auto depth = [&](const ManoParams& h) {
+    const HandPose pose = pose_hand(model, h);
+    double deepest = 0;
+    for (Eigen::Index i = 0; i < pose.vertices.rows(); ++i) {
+      const Eigen::Vector3d p = pose.vertices.row(i).cast<double>().transpose();
+      if (inside.inside(p)) deepest = std::max(deepest, surface.closest(p).distance);
+    }
+    return deepest;
+  };
+  const double allowed = 2e-3;  // scripted_placement walks its grip out to this
+  // A push or lift is the palm's: a variation whose palm ends more than 3 mm from the surface
+  // (the walk out of a tilted hand's fingers can leave only their tips on the object) is none.
+  const std::vector<int> parts = label_hand_parts(model);
+  // A poke's: any vertex.
+  auto touches = [&](const ManoParams& h) {
+    const HandPose pose = pose_hand(model, h);
+    for (Eigen::Index i = 0; i < pose.vertices.rows(); ++i)
+      if ((action == "poke" || parts[static_cast<std::size_t>(i)] == 15) &&  // 15: the palm
+          surface.closest(pose.vertices.row(i).cast<double>().transpose()).distance < 3e-3)
+        return true;
+    return false;
+  };
+  // The script's approach tilted up (a push) or towards the camera (from above), and the
+  // hand rolled about it: the nearest variation of the script that clears the table.
+  const Eigen::Vector3d axis =
+      action == "push" ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d tilt_to =
+      action == "push" ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+  PlacementVariation v;
+  if (action == "push") v.curl = 0;  // the script's push is a flat hand
+  for (double tilt_deg : {0.0, 20.0, 35.0, 50.0})
+    for (double roll_deg :
+         {0.0, 30.0, -30.0, 60.0, -60.0, 90.0, -90.0, 120.0, -120.0, 150.0, -150.0, 180.0}) {
+      if (tilt_deg == 0 && roll_deg == 0) continue;  // the script's own grip, above
+      const double t = tilt_deg * M_PI / 180;
+      v.approach = std::cos(t) * axis + std::sin(t) * tilt_to;
+      v.roll_rad = roll_deg * M_PI / 180;
+      const ManoParams h = scripted_placement(model, object, action, v, 1.5e-3);
+      const double y = lowest_point_m(model, h);
+      if (y > best_y && (depth(h) > allowed || !touches(h))) continue;
+      if (y >= kClearance) return h;
+      if (y > best_y) best_y = y, best = h;
+    }
+  // None clears it (a low, small object): the highest, raised clear.
+  best.transl[1] += static_cast<float>(kClearance - best_y);
+  return best;
+}
 
 SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& noun,
                                     const HandModel& model, const cv::Mat& background,
@@ -122,8 +186,11 @@ SyntheticClip render_synthetic_clip(const ObjectMesh& input, const std::string& 
     for (int c = 0; c < 3; ++c)
       clip.object.colors(i, c) =
           static_cast<std::uint8_t>(std::lround(255 * std::clamp(texture(i, c), 0.0f, 1.0f)));
-  const ManoParams contact =
-      scripted_placement(model, object, s.action == "spin" ? "push" : s.action);
+  // Lifts keep the script's grip: grip_above_table's opened fingers changed the horse lift's
+  // pairing (docs/reconstruction.md).
+  const ManoParams contact = s.action == "push" || s.action == "spin"
+                                 ? grip_above_table(model, object, "push")
+                                 : scripted_placement(model, object, s.action);
   // Push and spin: the hand comes from the upper right (from the right alone, its thumb reached
   // the object's outline in the image two frames before touching it).
   const Eigen::Vector3d away = s.action == "push" || s.action == "spin"

@@ -7,11 +7,11 @@
 // a straight line with its grip; where that line would take it deeper into the object than the
 // grip itself (a lift's fingers under the horse's belly), the frame's hand is moved further out
 // along it, so no frame's true hand passes through the object. The object carries a patchwork
-// texture so feature matching has something to find. Joints the object or table hides are
-// marked (joint_hidden). Ground truth: visible hand and object masks,
-// the amodal object mask, boxes, the camera, the object pose and hand parameters per frame, and the
-// contact frames (some hand vertex within 2 mm of the object's surface, unsigned: open meshes have
-// no inside).
+// texture so feature matching has something to find. No push's or spin's hand goes
+// under the table (grip_above_table); joints the object or table hides are marked (joint_hidden).
+// Ground truth: visible hand and object masks, the amodal object mask, boxes, the camera, the
+// object pose and hand parameters per frame, and the contact frames (some hand vertex within 2 mm
+// of the object's surface, unsigned: open meshes have no inside).
 #pragma once
 
 #include <array>
@@ -74,6 +74,19 @@ struct SyntheticClip {
   ObjectMesh object;
   std::string template_label, noun;
 };
+
+// The truth obeys the table (y = 0): the grip of `action` (scripted_placement: poke, push or
+// lift) on `object` (rest frame, standing on y = 0) with no hand vertex more than 0.5 mm under the
+// table top. scripted_placement knows only the object: a push against a low object's side put
+// 54-61 % of the hand under the table. Where the script's grip goes under, the nearest variation
+// that clears it: the approach tilted (a push: up by 20, 35, 50 degrees; from above: towards the
+// camera) and the hand rolled about it (30-degree steps), in that order; a variation must keep
+// its palm (a poke: any vertex) within 3 mm of the object and reach no deeper than 2 mm into it.
+// If none clears the table, the highest is raised clear of it. render_synthetic_clip uses it
+// for pushes and spins; lifts keep the script's grip (the horse's fingers reach 13 mm into the
+// table under its belly).
+ManoParams grip_above_table(const HandModel& model, const ObjectMesh& object,
+                            const std::string& action);
 
 // object: metres (it is centred and rescaled here); background: any BGR image (resized).
 SyntheticClip render_synthetic_clip(const ObjectMesh& object, const std::string& noun,

@@ -188,7 +188,10 @@ TEST(O2hoiPairing, ThePeriodStartsAtContactNotAtTheApproach) {
     const PairingResult a = pair_frames(id, clip.frames, masks, sift, absolute);
     ASSERT_TRUE(r.ok && a.ok) << id << ": " << r.reason << a.reason;
     EXPECT_EQ(r.period_first, clip.contact_first) << id;
-    EXPECT_EQ(r.period_last, clip.contact_last) << id;
+    // The end: within the contact (the grip on top of the turning cat leaves the view's overlap
+    // below half its peak four frames before the hand lets go).
+    EXPECT_LE(r.period_last, clip.contact_last) << id;
+    EXPECT_GT(r.period_last, r.period_first + (clip.contact_last - clip.contact_first) / 2) << id;
     EXPECT_GE(r.hoi_frame, clip.contact_first) << id;
     EXPECT_LE(r.hoi_frame, clip.contact_last) << id;
     EXPECT_NEAR(r.period_threshold,
@@ -803,6 +806,37 @@ TEST(SyntheticClips, TheTrueHandNeverPassesThroughTheObject) {
     }
     EXPECT_LE(deepest, 2.2e-3) << "frame " << t << ": " << inside << " hand vertices inside";
   }
+}
+
+// The truth obeys the scene: no frame's hand is under the table top (y = 0) by more than 1 mm,
+// for pushes, spins and pokes of every bundled mesh (a push against a low object's side once
+// put 54-61 % of the hand under the table, up to 10.8 cm), and the hand still touches the object.
+// The lowest point is recomputed here from the stored parameters.
+TEST(SyntheticClips, TheTrueHandNeverGoesUnderTheTable) {
+  const HandModel& hand = webxr_right_hand();
+  MeshLoadSettings load;
+  load.drop_degenerate_faces = true;  // as synth-clips loads them
+  int clips = 0;
+  for (const std::string& mesh : open_clip_meshes()) {
+    const ObjectMesh object = load_mesh_file(mesh, load);
+    // Lifts are not covered: the horse lift's fingers reach 13 mm into the table under its
+    // belly (synthetic_clip.hpp).
+    for (const char* action : {"push", "spin", "poke"}) {
+      SyntheticClipSettings set;
+      set.action = action;
+      set.width = 80, set.height = 60, set.frames = 24;
+      const SyntheticClip clip = render_synthetic_clip(
+          object, "thing", hand, cv::Mat(60, 80, CV_8UC3, cv::Scalar(90, 90, 90)), set);
+      const std::string what = mesh + " " + action;
+      EXPECT_GE(clip.contact_first, 0) << what << ": the grip no longer touches";
+      for (std::size_t t = 0; t < clip.hand.size(); ++t) {
+        const float lowest = pose_hand(hand, clip.hand[t]).vertices.col(1).minCoeff();
+        EXPECT_GE(lowest, -1e-3f) << what << ", frame " << t;
+      }
+      ++clips;
+    }
+  }
+  EXPECT_EQ(clips, 9);
 }
 
 // The keypoint file marks what the truth hides: a joint the object or table hides from the camera
