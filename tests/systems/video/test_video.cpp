@@ -817,7 +817,11 @@ TEST(SyntheticClips, TheTrueHandNeverGoesUnderTheTable) {
   MeshLoadSettings load;
   load.drop_degenerate_faces = true;  // as synth-clips loads them
   int clips = 0;
-  for (const std::string& mesh : open_clip_meshes()) {
+  // Under the sanitizers the grip searches of the nine clips took 220 s: there, the bunny alone
+  // (the mesh whose pushes need the most tilt).
+  std::vector<std::string> meshes = open_clip_meshes();
+  if (FREEHOI_SANITIZED) meshes.resize(1);
+  for (const std::string& mesh : meshes) {
     const ObjectMesh object = load_mesh_file(mesh, load);
     // Lifts are not covered: the horse lift's fingers reach 13 mm into the table under its
     // belly (synthetic_clip.hpp).
@@ -836,7 +840,7 @@ TEST(SyntheticClips, TheTrueHandNeverGoesUnderTheTable) {
       ++clips;
     }
   }
-  EXPECT_EQ(clips, 9);
+  EXPECT_EQ(clips, 3 * static_cast<int>(meshes.size()));
 }
 
 // The keypoint file marks what the truth hides: a joint the object or table hides from the camera
