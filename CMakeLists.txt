@@ -213,7 +213,7 @@ add_library(freehoi_systems
   systems/video/video_reader.cpp systems/video/select_clip.cpp systems/video/pair_o2hoi.cpp
   systems/video/contact_sheet.cpp
   systems/synth/synthetic_clip.cpp systems/synth/adapter_files.cpp systems/synth/recovery.cpp
-  systems/synth/input_profile.cpp
+  systems/synth/input_profile.cpp systems/synth/everyday_objects.cpp
   systems/hand/hand_transform.cpp
   systems/recon/instantmesh_frame.cpp systems/recon/soft_silhouette.cpp
   systems/recon/elevation_search.cpp systems/recon/camera_alignment.cpp
@@ -233,7 +233,7 @@ add_library(freehoi_systems
   graphs/contacts.cpp graphs/demo.cpp graphs/reconstruct.cpp graphs/dsc_prompts.cpp
   graphs/split_store.cpp graphs/build_dataset.cpp graphs/object_actions.cpp graphs/synth_hoi.cpp
   graphs/inspect_store.cpp graphs/export_entity.cpp graphs/review.cpp graphs/merge.cpp
-  graphs/hand_info.cpp graphs/synth_clips.cpp graphs/slurm.cpp)
+  graphs/hand_info.cpp graphs/synth_clips.cpp graphs/synth_objects.cpp graphs/slurm.cpp)
 target_link_libraries(freehoi_systems PUBLIC freehoi_core ${OpenCV_LIBS} PRIVATE assimp::assimp
   nanoflann::nanoflann Ceres::ceres freehoi_pointcloud PkgConfig::HTTPLIB OpenSSL::Crypto)
 target_include_directories(freehoi_systems PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -66,14 +66,15 @@ bool ObjectActionsSource::next(EntityRecord& out) {
   return true;
 }
 
-// Centre the object's box at the origin and scale its longest side to size_m.
+// Centre the object's box at the origin and scale its longest side to size_m (0: keep its size).
 void ObjectActionsSource::rescale() {
   ObjectMesh& m = *object_.find<ObjectMesh>();
   ObjectPoints& p = *object_.find<ObjectPoints>();
   const Eigen::RowVector3f lo = m.vertices.colwise().minCoeff(),
                            hi = m.vertices.colwise().maxCoeff();
   const Eigen::RowVector3f centre = 0.5f * (lo + hi);
-  const float k = static_cast<float>(size_m_) / std::max((hi - lo).maxCoeff(), 1e-9f);
+  const float k =
+      size_m_ > 0 ? static_cast<float>(size_m_) / std::max((hi - lo).maxCoeff(), 1e-9f) : 1.0f;
   m.vertices = (m.vertices.rowwise() - centre) * k;
   p.centre_m = ((p.centre_m.transpose() - centre) * k).transpose();
   p.scale_m *= k;

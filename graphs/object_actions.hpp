@@ -8,7 +8,8 @@
 // with SourceFile (that key), ClipMeta (video id = the key, action group, noun = the object's
 // category, label
 // "<action> the <category>") and the object's ObjectMesh and ObjectPoints, centred on their
-// box and scaled so the longest side is `object_size_m`.
+// box and scaled so the longest side is `object_size_m` (0: the size the store gives, as
+// synth-objects' real-size objects want).
 // `samples` 0: one pass; else exactly `samples` entities over as many passes as that takes.
 #pragma once
 

@@ -34,7 +34,7 @@ struct SynthHoiOptions {
   std::string out_store;      // the split set; OUT.unsplit is kept beside it
   std::int64_t samples = 300;
   std::string hand = "builtin-right";
-  double object_size_m = 0.12;  // longest side of each object after rescaling
+  double object_size_m = 0.12;  // longest side of each object after rescaling; 0: as stored
   RefineHandSettings refinement;
   // After the refinement a sample fails when its PD is above this ("Pose Estimation Failure")
   // or no hand vertex is inside or within 5 mm of the object ("Non-Interactive").
@@ -50,7 +50,8 @@ struct SynthHoiOptions {
     v("out_store", s.out_store, "the split set; OUT.unsplit beside it");
     v("samples", s.samples, "number of samples");
     v("hand", s.hand, "hand model");
-    v("object_size_m", s.object_size_m, "m: longest side of each object after rescaling");
+    v("object_size_m", s.object_size_m,
+      "m: longest side of each object after rescaling; 0 = the store's size");
     v("refinement", s.refinement, "");
     v("max_pd_cm", s.max_pd_cm, "cm: refined samples deeper than this fail");
     v("seed", s.seed, "placement seed");

@@ -17,6 +17,7 @@ set(FREEHOI_PRODUCT_TESTS
   graphs/test_parts_merge.cpp
   graphs/test_slurm.cpp
   graphs/test_synth_hoi.cpp
+  graphs/test_synth_objects.cpp
   systems/mesh/test_mesh_import.cpp
   systems/mesh/test_sample_points.cpp
   systems/mesh/test_solid_grid.cpp
@@ -45,6 +46,7 @@ set(FREEHOI_PRODUCT_TESTS
   systems/caption/test_dsc.cpp
   systems/split/test_split.cpp
   systems/synth/test_recovery.cpp
+  systems/synth/test_everyday_objects.cpp
   systems/touch/test_contact_fit.cpp)
 
 # What the product's tests know of the build (build_paths.hpp): the binary, the trees and

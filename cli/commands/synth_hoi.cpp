@@ -28,7 +28,9 @@ class SynthHoi : public Command {
     c.add_option("--seed", o_.seed, "placement seed");
     c.add_option("--split-seed", o_.split.seed, "split seed");
     c.add_option("--hand", o_.hand, "hand model");
-    c.add_option("--object-size-m", o_.object_size_m, "longest side of each object, metres");
+    c.add_option("--object-size-m", o_.object_size_m,
+                 "longest side of each object, metres; 0: the store's sizes (synth-objects' are "
+                 "real)");
     c.add_option("--iterations", o_.refinement.iterations, "refinement iterations at most");
     c.add_option("--max-pd-cm", o_.max_pd_cm, "refined samples deeper than this fail (cm)");
     add_run_flags(c, o_.run, kRunFlags | kResumeFlag | kPartFlag,

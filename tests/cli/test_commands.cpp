@@ -56,8 +56,9 @@ std::size_t points_of_first(const std::string& store) {
 
 TEST(Commands, EveryGraphCommandsSettingsPrintAndReadBack) {
   const std::vector<std::string> with_settings = {
-      "demo",     "import-meshes", "synth-clips", "construct", "reconstruct", "build-dataset",
-      "contacts", "split",         "synth-hoi",   "train",     "generate",    "evaluate"};
+      "demo",        "import-meshes", "synth-clips", "synth-objects", "construct",
+      "reconstruct", "build-dataset", "contacts",    "split",         "synth-hoi",
+      "train",       "generate",      "evaluate"};
   test::TempDir dir;
   std::string out;
   // The commands without settings say which have them: the list above, complete.

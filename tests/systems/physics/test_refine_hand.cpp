@@ -8,8 +8,10 @@
 #include "systems/eval/metrics.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/mesh_file.hpp"
+#include "systems/mesh/seal.hpp"
 #include "systems/physics/refine_hand.hpp"
 #include "systems/touch/tta_system.hpp"
+#include "test_util.hpp"
 
 namespace freehoi {
 namespace {
