@@ -263,22 +263,31 @@ target_include_directories(freehoi_touch SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 # torch/torch.h is about 15 s and 1 GB a unit: once for the library.
 target_precompile_headers(freehoi_touch PRIVATE <torch/torch.h> ${FREEHOI_COMMON_HEADERS})
 
-# The command line: main, the command table, and one file per command (cli/commands/).
+# The command line: main, the command table, and one file per command (cli/commands/), in two
+# executables (cli/libtorch_process.hpp): freehoi links no libtorch, whose static initialisers
+# cost every process about 0.5 s of CPU (1.4 s under ASan), and runs train and generate in
+# freehoi-touch, the same commands linked with freehoi_touch.
 file(GLOB FREEHOI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/commands/*.cpp)
-add_executable(freehoi cli/main.cpp cli/allocator.cpp cli/command_line.cpp cli/command_table.cpp
-  cli/run_flags.cpp cli/stage_flags.cpp cli/print.cpp cli/import_report.cpp ${FREEHOI_COMMANDS})
-target_link_libraries(freehoi PRIVATE freehoi_systems freehoi_touch CLI11::CLI11)
+add_library(freehoi_cli OBJECT cli/allocator.cpp cli/command_line.cpp cli/command_table.cpp
+  cli/libtorch_process.cpp cli/run_flags.cpp cli/stage_flags.cpp cli/print.cpp
+  cli/import_report.cpp ${FREEHOI_COMMANDS})
+target_link_libraries(freehoi_cli PUBLIC freehoi_systems CLI11::CLI11)
 # CLI11 is header-only and costs seconds a file: compiled once for every command.
-target_precompile_headers(freehoi PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
+target_precompile_headers(freehoi_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
 if(FREEHOI_TCMALLOC)
-  target_compile_definitions(freehoi PRIVATE FREEHOI_TCMALLOC_PATH="${FREEHOI_TCMALLOC}")
+  target_compile_definitions(freehoi_cli PRIVATE FREEHOI_TCMALLOC_PATH="${FREEHOI_TCMALLOC}")
 endif()
+add_executable(freehoi cli/main.cpp cli/without_libtorch.cpp)
+target_link_libraries(freehoi PRIVATE freehoi_cli)
+add_executable(freehoi-touch cli/main.cpp cli/with_libtorch.cpp)
+target_link_libraries(freehoi-touch PRIVATE freehoi_cli freehoi_touch)
+add_dependencies(freehoi freehoi-touch)  # freehoi runs it
 
 # `cmake --install build --prefix P`: P/bin/freehoi and its data in P/share/freehoi (the
 # action-group table, and the open data scripts/fetch-data gathered: the hand model, meshes and
 # images the demo and synth-clips use). The binary finds them relative to itself.
 include(GNUInstallDirs)
-install(TARGETS freehoi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS freehoi freehoi-touch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES data/action_groups.json DESTINATION ${CMAKE_INSTALL_DATADIR}/freehoi)
 install(DIRECTORY data/open/ DESTINATION ${CMAKE_INSTALL_DATADIR}/freehoi/open OPTIONAL
   PATTERN videos EXCLUDE)  # vtest.avi is a test input, not data a user needs

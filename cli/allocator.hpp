@@ -12,8 +12,9 @@
 // result is a fresh malloc, and glibc serves the large ones (tens of MB) with mmap, so every
 // step page-faults and zeroes them anew. On tcmalloc a diffusion training step at the paper's
 // sizes took 11.2 s against 28 s on glibc (docs/touch.md). For those two commands freehoi runs
-// itself again (execv of /proc/self/exe) with tcmalloc preloaded: LD_PRELOAD names the library
-// CMake found (FREEHOI_TCMALLOC_PATH) before anything else in the process has run. Once it is
+// freehoi-touch (cli/libtorch_process.hpp), or freehoi-touch itself again, with tcmalloc
+// preloaded: LD_PRELOAD names the library CMake found (FREEHOI_TCMALLOC_PATH) before anything
+// else in the process has run. Once it is
 // loaded, LD_PRELOAD is set back to what it was, so processes the command starts (Python,
 // sbatch) do not inherit it.
 //
@@ -22,6 +23,7 @@
 // allocator) runs everything on the allocator it has.
 #pragma once
 
+#include <string>
 #include <string_view>
 
 namespace freehoi {
@@ -36,10 +38,13 @@ Allocator allocator_for_command(std::string_view command, const char* override_v
 // "tcmalloc" or "glibc": what serves this process's malloc (engine/process_memory.hpp).
 const char* allocator_in_use();
 
-// Call first in main: when argv's command wants tcmalloc and it is not loaded, runs the
-// program again with it preloaded (does not return on success). When it is loaded through
-// that preload, restores LD_PRELOAD. Prints a warning and returns when the library cannot be
-// preloaded (not built with it, exec failed); the command then runs on glibc.
-void run_on_chosen_allocator(int argc, char** argv);
+// Call first in main, with `program` the executable that runs argv's command
+// (cli/libtorch_process.hpp): "/proc/self/exe", or freehoi-touch for train and generate in
+// freehoi. Runs `program` with argv (does not return on success) when it is another
+// executable, or when the command wants tcmalloc and it is not loaded (then with it
+// preloaded). When it is loaded through that preload, restores LD_PRELOAD. Prints a warning
+// and returns when the library cannot be preloaded (not built with it, exec failed); the
+// command then runs on glibc. Exits with status 127 when another `program` cannot be run.
+void run_on_chosen_allocator(int argc, char** argv, const std::string& program = "/proc/self/exe");
 
 }  // namespace freehoi

@@ -8,6 +8,7 @@ add_subdirectory(engine)
 set(FREEHOI_PRODUCT_TESTS
   cli/test_allocator.cpp
   cli/test_commands.cpp
+  cli/test_libtorch_process.cpp
   components/test_catalog.cpp
   graphs/test_import_meshes.cpp
   graphs/test_import_crash.cpp

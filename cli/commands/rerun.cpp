@@ -3,9 +3,11 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "cli/allocator.hpp"
 #include "cli/command.hpp"
 #include "cli/command_line.hpp"
 #include "cli/command_table.hpp"
+#include "cli/libtorch_process.hpp"
 #include "graphs/inspect_store.hpp"
 
 namespace freehoi {
@@ -47,6 +49,13 @@ class Rerun : public Command {
     settings[nlohmann::json::json_pointer(cmd->settings()->output_key())] = out_;
     settings["run"]["provenance_time_s"] = r.time_unix_s;
     cmd->settings()->from_json(settings, store_ + "'s Provenance");
+    if (!dry_run_ && command_needs_libtorch(r.command) &&
+        !has_libtorch()) {  // freehoi-touch replays it
+      std::string program = libtorch_program(), rerun = "rerun", dash_out = "--out";
+      char* argv[] = {program.data(),  rerun.data(), store_.data(),
+                      dash_out.data(), out_.data(),  nullptr};
+      run_on_chosen_allocator(5, argv, program);  // does not return
+    }
     std::printf("rerun: freehoi %s with the settings of %s (%zu entities), into %s\n",
                 r.command.c_str(), store_.c_str(), r.entities, out_.c_str());
     if (dry_run_) {

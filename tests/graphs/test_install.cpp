@@ -20,6 +20,7 @@ TEST(Install, InstalledBinaryRunsFromAnEmptyDirectory) {
             0)
       << out;
   ASSERT_TRUE(fs::exists(prefix + "/bin/freehoi"));
+  ASSERT_TRUE(fs::exists(prefix + "/bin/freehoi-touch"));  // train and generate run there
   ASSERT_TRUE(fs::exists(prefix + "/share/freehoi/action_groups.json"));
   ASSERT_TRUE(fs::exists(prefix + "/share/freehoi/open/hand/right.glb"));
   fs::create_directories(work);
@@ -36,6 +37,8 @@ TEST(Install, InstalledBinaryRunsFromAnEmptyDirectory) {
     EXPECT_NE(out.find("rendered 21 samples"), std::string::npos) << out;
     EXPECT_TRUE(fs::exists(work + "/out/demo-store-png/hand_parts.png"));
   }
+  ASSERT_EQ(test::run_command(run + "generate --help", &out), 0) << out;  // in freehoi-touch
+  EXPECT_NE(out.find("--tta-iterations"), std::string::npos) << out;
   // The data came from the installed share/freehoi, not from the source tree.
   ASSERT_EQ(test::run_command(run + "data-dir", &out), 0) << out;
   EXPECT_EQ(out, fs::canonical(prefix).string() + "/share/freehoi\n");

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <random>
 
+#include "build_paths.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/physics/refinement_loss.hpp"
