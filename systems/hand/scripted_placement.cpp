@@ -106,6 +106,16 @@ ManoParams scripted_placement(const HandModel& m, const ObjectMesh& object,
                               double max_depth_m) {
   check_action(action);
   if (object.vertices.rows() == 0) throw ComponentError("ObjectMesh", "has no vertices");
+  const ObjectMesh sealed = seal_mesh(object);
+  const MeshDistance surface(sealed.vertices.cast<double>(), sealed.faces);
+  return scripted_placement(m, object, action, variation, surface, max_depth_m);
+}
+
+ManoParams scripted_placement(const HandModel& m, const ObjectMesh& object,
+                              const std::string& action, const PlacementVariation& variation,
+                              const MeshDistance& surface, double max_depth_m) {
+  check_action(action);
+  if (object.vertices.rows() == 0) throw ComponentError("ObjectMesh", "has no vertices");
   const std::string part = variation.contact_part.empty() ? (action == "poke" ? "index" : "palm")
                                                           : variation.contact_part;
   if (action == "poke" ? (part != "index" && part != "middle") : part != "palm")
@@ -170,8 +180,6 @@ ManoParams scripted_placement(const HandModel& m, const ObjectMesh& object,
       p.transl[static_cast<std::size_t>(i)] = static_cast<float>(anchor_target[i] - c[i]);
   }
   // Walk out of the object.
-  const ObjectMesh sealed = seal_mesh(object);
-  const MeshDistance surface(sealed.vertices.cast<double>(), sealed.faces);
   for (int step = 0; step < 40; ++step) {
     const HandPose h = pose_hand(m, p);
     Eigen::Vector3d push = Eigen::Vector3d::Zero();

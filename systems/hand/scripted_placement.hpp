@@ -21,6 +21,8 @@
 
 namespace freehoi {
 
+class MeshDistance;  // systems/mesh/mesh_distance.hpp
+
 // The script names placement understands.
 const std::vector<std::string>& scripted_actions();
 
@@ -52,6 +54,12 @@ ManoParams scripted_placement(const HandModel& model, const ObjectMesh& object,
 ManoParams scripted_placement(const HandModel& model, const ObjectMesh& object,
                               const std::string& action, const PlacementVariation& variation,
                               double max_depth_m = 2e-3);
+// As above, walking out of `sealed_surface`: the distance to seal_mesh(object), which the
+// overloads above build on every call. A caller that places many hands against one object
+// (grip_above_table) builds it once. Borrowed, not kept.
+ManoParams scripted_placement(const HandModel& model, const ObjectMesh& object,
+                              const std::string& action, const PlacementVariation& variation,
+                              const MeshDistance& sealed_surface, double max_depth_m);
 
 // System: ObjectMesh + ClipMeta (action_group) -> ManoParams.
 System make_scripted_placement_system(std::shared_ptr<const HandModel> model);

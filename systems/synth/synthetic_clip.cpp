@@ -109,16 +109,18 @@ double lowest_point_m(const HandModel& model, const ManoParams& h) {
 ManoParams grip_above_table(const HandModel& model, const ObjectMesh& object,
                             const std::string& action) {
   constexpr double kClearance = -0.5e-3;  // metres: skin may press on the table top a little
-  ManoParams best = scripted_placement(model, object, action);
+  // Every candidate walks out of, and is measured against, the same sealed surface.
+  const ObjectMesh sealed = seal_mesh(object);
+  const MeshDistance surface(sealed.vertices.cast<double>(), sealed.faces);
+  PlacementVariation v;
+  if (action == "push") v.curl = 0;  // the script's push is a flat hand
+  ManoParams best = scripted_placement(model, object, action, v, surface, 2e-3);
   double best_y = lowest_point_m(model, best);
   if (best_y >= kClearance) return best;
   // A variation may not reach deeper than 2 mm into the object: the
   // deepest hand vertex inside (InsideTest's parity vote) from the surface.
-  const ObjectMesh sealed = seal_mesh(object);
-  const MeshDistance surface(sealed.vertices.cast<double>(), sealed.faces);
   const InsideTest inside(sealed.vertices, sealed.faces);
-  auto depth = [&](const ManoParams& h) {
-    const HandPose pose = pose_hand(model, h);
+  auto depth = [&](const HandPose& pose) {
     double deepest = 0;
     for (Eigen::Index i = 0; i < pose.vertices.rows(); ++i) {
       const Eigen::Vector3d p = pose.vertices.row(i).cast<double>().transpose();
@@ -131,8 +133,7 @@ ManoParams grip_above_table(const HandModel& model, const ObjectMesh& object,
   // (the walk out of a tilted hand's fingers can leave only their tips on the object) is none.
   const std::vector<int> parts = label_hand_parts(model);
   // A poke's: any vertex.
-  auto touches = [&](const ManoParams& h) {
-    const HandPose pose = pose_hand(model, h);
+  auto touches = [&](const HandPose& pose) {
     for (Eigen::Index i = 0; i < pose.vertices.rows(); ++i)
       if ((action == "poke" || parts[static_cast<std::size_t>(i)] == 15) &&  // 15: the palm
           surface.closest(pose.vertices.row(i).cast<double>().transpose()).distance < 3e-3)
@@ -145,8 +146,6 @@ ManoParams grip_above_table(const HandModel& model, const ObjectMesh& object,
       action == "push" ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   const Eigen::Vector3d tilt_to =
       action == "push" ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
-  PlacementVariation v;
-  if (action == "push") v.curl = 0;  // the script's push is a flat hand
   for (double tilt_deg : {0.0, 20.0, 35.0, 50.0})
     for (double roll_deg :
          {0.0, 30.0, -30.0, 60.0, -60.0, 90.0, -90.0, 120.0, -120.0, 150.0, -150.0, 180.0}) {
@@ -154,9 +153,10 @@ ManoParams grip_above_table(const HandModel& model, const ObjectMesh& object,
       const double t = tilt_deg * M_PI / 180;
       v.approach = std::cos(t) * axis + std::sin(t) * tilt_to;
       v.roll_rad = roll_deg * M_PI / 180;
-      const ManoParams h = scripted_placement(model, object, action, v, 1.5e-3);
-      const double y = lowest_point_m(model, h);
-      if (y > best_y && (depth(h) > allowed || !touches(h))) continue;
+      const ManoParams h = scripted_placement(model, object, action, v, surface, 1.5e-3);
+      const HandPose pose = pose_hand(model, h);
+      const double y = static_cast<double>(pose.vertices.col(1).minCoeff());
+      if (y > best_y && (depth(pose) > allowed || !touches(pose))) continue;
       if (y >= kClearance) return h;
       if (y > best_y) best_y = y, best = h;
     }
