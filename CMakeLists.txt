@@ -227,6 +227,7 @@ add_library(freehoi_systems
   systems/review/guarded_http_server.cpp
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
   systems/render/contact_heat.cpp
+  systems/touch/model_points.cpp  # the cloud a model was trained on, resampled: no torch
   systems/touch/tta_system.cpp  # TOUCH's test-time adaptation: physics only, no torch
   systems/touch/contact_fit.cpp  # the ContactGen-style baseline's hand placement: no torch
   graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp

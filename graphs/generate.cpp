@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <stdexcept>
 
 #include "components/captions.hpp"
@@ -15,6 +16,7 @@
 #include "systems/hand/hand_parts.hpp"
 #include "systems/hand/pose_hand_system.hpp"
 #include "systems/touch/generate_system.hpp"
+#include "systems/touch/model_points.hpp"
 #include "systems/touch/tta_system.hpp"
 
 namespace freehoi {
@@ -110,6 +112,8 @@ GenerateResult generate_store(const GenerateOptions& o) {
   if (!o.objects_store.empty() && o.text.empty())
     throw std::runtime_error("generate: --objects needs --text");
   if (o.samples < 1) throw std::runtime_error("generate: --samples must be at least 1");
+  if (!(o.guidance >= 0) || !std::isfinite(o.guidance))
+    throw std::runtime_error("generate: --guidance must be a finite weight, at least 0");
   if (o.split != "train" && o.split != "test" && o.split != "all")
     throw std::runtime_error("generate: --split must be train, test or all");
   auto generator = std::make_shared<const TouchGenerator>(o.model_run, o.hand, o.checkpoint);
@@ -128,11 +132,13 @@ GenerateResult generate_store(const GenerateOptions& o) {
   if (!o.baseline.empty() && o.baseline != "contactgen")
     throw std::runtime_error("generate: --baseline must be contactgen (or not given), not '" +
                              o.baseline + "'");
+  // The cloud the model was trained on: another count is drawn anew from the mesh.
+  graph.add(make_model_points_system(generator->config().object_points, o.seed));
   if (o.baseline == "contactgen") {
     graph.add(make_contactgen_system(generator, model, o.seed, handoff));
     graph.add(make_tta_system(model, contactgen_settings(o.tta_refinement.iterations)));
   } else {
-    graph.add(make_touch_generate_system(generator, o.seed, handoff, o.refiner));
+    graph.add(make_touch_generate_system(generator, o.seed, handoff, o.refiner, o.guidance));
     if (o.tta) graph.add(make_tta_system(model, o.tta_refinement));
   }
   graph.add(make_pose_hand_system(model));

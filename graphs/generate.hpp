@@ -37,7 +37,10 @@ struct GenerateOptions {
   std::string text_features;
   int samples = 1;      // K generations per input
   bool refiner = true;  // the refiner's pass, when the run trained one (--no-refiner)
-  bool tta = true;      // test-time adaptation of each generated hand, with:
+  // Classifier-free guidance weight w on the text (touch_model.hpp's guided_x0): 1 the
+  // conditional sampler, 0 the text dropped, above 1 pushed towards what it asks.
+  double guidance = 1;
+  bool tta = true;  // test-time adaptation of each generated hand, with:
   RefineHandSettings tta_refinement = tta_settings();
   // "contactgen": the ContactGen-style baseline (generate_system.hpp's make_contactgen_system,
   // then the tta system with contactgen_settings(tta_refinement.iterations)); refiner and tta
@@ -59,6 +62,7 @@ struct GenerateOptions {
     v("text_features", s.text_features, "feature file for a run trained on outside features");
     v("samples", s.samples, "generations per input");
     v("refiner", s.refiner, "the refiner's pass, when the run trained one");
+    v("guidance", s.guidance, "classifier-free guidance weight on the text (1: none)");
     v("tta", s.tta, "test-time adaptation of each hand");
     v("tta_refinement", s.tta_refinement, "the test-time adaptation's optimisation");
     v("baseline", s.baseline, "contactgen: the ContactGen-style baseline; \"\": TOUCH");

@@ -27,12 +27,20 @@ class Generate : public Command {
                  "store of samples (ObjectPoints, Captions): their objects and captions");
     c.add_option("--split", o_.split, "with --captions: train, test or all")
         ->check(CLI::IsMember({"train", "test", "all"}));
-    c.add_option("--objects", o_.objects_store, "or: a store of objects (ObjectPoints) ...");
+    c.add_option(
+        "--objects", o_.objects_store,
+        "or: a store of objects (ObjectPoints; a count other than the model's is drawn anew "
+        "from ObjectMesh) ...");
     c.add_option("--text", o_.text, "... and one caption for all of them");
     c.add_option("--text-features", o_.text_features,
                  "for a run trained with --text-features: the same kind of file, with rows for "
                  "the --captions store's samples");
     c.add_option("--samples", o_.samples, "generations per input");
+    c.add_option("--guidance", o_.guidance,
+                 "classifier-free guidance weight w on the text: each denoising step's x^0 is "
+                 "x^0_u + w (x^0_c - x^0_u), x^0_u with the SSC and DSC dropped; 1 the "
+                 "conditional sampler, 0 the text ignored, above 1 pushed towards what it asks "
+                 "(two denoiser passes a step)");
     c.add_flag("!--no-refiner", o_.refiner,
                "leave out the refiner's pass (Table 1's \"w/o refiner\" row)");
     c.add_flag("!--no-tta", o_.tta,

@@ -27,16 +27,18 @@ std::uint64_t entity_seed(std::uint64_t seed, EntityId id) {
 
 System make_touch_generate_system(std::shared_ptr<const TouchGenerator> generator,
                                   std::uint64_t seed,
-                                  std::shared_ptr<CaptionFeatureHandoff> features, bool refine) {
+                                  std::shared_ptr<CaptionFeatureHandoff> features, bool refine,
+                                  double guidance) {
   System s =
-      make_system("touch_generate", [generator, seed, features, refine](
+      make_system("touch_generate", [generator, seed, features, refine, guidance](
                                         EntityId id, const ObjectPoints& pts, const Captions& caps,
                                         ManoParams& hand, PredictedContacts& contacts) {
         const std::array<bool, kHandParts> parts = hand_parts_named(caps.dsc_hand_contact);
         const std::optional<CaptionFeatures> f = take_features(features.get(), id);
         try {
-          TouchGenerated g = generator->generate(pts, caps.ssc, dsc_text(caps), parts,
-                                                 entity_seed(seed, id), f ? &*f : nullptr, refine);
+          TouchGenerated g =
+              generator->generate(pts, caps.ssc, dsc_text(caps), parts, entity_seed(seed, id),
+                                  f ? &*f : nullptr, refine, guidance);
           hand = g.hand;
           contacts.model = "touch-cvae";
           contacts.object = std::move(g.object_contact);
@@ -50,7 +52,8 @@ System make_touch_generate_system(std::shared_ptr<const TouchGenerator> generato
   s.settings = {{"seed", seed},
                 {"diffusion_steps", generator->config().diffusion_steps},
                 {"sampler", "ddpm-ancestral-x0"},
-                {"refiner", refine && generator->has_refiner()}};
+                {"refiner", refine && generator->has_refiner()},
+                {"guidance", guidance}};
   return s;
 }
 

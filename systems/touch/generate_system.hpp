@@ -41,11 +41,12 @@ class CaptionFeatureHandoff {
 };
 
 // features: null for a run with the built-in text encoder. refine: the refiner's pass, when the
-// run has trained one (settings "refiner": whether it is applied).
+// run has trained one (settings "refiner": whether it is applied). guidance: the
+// classifier-free guidance weight on the text (TouchGenerator::generate).
 System make_touch_generate_system(std::shared_ptr<const TouchGenerator> generator,
                                   std::uint64_t seed,
                                   std::shared_ptr<CaptionFeatureHandoff> features = nullptr,
-                                  bool refine = true);
+                                  bool refine = true, double guidance = 1);
 
 // The ContactGen-style baseline (Table 1's contact-only row): the same run's contact CVAEs give
 // the maps (PredictedContacts, model "touch-cvae"), and fit_hand_to_contacts

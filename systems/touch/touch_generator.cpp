@@ -87,20 +87,21 @@ bool TouchGenerator::has_refiner() const { return impl_->refiner_trained; }
 TouchGenerated TouchGenerator::generate(const ObjectPoints& pts, const std::string& ssc,
                                         const std::string& dsc,
                                         const std::array<bool, 17>& hand_parts, std::uint64_t seed,
-                                        const CaptionFeatures* features, bool refine) const {
-  return run(pts, ssc, dsc, hand_parts, seed, features, refine, true);
+                                        const CaptionFeatures* features, bool refine,
+                                        double guidance) const {
+  return run(pts, ssc, dsc, hand_parts, seed, features, refine, true, guidance);
 }
 
 TouchGenerated TouchGenerator::contacts(const ObjectPoints& pts, const std::string& dsc,
                                         const std::array<bool, 17>& hand_parts, std::uint64_t seed,
                                         const CaptionFeatures* features) const {
-  return run(pts, "", dsc, hand_parts, seed, features, false, false);
+  return run(pts, "", dsc, hand_parts, seed, features, false, false, 1);
 }
 
 TouchGenerated TouchGenerator::run(const ObjectPoints& pts, const std::string& ssc,
                                    const std::string& dsc, const std::array<bool, 17>& hand_parts,
                                    std::uint64_t seed, const CaptionFeatures* features, bool refine,
-                                   bool diffuse) const {
+                                   bool diffuse, double guidance) const {
   using torch::indexing::Slice;
   const auto& c = impl_->config;
   auto& net = *impl_->net;
@@ -172,10 +173,14 @@ TouchGenerated TouchGenerator::run(const ObjectPoints& pts, const std::string& s
   in.dsc = f_dsc;
   in.keep = torch::ones({1, 5});
   const auto& abar = impl_->schedule->alpha_bar;
-  const touch::DenoiserConditions cond = net.diffusion->conditions(in);  // once, not per step
+  // The conditions once, not per step; the text-dropped ones only for guidance.
+  const touch::DenoiserConditions cond = net.diffusion->conditions(in);
+  const touch::DenoiserConditions uncond =
+      guidance == 1 ? cond : net.diffusion->conditions(touch::without_text(in));
   auto x = torch::randn({1, kHandTokens, 3}, gen);
   for (int t = c.diffusion_steps - 1; t >= 0; --t) {
-    auto x0 = net.diffusion->denoise(x, torch::full({1}, t, torch::kInt64), cond);
+    auto x0 = touch::guided_x0(*net.diffusion, x, torch::full({1}, t, torch::kInt64), cond, uncond,
+                               guidance);
     if (t == 0) {
       x = x0;
       break;

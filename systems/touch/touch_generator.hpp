@@ -61,10 +61,12 @@ class TouchGenerator {
   // `features`: the captions' features from outside; required by a run trained with them (the
   // texts are then unused), refused by one that was not (TextFeaturesError).
   // `refine`: pass the sample through the refiner when the run has trained one.
+  // `guidance`: the classifier-free guidance weight w on the text (touch_model.hpp's
+  // guided_x0): 1 the conditional sampler, 0 the text dropped, above 1 pushed towards it.
   TouchGenerated generate(const ObjectPoints& points, const std::string& ssc,
                           const std::string& dsc, const std::array<bool, 17>& hand_parts,
                           std::uint64_t seed, const CaptionFeatures* features = nullptr,
-                          bool refine = true) const;
+                          bool refine = true, double guidance = 1) const;
 
   // The contact CVAEs' maps alone (object_contact and hand_contact; hand left at zero,
   // diffusion_steps 0): the contact-only baseline's model. The same maps as generate() gives
@@ -81,7 +83,8 @@ class TouchGenerator {
  private:
   TouchGenerated run(const ObjectPoints& points, const std::string& ssc, const std::string& dsc,
                      const std::array<bool, 17>& hand_parts, std::uint64_t seed,
-                     const CaptionFeatures* features, bool refine, bool diffuse) const;
+                     const CaptionFeatures* features, bool refine, bool diffuse,
+                     double guidance) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

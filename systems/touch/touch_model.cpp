@@ -298,4 +298,19 @@ std::int64_t parameter_count(const torch::nn::Module& module) {
   return n;
 }
 
+torch::Tensor guided_x0(DiffusionTransformerImpl& net, const torch::Tensor& x_t,
+                        const torch::Tensor& step, const DenoiserConditions& cond,
+                        const DenoiserConditions& uncond, double w) {
+  if (w == 1) return net.denoise(x_t, step, cond);
+  auto u = net.denoise(x_t, step, uncond);
+  if (w == 0) return u;
+  return u + w * (net.denoise(x_t, step, cond) - u);
+}
+
+DenoiserInputs without_text(DenoiserInputs in) {
+  in.keep = in.keep.clone();
+  in.keep.index_put_({torch::indexing::Slice(), torch::indexing::Slice(3, 5)}, 0.0);
+  return in;
+}
+
 }  // namespace freehoi::touch

@@ -165,6 +165,18 @@ struct DiffusionTransformerImpl : torch::nn::Module {
 };
 TORCH_MODULE(DiffusionTransformer);
 
+// Classifier-free guidance on the text (Ho and Salimans 2022), for one denoising step:
+//   x^0 = x^0_u + w (x^0_c - x^0_u)
+// with x^0_c denoised under `cond` and x^0_u under `uncond`, the conditions of without_text(in).
+// w = 1 gives x^0_c alone (uncond is not evaluated), w = 0 x^0_u alone, w > 1 pushes the sample
+// further towards what the text asks. The trainer's condition dropout (condition_drop) is what
+// teaches the denoiser the text-dropped case.
+torch::Tensor guided_x0(DiffusionTransformerImpl& net, const torch::Tensor& x_t,
+                        const torch::Tensor& step, const DenoiserConditions& cond,
+                        const DenoiserConditions& uncond, double w);
+// `in` with the text conditions dropped: keep columns 3 (F^SSC) and 4 (F^DSC) zero.
+DenoiserInputs without_text(DenoiserInputs in);
+
 // The whole model: the shared text encoder, the two contact CVAEs, the diffusion transformer
 // and the refiner (the same architecture, trained after it with it frozen). With
 // config.external_text_dim > 0 the captions' features come from outside through

@@ -59,7 +59,8 @@ TEST(LibtorchProcess, TrainAndGenerateNeedFreehoiTouchBesideFreehoi) {
 }
 
 // train, generate, and rerun of the generated store, through freehoi: the generated store
-// again byte for byte (rerun of a libtorch command's store runs in freehoi-touch too).
+// again byte for byte (rerun of a libtorch command's store runs in freehoi-touch too); and
+// generation on objects imported with another point count than the model's.
 TEST(LibtorchProcess, TrainGenerateAndRerunThroughFreehoi) {
   test::TempDir dir;
   fs::create_directories(dir / "meshes");
@@ -104,6 +105,18 @@ TEST(LibtorchProcess, TrainGenerateAndRerunThroughFreehoi) {
                                (dir / "hoi") + " --split all --tta-iterations 2 --no-progress";
   ASSERT_EQ(run_freehoi(generate + " --out " + (dir / "gen"), &out), 0) << out;
   EXPECT_NE(out.find("generate: 6 samples written (0 failed)"), std::string::npos) << out;
+  // Objects imported with another count than the model's 128 points: drawn anew from their
+  // meshes, every sample generated.
+  imp.store_dir = dir / "objects-200";
+  imp.sample.num_points = 200;
+  ASSERT_EQ(import_meshes(imp).failed, 0u);
+  ASSERT_EQ(run_freehoi("generate --model " + (dir / "run") + " --objects " +
+                            (dir / "objects-200") + " --text 'poke it with the index finger' " +
+                            "--tta-iterations 2 --no-progress --out " + (dir / "gen-200"),
+                        &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("generate: 2 samples written (0 failed)"), std::string::npos) << out;
   ASSERT_EQ(run_freehoi("rerun " + (dir / "gen") + " --out " + (dir / "again"), &out), 0) << out;
   EXPECT_NE(out.find("rerun: freehoi generate"), std::string::npos) << out;
   std::size_t shards = 0;

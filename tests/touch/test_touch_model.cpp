@@ -225,6 +225,51 @@ TEST(TouchModel, MatchesThePythonReference) {
   EXPECT_EQ(r["parameters"].get<std::int64_t>(), parameter_count(*net));
 }
 
+// Classifier-free guidance (guided_x0): w = 1 the conditional denoiser, w = 0 the denoiser
+// with the text's keep columns (3 F^SSC, 4 F^DSC) zeroed by hand, w = 2.5 the closed form
+// u + w (c - u) between them.
+TEST(TouchModel, GuidanceBlendsTheTextFreeAndTheConditionalDenoiser) {
+  TouchConfig c;
+  c.object_points = 64;
+  c.hand_vertices = 20;
+  c.text_dim = 16;
+  c.hash_buckets = 64;
+  c.point_width = 16;
+  c.cvae_latent = 4;
+  c.latent = 32;
+  c.layers = 2;
+  c.first_local_block = 1;
+  c.feed_forward = 32;
+  c.local_object = 8;
+  c.local_hand = 4;
+  torch::manual_seed(5);
+  TouchNet net(c);
+  net->eval();
+  torch::NoGradGuard no_grad;
+  const int b = 2;
+  DenoiserInputs in{torch::randn({b, kHandTokens, 3}),
+                    torch::tensor({3, 40}, torch::kInt64),
+                    torch::rand({b, 64, 7}),
+                    torch::rand({b, 20, 4}),
+                    torch::rand({b, 1}) * 0.2 + 0.05,
+                    torch::randn({b, 16}),
+                    torch::randn({b, 16}),
+                    torch::ones({b, 5})};
+  DenoiserInputs dropped = in;
+  dropped.keep = torch::tensor(std::vector<float>{1, 1, 1, 0, 0, 1, 1, 1, 0, 0}).reshape({b, 5});
+  const auto x0_c = net->diffusion(in), x0_u = net->diffusion(dropped);
+  ASSERT_GT((x0_c - x0_u).abs().max().item<float>(), 1e-4) << "the text changes nothing";
+  const DenoiserConditions cond = net->diffusion->conditions(in),
+                           uncond = net->diffusion->conditions(without_text(in));
+  EXPECT_EQ(in.keep.sum().item<float>(), 10.f) << "without_text changed its argument";
+  auto guided = [&](double w) {
+    return guided_x0(*net->diffusion, in.x_t, in.step, cond, uncond, w);
+  };
+  EXPECT_LT((guided(1) - x0_c).abs().max().item<float>(), 1e-6);
+  EXPECT_LT((guided(0) - x0_u).abs().max().item<float>(), 1e-6);
+  EXPECT_LT((guided(2.5) - (x0_u + 2.5 * (x0_c - x0_u))).abs().max().item<float>(), 1e-5);
+}
+
 TEST(TextHash, WordsBigramsAndPlaceholders) {
   const auto a = text_hash_tokens("Press [hand_contact] on the LID.", 1 << 20);
   ASSERT_EQ(a.size(), 2u * 5 - 1);  // 5 words, 4 bigrams

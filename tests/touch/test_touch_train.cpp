@@ -431,6 +431,40 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   }
   EXPECT_EQ(bytes[0], bytes[1]);
 
+  // Guidance reaches the sampler: w = 0 (the text dropped) and w = 3 give other hands than
+  // the conditional sampler (w = 1, the default), and Provenance records w.
+  {
+    std::string hands[3];
+    const double weights[3] = {1, 0, 3};
+    for (int k = 0; k < 3; ++k) {
+      GenerateOptions g = every_sample(run / "whole");
+      g.tta = false;
+      g.guidance = weights[k];
+      g.out_store = run / ("gen-guidance" + std::to_string(k));
+      ASSERT_EQ(generate_store(g).written, 6u);
+      StoreReader r(g.out_store, component_catalog());
+      auto ids = r.ids();
+      std::sort(ids.begin(), ids.end());
+      for (EntityId id : ids) {
+        EntityRecord e(id);
+        r.read(id, e);
+        hands[k].append(reinterpret_cast<const char*>(e.find<ManoParams>()), sizeof(ManoParams));
+        if (id != ids[0]) continue;
+        bool recorded = false;
+        for (const std::string& p : e.find<Provenance>()->params) {
+          const auto j = nlohmann::json::parse(p);
+          if (!j.contains("guidance")) continue;
+          recorded = true;
+          EXPECT_EQ(j["guidance"].get<double>(), weights[k]) << p;
+        }
+        EXPECT_TRUE(recorded) << "no system recorded guidance";
+      }
+    }
+    EXPECT_NE(hands[1], hands[0]);
+    EXPECT_NE(hands[2], hands[0]);
+    EXPECT_NE(hands[2], hands[1]);
+  }
+
   // From an objects store and one text: the parts the text names are the hand's part mask.
   {
     GenerateOptions g;
