@@ -228,6 +228,7 @@ add_library(freehoi_systems
   systems/render/camera.cpp systems/render/rasterizer.cpp systems/render/previews.cpp
   systems/render/contact_heat.cpp
   systems/touch/model_points.cpp  # the cloud a model was trained on, resampled: no torch
+  systems/touch/epoch_order.cpp  # how a training epoch draws its samples: no torch
   systems/touch/tta_system.cpp  # TOUCH's test-time adaptation: physics only, no torch
   systems/touch/contact_fit.cpp  # the ContactGen-style baseline's hand placement: no torch
   graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp

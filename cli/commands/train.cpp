@@ -20,6 +20,7 @@ constexpr RunSettingFlag kRunSettingFlags[] = {{"--data", "data"},
                                                {"--stage", "stage"},
                                                {"--from", "init_from"},
                                                {"--baseline", "baseline"},
+                                               {"--sampling", "sampling"},
                                                {"--epochs", "epochs"},
                                                {"--batch", "batch"},
                                                {"--micro-batches", "micro_batches"},
@@ -64,6 +65,11 @@ class Train : public Command {
                  "no local contact features); with --from RUN --stage diffusion it keeps RUN's "
                  "text encoder and contact CVAEs. Not Text2HOI itself")
         ->check(CLI::IsMember({"text2hoi"}));
+    c.add_option("--sampling", o_.sampling,
+                 "weights: each epoch draws its samples by Split.sampling_weight (with "
+                 "replacement), so every 7-bit part-contact label is seen equally often, when "
+                 "the split gave weights; uniform: each sample once an epoch")
+        ->check(CLI::IsMember({"weights", "uniform"}));
     c.add_option("--epochs", o_.epochs, "epochs per stage");
     c.add_option("--batch", o_.batch, "samples per step");
     c.add_option("--micro-batches", o_.micro_batches,

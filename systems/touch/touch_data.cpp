@@ -183,8 +183,10 @@ TouchSampleSource::TouchSampleSource(const std::string& store_dir, int object_po
     if (v == Verdict::kUnusable) skipped_.push_back(std::move(problem));
     if (v != Verdict::kUsable) continue;
     position_[id] = entries_.size();
-    entries_.push_back(
-        {id, problem.key, with_meshes ? meshes.get(*rec.find<ObjectMesh>()) : nullptr});
+    const auto* split_of = rec.find<Split>();
+    entries_.push_back({id, problem.key,
+                        with_meshes ? meshes.get(*rec.find<ObjectMesh>()) : nullptr,
+                        split_of ? static_cast<double>(split_of->sampling_weight) : 0.0});
   }
   reader.close_datasets();
 }

@@ -92,6 +92,8 @@ class TouchSampleSource {
 
   std::size_t size() const { return entries_.size(); }
   EntityId id(std::size_t i) const { return entries_.at(i).id; }
+  // Split.sampling_weight of sample i; 0 when it has no Split.
+  double sampling_weight(std::size_t i) const { return entries_.at(i).sampling_weight; }
   const std::vector<TouchSampleProblem>& skipped() const { return skipped_; }
   // The distinct object meshes of the usable samples (with_meshes only).
   std::vector<std::shared_ptr<const ObjectMesh>> meshes() const;
@@ -119,6 +121,7 @@ class TouchSampleSource {
     EntityId id = 0;
     std::string key;
     std::shared_ptr<const ObjectMesh> mesh;
+    double sampling_weight = 0;
   };
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -20,6 +20,7 @@
 #include "systems/hand/hand_parts.hpp"
 #include "systems/physics/hand_physics.hpp"
 #include "systems/touch/checkpoint_files.hpp"
+#include "systems/touch/epoch_order.hpp"
 #include "systems/touch/loss_curve.hpp"
 #include "systems/touch/micro_batch.hpp"
 #include "systems/touch/refiner_scene.hpp"
@@ -121,7 +122,8 @@ json run_config(const TouchTrainOptions& o) {
           {"data", o.data_store},
           {"text_features", o.text_features},
           {"init_from", o.init_from},
-          {"baseline", o.baseline}};
+          {"baseline", o.baseline},
+          {"sampling", o.sampling}};
 }
 
 // checkpoints/step-N: written under a temporary name, flushed, renamed; then `latest`.
@@ -242,7 +244,11 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     opt.text_features = c.value("text_features", std::string());
     opt.init_from = c.value("init_from", std::string());
     opt.baseline = c.value("baseline", std::string());
+    opt.sampling = c.value("sampling", std::string("uniform"));  // runs from before: uniform
   }
+  if (opt.sampling != "weights" && opt.sampling != "uniform")
+    throw std::runtime_error("train: --sampling must be weights or uniform, not '" + opt.sampling +
+                             "'");
   if (!opt.baseline.empty() && opt.baseline != "text2hoi")
     throw std::runtime_error("train: --baseline must be text2hoi (or not given), not '" +
                              opt.baseline + "'");
@@ -301,6 +307,12 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
   if (data.size() == 0)
     throw std::runtime_error("train: no usable training sample in " + opt.data_store + " (" +
                              std::to_string(data.skipped().size()) + " skipped)");
+
+  std::vector<double> weights(data.size());
+  for (std::size_t i = 0; i < weights.size(); ++i) weights[i] = data.sampling_weight(i);
+  if (opt.sampling == "weights" && weighted_epochs(weights))
+    std::cerr << "train: epochs drawn by Split.sampling_weight (every part-contact label "
+                 "equally often; --sampling uniform for each sample once)\n";
 
   std::vector<StagePlan> plan;
   const auto n = static_cast<std::int64_t>(data.size());
@@ -380,15 +392,13 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     if (!resume_dir.empty() && ckpt_stage == sp.name && step > sp.first_step)
       load_checkpoint_file(adam, resume_dir / "optimizer.pt", "checkpoint");
 
-    // The positions of step s's batch: its epoch's permutation from (seed, stage, epoch), then
-    // its slice. A pure function of s, so steps can be read ahead.
+    // The positions of step s's batch: its epoch's draws from (seed, stage, epoch)
+    // (epoch_order.hpp), then its slice. A pure function of s, so steps can be read ahead.
     const auto batch_at = [&](std::int64_t s) {
       const std::int64_t local = s - sp.first_step, epoch = local / per_epoch,
                          k = local % per_epoch;
-      std::vector<std::size_t> order(data.size());
-      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-      std::mt19937_64 rng(epoch_seed(opt.seed, si, epoch));
-      std::shuffle(order.begin(), order.end(), rng);
+      const std::vector<std::size_t> order =
+          epoch_positions(weights, opt.sampling == "weights", epoch_seed(opt.seed, si, epoch));
       return std::vector<std::size_t>(
           order.begin() + k * opt.batch,
           order.begin() + std::min<std::int64_t>(n, (k + 1) * opt.batch));

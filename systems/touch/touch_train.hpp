@@ -74,6 +74,10 @@ struct TouchTrainOptions {
   // diffusion is the other architecture), so `--stage diffusion` trains the baseline's
   // transformer on the same contact model. "" (default): TOUCH.
   std::string baseline;
+  // How an epoch draws its samples (epoch_order.hpp): "weights" by Split.sampling_weight when
+  // the samples carry weights that differ (every part-contact label equally often), else (and
+  // "uniform") each sample once in a seeded order.
+  std::string sampling = "weights";
   TouchConfig config;
   // run.threads: libtorch's intra-op threads and oneTBB's workers (0 = all cores); run.resume
   // continues the run in run_dir from its last checkpoint; part and write are unused.
@@ -99,6 +103,7 @@ struct TouchTrainOptions {
     v("text_features", s.text_features, "HDF5 file of caption features computed outside");
     v("init_from", s.init_from, "start from the latest model of this run");
     v("baseline", s.baseline, "text2hoi: Table 1's Text2HOI-style baseline; \"\": TOUCH");
+    v("sampling", s.sampling, "weights: draws by Split.sampling_weight; uniform: each once");
     v("config", s.config, "the model's sizes and loss weights");
     v("run", s.run, "threads (libtorch and oneTBB), progress, resume");
   }
