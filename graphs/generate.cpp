@@ -13,6 +13,7 @@
 #include "systems/contact/contact_map.hpp"
 #include "systems/contact/part_contacts.hpp"
 #include "systems/data/feature_file.hpp"
+#include "systems/eval/penetration_quality.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/hand/pose_hand_system.hpp"
 #include "systems/touch/generate_system.hpp"
@@ -144,6 +145,7 @@ GenerateResult generate_store(const GenerateOptions& o) {
   graph.add(make_pose_hand_system(model));
   graph.add(make_contact_map_system());
   graph.add(make_part_contacts_system(model));
+  graph.add(make_penetration_quality_system(model, ""));  // Quality: pd_cm, pv_cm3, contact
 
   StoreReader reader(o.captions_store.empty() ? o.objects_store : o.captions_store,
                      component_catalog());
@@ -152,6 +154,7 @@ GenerateResult generate_store(const GenerateOptions& o) {
   const PipelineSummary s =
       run_to_store(graph, source, store, pipeline_options("generate", o.run, 1));
   GenerateResult result{s.stored, s.failed, s.interrupted};
+  if (!s.interrupted) result.physics = summarize_penetration(o.out_store, "");
   result.refined = o.baseline.empty() && o.refiner && generator->has_refiner();
   return result;
 }

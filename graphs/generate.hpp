@@ -21,6 +21,7 @@
 #include <string>
 
 #include "engine/run_settings.hpp"
+#include "systems/eval/penetration_quality.hpp"
 #include "systems/touch/tta_system.hpp"
 
 namespace freehoi {
@@ -76,6 +77,8 @@ struct GenerateOptions {
 struct GenerateResult {
   std::size_t written = 0, failed = 0;
   bool refined = false;  // the refiner's pass was applied (asked for, and the run has one)
+  // The store's samples against their objects (Quality pd_cm, pv_cm3, contact): their means.
+  PenetrationSummary physics;
   bool interrupted = false;
 };
 

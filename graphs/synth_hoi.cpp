@@ -39,23 +39,6 @@ System make_plausible_system(double max_pd_cm) {
   return s;
 }
 
-void add(PenetrationSummary& s, const Quality& q, const std::string& prefix) {
-  const double pd = q.get(prefix + "pd_cm");
-  s.samples += 1;
-  s.pd_cm += pd;
-  s.pv_cm3 += q.get(prefix + "pv_cm3");
-  s.contact += q.get(prefix + "contact");
-  s.max_pd_cm = std::max(s.max_pd_cm, pd);
-}
-
-void finish(PenetrationSummary& s) {
-  if (s.samples == 0) return;
-  const double n = static_cast<double>(s.samples);
-  s.pd_cm /= n;
-  s.pv_cm3 /= n;
-  s.contact /= n;
-}
-
 }  // namespace
 
 SynthHoiResult synth_hoi(const SynthHoiOptions& o) {
@@ -90,18 +73,8 @@ SynthHoiResult synth_hoi(const SynthHoiOptions& o) {
   }
   if (r.interrupted) return r;
 
-  StoreReader written(unsplit, component_catalog());
-  const std::vector<std::string> only = {"Quality", "Failure"};
-  for (EntityId id : written.ids()) {
-    EntityRecord e(id);
-    written.read(id, e, &only);
-    const Quality* q = e.find<Quality>();
-    if (e.find<Failure>() || !q) continue;
-    add(r.placed, *q, "placed_");
-    add(r.refined, *q, "refined_");
-  }
-  finish(r.placed);
-  finish(r.refined);
+  r.placed = summarize_penetration(unsplit, "placed_");
+  r.refined = summarize_penetration(unsplit, "refined_");
   if (!o.run.part.whole()) return r;  // a part: merge the parts, then split
 
   SplitStoreOptions split;

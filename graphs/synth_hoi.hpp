@@ -25,6 +25,7 @@
 
 #include "engine/run_settings.hpp"
 #include "graphs/split_store.hpp"
+#include "systems/eval/penetration_quality.hpp"
 #include "systems/physics/refine_hand.hpp"
 
 namespace freehoi {
@@ -60,19 +61,12 @@ struct SynthHoiOptions {
   }
 };
 
-// Means over the samples that passed, before (placed) and after (refined) the refinement.
-struct PenetrationSummary {
-  std::size_t samples = 0;
-  double pd_cm = 0, pv_cm3 = 0, contact = 0;  // contact: the fraction in contact
-  double max_pd_cm = 0;
-};
-
 struct SynthHoiResult {
   std::size_t written = 0, failed = 0;
   std::size_t skipped = 0;                      // already in OUT.unsplit (resume)
   std::size_t other_parts = 0;                  // left to the other parts
   std::map<std::string, std::size_t> failures;  // by "system/category"
-  PenetrationSummary placed, refined;
+  PenetrationSummary placed, refined;  // the samples that passed, before and after refinement
   SplitStoreResult split;
   bool interrupted = false;
 };

@@ -74,6 +74,11 @@ class Generate : public Command {
           r.written, r.failed, o_.out_store.c_str(),
           r.refined ? "applied" : (o_.refiner ? "not trained in this run" : "off"),
           o_.tta ? "on" : "off");
+    if (r.physics.samples > 0)
+      std::printf(
+          "generate: against their objects: %.0f %% in contact (a vertex inside or within 5 mm), "
+          "PD mean %.3f cm, max %.3f cm, PV mean %.3f cm^3 (Quality pd_cm, pv_cm3, contact)\n",
+          100 * r.physics.contact, r.physics.pd_cm, r.physics.max_pd_cm, r.physics.pv_cm3);
     return r.interrupted ? kExitInterrupted : 0;
   }
   CommandSettings* settings() override { return &settings_; }

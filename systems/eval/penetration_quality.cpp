@@ -1,8 +1,13 @@
 #include "systems/eval/penetration_quality.hpp"
 
+#include <algorithm>
+
+#include "components/catalog.hpp"
 #include "components/mano_params.hpp"
 #include "components/object_mesh.hpp"
 #include "components/quality.hpp"
+#include "engine/failure.hpp"
+#include "engine/store/store_reader.hpp"
 #include "systems/eval/metrics.hpp"
 #include "systems/mesh/seal.hpp"
 
@@ -30,6 +35,30 @@ System make_penetration_quality_system(std::shared_ptr<const HandModel> model,
                 {"prefix", prefix},
                 {"pv_pitch_m", kPitchM},
                 {"contact_threshold_m", kContactM}};
+  return s;
+}
+
+PenetrationSummary summarize_penetration(const std::string& store_dir, const std::string& prefix) {
+  PenetrationSummary s;
+  StoreReader store(store_dir, component_catalog());
+  const std::vector<std::string> only = {"Quality", "Failure"};
+  for (EntityId id : store.ids()) {
+    EntityRecord e(id);
+    store.read(id, e, &only);
+    const Quality* q = e.find<Quality>();
+    if (e.find<Failure>() || !q) continue;
+    const double pd = q->get(prefix + "pd_cm");
+    s.samples += 1;
+    s.pd_cm += pd;
+    s.pv_cm3 += q->get(prefix + "pv_cm3");
+    s.contact += q->get(prefix + "contact");
+    s.max_pd_cm = std::max(s.max_pd_cm, pd);
+  }
+  if (s.samples == 0) return s;
+  const double n = static_cast<double>(s.samples);
+  s.pd_cm /= n;
+  s.pv_cm3 /= n;
+  s.contact /= n;
   return s;
 }
 

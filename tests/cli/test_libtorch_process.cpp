@@ -4,13 +4,20 @@
 // run through freehoi as a user runs them.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "components/catalog.hpp"
+#include "components/hand_vertices.hpp"
+#include "components/object_mesh.hpp"
+#include "components/quality.hpp"
+#include "engine/store/store_reader.hpp"
 #include "graphs/hoi_demo.hpp"
 #include "graphs/import_meshes.hpp"
 #include "product_util.hpp"
+#include "systems/eval/metrics.hpp"
 #include "test_util.hpp"
 
 namespace freehoi {
@@ -105,6 +112,26 @@ TEST(LibtorchProcess, TrainGenerateAndRerunThroughFreehoi) {
                                (dir / "hoi") + " --split all --tta-iterations 2 --no-progress";
   ASSERT_EQ(run_freehoi(generate + " --out " + (dir / "gen"), &out), 0) << out;
   EXPECT_NE(out.find("generate: 6 samples written (0 failed)"), std::string::npos) << out;
+  // Each sample's PD against its object in Quality (the same as from its stored vertices), and
+  // their mean in what generate printed.
+  {
+    StoreReader gen(dir / "gen", component_catalog());
+    double pd_sum = 0;
+    for (EntityId id : gen.ids()) {
+      EntityRecord e(id);
+      gen.read(id, e);
+      const auto* q = e.find<Quality>();
+      ASSERT_TRUE(q && e.find<HandVertices>() && e.find<ObjectMesh>()) << id;
+      const double pd =
+          penetration_depth_cm(e.find<HandVertices>()->vertices, seal_mesh(*e.find<ObjectMesh>()));
+      EXPECT_NEAR(q->get("pd_cm"), pd, 1e-6) << id;
+      EXPECT_TRUE(q->get("contact") == 0 || q->get("contact") == 1) << id;
+      pd_sum += pd;
+    }
+    char mean[64];
+    std::snprintf(mean, sizeof mean, "PD mean %.3f cm", pd_sum / 6);
+    EXPECT_NE(out.find(mean), std::string::npos) << mean << "\n" << out;
+  }
   // Objects imported with another count than the model's 128 points: drawn anew from their
   // meshes, every sample generated.
   imp.store_dir = dir / "objects-200";
