@@ -44,6 +44,8 @@ class Config:
         self.refiner_simple, self.refiner_global, self.refiner_physics = 5.0, 0.1, 0.1
         self.refiner_pene, self.refiner_contact, self.refiner_cycle = 100.0, 100.0, 10.0
         self.refiner_self, self.refiner_anatomy = 10000.0, 0.1
+        # Ablations: each False takes one input from the model (touch_config.hpp).
+        self.contact_guidance, self.ssc_condition, self.dsc_condition = True, True, True
         for k, v in kw.items():
             if not hasattr(self, k):
                 raise KeyError(k)
@@ -84,6 +86,7 @@ class ContactCvae(nn.Module):
         super().__init__()
         w = c.point_width
         self.scale_input = scale_input
+        self.text_input = c.dsc_condition
         self.pointnet = PointNet(cin, w)
         self.cond_proj = nn.Linear(w + (1 if scale_input else 0) + c.text_dim, w)
         self.enc = nn.Linear(w + 1, w)
@@ -93,6 +96,7 @@ class ContactCvae(nn.Module):
 
     def condition(self, points, scale, text):
         local, glob = self.pointnet(points)
+        text = text if self.text_input else torch.zeros_like(text)
         parts = [glob] + ([scale] if self.scale_input else []) + [text]
         return local, F.relu(self.cond_proj(torch.cat(parts, 1)))
 
@@ -177,6 +181,12 @@ class DiffusionTransformer(nn.Module):
         return torch.cat([torch.cos(args), torch.sin(args)], 1)
 
     def forward(self, x_t, step, obj, hand, scale, ssc, dsc, keep):
+        if not self.c.contact_guidance:
+            obj, hand = obj.clone(), hand.clone()
+            obj[:, :, 6] = 0
+            hand[:, :, 3] = 0
+        ssc = ssc if self.c.ssc_condition else torch.zeros_like(ssc)
+        dsc = dsc if self.c.dsc_condition else torch.zeros_like(dsc)
         obj_local, obj_glb = self.object_net(obj)
         hand_local, hand_glb = self.hand_net(hand)
         k = lambda i: keep[:, i:i + 1]

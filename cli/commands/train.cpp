@@ -70,6 +70,14 @@ class Train : public Command {
                  "replacement), so every 7-bit part-contact label is seen equally often, when "
                  "the split gave weights; uniform: each sample once an epoch")
         ->check(CLI::IsMember({"weights", "uniform"}));
+    c.add_option("--ablate", o_.ablate,
+                 "the paper's ablations of a new run, one or more of: hoc (no contact "
+                 "guidance: the denoiser sees no contact maps), cyc (no L_cyc in the refiner), "
+                 "mul (one conditioning level, no local features), dsc (no detailed caption, "
+                 "in the denoiser nor the contact CVAEs), ssc (no simple caption); w/o TTA and "
+                 "w/o refiner are generate's --no-tta and --no-refiner")
+        ->check(CLI::IsMember({"hoc", "cyc", "mul", "dsc", "ssc"}))
+        ->delimiter(',');
     c.add_option("--epochs", o_.epochs, "epochs per stage");
     c.add_option("--batch", o_.batch, "samples per step");
     c.add_option("--micro-batches", o_.micro_batches,

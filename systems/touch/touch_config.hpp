@@ -71,6 +71,12 @@ struct TouchConfig {
   double refiner_self = 10000.0;
   double refiner_anatomy = 0.1;
 
+  // Ablations (the paper's ablation rows; `train --ablate`): each false takes one input away
+  // from the model, in training and in generation alike.
+  bool contact_guidance = true;  // false (w/o hoc): the denoiser sees no contact maps
+  bool ssc_condition = true;     // false (w/o T_SSC): no F^SSC in any block's condition
+  bool dsc_condition = true;     // false (w/o T_DSC): no F^DSC, in the denoiser nor the CVAEs
+
   template <class Self, class V>
   static void visit(Self& s, V& v) {
     v("object_points", s.object_points, "N_O");
@@ -110,6 +116,11 @@ struct TouchConfig {
     v("refiner_cycle", s.refiner_cycle, "L_refiner's L_cyc weight");
     v("refiner_self", s.refiner_self, "L_refiner's self-penetration weight");
     v("refiner_anatomy", s.refiner_anatomy, "L_refiner's anatomy weight");
+    v("contact_guidance", s.contact_guidance,
+      "the denoiser sees the contact maps (false: the w/o hoc ablation)");
+    v("ssc_condition", s.ssc_condition, "F^SSC conditions the denoiser (false: w/o T_SSC)");
+    v("dsc_condition", s.dsc_condition,
+      "F^DSC conditions the denoiser and the contact CVAEs (false: w/o T_DSC)");
   }
 };
 

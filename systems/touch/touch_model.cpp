@@ -109,7 +109,7 @@ std::tuple<torch::Tensor, torch::Tensor> PointNetImpl::forward(const torch::Tens
 }
 
 ContactCvaeImpl::ContactCvaeImpl(int in_channels, bool scale, const TouchConfig& c)
-    : scale_input(scale), latent(c.cvae_latent) {
+    : scale_input(scale), text_input(c.dsc_condition), latent(c.cvae_latent) {
   const int w = c.point_width;
   pointnet = register_module("pointnet", PointNet(in_channels, w));
   cond_proj = register_module("cond_proj", Linear(w + (scale ? 1 : 0) + c.text_dim, w));
@@ -125,7 +125,7 @@ std::tuple<torch::Tensor, torch::Tensor> ContactCvaeImpl::condition(const torch:
   auto [local, global] = pointnet(points);
   std::vector<torch::Tensor> parts{global};
   if (scale_input) parts.push_back(scale);
-  parts.push_back(text);
+  parts.push_back(text_input ? text : torch::zeros_like(text));  // w/o T_DSC: no text
   return {local, torch::relu(cond_proj(torch::cat(parts, 1)))};
 }
 
@@ -240,17 +240,24 @@ torch::Tensor DiffusionTransformerImpl::step_embedding(const torch::Tensor& step
 
 DenoiserConditions DiffusionTransformerImpl::conditions(const DenoiserInputs& in) {
   using torch::indexing::Slice;
-  auto obj_contact = in.object.index({Slice(), Slice(), 6});
-  auto hand_contact = in.hand.index({Slice(), Slice(), 3});
-  auto [obj_local, obj_global] = object_net(in.object);
-  auto [hand_local, hand_global] = hand_net(in.hand);
+  torch::Tensor object = in.object, hand = in.hand;
+  if (!config.contact_guidance) {  // w/o hoc: the contact channels zero
+    object = object.clone(), hand = hand.clone();
+    object.index_put_({Slice(), Slice(), 6}, 0.0);
+    hand.index_put_({Slice(), Slice(), 3}, 0.0);
+  }
+  auto obj_contact = object.index({Slice(), Slice(), 6});
+  auto hand_contact = hand.index({Slice(), Slice(), 3});
+  auto [obj_local, obj_global] = object_net(object);
+  auto [hand_local, hand_global] = hand_net(hand);
   const auto keep = [&](int column) { return in.keep.index({Slice(), Slice(column, column + 1)}); };
   auto f_obj = obj_global * keep(0);
   auto f_hand = hand_global * keep(1);
   auto s = in.scale * keep(2);
   DenoiserConditions c;
-  c.y_first = torch::cat({f_obj, f_hand, s, in.ssc * keep(3)}, 1);
-  c.y_second = torch::cat({f_hand, s, in.dsc * keep(4)}, 1);
+  const double ssc_on = config.ssc_condition ? 1 : 0, dsc_on = config.dsc_condition ? 1 : 0;
+  c.y_first = torch::cat({f_obj, f_hand, s, in.ssc * keep(3) * ssc_on}, 1);
+  c.y_second = torch::cat({f_hand, s, in.dsc * keep(4) * dsc_on}, 1);
   c.y_loc =
       torch::cat({select_object(obj_local, obj_contact), select_hand(hand_local, hand_contact)}, 1);
   return c;

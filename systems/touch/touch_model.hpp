@@ -89,6 +89,7 @@ struct ContactCvaeImpl : torch::nn::Module {
                                                                   const torch::Tensor& text,
                                                                   const torch::Tensor& contact);
   bool scale_input;
+  bool text_input;  // TouchConfig::dsc_condition: false conditions on zeros instead of the text
   int latent;
   PointNet pointnet{nullptr};
   torch::nn::Linear cond_proj{nullptr}, enc{nullptr}, enc_out{nullptr}, dec1{nullptr},

@@ -203,6 +203,23 @@ std::uint64_t epoch_seed(std::uint64_t seed, std::size_t stage, std::int64_t epo
 
 }  // namespace
 
+void apply_ablations(const std::vector<std::string>& names, TouchConfig& config) {
+  for (const std::string& n : names) {
+    if (n == "hoc")
+      config.contact_guidance = false;
+    else if (n == "cyc")
+      config.refiner_cycle = 0;
+    else if (n == "mul")
+      config.first_local_block = config.layers;
+    else if (n == "dsc")
+      config.dsc_condition = false;
+    else if (n == "ssc")
+      config.ssc_condition = false;
+    else
+      throw std::invalid_argument("ablation '" + n + "': give hoc, cyc, mul, dsc or ssc");
+  }
+}
+
 TouchTrainResult train_touch(const TouchTrainOptions& o) {
   if (o.stage != "cvae" && o.stage != "diffusion" && o.stage != "refiner" && o.stage != "all")
     throw std::runtime_error("train: --stage must be cvae, diffusion, refiner or all, got '" +
@@ -269,6 +286,13 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
   }
   const TouchConfig init_config = opt.config;  // what init_model was made with
   if (opt.baseline == "text2hoi") opt.config.first_local_block = opt.config.layers;
+  if (!resumed_config) {
+    try {
+      apply_ablations(opt.ablate, opt.config);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("train: ") + e.what());
+    }
+  }
   const bool with_refiner = opt.stage == "all" || opt.stage == "refiner";
   if (opt.stage == "refiner" && opt.init_from.empty())
     throw std::runtime_error(

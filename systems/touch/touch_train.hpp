@@ -78,6 +78,9 @@ struct TouchTrainOptions {
   // the samples carry weights that differ (every part-contact label equally often), else (and
   // "uniform") each sample once in a seeded order.
   std::string sampling = "weights";
+  // The paper's ablations, applied to a new run's config (apply_ablations; a resumed run keeps
+  // its config.json).
+  std::vector<std::string> ablate;
   TouchConfig config;
   // run.threads: libtorch's intra-op threads and oneTBB's workers (0 = all cores); run.resume
   // continues the run in run_dir from its last checkpoint; part and write are unused.
@@ -104,6 +107,7 @@ struct TouchTrainOptions {
     v("init_from", s.init_from, "start from the latest model of this run");
     v("baseline", s.baseline, "text2hoi: Table 1's Text2HOI-style baseline; \"\": TOUCH");
     v("sampling", s.sampling, "weights: draws by Split.sampling_weight; uniform: each once");
+    v("ablate", s.ablate, "ablations of a new run: hoc, cyc, mul, dsc, ssc (apply_ablations)");
     v("config", s.config, "the model's sizes and loss weights");
     v("run", s.run, "threads (libtorch and oneTBB), progress, resume");
   }
@@ -130,6 +134,16 @@ struct TouchTrainResult {
 
 // Throws std::runtime_error naming the file or setting at fault (a missing or corrupt
 // checkpoint, a store with no usable sample, a config that does not match the hand model).
+// The paper's ablations, each taking one thing from the full model (`config`, changed in
+// place); throws std::invalid_argument for another name:
+//   hoc  no hand-object contact guidance: contact_guidance = false
+//   cyc  no L_cyc in the refiner's loss: refiner_cycle = 0
+//   mul  a single conditioning level: first_local_block = layers (no local features)
+//   dsc  no detailed caption: dsc_condition = false
+//   ssc  no simple caption: ssc_condition = false
+// (w/o TTA and w/o refiner are generate's --no-tta and --no-refiner.)
+void apply_ablations(const std::vector<std::string>& names, TouchConfig& config);
+
 TouchTrainResult train_touch(const TouchTrainOptions& options);
 
 }  // namespace freehoi

@@ -4,12 +4,15 @@
 #include <torch/torch.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "systems/touch/text_hash.hpp"
 #include "systems/touch/touch_batch.hpp"
 #include "systems/touch/touch_config_json.hpp"
 #include "systems/touch/touch_model.hpp"
+#include "systems/touch/touch_train.hpp"
 #include "test_util.hpp"
 
 namespace freehoi::touch {
@@ -268,6 +271,101 @@ TEST(TouchModel, GuidanceBlendsTheTextFreeAndTheConditionalDenoiser) {
   EXPECT_LT((guided(1) - x0_c).abs().max().item<float>(), 1e-6);
   EXPECT_LT((guided(0) - x0_u).abs().max().item<float>(), 1e-6);
   EXPECT_LT((guided(2.5) - (x0_u + 2.5 * (x0_c - x0_u))).abs().max().item<float>(), 1e-5);
+}
+
+// Each ablation switch changes only what it names: the config keys it sets, the parameter
+// set (the same but for mul's blocks), and which inputs reach the outputs.
+TEST(TouchModel, EachAblationChangesOnlyWhatItNames) {
+  TouchConfig c;
+  c.object_points = 64;
+  c.hand_vertices = 20;
+  c.text_dim = 16;
+  c.hash_buckets = 64;
+  c.point_width = 16;
+  c.cvae_latent = 4;
+  c.latent = 32;
+  c.layers = 3;
+  c.first_local_block = 1;
+  c.feed_forward = 32;
+  c.local_object = 8;
+  c.local_hand = 4;
+  const nlohmann::json full = settings_to_json(c);
+  const std::map<std::string, std::set<std::string>> names = {{"hoc", {"contact_guidance"}},
+                                                              {"cyc", {"refiner_cycle"}},
+                                                              {"mul", {"first_local_block"}},
+                                                              {"dsc", {"dsc_condition"}},
+                                                              {"ssc", {"ssc_condition"}}};
+  auto shapes = [](TouchNet& net) {
+    std::map<std::string, std::vector<std::int64_t>> out;
+    for (const auto& p : net->named_parameters()) out[p.key()] = p.value().sizes().vec();
+    return out;
+  };
+  torch::manual_seed(2);
+  TouchNet full_net(c);
+  full_net->eval();
+  torch::NoGradGuard no_grad;
+  const int b = 2;
+  const DenoiserInputs in{torch::randn({b, kHandTokens, 3}),
+                          torch::tensor({3, 40}, torch::kInt64),
+                          torch::rand({b, 64, 7}),
+                          torch::rand({b, 20, 4}),
+                          torch::rand({b, 1}) * 0.2 + 0.05,
+                          torch::randn({b, 16}),
+                          torch::randn({b, 16}),
+                          torch::ones({b, 5})};
+  // The same inputs with one of them changed: the SSC, the DSC, the contact channels.
+  std::map<std::string, DenoiserInputs> changed = {{"ssc", in}, {"dsc", in}, {"hoc", in}};
+  changed["ssc"].ssc = torch::randn({b, 16});
+  changed["dsc"].dsc = torch::randn({b, 16});
+  changed["hoc"].object = in.object.clone();
+  changed["hoc"].object.index_put_({torch::indexing::Slice(), torch::indexing::Slice(), 6},
+                                   (torch::rand({b, 64}) > 0.5).to(torch::kFloat32));
+  auto moved = [&](TouchNet& net, const std::string& input) {
+    return (net->diffusion(changed.at(input)) - net->diffusion(in)).abs().max().item<float>();
+  };
+  for (const char* input : {"ssc", "dsc", "hoc"})
+    EXPECT_GT(moved(full_net, input), 1e-5) << "the full model ignores " << input;
+  for (const auto& [name, keys] : names) {
+    TouchConfig a = c;
+    apply_ablations({name}, a);
+    const nlohmann::json j = settings_to_json(a);
+    std::set<std::string> differ;
+    for (const auto& [key, value] : full.items())
+      if (j.at(key) != value) differ.insert(key);
+    EXPECT_EQ(differ, keys) << name;
+    torch::manual_seed(2);
+    TouchNet net(a);
+    net->eval();
+    if (name == "mul")
+      EXPECT_NE(shapes(net), shapes(full_net)) << "mul keeps the local blocks";
+    else
+      EXPECT_EQ(shapes(net), shapes(full_net)) << name << " changed the parameters";
+    // What the denoiser no longer sees: the input named; for mul the DSC, which only the
+    // local blocks' condition carries.
+    const std::string ignored = name == "mul" ? "dsc" : name;
+    for (const char* input : {"ssc", "dsc", "hoc"}) {
+      if (ignored == input)
+        EXPECT_LT(moved(net, input), 1e-6) << "w/o " << name << " still sees " << input;
+      else
+        EXPECT_GT(moved(net, input), 1e-5) << "w/o " << name << " also took away " << input;
+    }
+  }
+  // The contact CVAEs condition on the DSC's text: not without it.
+  TouchConfig no_dsc = c;
+  apply_ablations({"dsc"}, no_dsc);
+  torch::manual_seed(2);
+  TouchNet net(no_dsc);
+  net->eval();
+  const auto points = torch::rand({b, 64, 6}), scale = torch::rand({b, 1}),
+             z = torch::randn({b, 4});
+  auto logits = [&](TouchNet& n, const torch::Tensor& text) {
+    auto [local, cond] = n->object_cvae->condition(points, scale, text);
+    return n->object_cvae->decode(local, cond, z);
+  };
+  const auto t1 = torch::randn({b, 16}), t2 = torch::randn({b, 16});
+  EXPECT_LT((logits(net, t1) - logits(net, t2)).abs().max().item<float>(), 1e-6);
+  EXPECT_GT((logits(full_net, t1) - logits(full_net, t2)).abs().max().item<float>(), 1e-5);
+  EXPECT_THROW(apply_ablations({"tta"}, no_dsc), std::invalid_argument);
 }
 
 TEST(TextHash, WordsBigramsAndPlaceholders) {
