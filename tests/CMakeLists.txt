@@ -9,6 +9,7 @@ set(FREEHOI_PRODUCT_TESTS
   cli/test_allocator.cpp
   cli/test_commands.cpp
   cli/test_libtorch_process.cpp
+  cli/test_touch_default.cpp
   components/test_catalog.cpp
   graphs/test_import_meshes.cpp
   graphs/test_import_crash.cpp
