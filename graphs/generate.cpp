@@ -153,7 +153,10 @@ GenerateResult generate_store(const GenerateOptions& o) {
   StoreWriter store(o.out_store, component_catalog(), o.run);
   const PipelineSummary s =
       run_to_store(graph, source, store, pipeline_options("generate", o.run, 1));
-  GenerateResult result{s.stored, s.failed, s.interrupted};
+  GenerateResult result;
+  result.written = s.stored;
+  result.failed = s.failed;
+  result.interrupted = s.interrupted;
   if (!s.interrupted) result.physics = summarize_penetration(o.out_store, "");
   result.refined = o.baseline.empty() && o.refiner && generator->has_refiner();
   return result;

@@ -18,6 +18,7 @@
 #include "components/object_points.hpp"
 #include "components/predicted_contacts.hpp"
 #include "components/split.hpp"
+#include "engine/cancellation.hpp"
 #include "engine/entity_record.hpp"
 #include "engine/failure.hpp"
 #include "engine/provenance.hpp"
@@ -463,6 +464,19 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
     EXPECT_NE(hands[1], hands[0]);
     EXPECT_NE(hands[2], hands[0]);
     EXPECT_NE(hands[2], hands[1]);
+  }
+
+  // Interrupted (SIGINT's flag set before it starts): generate says so, and the command exits
+  // 130 on it.
+  {
+    GenerateOptions g = every_sample(run / "whole");
+    g.tta = false;
+    g.out_store = run / "gen-interrupted";
+    request_interrupt();
+    const GenerateResult gr = generate_store(g);
+    clear_interrupt();
+    EXPECT_TRUE(gr.interrupted);
+    EXPECT_LT(gr.written, 6u);
   }
 
   // From an objects store and one text: the parts the text names are the hand's part mask.
