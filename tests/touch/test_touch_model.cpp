@@ -228,10 +228,9 @@ TEST(TouchModel, MatchesThePythonReference) {
   EXPECT_EQ(r["parameters"].get<std::int64_t>(), parameter_count(*net));
 }
 
-// Classifier-free guidance (guided_x0): w = 1 the conditional denoiser, w = 0 the denoiser
-// with the text's keep columns (3 F^SSC, 4 F^DSC) zeroed by hand, w = 2.5 the closed form
-// u + w (c - u) between them.
-TEST(TouchModel, GuidanceBlendsTheTextFreeAndTheConditionalDenoiser) {
+// A network small enough to run in milliseconds (64 object points, 20 hand vertices, 16-d
+// text, latent 32, blocks [1, layers) local), for the tests of what its inputs reach.
+TouchConfig small_config(int layers) {
   TouchConfig c;
   c.object_points = 64;
   c.hand_vertices = 20;
@@ -240,24 +239,37 @@ TEST(TouchModel, GuidanceBlendsTheTextFreeAndTheConditionalDenoiser) {
   c.point_width = 16;
   c.cvae_latent = 4;
   c.latent = 32;
-  c.layers = 2;
+  c.layers = layers;
   c.first_local_block = 1;
   c.feed_forward = 32;
   c.local_object = 8;
   c.local_hand = 4;
+  return c;
+}
+
+// Random denoiser inputs for small_config's sizes, every condition kept.
+DenoiserInputs random_inputs(int b) {
+  return {torch::randn({b, kHandTokens, 3}),
+          torch::tensor({3, 40}, torch::kInt64).slice(0, 0, b),
+          torch::rand({b, 64, 7}),
+          torch::rand({b, 20, 4}),
+          torch::rand({b, 1}) * 0.2 + 0.05,
+          torch::randn({b, 16}),
+          torch::randn({b, 16}),
+          torch::ones({b, 5})};
+}
+
+// Classifier-free guidance (guided_x0): w = 1 the conditional denoiser, w = 0 the denoiser
+// with the text's keep columns (3 F^SSC, 4 F^DSC) zeroed by hand, w = 2.5 the closed form
+// u + w (c - u) between them.
+TEST(TouchModel, GuidanceBlendsTheTextFreeAndTheConditionalDenoiser) {
+  const TouchConfig c = small_config(2);
   torch::manual_seed(5);
   TouchNet net(c);
   net->eval();
   torch::NoGradGuard no_grad;
   const int b = 2;
-  DenoiserInputs in{torch::randn({b, kHandTokens, 3}),
-                    torch::tensor({3, 40}, torch::kInt64),
-                    torch::rand({b, 64, 7}),
-                    torch::rand({b, 20, 4}),
-                    torch::rand({b, 1}) * 0.2 + 0.05,
-                    torch::randn({b, 16}),
-                    torch::randn({b, 16}),
-                    torch::ones({b, 5})};
+  const DenoiserInputs in = random_inputs(b);
   DenoiserInputs dropped = in;
   dropped.keep = torch::tensor(std::vector<float>{1, 1, 1, 0, 0, 1, 1, 1, 0, 0}).reshape({b, 5});
   const auto x0_c = net->diffusion(in), x0_u = net->diffusion(dropped);
@@ -276,19 +288,7 @@ TEST(TouchModel, GuidanceBlendsTheTextFreeAndTheConditionalDenoiser) {
 // Each ablation switch changes only what it names: the config keys it sets, the parameter
 // set (the same but for mul's blocks), and which inputs reach the outputs.
 TEST(TouchModel, EachAblationChangesOnlyWhatItNames) {
-  TouchConfig c;
-  c.object_points = 64;
-  c.hand_vertices = 20;
-  c.text_dim = 16;
-  c.hash_buckets = 64;
-  c.point_width = 16;
-  c.cvae_latent = 4;
-  c.latent = 32;
-  c.layers = 3;
-  c.first_local_block = 1;
-  c.feed_forward = 32;
-  c.local_object = 8;
-  c.local_hand = 4;
+  const TouchConfig c = small_config(3);
   const nlohmann::json full = settings_to_json(c);
   const std::map<std::string, std::set<std::string>> names = {{"hoc", {"contact_guidance"}},
                                                               {"cyc", {"refiner_cycle"}},
@@ -305,14 +305,7 @@ TEST(TouchModel, EachAblationChangesOnlyWhatItNames) {
   full_net->eval();
   torch::NoGradGuard no_grad;
   const int b = 2;
-  const DenoiserInputs in{torch::randn({b, kHandTokens, 3}),
-                          torch::tensor({3, 40}, torch::kInt64),
-                          torch::rand({b, 64, 7}),
-                          torch::rand({b, 20, 4}),
-                          torch::rand({b, 1}) * 0.2 + 0.05,
-                          torch::randn({b, 16}),
-                          torch::randn({b, 16}),
-                          torch::ones({b, 5})};
+  const DenoiserInputs in = random_inputs(b);
   // The same inputs with one of them changed: the SSC, the DSC, the contact channels.
   std::map<std::string, DenoiserInputs> changed = {{"ssc", in}, {"dsc", in}, {"hoc", in}};
   changed["ssc"].ssc = torch::randn({b, 16});
