@@ -16,13 +16,15 @@ namespace freehoi {
 
 struct ReconstructionQuality {
   static constexpr const char* kName = "ReconstructionQuality";
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;  // 2: object_colour_correlation
+  static constexpr int kOldestVersion = 1;
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
   // Stage 1, the object: the elevation search's best render against I_ref.
-  double elevation_deg = kNaN;            // degrees
-  double object_silhouette_iou = kNaN;    // 0..1
-  double object_colour_agreement = kNaN;  // 0..1
+  double elevation_deg = kNaN;              // degrees
+  double object_silhouette_iou = kNaN;      // 0..1
+  double object_colour_agreement = kNaN;    // 0..1
+  double object_colour_correlation = kNaN;  // -1..1; NaN: too plain to compare (version 2)
   // Stage 2, the camera alignment (alignment_starts.hpp).
   double camera_soft_iou = kNaN;              // the chosen pose's soft IoU with M_inpaint
   double camera_first_start_soft_iou = kNaN;  // the first start's
@@ -65,6 +67,7 @@ struct ReconstructionQuality {
     v("elevation_deg", s.elevation_deg, "deg");
     v("object_silhouette_iou", s.object_silhouette_iou, "");
     v("object_colour_agreement", s.object_colour_agreement, "");
+    v("object_colour_correlation", s.object_colour_correlation, "");
     v("camera_soft_iou", s.camera_soft_iou, "");
     v("camera_first_start_soft_iou", s.camera_first_start_soft_iou, "");
     v("camera_best_start", s.camera_best_start, "");

@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <type_traits>
 
 #include "components/catalog.hpp"
+#include "components/reconstruction_quality.hpp"
 #include "graphs/construct.hpp"
 #include "graphs/import_meshes.hpp"
 #include "systems/hand/hand_forward.hpp"
@@ -99,6 +101,22 @@ void fill_every_component(EntityRecord& e, std::uint64_t seed) {
   tf.values = {s, 1, 2, 3};
   e.emplace(tf);
   e.emplace(Split{static_cast<std::uint8_t>(seed % 4)});
+  {  // every ReconstructionQuality field a distinct value of its type
+    ReconstructionQuality rq;
+    int k = 0;
+    auto fill = [&](const char*, auto& field, const char*) {
+      using T = std::decay_t<decltype(field)>;
+      ++k;
+      if constexpr (std::is_same_v<T, double>)
+        field = k * 0.25 + s;
+      else if constexpr (std::is_same_v<T, std::uint8_t>)
+        field = static_cast<std::uint8_t>((seed + k) % 2);
+      else
+        field = static_cast<T>(k + static_cast<int>(seed % 5));
+    };
+    ReconstructionQuality::visit(rq, fill);
+    e.emplace(rq);
+  }
   Quality q;
   q.set("surface_area_m2", 0.01 * static_cast<double>(seed));
   e.emplace(q);

@@ -1,5 +1,7 @@
 #include "systems/recon/elevation_search.hpp"
 
+#include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
@@ -38,17 +40,47 @@ Aligned align(const cv::Mat& bgr, const cv::Mat& mask, int size) {
 }
 
 struct Compared {
-  double mse, iou, agreement;
+  double mse, iou, agreement, correlation;
 };
 
-Compared compare(const Aligned& a, const Aligned& b) {
+// Pearson's correlation of the two images' colours over the pixels both masks hold, the three
+// channels pooled after each channel's mean is taken out: 1 for the same pattern at any
+// exposure gain, about 0 for unrelated colours, -1 for inverted ones. NaN when either side's
+// colours spread less than min_spread (standard deviation, 0..1): a plain object has no
+// pattern to compare.
+double colour_correlation(const Aligned& a, const Aligned& b, double min_spread) {
+  const cv::Mat both = a.mask & b.mask;
+  if (cv::countNonZero(both) < 16) return std::numeric_limits<double>::quiet_NaN();
+  cv::Scalar ma, sa, mb, sb;
+  cv::meanStdDev(a.colour, ma, sa, both);
+  cv::meanStdDev(b.colour, mb, sb, both);
+  double xy = 0, xx = 0, yy = 0;
+  for (int y = 0; y < both.rows; ++y)
+    for (int x = 0; x < both.cols; ++x) {
+      if (!both.at<std::uint8_t>(y, x)) continue;
+      const cv::Vec3f& p = a.colour.at<cv::Vec3f>(y, x);
+      const cv::Vec3f& q = b.colour.at<cv::Vec3f>(y, x);
+      for (int c = 0; c < 3; ++c) {
+        const double u = p[c] - ma[c], v = q[c] - mb[c];
+        xy += u * v, xx += u * u, yy += v * v;
+      }
+    }
+  const double spread_a = std::sqrt((sa[0] * sa[0] + sa[1] * sa[1] + sa[2] * sa[2]) / 3);
+  const double spread_b = std::sqrt((sb[0] * sb[0] + sb[1] * sb[1] + sb[2] * sb[2]) / 3);
+  if (spread_a < min_spread || spread_b < min_spread || xx <= 0 || yy <= 0)
+    return std::numeric_limits<double>::quiet_NaN();
+  return xy / std::sqrt(xx * yy);
+}
+
+Compared compare(const Aligned& a, const Aligned& b, double min_spread) {
   cv::Mat d = a.colour - b.colour, d2;
   cv::multiply(d, d, d2);
   const cv::Scalar s = cv::mean(d2);
   const double mse = (s[0] + s[1] + s[2]) / 3;
   const double inter = cv::countNonZero(a.mask & b.mask), uni = cv::countNonZero(a.mask | b.mask);
   const cv::Scalar su = cv::mean(d2, a.mask | b.mask);
-  return {mse, uni > 0 ? inter / uni : 0.0, 1 - std::sqrt((su[0] + su[1] + su[2]) / 3)};
+  return {mse, uni > 0 ? inter / uni : 0.0, 1 - std::sqrt((su[0] + su[1] + su[2]) / 3),
+          colour_correlation(a, b, min_spread)};
 }
 
 }  // namespace
@@ -73,11 +105,11 @@ ElevationResult search_elevation(const ObjectMesh& mesh, const cv::Mat& ref_bgr,
   auto score = [&](double deg, Compared* out) {
     const RenderImages img = render(instantmesh_camera(deg, render_size, render_size), {rm}, rs);
     if (cv::countNonZero(img.mask) == 0) return 1e9;
-    *out = compare(align(img.color, img.mask, s.size), target);
+    *out = compare(align(img.color, img.mask, s.size), target, s.min_colour_spread);
     return out->mse;
   };
   ElevationResult r;
-  Compared best_c{1e9, 0, 0};
+  Compared best_c{1e9, 0, 0, std::numeric_limits<double>::quiet_NaN()};
   double best = 1e18;
   auto sweep = [&](double lo, double hi, int n, std::vector<double>& degs,
                    std::vector<double>& mses) {
@@ -96,7 +128,21 @@ ElevationResult search_elevation(const ObjectMesh& mesh, const cv::Mat& ref_bgr,
   r.mse = best_c.mse;
   r.silhouette_iou = best_c.iou;
   r.colour_agreement = best_c.agreement;
+  r.colour_correlation = best_c.correlation;
   return r;
+}
+
+bool has_colours(const ObjectMesh& mesh) {
+  if (mesh.colors.rows() == 0 || mesh.colors.rows() != mesh.vertices.rows()) return false;
+  for (Eigen::Index i = 1; i < mesh.colors.rows(); ++i)
+    if (mesh.colors.row(i) != mesh.colors.row(0)) return true;
+  return false;
+}
+
+bool colours_disagree(const ElevationResult& r, const ObjectMesh& canonical,
+                      const ElevationSearchSettings& s) {
+  return has_colours(canonical) && std::isfinite(r.colour_correlation) &&
+         r.colour_correlation < s.min_colour_correlation;
 }
 
 }  // namespace freehoi

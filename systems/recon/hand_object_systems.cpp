@@ -303,6 +303,7 @@ ReconstructionQuality quality_of(const ObjectElevation& elevation, const ObjectI
   q.elevation_deg = elev.elevation_deg;
   q.object_silhouette_iou = elev.silhouette_iou;
   q.object_colour_agreement = elev.colour_agreement;
+  q.object_colour_correlation = elev.colour_correlation;
   q.camera_soft_iou = placed.soft_iou();
   q.camera_first_start_soft_iou = placed.starts.first_iou;
   q.camera_best_start = placed.starts.best_start;

@@ -162,6 +162,17 @@ System make_elevation_system(const ElevationSearchSettings& set, std::string sco
                            {{"score", score},
                             {"threshold", threshold},
                             {"elevation_deg", out.result.elevation_deg},
+                            {"silhouette_iou", out.result.silhouette_iou},
+                            {"colour_correlation", out.result.colour_correlation}},
+                           kGeometricFailure);
+    if (score_file.empty() && colours_disagree(out.result, obj.mesh, set))
+      throw ComponentError("ObjectMesh",
+                           "the mesh's colours do not match I_ref (colour correlation " +
+                               std::to_string(out.result.colour_correlation) + " < " +
+                               std::to_string(set.min_colour_correlation) + ")",
+                           {{"colour_correlation", out.result.colour_correlation},
+                            {"threshold", set.min_colour_correlation},
+                            {"elevation_deg", out.result.elevation_deg},
                             {"silhouette_iou", out.result.silhouette_iou}},
                            kGeometricFailure);
   });

@@ -3,9 +3,12 @@
 // components say.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "components/catalog.hpp"
+#include "components/reconstruction_quality.hpp"
+#include "engine/component_json.hpp"
 #include "engine/entity_json.hpp"
 #include "engine/query.hpp"
 #include "engine/store/store_reader.hpp"
@@ -46,6 +49,46 @@ TEST(Catalog, EveryComponentRoundTripsAndH5pyReadsIt) {
   EXPECT_EQ(
       test::run_python("check_store_h5py.py", (dir / "s") + " " + (dir / "expected.json"), &out), 0)
       << out;
+}
+
+// ReconstructionQuality 2 added object_colour_correlation. A store of version 1 (the field's
+// dataset absent, as h5py leaves it after downgrade_component.py) still reads: that field
+// unmeasured (NaN), every other field as written; a newer version than this freehoi knows is
+// refused.
+TEST(Catalog, AnOlderReconstructionQualityReadsWithTheFieldItLacksUnmeasured) {
+  test::TempDir dir;
+  auto entities = make_entities(3);
+  {
+    StoreWriter w(dir / "s", component_catalog(), OpenMode::kCreate);
+    for (auto& e : entities) w.add(e);
+  }
+  std::string out;
+  ASSERT_EQ(
+      test::run_python("downgrade_component.py",
+                       (dir / "s") + " ReconstructionQuality 1 object_colour_correlation", &out),
+      0)
+      << out;
+  {
+    StoreReader r(dir / "s", component_catalog());
+    EntityRecord back;
+    for (auto& e : entities) {
+      r.read(e.id(), back);
+      const auto* q = back.find<ReconstructionQuality>();
+      ASSERT_NE(q, nullptr);
+      EXPECT_TRUE(std::isnan(q->object_colour_correlation));
+      ReconstructionQuality expected = *e.find<ReconstructionQuality>();
+      expected.object_colour_correlation = q->object_colour_correlation;
+      ReconstructionQuality got = *q;
+      EXPECT_EQ(component_to_json(got).dump(), component_to_json(expected).dump());
+    }
+  }
+  ASSERT_EQ(test::run_python("downgrade_component.py",
+                             (dir / "s") + " ReconstructionQuality " +
+                                 std::to_string(ReconstructionQuality::kVersion + 1),
+                             &out),
+            0)
+      << out;
+  EXPECT_THROW(StoreReader(dir / "s", component_catalog()), std::runtime_error);
 }
 
 TEST(Catalog, IndexColumnsFollowTheComponents) {

@@ -36,20 +36,25 @@ ObjectMesh canonical_cat() {
   return m;
 }
 
+// I_ref: the mesh's reference view at `elevation_deg`, unshaded in its vertex colours, smaller
+// (and moved by `shift` pixels) in a 320 x 240 frame.
+RenderImages reference_view(const ObjectMesh& mesh, double elevation_deg, cv::Point2d shift) {
+  ColorsXf colours = mesh.colors.cast<float>() / 255.0f;
+  PinholeCamera cam = instantmesh_camera(elevation_deg, 320, 240);
+  cam.cx += shift.x, cam.cy += shift.y, cam.fx *= 0.6, cam.fy *= 0.6;
+  RenderMesh rm;
+  rm.vertices = &mesh.vertices;
+  rm.faces = &mesh.faces;
+  rm.vertex_colors = &colours;
+  RenderSettings rs;
+  rs.shade = false;
+  return render(cam, {rm}, rs);
+}
+
 TEST(ElevationSearch, FindsTheElevationOfTheReferenceView) {
   const ObjectMesh cat = canonical_cat();
-  ColorsXf colours = cat.colors.cast<float>() / 255.0f;
   for (double truth : {-12.0, 17.0, 38.0}) {
-    // I_ref: the reference view at `truth`, smaller and off-centre in a 320 x 240 frame.
-    PinholeCamera cam = instantmesh_camera(truth, 320, 240);
-    cam.cx += 40, cam.cy -= 20, cam.fx *= 0.6, cam.fy *= 0.6;
-    RenderMesh rm;
-    rm.vertices = &cat.vertices;
-    rm.faces = &cat.faces;
-    rm.vertex_colors = &colours;
-    RenderSettings rs;
-    rs.shade = false;
-    const RenderImages ref = render(cam, {rm}, rs);
+    const RenderImages ref = reference_view(cat, truth, {40, -20});
     const ElevationResult r = search_elevation(cat, ref.color, ref.mask);
     EXPECT_NEAR(r.elevation_deg, truth, 2.0) << "true " << truth;
     EXPECT_EQ(r.coarse_deg.size(), 11u);
@@ -59,6 +64,39 @@ TEST(ElevationSearch, FindsTheElevationOfTheReferenceView) {
   EXPECT_THROW(
       search_elevation(cat, cv::Mat::zeros(10, 10, CV_8UC3), cv::Mat::zeros(10, 10, CV_8U)),
       std::invalid_argument);
+}
+
+// The colour half of the stand-in score: the cat's own colours pass, also against masks 2 px
+// too large or too small over a cluttered background; the same shape with colours inverted or
+// with its channels turned fails; a mesh of one colour is left to the silhouette.
+TEST(ElevationSearch, ColoursThatDisagreeWithTheReferenceFailTheMesh) {
+  const ObjectMesh cat = canonical_cat();
+  const RenderImages view = reference_view(cat, 17.0, {0, 0});
+  cv::Mat ref(view.color.size(), CV_8UC3);
+  cv::randu(ref, cv::Scalar::all(0), cv::Scalar::all(255));  // clutter behind the object
+  view.color.copyTo(ref, view.mask);
+  const ElevationSearchSettings s;
+  const auto kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
+  cv::Mat grown, shrunk;
+  cv::dilate(view.mask, grown, kernel);
+  cv::erode(view.mask, shrunk, kernel);
+  for (const cv::Mat& mask : {view.mask, grown, shrunk}) {
+    const ElevationResult r = search_elevation(cat, ref, mask, s);
+    EXPECT_FALSE(colours_disagree(r, cat, s)) << "correlation " << r.colour_correlation;
+    EXPECT_GT(r.silhouette_iou, s.min_iou);
+  }
+  ObjectMesh inverted = cat, turned = cat, grey = cat;
+  inverted.colors = (255 - cat.colors.cast<int>().array()).cast<std::uint8_t>();
+  for (Eigen::Index i = 0; i < cat.colors.rows(); ++i)
+    turned.colors.row(i) << cat.colors(i, 2), cat.colors(i, 0), cat.colors(i, 1);
+  grey.colors.setConstant(127);
+  for (const ObjectMesh* wrong : {&inverted, &turned}) {
+    const ElevationResult r = search_elevation(*wrong, ref, view.mask, s);
+    EXPECT_TRUE(colours_disagree(r, *wrong, s)) << "correlation " << r.colour_correlation;
+  }
+  EXPECT_TRUE(has_colours(cat));
+  EXPECT_FALSE(has_colours(grey));
+  EXPECT_FALSE(colours_disagree(search_elevation(grey, ref, view.mask, s), grey, s));
 }
 
 // The canonical mesh at `pose` in a 320 x 240 camera with the pose's focal and principal
