@@ -50,10 +50,9 @@ struct Compared {
 // pattern to compare.
 double colour_correlation(const Aligned& a, const Aligned& b, double min_spread) {
   const cv::Mat both = a.mask & b.mask;
-  if (cv::countNonZero(both) < 16) return std::numeric_limits<double>::quiet_NaN();
-  cv::Scalar ma, sa, mb, sb;
-  cv::meanStdDev(a.colour, ma, sa, both);
-  cv::meanStdDev(b.colour, mb, sb, both);
+  const int n = cv::countNonZero(both);
+  if (n < 16) return std::numeric_limits<double>::quiet_NaN();
+  const cv::Scalar ma = cv::mean(a.colour, both), mb = cv::mean(b.colour, both);
   double xy = 0, xx = 0, yy = 0;
   for (int y = 0; y < both.rows; ++y)
     for (int x = 0; x < both.cols; ++x) {
@@ -65,8 +64,8 @@ double colour_correlation(const Aligned& a, const Aligned& b, double min_spread)
         xy += u * v, xx += u * u, yy += v * v;
       }
     }
-  const double spread_a = std::sqrt((sa[0] * sa[0] + sa[1] * sa[1] + sa[2] * sa[2]) / 3);
-  const double spread_b = std::sqrt((sb[0] * sb[0] + sb[1] * sb[1] + sb[2] * sb[2]) / 3);
+  // The spreads: each side's standard deviation, the channels pooled.
+  const double spread_a = std::sqrt(xx / (3.0 * n)), spread_b = std::sqrt(yy / (3.0 * n));
   if (spread_a < min_spread || spread_b < min_spread || xx <= 0 || yy <= 0)
     return std::numeric_limits<double>::quiet_NaN();
   return xy / std::sqrt(xx * yy);
