@@ -206,7 +206,7 @@ add_library(freehoi_systems
   systems/hand/hand_jacobian.cpp systems/hand/hand_parts.cpp systems/hand/pose_hand_system.cpp
   systems/hand/scripted_placement.cpp systems/hand/perturb_pose.cpp
   systems/physics/hand_physics.cpp systems/physics/losses.cpp systems/physics/refinement_loss.cpp
-  systems/physics/refine_hand.cpp
+  systems/physics/refine_hand.cpp systems/physics/contact_closing.cpp
   systems/video/annotations.cpp systems/video/clip_filter.cpp systems/video/masks.cpp
   systems/video/o2hoi_pairing.cpp systems/video/ecc_affine.cpp
   systems/video/something_else_index.cpp systems/video/json_entries.cpp
@@ -219,7 +219,7 @@ add_library(freehoi_systems
   systems/recon/elevation_search.cpp systems/recon/camera_alignment.cpp
   systems/recon/alignment_starts.cpp systems/recon/hand_image_agreement.cpp
   systems/recon/hand_files.cpp systems/recon/hand_init.cpp systems/recon/hand_refinement.cpp systems/recon/object_source.cpp
-  systems/recon/object_scale.cpp systems/recon/hand_depth.cpp systems/recon/focal_from_depth.cpp systems/recon/contact_closing.cpp systems/recon/recon_systems.cpp
+  systems/recon/object_scale.cpp systems/recon/hand_depth.cpp systems/recon/focal_from_depth.cpp systems/recon/recon_systems.cpp
   systems/recon/hand_object_systems.cpp systems/recon/recon_sheet.cpp
   systems/caption/dsc.cpp systems/caption/captions_system.cpp systems/split/dataset_split.cpp
   systems/scale/slurm_script.cpp
@@ -230,6 +230,7 @@ add_library(freehoi_systems
   systems/touch/model_points.cpp  # the cloud a model was trained on, resampled: no torch
   systems/touch/epoch_order.cpp  # how a training epoch draws its samples: no torch
   systems/touch/tta_system.cpp  # TOUCH's test-time adaptation: physics only, no torch
+  systems/touch/settle_contact_system.cpp  # generated hands pushed out, closed onto the object: no torch
   systems/touch/contact_fit.cpp  # the ContactGen-style baseline's hand placement: no torch
   graphs/import_meshes.cpp graphs/evaluate.cpp graphs/hoi_demo.cpp graphs/construct.cpp
   graphs/contacts.cpp graphs/demo.cpp graphs/reconstruct.cpp graphs/dsc_prompts.cpp

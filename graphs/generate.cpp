@@ -64,11 +64,7 @@ class GenerationSource final : public EntitySource {
       Captions c;
       c.ssc = c.dsc_general = o_.text;
       c.dsc_source = "user text";
-      std::string lower = o_.text;
-      std::transform(lower.begin(), lower.end(), lower.begin(),
-                     [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-      for (const char* part : kHandPartNames)
-        if (lower.find(part) != std::string::npos) c.dsc_hand_contact.push_back(part);
+      c.dsc_hand_contact = hand_parts_in_text(o_.text);
       out.emplace(c);
     }
     if (k > 0 || !o_.text.empty()) {
@@ -142,6 +138,8 @@ GenerateResult generate_store(const GenerateOptions& o) {
     graph.add(make_touch_generate_system(generator, o.seed, handoff, o.refiner, o.guidance));
     if (o.tta) graph.add(make_tta_system(model, o.tta_refinement));
   }
+  if (o.push_out.enabled || o.contact_closing.enabled)
+    graph.add(make_settle_contact_system(model, o.push_out, o.contact_closing));
   graph.add(make_pose_hand_system(model));
   graph.add(make_contact_map_system());
   graph.add(make_part_contacts_system(model));

@@ -1,13 +1,16 @@
 // The generate graph (`freehoi generate`): TOUCH's samples for the objects and captions of a
 // store, into a new store that `freehoi evaluate` compares with the ground truth.
 //
-//   GenerationSource (sample x K) -> touch_generate -> tta -> pose_hand -> contact_map
-//     -> part_contacts -> store
+//   GenerationSource (sample x K) -> touch_generate -> tta -> settle_contact -> pose_hand
+//     -> contact_map -> part_contacts -> store
 //
 // touch_generate includes the refiner's pass when the run trained the refiner and `refiner`
 // is on (`--no-refiner` leaves it out: Table 1's "w/o refiner" row).
 // tta is test-time adaptation (systems/touch/tta_system.hpp), left out with `tta = false`
-// (`--no-tta`). The contact-only baseline (`baseline = "contactgen"`):
+// (`--no-tta`); settle_contact pushes a hand that sank in out of its object (`--no-push-out`)
+// and pulls one that stops short onto it (`--no-contact-closing`;
+// systems/touch/settle_contact_system.hpp); with both off it is left out. The contact-only baseline
+// (`baseline = "contactgen"`):
 //   GenerationSource -> contactgen_style -> tta (contactgen_settings) -> pose_hand -> ...
 //
 // From a dataset store (`captions_store`): each sample of the chosen split with its own
@@ -22,6 +25,7 @@
 
 #include "engine/run_settings.hpp"
 #include "systems/eval/penetration_quality.hpp"
+#include "systems/touch/settle_contact_system.hpp"
 #include "systems/touch/tta_system.hpp"
 
 namespace freehoi {
@@ -43,9 +47,13 @@ struct GenerateOptions {
   double guidance = 1;
   bool tta = true;  // test-time adaptation of each generated hand, with:
   RefineHandSettings tta_refinement = tta_settings();
+  // After TTA: a hand that sank in is pushed out (--no-push-out), one that stops short of its
+  // object is pulled onto it (--no-contact-closing).
+  PushOutSettings push_out;
+  ContactClosingSettings contact_closing = generation_contact_closing();
   // "contactgen": the ContactGen-style baseline (generate_system.hpp's make_contactgen_system,
   // then the tta system with contactgen_settings(tta_refinement.iterations)); refiner and tta
-  // unused.
+  // unused; contact closing runs after its optimisation as after TOUCH's.
   std::string baseline;
   std::string out_store;
   std::string hand = "builtin-right";
@@ -66,6 +74,9 @@ struct GenerateOptions {
     v("guidance", s.guidance, "classifier-free guidance weight on the text (1: none)");
     v("tta", s.tta, "test-time adaptation of each hand");
     v("tta_refinement", s.tta_refinement, "the test-time adaptation's optimisation");
+    v("push_out", s.push_out, "after TTA: a hand that sank into its object pushed out");
+    v("contact_closing", s.contact_closing,
+      "after TTA: a hand that stops short pulled onto its object");
     v("baseline", s.baseline, "contactgen: the ContactGen-style baseline; \"\": TOUCH");
     v("out_store", s.out_store, "the store written");
     v("hand", s.hand, "hand model");

@@ -44,7 +44,7 @@ set(FREEHOI_PRODUCT_TESTS
   systems/recon/test_hand_depth.cpp
   systems/recon/test_focal_from_depth.cpp
   systems/recon/test_hand_refinement.cpp
-  systems/recon/test_contact_closing.cpp
+  systems/physics/test_contact_closing.cpp
   systems/caption/test_dsc.cpp
   systems/split/test_split.cpp
   systems/synth/test_recovery.cpp

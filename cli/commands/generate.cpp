@@ -16,7 +16,9 @@ class Generate : public Command {
   std::string help() const override {
     return "hands for objects and captions with a trained TOUCH run: contact maps from the "
            "CVAEs, then DDPM sampling of the diffusion transformer, the refiner's pass (when "
-           "the run trained it), then test-time adaptation; the hands get contact maps and part "
+           "the run trained it), then test-time adaptation, then a hand that sank in is pushed out "
+           "and one that stops short is pulled onto its object; the hands get contact maps and "
+           "part "
            "contacts, ready for `freehoi evaluate`";
   }
   void add_flags(CLI::App& c) override {
@@ -46,6 +48,14 @@ class Generate : public Command {
     c.add_flag("!--no-tta", o_.tta,
                "no test-time adaptation (by default each hand's pose is optimised against L_phy "
                "+ 10 L_cyc towards the contact CVAEs' maps)");
+    c.add_flag("!--no-push-out", o_.push_out.enabled,
+               "leave a hand that sank more than 5 mm into its object where it is (by default it "
+               "is pushed out after test-time adaptation: pose, rotation and translation, until "
+               "nothing is inside)");
+    c.add_flag("!--no-contact-closing", o_.contact_closing.enabled,
+               "leave a hand that stops 2 mm to 3 cm short of its object where it is (by default "
+               "it is pulled onto the object after test-time adaptation, never deeper: pose, "
+               "rotation and translation)");
     c.add_option("--baseline", o_.baseline,
                  "contactgen: Table 1's ContactGen-style contact-only baseline from the same "
                  "run: the contact CVAEs' maps, the hand placed on them by rigid ICP from 96 "
@@ -70,10 +80,11 @@ class Generate : public Command {
     else
       std::printf(
           "generate: %zu samples written (%zu failed) to %s; refiner %s, test-time adaptation "
-          "%s\n",
+          "%s, push-out %s, contact closing %s\n",
           r.written, r.failed, o_.out_store.c_str(),
           r.refined ? "applied" : (o_.refiner ? "not trained in this run" : "off"),
-          o_.tta ? "on" : "off");
+          o_.tta ? "on" : "off", o_.push_out.enabled ? "on" : "off",
+          o_.contact_closing.enabled ? "on" : "off");
     if (r.physics.samples > 0)
       std::printf(
           "generate: against their objects: %.0f %% in contact (a vertex inside or within 5 mm), "

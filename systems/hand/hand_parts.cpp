@@ -1,6 +1,9 @@
 #include "systems/hand/hand_parts.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cctype>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -147,6 +150,32 @@ std::shared_ptr<const LabelledHand> labelled_hand(const std::string& name) {
     slot = m;
   }
   return slot;
+}
+
+std::vector<std::string> hand_parts_in_text(const std::string& text) {
+  std::string lower = text;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  // Longest names first, each match blanked out, so a shorter name cannot match inside it.
+  std::array<int, kHandParts> order{};
+  for (int p = 0; p < kHandParts; ++p) order[static_cast<std::size_t>(p)] = p;
+  std::stable_sort(order.begin(), order.end(), [](int a, int b) {
+    return std::strlen(kHandPartNames[static_cast<std::size_t>(a)]) >
+           std::strlen(kHandPartNames[static_cast<std::size_t>(b)]);
+  });
+  std::array<bool, kHandParts> named{};
+  for (int p : order) {
+    const std::string name = kHandPartNames[static_cast<std::size_t>(p)];
+    for (std::size_t at = lower.find(name); at != std::string::npos; at = lower.find(name, at)) {
+      named[static_cast<std::size_t>(p)] = true;
+      lower.replace(at, name.size(), name.size(), ' ');
+    }
+  }
+  std::vector<std::string> out;
+  for (int p = 0; p < kHandParts; ++p)
+    if (named[static_cast<std::size_t>(p)])
+      out.emplace_back(kHandPartNames[static_cast<std::size_t>(p)]);
+  return out;
 }
 
 }  // namespace freehoi

@@ -64,4 +64,9 @@ PartContacts part_contacts_from_map(const std::vector<int>& labels,
                                     int min_vertices = 1);
 std::uint8_t label7_from_parts(const std::array<std::uint8_t, 17>& parts);
 
+// The part names (kHandPartNames) a free text names, in the parts' order; case is ignored and
+// a name inside a longer one at the same place is not counted ("back of palm" names the back
+// of palm, not the palm).
+std::vector<std::string> hand_parts_in_text(const std::string& text);
+
 }  // namespace freehoi

@@ -30,7 +30,7 @@
 
 #include "engine/system.hpp"
 #include "systems/hand/hand_model.hpp"
-#include "systems/recon/contact_closing.hpp"
+#include "systems/physics/contact_closing.hpp"
 #include "systems/recon/contact_zone_icp.hpp"
 #include "systems/recon/hand_refinement.hpp"
 #include "systems/recon/object_scale.hpp"

@@ -10,8 +10,8 @@ RefineHandSettings tta_settings(int iterations) {
   RefineHandSettings s;
   s.iterations = iterations;
   s.step_rad = 1e-2;
-  s.step_m = 0;
-  s.move_global = false;
+  s.step_m = 1e-3;
+  s.move_global = true;
   s.stop_when_free = false;
   s.never_deeper = true;
   s.weights = PhysicsWeights{};  // the refiner's weights
@@ -20,8 +20,6 @@ RefineHandSettings tta_settings(int iterations) {
 
 RefineHandSettings contactgen_settings(int iterations) {
   RefineHandSettings s = tta_settings(iterations);
-  s.move_global = true;
-  s.step_m = 1e-3;
   s.never_deeper = false;
   return s;
 }

@@ -4,12 +4,16 @@
 // optimisation is refine_hand (systems/physics/refine_hand.hpp) with these settings:
 //   - weights: the refiner's (l_pene 100, l_contact 100, l_cyc 10, l_self 10000,
 //     l_anatomy 0.1);
-//   - Adam on the 45 finger-pose parameters at 1e-2 rad (the paper's "pose parameters" and lr;
-//     TTA "fine-tunes local contact details, such as finger placements", the global placement
-//     being the refiner's); global rotation, translation and shape fixed; steps decay linearly
-//     to 10 %. With the global placement free, L_cyc (an L1 distance in metres, weight 10)
-//     outweighs L_pen (squared depths in m^2, weight 100) and pulls the hand into the object
-//     (measured on the bunny: PD 0.36 -> 0.54 cm);
+//   - Adam on the pose: the 45 finger-pose parameters and the global rotation at 1e-2 rad
+//     (the paper's "pose parameters" and lr), the translation at 1 mm; shape fixed; steps
+//     decay linearly to 10 %;
+//   - never deeper: only poses whose L_pen is at most the start's count (refine_hand.hpp).
+//     Without that rule, L_cyc (an L1 distance in metres, weight 10) outweighed L_pen (squared
+//     depths in m^2, weight 100) and pulled the hand into the object (the bunny: PD 0.36 ->
+//     0.54 cm). With it, on the shipped model's hands for unseen objects (bench/touch-heldout),
+//     freeing the global placement lowered PD from 0.580 to 0.255 cm and PV from 10.9 to
+//     3.9 cm^3 against the finger pose alone, and drew hands off their object (contact ratio
+//     0.797 -> 0.693), which settling after TTA brings back (settle_contact_system.hpp);
 //   - all iterations run (no stop at the first pose without penetration); the result is the
 //     pose of the lowest L_refiner seen.
 // Units: metres, radians.
@@ -25,10 +29,9 @@ namespace freehoi {
 
 RefineHandSettings tta_settings(int iterations = 500);
 
-// The ContactGen-style baseline's optimisation (generate --baseline contactgen): the same loss
-// and targets, with the global placement free (rotation at step_rad, translation at 1 mm) and
-// no never-deeper rule: it starts from a rigid placement of the contact vertices onto the
-// contact points (contact_fit.hpp), which overlaps the object by construction.
+// The ContactGen-style baseline's optimisation (generate --baseline contactgen): the same loss,
+// targets and steps, without the never-deeper rule: it starts from a rigid placement of the contact
+// vertices onto the contact points (contact_fit.hpp), which overlaps the object by construction.
 RefineHandSettings contactgen_settings(int iterations = 500);
 
 // System: ObjectMesh + ObjectPoints (normalized; scaled back to metres) + PredictedContacts +

@@ -1,8 +1,8 @@
 // The shipped TOUCH model (models/touch-default, made by scripts/train-default): its bytes are
 // the ones the script names, and `freehoi generate` with it runs on objects it was not trained
-// on (synth-objects of another seed, 3000 points where it takes 512) and measures each hand
-// against its object. How well its hands touch (docs/touch.md) is measured, not asserted: it
-// does not yet reach the closest vertex < 5 mm with PD < 1 cm on every sample.
+// on (synth-objects of another seed, 3000 points where it takes 512), measures each hand
+// against its object, and its hands touch their object (a vertex within 5 mm) at a PD under
+// 1 cm. Measured on 192 samples in bench/touch-heldout (docs/touch.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -84,6 +84,8 @@ TEST(TouchDefault, GeneratesOnUnseenObjectsAndMeasuresEachHand) {
     EXPECT_NEAR(quality->get("pd_cm"), pd, 1e-9) << id;
     EXPECT_EQ(quality->get("contact"), touching ? 1.0 : 0.0) << id;
     EXPECT_TRUE(hand->vertices.allFinite()) << id;
+    EXPECT_TRUE(touching) << id;
+    EXPECT_LT(pd, 1.0) << id;
   }
 }
 

@@ -104,5 +104,15 @@ TEST(HandParts, PngShowsPalmarAndDorsalViews) {
   EXPECT_GT(count(240, back), 5 * count(240, palm) + 100);
 }
 
+TEST(HandParts, TextNamesThePartsItSaysAndNoShorterNameInsideThem) {
+  using V = std::vector<std::string>;
+  EXPECT_EQ(hand_parts_in_text("Push it with the BACK OF PALM"), V{"back of palm"});
+  EXPECT_EQ(hand_parts_in_text("push it with the palm"), V{"palm"});
+  EXPECT_EQ(hand_parts_in_text("the palm and the back of palm"), (V{"palm", "back of palm"}));
+  EXPECT_EQ(hand_parts_in_text("pinch it with the index pad and thumb pad"),
+            (V{"thumb pad", "index pad"}));  // the parts' order
+  EXPECT_EQ(hand_parts_in_text("lift the cup"), V{});
+}
+
 }  // namespace
 }  // namespace freehoi

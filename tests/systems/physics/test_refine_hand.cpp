@@ -80,8 +80,8 @@ TEST(RefineHand, RemovesPenetrationAndKeepsContact) {
 }
 
 // Test-time adaptation's settings with given contact targets. The truth: the hand resting on
-// the bunny's top (pressed 2 cm in, then refined out); its contact maps are the targets. Only
-// the finger pose moves (the placement stays), and no pose deeper than the start is kept.
+// the bunny's top (pressed 2 cm in, then refined out); its contact maps are the targets. The
+// pose moves, global placement included, and no pose deeper than the start is kept.
 struct FingerScene {
   HandModel model = load_webxr_hand(test::open_data_dir() + "hand/right.glb");
   HandPhysics physics = make_hand_physics(model);
@@ -121,17 +121,49 @@ TEST(TestTimeAdaptation, BringsLiftedFingersBackToTheirContacts) {
   ASSERT_GT(std::count(s.targets.hand.begin(), s.targets.hand.end(), 1), 0);
   ManoParams p = s.bent(0.4f);  // the fingers lifted off the bunny
   const double mm0 = s.to_truth_mm(p);
+  // The finger pose alone: the fingers go back to the truth's.
+  RefineHandSettings fingers = tta_settings(150);
+  fingers.move_global = false;
+  ManoParams q = p;
   const RefineHandReport report =
-      refine_hand(s.model, s.physics, s.b.mesh, s.b.points, p, tta_settings(150), &s.targets);
-  std::printf("MPVPE to the truth %.2f -> %.2f mm, PD %.3f cm\n", mm0, s.to_truth_mm(p), s.pd(p));
+      refine_hand(s.model, s.physics, s.b.mesh, s.b.points, q, fingers, &s.targets);
+  std::printf("fingers: MPVPE to the truth %.2f -> %.2f mm, PD %.3f cm\n", mm0, s.to_truth_mm(q),
+              s.pd(q));
   EXPECT_EQ(report.iterations, 150);  // all of them: no stop at the first free pose
   EXPECT_LT(report.final_loss, report.initial_loss);
-  EXPECT_LT(s.to_truth_mm(p), 0.3 * mm0);
-  EXPECT_LT(s.pd(p), 0.05);
-  EXPECT_EQ(std::vector<float>(p.transl.begin(), p.transl.end()),
+  EXPECT_LT(s.to_truth_mm(q), 0.3 * mm0);
+  EXPECT_LT(s.pd(q), 0.05);
+  EXPECT_EQ(std::vector<float>(q.transl.begin(), q.transl.end()),
             std::vector<float>(s.truth_params.transl.begin(), s.truth_params.transl.end()));
-  EXPECT_EQ(std::vector<float>(p.global_rot.begin(), p.global_rot.end()),
-            std::vector<float>(s.truth_params.global_rot.begin(), s.truth_params.global_rot.end()));
+  // The default, with the global placement free: a lower loss than the fingers' alone, at no
+  // penetration, but the hand moves off the truth (the loss's minimum is not at the truth's
+  // pose: its contact maps are thresholded at 4.5 mm). The trade measured in docs/touch.md.
+  const RefineHandReport free =
+      refine_hand(s.model, s.physics, s.b.mesh, s.b.points, p, tta_settings(150), &s.targets);
+  std::printf("global free: loss %.4f (fingers %.4f), MPVPE to the truth %.2f mm, PD %.3f cm\n",
+              free.final_loss, report.final_loss, s.to_truth_mm(p), s.pd(p));
+  EXPECT_LT(free.final_loss, report.final_loss);
+  EXPECT_LT(s.pd(p), 0.05);
+}
+
+TEST(TestTimeAdaptation, BringsAHandShiftedOffItsObjectOntoIt) {
+  const FingerScene s;
+  ManoParams p = s.truth_params;
+  p.transl[1] += 0.008f;  // 8 mm above the bunny, the pose the truth's
+  ASSERT_FALSE(in_contact(pose_hand(s.model, p).vertices, s.b.mesh));
+  const double mm0 = s.to_truth_mm(p);
+  refine_hand(s.model, s.physics, s.b.mesh, s.b.points, p, tta_settings(150), &s.targets);
+  std::printf("MPVPE to the truth %.2f -> %.2f mm, PD %.3f cm\n", mm0, s.to_truth_mm(p), s.pd(p));
+  EXPECT_TRUE(in_contact(pose_hand(s.model, p).vertices, s.b.mesh));
+  EXPECT_LT(s.to_truth_mm(p), mm0);
+  EXPECT_LT(s.pd(p), 0.05);
+  // With the finger pose alone the hand stays where it was put.
+  RefineHandSettings fingers = tta_settings(150);
+  fingers.move_global = false;
+  ManoParams q = s.truth_params;
+  q.transl[1] += 0.008f;
+  refine_hand(s.model, s.physics, s.b.mesh, s.b.points, q, fingers, &s.targets);
+  EXPECT_EQ(q.transl[1], s.truth_params.transl[1] + 0.008f);
 }
 
 TEST(TestTimeAdaptation, FingersThatSankInComeOutSome) {

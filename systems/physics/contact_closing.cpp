@@ -1,4 +1,4 @@
-#include "systems/recon/contact_closing.hpp"
+#include "systems/physics/contact_closing.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,19 +1,21 @@
-// Stage 3's L_contact: the paper's L_phy = L_contact + L_pene + L_anatomy + L_self (Eq.
-// hand_refine, after Hasson et al. 2019, whose contact term attracts the hand's vertices that
-// are near the object to its surface and leaves the far ones alone).
+// Contact closing: the paper's L_contact (in L_phy = L_contact + L_pene + L_anatomy + L_self,
+// after Hasson et al. 2019, whose contact term attracts the hand's vertices that are near the
+// object to its surface and leaves the far ones alone), applied to a hand that stops short.
 //
-// It runs last in stage 3, on the hand as the 2D evidence, the depth and the push out of the
-// object left it. Where that hand stops short of the object by a gap g (the smallest distance
-// of a hand vertex to the object's surface, metres) with touch_m < g <= reach_m, the vertices
-// within g + band_m of the surface (the ones that would touch first) are pulled to it:
+// Two callers: the last step of reconstruction's stage 3 (on the hand as the 2D evidence, the
+// depth and the push out of the object left it), and TOUCH's generation after test-time
+// adaptation (systems/touch/settle_contact_system.hpp). Where the hand stops short of the
+// object by a gap g (the smallest distance of a hand vertex to the object's surface, metres)
+// with touch_m < g <= reach_m, the vertices within g + band_m of the surface (the ones that
+// would touch first) are pulled to it:
 //   L = l_contact * mean over them of dist(v, surface)^2 + l_pene L_pen + l_self L_self
 //       + l_anatomy L_anatomy                                (refine_hand.hpp, never deeper)
 // over the finger pose, the global rotation and the translation, without the image terms
-// (60 Adam steps of at most 0.01 rad and 1 mm: the hand moves a few mm). The result is kept
-// only if it narrows the gap. A hand farther than reach_m is left as it is (the system calls it
-// Non-Interactive); one within touch_m already touches.
+// (by default 60 Adam steps of at most 0.01 rad and 1 mm: the hand moves a few mm). The result
+// is kept only if it narrows the gap. A hand farther than reach_m is left as it is
+// (reconstruction calls it Non-Interactive); one within touch_m already touches.
 //
-// Measured on the 24 synthetic clips (bench/recon_bench.cpp): the pokes whose
+// Measured in reconstruction on the 24 synthetic clips (bench/recon_bench.cpp): the pokes whose
 // fingertip stopped 5-8 mm short got hand contact-map IoUs of 0.75-1.0 instead of 0.02; mean
 // IoU 0.33 -> 0.44, MPVPE 7.97 -> 7.60 mm. With the finger pose alone (move_global false) it
 // did not help (0.31, 8.03 mm): the fingers were at the anatomy limits' edge or bent along the

@@ -1,17 +1,20 @@
-// Stage 3's contact term (systems/recon/contact_closing.hpp) on a scene with known ground
-// truth: a synthetic poke's true hand touching the bunny, moved back off the surface.
+// The contact closing of stage 3 and of generation (systems/physics/contact_closing.hpp) on a scene
+// with known ground truth: a synthetic poke's true hand touching the bunny, moved back off the
+// surface.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "systems/contact/contact_map.hpp"
+#include "systems/eval/metrics.hpp"
 #include "systems/mesh/mesh_file.hpp"
 #include "systems/mesh/sample_points.hpp"
 #include "systems/mesh/seal.hpp"
 #include "systems/mesh/solid_grid.hpp"
+#include "systems/physics/contact_closing.hpp"
 #include "systems/physics/hand_physics.hpp"
-#include "systems/recon/contact_closing.hpp"
 #include "systems/synth/synthetic_clip.hpp"
+#include "systems/touch/settle_contact_system.hpp"
 
 namespace freehoi {
 namespace {
@@ -126,6 +129,20 @@ TEST(ContactClosing, LeavesTouchingAndFarHandsAlone) {
   EXPECT_FALSE(close_contact(s.model, s.physics, s.object, s.points, hand, off).applied);
   EXPECT_THROW(close_contact(s.model, s.physics, ObjectMesh{}, s.points, hand),
                std::invalid_argument);
+}
+
+// Generation's reach (3 cm): the 2 cm gap that reconstruction's 1 cm leaves (test above) is
+// closed, without pushing the hand inside.
+TEST(ContactClosing, GenerationsSettingsCloseAGapOfTwoCentimetres) {
+  const PokeScene& s = scene();
+  ManoParams hand = s.backed_off(0.02);
+  const ContactClosingResult r =
+      close_contact(s.model, s.physics, s.object, s.points, hand, generation_contact_closing());
+  std::printf("[ info ] gap %.2f -> %.2f mm\n", r.gap_before_m * 1e3, r.gap_after_m * 1e3);
+  ASSERT_TRUE(r.applied);
+  EXPECT_GE(r.gap_before_m, 0.02);
+  EXPECT_LT(r.gap_after_m, 0.005);  // touching by the evaluation's 5 mm
+  EXPECT_EQ(penetration_depth_cm(pose_hand(s.model, hand).vertices, s.object), 0.0);
 }
 
 }  // namespace
