@@ -108,8 +108,9 @@ TEST(LibtorchProcess, TrainGenerateAndRerunThroughFreehoi) {
             0)
       << out;
   ASSERT_TRUE(fs::exists(dir / "run/latest")) << out;
-  const std::string generate = "generate --model " + (dir / "run") + " --captions " +
-                               (dir / "hoi") + " --split all --tta-iterations 2 --no-progress";
+  const std::string generate =
+      "generate --model " + (dir / "run") + " --captions " + (dir / "hoi") +
+      " --split all --tta-iterations 2 --no-push-out --no-contact-closing --no-progress";
   ASSERT_EQ(run_freehoi(generate + " --out " + (dir / "gen"), &out), 0) << out;
   EXPECT_NE(out.find("generate: 6 samples written (0 failed)"), std::string::npos) << out;
   // Each sample's PD against its object in Quality (the same as from its stored vertices), and
@@ -137,11 +138,13 @@ TEST(LibtorchProcess, TrainGenerateAndRerunThroughFreehoi) {
   imp.store_dir = dir / "objects-200";
   imp.sample.num_points = 200;
   ASSERT_EQ(import_meshes(imp).failed, 0u);
-  ASSERT_EQ(run_freehoi("generate --model " + (dir / "run") + " --objects " +
-                            (dir / "objects-200") + " --text 'poke it with the index finger' " +
-                            "--tta-iterations 2 --no-progress --out " + (dir / "gen-200"),
-                        &out),
-            0)
+  ASSERT_EQ(
+      run_freehoi("generate --model " + (dir / "run") + " --objects " + (dir / "objects-200") +
+                      " --text 'poke it with the index finger' " +
+                      "--tta-iterations 2 --no-push-out --no-contact-closing --no-progress --out " +
+                      (dir / "gen-200"),
+                  &out),
+      0)
       << out;
   EXPECT_NE(out.find("generate: 2 samples written (0 failed)"), std::string::npos) << out;
   ASSERT_EQ(run_freehoi("rerun " + (dir / "gen") + " --out " + (dir / "again"), &out), 0) << out;

@@ -72,13 +72,17 @@ class TouchTrain : public ::testing::Test {
     return dir;
   }
 
-  // Generation from RUN for every sample of the set (both splits), without progress.
+  // Generation from RUN for every sample of the set (both splits), without progress, and
+  // without settling (push-out and contact closing have tests of their own; on a tiny model's
+  // hands they take most of the time under the sanitizers).
   static GenerateOptions every_sample(const std::string& run) {
     GenerateOptions g;
     g.model_run = run;
     g.captions_store = set() / "hoi";
     g.split = "all";
     g.run.progress = false;
+    g.push_out.enabled = false;
+    g.contact_closing.enabled = false;
     return g;
   }
 
@@ -411,8 +415,10 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
     g.captions_store = set() / "hoi";
     g.split = "all";
     g.samples = 2;
-    g.tta_refinement.iterations =
-        5;  // cheap under the sanitizers; TinySetIsLearned runs the paper's 500
+    // Cheap under the sanitizers (TinySetIsLearned runs the paper's 500), settling included.
+    g.tta_refinement.iterations = 5;
+    g.push_out.refine.iterations = 5;
+    g.contact_closing.refine.iterations = 5;
     g.run.threads = threads;
     g.out_store = run / ("gen" + std::to_string(threads));
     g.run.progress = false;
