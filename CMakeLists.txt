@@ -229,6 +229,7 @@ add_library(freehoi_systems
   systems/render/contact_heat.cpp
   systems/touch/model_points.cpp  # the cloud a model was trained on, resampled: no torch
   systems/touch/epoch_order.cpp  # how a training epoch draws its samples: no torch
+  systems/touch/lr_schedule.cpp  # the rate of each training step: no torch
   systems/touch/tta_system.cpp  # TOUCH's test-time adaptation: physics only, no torch
   systems/touch/settle_contact_system.cpp  # generated hands pushed out, closed onto the object: no torch
   systems/touch/contact_fit.cpp  # the ContactGen-style baseline's hand placement: no torch
@@ -256,7 +257,8 @@ add_library(freehoi_touch
   systems/touch/loss_curve.cpp systems/touch/touch_train.cpp systems/touch/touch_generator.cpp
   systems/touch/generate_system.cpp systems/touch/physics_autograd.cpp
   systems/touch/refiner_scene.cpp systems/touch/random_draws.cpp systems/touch/micro_batch.cpp
-  systems/touch/intra_op_threads.cpp systems/touch/checkpoint_files.cpp graphs/generate.cpp)
+  systems/touch/intra_op_threads.cpp systems/touch/checkpoint_files.cpp
+  systems/touch/weight_average.cpp graphs/generate.cpp)
 # OpenMP: intra_op_threads.cpp sets libtorch's and OpenBLAS's OpenMP threads per thread.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 target_link_libraries(freehoi_touch PUBLIC freehoi_systems PRIVATE ${TORCH_LIBRARIES}

@@ -51,7 +51,8 @@ set(FREEHOI_PRODUCT_TESTS
   systems/synth/test_everyday_objects.cpp
   systems/touch/test_contact_fit.cpp
   systems/touch/test_model_points.cpp
-  systems/touch/test_epoch_order.cpp)
+  systems/touch/test_epoch_order.cpp
+  systems/touch/test_lr_schedule.cpp)
 
 # What the product's tests know of the build (build_paths.hpp): the binary, the trees and
 # Python, defined on build_paths.cpp alone so that the test units' flags hold no path (a second

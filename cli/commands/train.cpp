@@ -26,6 +26,10 @@ constexpr RunSettingFlag kRunSettingFlags[] = {{"--data", "data"},
                                                {"--micro-batches", "micro_batches"},
                                                {"--lr", "lr"},
                                                {"--refiner-lr", "refiner_lr"},
+                                               {"--lr-warmup", "lr_warmup"},
+                                               {"--lr-decay", "lr_decay"},
+                                               {"--lr-final", "lr_final"},
+                                               {"--ema-decay", "ema_decay"},
                                                {"--text-features", "text_features"},
                                                {"--refiner-physics", "model/refiner_physics"},
                                                {"--seed", "seed"},
@@ -89,6 +93,21 @@ class Train : public Command {
     c.add_option("--refiner-lr", o_.refiner_lr,
                  "the refiner stage's learning rate (0: --lr); it starts from the trained "
                  "diffusion, which a high rate undoes");
+    c.add_option("--lr-warmup", o_.lr_warmup,
+                 "share of each stage's steps over which the rate rises linearly to its value "
+                 "(0: none, the paper's constant rate)")
+        ->check(CLI::Range(0.0, 0.99));
+    c.add_option("--lr-decay", o_.lr_decay,
+                 "none: the rate constant after the warm-up; cosine: decayed to --lr-final of it "
+                 "by the stage's end")
+        ->check(CLI::IsMember({"none", "cosine"}));
+    c.add_option("--lr-final", o_.lr_final, "cosine: the rate at a stage's end, as a share")
+        ->check(CLI::Range(0.0, 1.0));
+    c.add_option("--ema-decay", o_.ema_decay,
+                 "keep each stage's exponential moving average of its weights at this decay "
+                 "(e.g. 0.999; the ramp (1+u)/(10+u) caps it early on) instead of its last "
+                 "weights; 0: off")
+        ->check(CLI::Range(0.0, 0.999999));
     c.add_option("--text-features", o_.text_features,
                  "HDF5 file of caption features computed outside (e.g. Qwen-7B's 4096-d): "
                  "ssc/ids, ssc/features (N, D), dsc/ids, dsc/features by entity id; projected to "

@@ -22,10 +22,12 @@
 #include "systems/touch/checkpoint_files.hpp"
 #include "systems/touch/epoch_order.hpp"
 #include "systems/touch/loss_curve.hpp"
+#include "systems/touch/lr_schedule.hpp"
 #include "systems/touch/micro_batch.hpp"
 #include "systems/touch/refiner_scene.hpp"
 #include "systems/touch/touch_batch.hpp"
 #include "systems/touch/touch_config_json.hpp"
+#include "systems/touch/weight_average.hpp"
 
 namespace freehoi {
 namespace fs = std::filesystem;
@@ -117,6 +119,10 @@ json run_config(const TouchTrainOptions& o) {
           {"micro_batches", o.micro_batches},
           {"lr", o.lr},
           {"refiner_lr", o.refiner_lr},
+          {"lr_warmup", o.lr_warmup},
+          {"lr_decay", o.lr_decay},
+          {"lr_final", o.lr_final},
+          {"ema_decay", o.ema_decay},
           {"seed", o.seed},
           {"hand", o.hand},
           {"data", o.data_store},
@@ -128,7 +134,7 @@ json run_config(const TouchTrainOptions& o) {
 
 // checkpoints/step-N: written under a temporary name, flushed, renamed; then `latest`.
 void write_checkpoint(const fs::path& run, TouchNet& net, torch::optim::Optimizer& opt,
-                      std::int64_t step, const std::string& stage,
+                      const touch::WeightAverage* ema, std::int64_t step, const std::string& stage,
                       const std::vector<TouchTrainStep>& curve) {
   char name[32];
   std::snprintf(name, sizeof name, "step-%08lld", static_cast<long long>(step));
@@ -139,19 +145,24 @@ void write_checkpoint(const fs::path& run, TouchNet& net, torch::optim::Optimize
   torch::save(net, (tmp / "model.pt").string());
   torch::save(opt, (tmp / "optimizer.pt").string());
   torch::save(rng_state(), (tmp / "rng.pt").string());
+  std::vector<std::string> files{"model.pt", "optimizer.pt", "rng.pt"};
+  if (ema) {
+    ema->save((tmp / "ema.pt").string());
+    files.push_back("ema.pt");
+  }
   {
     std::ofstream out(tmp / "state.json");
     out << json{{"step", step},
                 {"stage", stage},
-                {"sha256", checkpoint_checksums(tmp, {"model.pt", "optimizer.pt", "rng.pt"})},
+                {"sha256", checkpoint_checksums(tmp, files)},
                 {"curve", curve_json(curve)}}
                .dump()
         << "\n";
     if (!out.flush())
       throw std::runtime_error("train: cannot write " + (tmp / "state.json").string());
   }
-  for (const char* f : {"model.pt", "optimizer.pt", "rng.pt", "state.json"})
-    fsync_path((tmp / f).string(), false);
+  files.push_back("state.json");
+  for (const std::string& f : files) fsync_path((tmp / f).string(), false);
   fs::remove_all(dir);
   fs::rename(tmp, dir);
   fsync_path((run / "checkpoints").string(), true);
@@ -256,6 +267,10 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     opt.micro_batches = c.value("micro_batches", 1);  // runs from before micro-batches: 1
     opt.lr = c.at("lr").get<double>();
     opt.refiner_lr = c.value("refiner_lr", 0.0);
+    opt.lr_warmup = c.value("lr_warmup", 0.0);  // runs from before the schedule: constant
+    opt.lr_decay = c.value("lr_decay", std::string("none"));
+    opt.lr_final = c.value("lr_final", 0.1);
+    opt.ema_decay = c.value("ema_decay", 0.0);
     opt.seed = c.at("seed").get<std::uint64_t>();
     opt.hand = c.at("hand").get<std::string>();
     opt.text_features = c.value("text_features", std::string());
@@ -266,6 +281,15 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
   if (opt.sampling != "weights" && opt.sampling != "uniform")
     throw std::runtime_error("train: --sampling must be weights or uniform, not '" + opt.sampling +
                              "'");
+  const LrSchedule lr_schedule{opt.lr_warmup, opt.lr_decay, opt.lr_final};
+  try {
+    check_lr_schedule(lr_schedule);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("train: ") + e.what());
+  }
+  if (!(opt.ema_decay == 0 || (opt.ema_decay > 0 && opt.ema_decay < 1)))
+    throw std::runtime_error("train: --ema-decay is 0 (off) or in (0, 1), not " +
+                             std::to_string(opt.ema_decay));
   if (!opt.baseline.empty() && opt.baseline != "text2hoi")
     throw std::runtime_error("train: --baseline must be text2hoi (or not given), not '" +
                              opt.baseline + "'");
@@ -375,6 +399,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     // corrupt checkpoint is refused as a whole.
     for (const char* f : {"model.pt", "optimizer.pt", "rng.pt"})
       verify_checkpoint_file(resume_dir, f, "train: checkpoint");
+    if (opt.ema_decay > 0) verify_checkpoint_file(resume_dir, "ema.pt", "train: checkpoint");
     load_model(net, resume_dir / "model.pt", "checkpoint");
     const json st = read_json(resume_dir / "state.json");
     step = st.at("step").get<std::int64_t>();
@@ -413,8 +438,18 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
     const double lr = sp.name == "refiner" && opt.refiner_lr > 0 ? opt.refiner_lr : opt.lr;
     const std::vector<torch::Tensor> trained = touch::stage_parameters(*net, sp.name);
     torch::optim::Adam adam(trained, torch::optim::AdamOptions(lr));
-    if (!resume_dir.empty() && ckpt_stage == sp.name && step > sp.first_step)
+    std::unique_ptr<touch::WeightAverage> ema;
+    if (opt.ema_decay > 0) ema = std::make_unique<touch::WeightAverage>(trained, opt.ema_decay);
+    if (!resume_dir.empty() && ckpt_stage == sp.name && step > sp.first_step) {
       load_checkpoint_file(adam, resume_dir / "optimizer.pt", "checkpoint");
+      if (ema) try {
+          ema->load((resume_dir / "ema.pt").string());
+        } catch (const c10::Error& e) {
+          throw std::runtime_error(
+              "train: checkpoint " + (resume_dir / "ema.pt").string() +
+              " cannot be read (corrupt, or another model's): " + e.what_without_backtrace());
+        }
+    }
 
     // The positions of step s's batch: its epoch's draws from (seed, stage, epoch)
     // (epoch_order.hpp), then its slice. A pure function of s, so steps can be read ahead.
@@ -473,7 +508,10 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
           };
           const touch::StepLoss l =
               touch::micro_batch_step(slot.batch, opt.micro_batches, trained, loss);
+          static_cast<torch::optim::AdamOptions&>(adam.param_groups()[0].options())
+              .lr(learning_rate_at(lr_schedule, lr, s - sp.first_step, sp.steps));
           adam.step();
+          if (ema) ema->update();
           rec.loss = l.total;
           rec.terms = l.terms;
           if (!std::isfinite(rec.loss))
@@ -487,8 +525,10 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
         });
     graph.add("checkpoint", {"model", "optimizer", "curve"}, {}, [&](std::int64_t s, TrainSlot&) {
       const std::int64_t done = s + 1;
-      if (done % opt.checkpoint_every != 0 && done != sp.first_step + sp.steps) return;
-      write_checkpoint(run, net, adam, done, sp.name, curve);
+      const bool stage_end = done == sp.first_step + sp.steps;
+      if (done % opt.checkpoint_every != 0 && !stage_end) return;
+      if (ema && stage_end) ema->copy_to_params();  // the stage keeps its average
+      write_checkpoint(run, net, adam, ema.get(), done, sp.name, curve);
       if (opt.run.progress)
         std::cerr << "\ntrain: step " << done << "/" << total << " " << sp.name << " loss "
                   << curve.back().loss << " (checkpoint written)\n";

@@ -7,7 +7,8 @@
 // makes, with the physical losses; touch_batch.hpp's refiner_loss). "all" runs the three;
 // "refiner" alone starts from another run's trained model (`init_from`).
 // Each stage runs `epochs` epochs over the train split, in mini-batches of `batch` samples,
-// shuffled per epoch from the seed, with Adam at `lr`.
+// shuffled per epoch from the seed, with Adam at `lr` (warmed up and decayed per step when
+// asked, lr_schedule.hpp); with `ema_decay` a stage ends on its weights' moving average.
 //
 // Each stage is a graph of four step systems (engine/step_pipeline.hpp), derived from what they
 // declare: "read_batch" (reads step k's samples from the store: the data set is streamed, its
@@ -22,7 +23,8 @@
 //   RUN/config.json                    the TouchConfig and the options of the run
 //   RUN/checkpoints/step-NNNNNNNN/     model.pt (torch::save of the whole TouchNet, which
 //                                      Python opens with torch.jit.load), optimizer.pt,
-//                                      rng.pt (torch's generator state), state.json
+//                                      rng.pt (torch's generator state), state.json;
+//                                      ema.pt (the weights' average, with ema_decay)
 //   RUN/latest                         the name of the last complete checkpoint
 //   RUN/loss.csv, RUN/loss.png         the loss curve
 // A checkpoint is written into a temporary folder, flushed, and renamed; `latest` is replaced
@@ -56,6 +58,16 @@ struct TouchTrainOptions {
   // refiner starts from the trained diffusion's weights, and a rate that trains a fresh model
   // fast (3e-3 on the tests' tiny set) throws those away in its first steps.
   double refiner_lr = 0;
+  // Each stage's rate per step (lr_schedule.hpp): a linear warm-up over this share of the
+  // stage's steps, then constant ("none") or a cosine decay to lr_final · its rate. The
+  // refiner's rate (refiner_lr) follows the same schedule. 0 / "none": the paper's constant rate.
+  double lr_warmup = 0;
+  std::string lr_decay = "none";
+  double lr_final = 0.1;
+  // The exponential moving average of each stage's weights (weight_average.hpp) at this decay,
+  // which the stage keeps at its end (the checkpoint generate reads holds it; mid-stage ones hold
+  // the weights and RUN/checkpoints/.../ema.pt). 0: off, the last weights kept.
+  double ema_decay = 0;
   std::uint64_t seed = 0;
   int checkpoint_every = 100;    // steps (and always at the end)
   std::int64_t stop_after = -1;  // stop after this many steps in this call (tests); -1: run all
@@ -100,6 +112,10 @@ struct TouchTrainOptions {
     v("micro_batches", s.micro_batches, "micro-batches of a step computed side by side");
     v("lr", s.lr, "Adam learning rate");
     v("refiner_lr", s.refiner_lr, "the refiner stage's learning rate; 0 = lr");
+    v("lr_warmup", s.lr_warmup, "share of each stage's steps warming the rate up linearly");
+    v("lr_decay", s.lr_decay, "none or cosine: the rate after the warm-up");
+    v("lr_final", s.lr_final, "cosine: the rate at a stage's end, as a share of its rate");
+    v("ema_decay", s.ema_decay, "decay of the weights' moving average a stage keeps; 0: off");
     v("seed", s.seed, "seed of weights, batches, noise");
     v("checkpoint_every", s.checkpoint_every, "steps between checkpoints (and at the end)");
     v("hand", s.hand, "hand model");

@@ -353,6 +353,11 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   auto whole = tiny(run / "whole");
   whole.epochs = 3;  // 6 steps a stage, 18 in all (cvae, diffusion, refiner)
   whole.checkpoint_every = 4;
+  // With the rate's warm-up and decay and the weights' average, whose state a resumed run
+  // must restore (ema.pt) or recompute (the step's rate).
+  whole.lr_warmup = 0.2;
+  whole.lr_decay = "cosine";
+  whole.ema_decay = 0.99;
   const TouchTrainResult a = train_touch(whole);
   ASSERT_TRUE(a.finished);
   ASSERT_EQ(a.curve.size(), 18u);
@@ -372,6 +377,9 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   auto cut = tiny(run / "cut");
   cut.epochs = 3;
   cut.checkpoint_every = 4;
+  cut.lr_warmup = whole.lr_warmup;
+  cut.lr_decay = whole.lr_decay;
+  cut.ema_decay = whole.ema_decay;
   cut.stop_after = 11;
   cut.run.threads = 2;
   const TouchTrainResult b1 = train_touch(cut);
@@ -512,6 +520,72 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
   other.seed = 7;
   const TouchTrainResult c = train_touch(other);
   EXPECT_NE(c.curve[0].loss, a.curve[0].loss);
+}
+
+// The rate schedule reaches Adam, and a stage with ema_decay ends on its weights' average
+// (lr_schedule.hpp, weight_average.hpp), four steps of the cvae stage. Adam's first step moves
+// each parameter by lr · g / (|g| + 1e-8), about lr, whatever its gradient g: a warm-up over two
+// steps halves it, so the first weights of two runs from the same seed are lr / 2 apart at
+// most. The average, written again from its formula over the weights after each step (one
+// resumed call a step), is what the stage keeps; training itself (the losses) is unchanged.
+TEST_F(TouchTrain, WarmUpSetsEachStepsRateAndAStageKeepsItsWeightAverage) {
+  test::TempDir run;
+  auto cvae = [&](const std::string& name) {
+    auto o = tiny(run / name);
+    o.stage = "cvae";
+    o.epochs = 2;  // 6 samples, batch 3: 4 steps
+    o.checkpoint_every = 1;
+    return o;
+  };
+  auto plain = cvae("plain");
+  plain.stop_after = 1;
+  std::vector<std::vector<torch::Tensor>> after;  // the weights after steps 1 .. 4
+  TouchTrainResult p;
+  for (int k = 0; k < 4; ++k) {
+    p = train_touch(plain);
+    plain.run.resume = true;
+    std::vector<torch::Tensor> w;
+    for (const auto& t : load_latest(run / "plain", tiny("").config)->parameters())
+      w.push_back(t.detach().to(torch::kDouble));
+    after.push_back(w);
+  }
+  ASSERT_TRUE(p.finished);
+  ASSERT_EQ(p.curve.size(), 4u);
+
+  auto warm = cvae("warm");
+  warm.lr_warmup = 0.5;
+  warm.stop_after = 1;
+  ASSERT_EQ(train_touch(warm).steps_done, 1);
+  double apart = 0;
+  {
+    std::size_t i = 0;
+    for (const auto& t : load_latest(run / "warm", tiny("").config)->parameters())
+      apart = std::max(apart,
+                       (after[0][i++] - t.detach().to(torch::kDouble)).abs().max().item<double>());
+  }
+  EXPECT_NEAR(apart, 0.5 * warm.lr, 1e-3 * warm.lr);
+
+  auto averaged = cvae("ema");
+  averaged.ema_decay = 0.9;
+  const TouchTrainResult e = train_touch(averaged);
+  ASSERT_EQ(e.curve.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_EQ(e.curve[k].loss, p.curve[k].loss) << "step " << k + 1;
+  std::vector<torch::Tensor> want = after[0];
+  for (std::size_t u = 2; u <= 4; ++u) {
+    const double d = std::min(0.9, (1.0 + u) / (10.0 + u));
+    for (std::size_t i = 0; i < want.size(); ++i) want[i] = d * want[i] + (1 - d) * after[u - 1][i];
+  }
+  double off = 0, from_last = 0;
+  std::size_t i = 0;
+  for (const auto& t : load_latest(run / "ema", tiny("").config)->parameters()) {
+    const torch::Tensor got = t.detach().to(torch::kDouble);
+    off = std::max(off, (got - want[i]).abs().max().item<double>());
+    from_last = std::max(from_last, (got - after[3][i]).abs().max().item<double>());
+    ++i;
+  }
+  EXPECT_LT(off, 1e-6);
+  EXPECT_GT(from_last, 1e-4);  // not the last weights
 }
 
 TEST_F(TouchTrain, CorruptCheckpointIsAClearError) {

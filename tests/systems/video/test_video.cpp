@@ -208,30 +208,6 @@ TEST(O2hoiPairing, ThePeriodStartsAtContactNotAtTheApproach) {
   EXPECT_GE(before_contact, 1);
 }
 
-TEST(O2hoiPairing, GrabCutMasksGiveAPairAndTheirIouIsReported) {
-  const auto& s = synth();
-  const auto boxes = read_something_else(s.dir / "boxes.json");
-  const GrabCutMaskProvider grabcut;
-  const SiftMatcher sift;
-  int paired = 0;
-  for (const auto& id : s.ids) {
-    const DecodedClip clip = decode_clip(s.dir / ("videos/" + id + ".webm"));
-    const PairingResult r =
-        pair_frames(id, clip.frames, grabcut.all_masks(id, clip.frames, &boxes.at(id)), sift);
-    if (!r.ok) {
-      std::printf("[ info ] %s: no pair with GrabCut masks: %s\n", id.c_str(), r.reason.c_str());
-      continue;
-    }
-    ++paired;
-    const double iou = mask_iou(r.inpaint_mask > 0, read_mask(id, r.hoi_frame, "object_amodal"));
-    RecordProperty(id + "_inpaint_iou_grabcut", std::to_string(iou));
-    std::printf("[ info ] %s: IoU(M_inpaint, GT object) with GrabCut masks = %.3f\n", id.c_str(),
-                iou);
-    EXPECT_GT(iou, 0.3) << id;  // a stand-in: reported, loosely bounded
-  }
-  EXPECT_GE(paired, 2);
-}
-
 // In a lift the hand's box holds much of the object. One GrabCut pass over the hand's box
 // takes the object's pixels as hand; the second pass, the object's mask as probable
 // background, gives them back (masks.cpp). Against the clip's true visible masks.
@@ -283,14 +259,17 @@ TEST(GrabCutMasks, TheHandsMaskDoesNotTakeTheObjectItHolds) {
   EXPECT_LE(object_in_two, 0.5 * object_in_one);
 }
 
-// Pairing asks for masks only where it needs them; the pair must be the one every mask
-// computed up front gives, and the frames it skipped must be ones whose masks cannot touch.
-TEST(O2hoiPairing, MasksOnDemandGiveTheSamePairAsEveryMask) {
+// GrabCut's masks give a pair, and M_inpaint's IoU with the true object is reported. Pairing
+// asks for masks only where it needs them; the pair must be the one every mask computed up
+// front gives, and the frames it skipped must be ones whose masks cannot touch. One test, so
+// that GrabCut runs over every frame once (the slowest part, above all under ASan).
+TEST(O2hoiPairing, GrabCutMasksGiveAPairAndMasksOnDemandTheSamePair) {
   const auto& s = synth();
   const auto boxes = read_something_else(s.dir / "boxes.json");
   const GrabCutMaskProvider grabcut;
   const SiftMatcher sift;
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {11, 11});
+  int paired = 0;
   for (const auto& id : s.ids) {
     const DecodedClip clip = decode_clip(s.dir / ("videos/" + id + ".webm"));
     const std::vector<FrameMasks> every = grabcut.all_masks(id, clip.frames, &boxes.at(id));
@@ -309,6 +288,14 @@ TEST(O2hoiPairing, MasksOnDemandGiveTheSamePairAsEveryMask) {
     EXPECT_EQ(a.period_iou, b.period_iou) << id;
     if (a.ok) {
       EXPECT_EQ(cv::countNonZero(a.inpaint_mask != b.inpaint_mask), 0) << id;
+      ++paired;
+      const double iou = mask_iou(a.inpaint_mask > 0, read_mask(id, a.hoi_frame, "object_amodal"));
+      RecordProperty(id + "_inpaint_iou_grabcut", std::to_string(iou));
+      std::printf("[ info ] %s: IoU(M_inpaint, GT object) with GrabCut masks = %.3f\n", id.c_str(),
+                  iou);
+      EXPECT_GT(iou, 0.3) << id;  // a stand-in: reported, loosely bounded
+    } else {
+      std::printf("[ info ] %s: no pair with GrabCut masks: %s\n", id.c_str(), a.reason.c_str());
     }
     EXPECT_LT(b.masks_computed, static_cast<int>(clip.frames.size()))
         << id << ": half the masks of the clip or fewer";
@@ -322,6 +309,7 @@ TEST(O2hoiPairing, MasksOnDemandGiveTheSamePairAsEveryMask) {
           << id << " frame " << t << " was skipped but its masks touch";
     }
   }
+  EXPECT_GE(paired, 2);
 }
 
 // The per-clip index reads the same boxes as parsing the whole file.
