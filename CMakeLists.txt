@@ -258,7 +258,7 @@ add_library(freehoi_touch
   systems/touch/generate_system.cpp systems/touch/physics_autograd.cpp
   systems/touch/refiner_scene.cpp systems/touch/random_draws.cpp systems/touch/micro_batch.cpp
   systems/touch/intra_op_threads.cpp systems/touch/checkpoint_files.cpp
-  systems/touch/weight_average.cpp graphs/generate.cpp)
+  systems/touch/weight_average.cpp systems/touch/run_vocabulary.cpp graphs/generate.cpp)
 # OpenMP: intra_op_threads.cpp sets libtorch's and OpenBLAS's OpenMP threads per thread.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 target_link_libraries(freehoi_touch PUBLIC freehoi_systems PRIVATE ${TORCH_LIBRARIES}
@@ -289,13 +289,16 @@ target_link_libraries(freehoi-touch PRIVATE freehoi_cli freehoi_touch)
 add_dependencies(freehoi freehoi-touch)  # freehoi runs it
 
 # `cmake --install build --prefix P`: P/bin/freehoi and its data in P/share/freehoi (the
-# action-group table, and the open data scripts/fetch-data gathered: the hand model, meshes and
-# images the demo and synth-clips use). The binary finds them relative to itself.
+# action-group table, the open data scripts/fetch-data gathered: the hand model, meshes and
+# images the demo and synth-clips use, and the shipped models). The binary finds them relative
+# to itself.
 include(GNUInstallDirs)
 install(TARGETS freehoi freehoi-touch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES data/action_groups.json DESTINATION ${CMAKE_INSTALL_DATADIR}/freehoi)
 install(DIRECTORY data/open/ DESTINATION ${CMAKE_INSTALL_DATADIR}/freehoi/open OPTIONAL
   PATTERN videos EXCLUDE)  # vtest.avi is a test input, not data a user needs
+# The shipped TOUCH model (scripts/train-default): `generate --model touch-default`.
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/freehoi/models)
 
 if(FREEHOI_BUILD_TESTS)
   enable_testing()

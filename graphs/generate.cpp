@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <optional>
+#include <set>
 #include <stdexcept>
 
 #include "components/captions.hpp"
@@ -12,12 +14,15 @@
 #include "engine/store/store_reader.hpp"
 #include "systems/contact/contact_map.hpp"
 #include "systems/contact/part_contacts.hpp"
+#include "systems/data/data_dir.hpp"
 #include "systems/data/feature_file.hpp"
 #include "systems/eval/penetration_quality.hpp"
 #include "systems/hand/hand_parts.hpp"
 #include "systems/hand/pose_hand_system.hpp"
 #include "systems/touch/generate_system.hpp"
 #include "systems/touch/model_points.hpp"
+#include "systems/touch/run_vocabulary.hpp"
+#include "systems/touch/touch_data.hpp"
 #include "systems/touch/tta_system.hpp"
 
 namespace freehoi {
@@ -26,9 +31,12 @@ namespace {
 // The inputs, K times each. Keeps a reference to the reader, which must outlive it.
 class GenerationSource final : public EntitySource {
  public:
+  // vocabulary: the run's (run_vocabulary.hpp), or null: captions are not checked against it.
   GenerationSource(StoreReader& reader, const GenerateOptions& o,
-                   std::shared_ptr<CaptionFeatureHandoff> handoff)
-      : reader_(reader), o_(o), handoff_(std::move(handoff)) {
+                   std::shared_ptr<CaptionFeatureHandoff> handoff,
+                   const std::set<std::string>* vocabulary)
+      : reader_(reader), o_(o), handoff_(std::move(handoff)), vocabulary_(vocabulary) {
+    unseen_.known = vocabulary != nullptr;
     if (handoff_) {
       // Either layout: a vector or the tokens per caption (the generator checks them against
       // what the run was trained on).
@@ -67,6 +75,8 @@ class GenerationSource final : public EntitySource {
       c.dsc_hand_contact = hand_parts_in_text(o_.text);
       out.emplace(c);
     }
+    if (vocabulary_ && k == 0)
+      if (const auto* c = out.find<Captions>()) unseen_.check(*vocabulary_, {c->ssc, dsc_text(*c)});
     if (k > 0 || !o_.text.empty()) {
       if (k > 0) key += "#sample" + std::to_string(k);
       out.set_id(entity_id_from_key(key));
@@ -90,11 +100,14 @@ class GenerationSource final : public EntitySource {
   std::int64_t size_hint() const override {
     return static_cast<std::int64_t>(ids_.size()) * o_.samples;
   }
+  const UnseenWords& unseen() const { return unseen_; }
 
  private:
   StoreReader& reader_;
   const GenerateOptions& o_;
   std::shared_ptr<CaptionFeatureHandoff> handoff_;
+  const std::set<std::string>* vocabulary_;
+  UnseenWords unseen_;
   FeatureTable ssc_, dsc_;
   std::vector<EntityId> ids_;
   std::size_t next_ = 0;
@@ -113,7 +126,8 @@ GenerateResult generate_store(const GenerateOptions& o) {
     throw std::runtime_error("generate: --guidance must be a finite weight, at least 0");
   if (o.split != "train" && o.split != "test" && o.split != "all")
     throw std::runtime_error("generate: --split must be train, test or all");
-  auto generator = std::make_shared<const TouchGenerator>(o.model_run, o.hand, o.checkpoint);
+  const std::string model_run = model_run_dir(o.model_run);  // a run, or a shipped model's name
+  auto generator = std::make_shared<const TouchGenerator>(model_run, o.hand, o.checkpoint);
   auto model = std::make_shared<const HandModel>(load_hand_model(o.hand));
   Scheduler graph;
   if (o.tta_refinement.iterations < 1)
@@ -147,7 +161,10 @@ GenerateResult generate_store(const GenerateOptions& o) {
 
   StoreReader reader(o.captions_store.empty() ? o.objects_store : o.captions_store,
                      component_catalog());
-  GenerationSource source(reader, o, handoff);
+  // Captions with words no training caption had (built-in text encoder only): said once.
+  const std::optional<std::set<std::string>> vocabulary =
+      o.text_features.empty() ? read_run_vocabulary(model_run) : std::nullopt;
+  GenerationSource source(reader, o, handoff, vocabulary ? &*vocabulary : nullptr);
   StoreWriter store(o.out_store, component_catalog(), o.run);
   const PipelineSummary s =
       run_to_store(graph, source, store, pipeline_options("generate", o.run, 1));
@@ -157,6 +174,7 @@ GenerateResult generate_store(const GenerateOptions& o) {
   result.interrupted = s.interrupted;
   if (!s.interrupted) result.physics = summarize_penetration(o.out_store, "");
   result.refined = o.baseline.empty() && o.refiner && generator->has_refiner();
+  result.unseen = source.unseen();
   return result;
 }
 

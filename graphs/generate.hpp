@@ -25,6 +25,7 @@
 
 #include "engine/run_settings.hpp"
 #include "systems/eval/penetration_quality.hpp"
+#include "systems/touch/run_vocabulary.hpp"
 #include "systems/touch/settle_contact_system.hpp"
 #include "systems/touch/tta_system.hpp"
 
@@ -91,6 +92,9 @@ struct GenerateResult {
   // The store's samples against their objects (Quality pd_cm, pv_cm3, contact): their means.
   PenetrationSummary physics;
   bool interrupted = false;
+  // The captions' words the run's training captions lacked (RUN/vocabulary.json; not checked
+  // with text features from outside or a run without the file).
+  UnseenWords unseen;
 };
 
 GenerateResult generate_store(const GenerateOptions& options);

@@ -22,7 +22,9 @@ class Generate : public Command {
            "contacts, ready for `freehoi evaluate`";
   }
   void add_flags(CLI::App& c) override {
-    require(c.add_option("--model", o_.model_run, "run directory of `freehoi train`"),
+    require(c.add_option("--model", o_.model_run,
+                         "run directory of `freehoi train`, or the name of a model shipped with "
+                         "freehoi: touch-default (models/, installed in share/freehoi/models)"),
             "/model_run");
     c.add_option("--checkpoint", o_.checkpoint, "a folder of RUN/checkpoints (\"\": RUN/latest)");
     c.add_option("--captions", o_.captions_store,
@@ -90,6 +92,22 @@ class Generate : public Command {
           "generate: against their objects: %.0f %% in contact (a vertex inside or within 5 mm), "
           "PD mean %.3f cm, max %.3f cm, PV mean %.3f cm^3 (Quality pd_cm, pv_cm3, contact)\n",
           100 * r.physics.contact, r.physics.pd_cm, r.physics.max_pd_cm, r.physics.pv_cm3);
+    if (!r.unseen.words.empty()) {
+      std::string some;
+      int shown = 0;
+      for (const std::string& w : r.unseen.words) {
+        if (shown++ == 8) {
+          some += ", ...";
+          break;
+        }
+        some += (some.empty() ? "'" : ", '") + w + "'";
+      }
+      std::printf(
+          "generate: %zu of %zu captions have words no training caption had (%zu: %s); they "
+          "still generate, steered by their other words only (the built-in encoder learned "
+          "nothing for these)\n",
+          r.unseen.with_unseen, r.unseen.captions, r.unseen.words.size(), some.c_str());
+    }
     return r.interrupted ? kExitInterrupted : 0;
   }
   CommandSettings* settings() override { return &settings_; }

@@ -44,4 +44,16 @@ std::string data_path(const std::string& relative) {
   return p.string();
 }
 
+std::string model_run_dir(const std::string& given) {
+  std::error_code ec;
+  if (given.empty() || fs::is_directory(given, ec)) return given;
+  const fs::path shipped[] = {fs::path(data_dir()) / "models" / given,
+                              fs::path(data_dir()).parent_path() / "models" / given};
+  for (const fs::path& p : shipped)
+    if (given.find('/') == std::string::npos && fs::exists(p / "config.json", ec))
+      return p.string();
+  throw std::runtime_error("model " + given + ": no such run directory, nor a model shipped as " +
+                           shipped[0].string() + " or " + shipped[1].string());
+}
+
 }  // namespace freehoi

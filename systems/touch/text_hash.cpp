@@ -19,8 +19,7 @@ bool word_char(unsigned char c) { return std::isalnum(c) || c == '[' || c == ']'
 
 }  // namespace
 
-std::vector<std::int64_t> text_hash_tokens(const std::string& text, int buckets) {
-  if (buckets <= 0) throw std::invalid_argument("text_hash_tokens: buckets must be positive");
+std::vector<std::string> text_words(const std::string& text) {
   std::vector<std::string> words;
   std::string word;
   for (unsigned char c : text) {
@@ -32,7 +31,12 @@ std::vector<std::int64_t> text_hash_tokens(const std::string& text, int buckets)
     }
   }
   if (!word.empty()) words.push_back(std::move(word));
+  return words;
+}
 
+std::vector<std::int64_t> text_hash_tokens(const std::string& text, int buckets) {
+  if (buckets <= 0) throw std::invalid_argument("text_hash_tokens: buckets must be positive");
+  const std::vector<std::string> words = text_words(text);
   std::vector<std::int64_t> tokens;
   tokens.reserve(2 * words.size());
   const auto bucket = [&](const std::string& s) {

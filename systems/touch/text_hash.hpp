@@ -15,4 +15,7 @@ namespace freehoi {
 // word pair, in text order; empty for a text with no word. buckets > 0.
 std::vector<std::int64_t> text_hash_tokens(const std::string& text, int buckets);
 
+// The words above, lower-cased, in text order (the unigrams text_hash_tokens hashes).
+std::vector<std::string> text_words(const std::string& text);
+
 }  // namespace freehoi

@@ -19,6 +19,7 @@
 #include "engine/store/store_source.hpp"
 #include "systems/data/feature_file.hpp"
 #include "systems/hand/hand_parts.hpp"
+#include "systems/touch/text_hash.hpp"
 
 namespace freehoi {
 std::string dsc_text(const Captions& c) {
@@ -182,6 +183,9 @@ TouchSampleSource::TouchSampleSource(const std::string& store_dir, int object_po
         make_sample(rec, object_points, impl_->labels, split, with_meshes, nullptr, problem);
     if (v == Verdict::kUnusable) skipped_.push_back(std::move(problem));
     if (v != Verdict::kUsable) continue;
+    const auto* caps = rec.find<Captions>();
+    for (const std::string& text : {caps->ssc, dsc_text(*caps)})
+      for (std::string& w : text_words(text)) words_.insert(std::move(w));
     position_[id] = entries_.size();
     const auto* split_of = rec.find<Split>();
     entries_.push_back({id, problem.key,

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -97,6 +98,9 @@ class TouchSampleSource {
   const std::vector<TouchSampleProblem>& skipped() const { return skipped_; }
   // The distinct object meshes of the usable samples (with_meshes only).
   std::vector<std::shared_ptr<const ObjectMesh>> meshes() const;
+  // The words of the usable samples' captions (SSC and the DSC text the model reads;
+  // text_words), sorted: the vocabulary a run trained on (RUN/vocabulary.json).
+  const std::set<std::string>& words() const { return words_; }
 
   // Gives the samples their captions' features from a feature file
   // (systems/data/feature_file.hpp, groups "ssc" and "dsc", rows by entity id; vectors or
@@ -128,6 +132,7 @@ class TouchSampleSource {
   std::vector<Entry> entries_;
   std::unordered_map<EntityId, std::size_t> position_;  // entries_' index by id
   std::vector<TouchSampleProblem> skipped_;
+  std::set<std::string> words_;
 };
 
 }  // namespace freehoi

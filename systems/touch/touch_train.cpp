@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <random>
+#include <set>
 #include <stdexcept>
 
 #include "components/split.hpp"
@@ -25,6 +26,7 @@
 #include "systems/touch/lr_schedule.hpp"
 #include "systems/touch/micro_batch.hpp"
 #include "systems/touch/refiner_scene.hpp"
+#include "systems/touch/run_vocabulary.hpp"
 #include "systems/touch/touch_batch.hpp"
 #include "systems/touch/touch_config_json.hpp"
 #include "systems/touch/weight_average.hpp"
@@ -412,6 +414,15 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
   } else {
     fs::create_directories(run / "checkpoints");
     write_file_atomic(run / "config.json", run_config(opt).dump(2) + "\n");
+    // The words the built-in text encoder learns from: this run's captions and, --from, the
+    // run whose encoder it takes (generate names a caption's words outside them).
+    if (opt.text_features.empty()) {
+      std::set<std::string> words = data.words();
+      if (!opt.init_from.empty())
+        if (const auto from = read_run_vocabulary(opt.init_from))
+          words.insert(from->begin(), from->end());
+      write_run_vocabulary(run, words);
+    }
   }
 
   touch::NoiseSchedule schedule(opt.config.diffusion_steps);

@@ -113,6 +113,8 @@ TEST(LibtorchProcess, TrainGenerateAndRerunThroughFreehoi) {
       " --split all --tta-iterations 2 --no-push-out --no-contact-closing --no-progress";
   ASSERT_EQ(run_freehoi(generate + " --out " + (dir / "gen"), &out), 0) << out;
   EXPECT_NE(out.find("generate: 6 samples written (0 failed)"), std::string::npos) << out;
+  // The training captions themselves: no word is new.
+  EXPECT_EQ(out.find("no training caption had"), std::string::npos) << out;
   // Each sample's PD against its object in Quality (the same as from its stored vertices), and
   // their mean in what generate printed.
   {
@@ -140,13 +142,18 @@ TEST(LibtorchProcess, TrainGenerateAndRerunThroughFreehoi) {
   ASSERT_EQ(import_meshes(imp).failed, 0u);
   ASSERT_EQ(
       run_freehoi("generate --model " + (dir / "run") + " --objects " + (dir / "objects-200") +
-                      " --text 'poke it with the index finger' " +
+                      " --text 'poke it with the index finger, blorf' " +
                       "--tta-iterations 2 --no-push-out --no-contact-closing --no-progress --out " +
                       (dir / "gen-200"),
                   &out),
       0)
       << out;
   EXPECT_NE(out.find("generate: 2 samples written (0 failed)"), std::string::npos) << out;
+  // A word the training never saw: generated, and said once for the run.
+  const std::size_t said = out.find("2 of 2 captions have words no training caption had");
+  EXPECT_NE(said, std::string::npos) << out;
+  EXPECT_EQ(out.find("no training caption had", out.find('\n', said)), std::string::npos) << out;
+  EXPECT_NE(out.find("'blorf'"), std::string::npos) << out;
   ASSERT_EQ(run_freehoi("rerun " + (dir / "gen") + " --out " + (dir / "again"), &out), 0) << out;
   EXPECT_NE(out.find("rerun: freehoi generate"), std::string::npos) << out;
   std::size_t shards = 0;

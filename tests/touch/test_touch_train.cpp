@@ -9,6 +9,8 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
 
 #include "components/captions.hpp"
 #include "components/catalog.hpp"
@@ -498,10 +500,44 @@ TEST_F(TouchTrain, ResumeEqualsAnUninterruptedRunAndTheSameSeedTheSameRun) {
     GenerateOptions g;
     g.model_run = run / "whole";
     g.objects_store = set() / "objects";
-    g.text = "press the ball with the index pad";
+    g.text = "press the ball with the index pad and zorbify it";
     g.out_store = run / "gen-text";
     g.run.progress = false;
-    ASSERT_EQ(generate_store(g).written, 2u);
+    const GenerateResult gr = generate_store(g);
+    ASSERT_EQ(gr.written, 2u);
+    // The run kept its captions' words (RUN/vocabulary.json); generation names those of the
+    // text outside them. Both against the words split here with a regular expression from the
+    // training store's captions.
+    std::set<std::string> trained;
+    {
+      StoreReader hoi(set() / "hoi", component_catalog());
+      const std::regex word("[A-Za-z0-9_\\[\\]]+");
+      for (EntityId id : hoi.ids()) {
+        EntityRecord e(id);
+        hoi.read(id, e);
+        const Captions& c = *e.find<Captions>();
+        std::string text =
+            c.ssc + " " + c.dsc_general + " " + c.dsc_physical + " " + c.dsc_obj_contact;
+        for (const auto& h : c.dsc_hand_contact) text += " " + h;
+        for (std::sregex_iterator it(text.begin(), text.end(), word), end; it != end; ++it) {
+          std::string w = it->str();
+          std::transform(w.begin(), w.end(), w.begin(), ::tolower);
+          trained.insert(w);
+        }
+      }
+    }
+    std::ifstream vocabulary_file(run / "whole/vocabulary.json");
+    ASSERT_TRUE(vocabulary_file) << "the run kept no vocabulary.json";
+    EXPECT_EQ(nlohmann::json::parse(vocabulary_file).at("words").get<std::set<std::string>>(),
+              trained);
+    std::set<std::string> unseen;
+    for (const char* w : {"press", "the", "ball", "with", "index", "pad", "and", "zorbify", "it"})
+      if (!trained.count(w)) unseen.insert(w);
+    EXPECT_TRUE(unseen.count("zorbify"));
+    EXPECT_TRUE(gr.unseen.known);
+    EXPECT_EQ(gr.unseen.words, unseen);
+    EXPECT_EQ(gr.unseen.captions, 2u);  // one per object
+    EXPECT_EQ(gr.unseen.with_unseen, 2u);
     StoreReader r(g.out_store, component_catalog());
     for (EntityId id : r.ids()) {
       EntityRecord e(id);
