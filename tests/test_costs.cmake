@@ -6,14 +6,16 @@
 # 441 s on a cold CI and 303 s where ctest knew the timings.
 #
 # Label `full-length`: the full-length numeric runs (the reconstruction targets on 24 clips,
-# the Slurm array that mostly waits on slurmd, TOUCH learning a tiny set). They run in the
-# release stage only (scripts/test: ctest -LE full-length under the sanitizers): under the
-# sanitizers they took a third of that stage, and their code is what the shorter tests run.
+# the Slurm array that mostly waits on slurmd, TOUCH learning a tiny set, the pairing rule on
+# two spins rendered in memory). They run in the release stage only (scripts/test: ctest -LE
+# full-length under the sanitizers): under the sanitizers they took a third of that stage, and
+# their code is what the shorter tests run (the pairing: the O2hoiPairing tests on synth-clips).
 set(freehoi_full_length
   Slurm.ArrayWithARequeuedTaskMergesToTheOneMachineStore 200
   Reconstruct.TheIssuesTargetsOnTheTwentyFourClips 145
   Reconstruct.SyntheticClipsAgainstGroundTruth 75
-  TouchTrain.TinySetIsLearned 40)
+  TouchTrain.TinySetIsLearned 40
+  O2hoiPairing.ThePeriodStartsAtContactNotAtTheApproach 30)
 set(freehoi_long
   Commands.EveryGraphCommandsSettingsPrintAndReadBack 65
   Reconstruct.WithoutHandFilesTheHandComesFromMediapipe 45

@@ -39,17 +39,22 @@ TEST(Install, InstalledBinaryRunsFromAnEmptyDirectory) {
   }
   ASSERT_EQ(test::run_command(run + "generate --help", &out), 0) << out;  // in freehoi-touch
   EXPECT_NE(out.find("--tta-iterations"), std::string::npos) << out;
-  // The shipped model by its name, from the installed share/freehoi/models.
+  // The shipped model by its name, from the installed share/freehoi/models (the generation
+  // in the release suite only: under AddressSanitizer it adds 12 s, and the TouchDefault and
+  // LibtorchProcess tests run generate's code there).
   ASSERT_TRUE(fs::exists(prefix + "/share/freehoi/models/touch-default/config.json"));
   ASSERT_EQ(test::run_command(run + "synth-objects --out objects --count 1 --no-progress", &out), 0)
       << out;
-  ASSERT_EQ(test::run_command(run + "generate --model touch-default --objects objects --text 'lift "
-                                    "it with the palm' --no-tta --no-push-out --no-contact-closing "
-                                    "--out gen --no-progress",
-                              &out),
-            0)
-      << out;
-  EXPECT_NE(out.find("generate: 1 samples written (0 failed)"), std::string::npos) << out;
+  if (!FREEHOI_SANITIZED) {
+    ASSERT_EQ(
+        test::run_command(run + "generate --model touch-default --objects objects --text 'lift "
+                                "it with the palm' --no-tta --no-push-out --no-contact-closing "
+                                "--out gen --no-progress",
+                          &out),
+        0)
+        << out;
+    EXPECT_NE(out.find("generate: 1 samples written (0 failed)"), std::string::npos) << out;
+  }
   EXPECT_NE(test::run_command(run + "generate --model no-such-model --objects objects --text "
                                     "'lift it' --out gen2 --no-progress",
                               &out),
