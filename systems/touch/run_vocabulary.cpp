@@ -4,22 +4,13 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "engine/store/shard_file.hpp"
 #include "systems/touch/text_hash.hpp"
 
 namespace freehoi {
 namespace fs = std::filesystem;
 
-void write_run_vocabulary(const fs::path& run, const std::set<std::string>& words) {
-  const fs::path path = run / "vocabulary.json", tmp = run / "vocabulary.json.tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << nlohmann::json{{"encoder", "builtin-hashed-ngrams"}, {"words", words}}.dump(1) << "\n";
-    out.flush();
-    if (!out) throw std::runtime_error("train: cannot write " + tmp.string());
-  }
-  fsync_path(tmp.string(), false);
-  fs::rename(tmp, path);
+std::string run_vocabulary_text(const std::set<std::string>& words) {
+  return nlohmann::json{{"encoder", "builtin-hashed-ngrams"}, {"words", words}}.dump(1) + "\n";
 }
 
 std::optional<std::set<std::string>> read_run_vocabulary(const fs::path& run) {

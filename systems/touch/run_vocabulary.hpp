@@ -17,8 +17,8 @@
 
 namespace freehoi {
 
-// Writes RUN/vocabulary.json (through a temporary file and a rename).
-void write_run_vocabulary(const std::filesystem::path& run, const std::set<std::string>& words);
+// The text of RUN/vocabulary.json for these words (the caller writes it, e.g. atomically).
+std::string run_vocabulary_text(const std::set<std::string>& words);
 
 // RUN/vocabulary.json's words; nullopt when the run has none (made before it was kept). Throws
 // std::runtime_error naming the file when it is not such a file.

@@ -421,7 +421,7 @@ TouchTrainResult train_touch(const TouchTrainOptions& o) {
       if (!opt.init_from.empty())
         if (const auto from = read_run_vocabulary(opt.init_from))
           words.insert(from->begin(), from->end());
-      write_run_vocabulary(run, words);
+      write_file_atomic(run / "vocabulary.json", run_vocabulary_text(words));
     }
   }
 
